@@ -1,0 +1,239 @@
+//! Subscriptions: a handler registered with LCM feeds a bounded queue that any thread can read.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use crate::codec::DecodeLimits;
+use crate::error::LcmError;
+use crate::instance::Lcm;
+use crate::queue::Queue;
+use crate::Message;
+
+/// LCM's default per-subscription queue capacity.
+pub const DEFAULT_QUEUE_CAPACITY: usize = 30;
+
+/// A message as LCM hands it to a handler, borrowed for the duration of the call.
+#[derive(Debug)]
+pub struct ReceivedRef<'a> {
+    pub channel: &'a str,
+    /// Receive time, microseconds since the epoch (LCM's clock).
+    pub recv_utime: i64,
+    pub data: &'a [u8],
+}
+
+/// A raw message taken off a subscription.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RawMessage {
+    pub channel: String,
+    pub recv_utime: i64,
+    pub data: Vec<u8>,
+}
+
+/// A decoded message taken off a typed subscription.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Received<M> {
+    pub channel: String,
+    pub recv_utime: i64,
+    pub message: M,
+}
+
+/// What a handler did with one message.
+#[derive(Debug)]
+pub enum HandlerResult {
+    Delivered,
+    /// The reader is behind and the queue is full; the message was dropped.
+    QueueFull,
+    /// The message was refused (it did not decode, say); the reason is logged.
+    Rejected(String),
+}
+
+/// Counters of one subscription, updated by the dispatching thread.
+#[derive(Debug, Default)]
+pub struct SubscriptionStats {
+    received: AtomicU64,
+    dropped: AtomicU64,
+    rejected: AtomicU64,
+    panicked: AtomicU64,
+}
+
+/// A snapshot of [`SubscriptionStats`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StatsSnapshot {
+    /// Messages LCM dispatched to this subscription.
+    pub received: u64,
+    /// Messages dropped because the queue was full.
+    pub dropped: u64,
+    /// Messages the handler refused (e.g. failed to decode).
+    pub rejected: u64,
+    /// Handler panics caught before they reached C.
+    pub panicked: u64,
+}
+
+impl SubscriptionStats {
+    pub(crate) fn note_received(&self) {
+        self.received.fetch_add(1, Ordering::Relaxed);
+    }
+    pub(crate) fn note_dropped(&self) {
+        self.dropped.fetch_add(1, Ordering::Relaxed);
+    }
+    pub(crate) fn note_rejected(&self) -> u64 {
+        self.rejected.fetch_add(1, Ordering::Relaxed) + 1
+    }
+    pub(crate) fn note_panicked(&self) -> u64 {
+        self.panicked.fetch_add(1, Ordering::Relaxed) + 1
+    }
+    pub fn snapshot(&self) -> StatsSnapshot {
+        StatsSnapshot {
+            received: self.received.load(Ordering::Relaxed),
+            dropped: self.dropped.load(Ordering::Relaxed),
+            rejected: self.rejected.load(Ordering::Relaxed),
+            panicked: self.panicked.load(Ordering::Relaxed),
+        }
+    }
+}
+
+/// A live subscription. Messages arrive while some thread handles the instance (see
+/// [`crate::Dispatcher`]); dropping the subscription unsubscribes.
+pub struct Subscription<T> {
+    lcm: Lcm,
+    id: u64,
+    pattern: String,
+    queue: Arc<Queue<T>>,
+    stats: Arc<SubscriptionStats>,
+}
+
+impl<T> std::fmt::Debug for Subscription<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Subscription")
+            .field("pattern", &self.pattern)
+            .field("stats", &self.stats.snapshot())
+            .finish()
+    }
+}
+
+impl<T: Send + 'static> Subscription<T> {
+    fn create(
+        lcm: &Lcm,
+        pattern: &str,
+        mut convert: impl FnMut(&crate::ReceivedRef<'_>) -> Result<T, String> + Send + 'static,
+    ) -> Result<Self, LcmError> {
+        let queue = Arc::new(Queue::new(DEFAULT_QUEUE_CAPACITY));
+        let stats = Arc::new(SubscriptionStats::default());
+        let sink = queue.clone();
+        let handler = Box::new(move |msg: &ReceivedRef<'_>| match convert(msg) {
+            Ok(item) => {
+                if sink.push(item) {
+                    HandlerResult::Delivered
+                } else {
+                    HandlerResult::QueueFull
+                }
+            }
+            Err(reason) => HandlerResult::Rejected(reason),
+        });
+        let id = lcm.register(pattern, handler, stats.clone())?;
+        Ok(Subscription {
+            lcm: lcm.clone(),
+            id,
+            pattern: pattern.to_string(),
+            queue,
+            stats,
+        })
+    }
+
+    /// The next message, waiting up to `timeout`.
+    pub fn recv_timeout(&self, timeout: Duration) -> Option<T> {
+        self.queue.pop_timeout(timeout)
+    }
+
+    /// The next message if one is waiting.
+    pub fn try_recv(&self) -> Option<T> {
+        self.queue.try_pop()
+    }
+
+    /// Everything waiting now.
+    pub fn drain(&self) -> Vec<T> {
+        std::iter::from_fn(|| self.queue.try_pop()).collect()
+    }
+
+    /// Messages waiting to be read.
+    pub fn pending(&self) -> usize {
+        self.queue.len()
+    }
+
+    /// Sets how many messages may wait, both in LCM and in our queue; 0 is unbounded.
+    /// LCM's default is 30, which drops messages at a few thousand per second.
+    pub fn set_queue_capacity(&self, capacity: usize) {
+        self.queue.set_capacity(capacity);
+        self.lcm.set_lcm_queue_capacity(self.id, capacity);
+    }
+
+    pub fn stats(&self) -> StatsSnapshot {
+        self.stats.snapshot()
+    }
+
+    /// The channel name or regular expression this subscription listens to.
+    pub fn pattern(&self) -> &str {
+        &self.pattern
+    }
+
+    /// Stops the subscription now (dropping it does the same).
+    pub fn unsubscribe(self) {}
+}
+
+impl<T> Drop for Subscription<T> {
+    fn drop(&mut self) {
+        self.lcm.unregister(self.id);
+    }
+}
+
+impl Lcm {
+    /// Subscribes to raw messages on channels matching `pattern` (a channel name, or a regular
+    /// expression anchored at both ends such as `COMMANDS_.*`).
+    pub fn subscribe(&self, pattern: &str) -> Result<Subscription<RawMessage>, LcmError> {
+        Subscription::create(self, pattern, |msg| {
+            Ok(RawMessage {
+                channel: msg.channel.to_string(),
+                recv_utime: msg.recv_utime,
+                data: msg.data.to_vec(),
+            })
+        })
+    }
+
+    /// Subscribes to messages of type `M`, decoded on the dispatching thread with the default
+    /// limits. Messages that do not decode are counted in [`StatsSnapshot::rejected`] and logged.
+    pub fn subscribe_message<M: Message + Send + 'static>(
+        &self,
+        pattern: &str,
+    ) -> Result<Subscription<Received<M>>, LcmError> {
+        self.subscribe_message_with_limits(pattern, DecodeLimits::default())
+    }
+
+    /// As [`Lcm::subscribe_message`] with explicit decode limits.
+    pub fn subscribe_message_with_limits<M: Message + Send + 'static>(
+        &self,
+        pattern: &str,
+        limits: DecodeLimits,
+    ) -> Result<Subscription<Received<M>>, LcmError> {
+        Subscription::create(self, pattern, move |msg| {
+            M::decode_with_limits(msg.data, limits)
+                .map(|message| Received {
+                    channel: msg.channel.to_string(),
+                    recv_utime: msg.recv_utime,
+                    message,
+                })
+                .map_err(|e| format!("{} on `{}`: {e}", M::TYPE_NAME, msg.channel))
+        })
+    }
+
+    /// Subscribes with a handler of your own that turns each message into a queue item (or
+    /// refuses it with a reason). The handler runs on the dispatching thread; a panic in it is
+    /// caught and counted.
+    pub fn subscribe_map<T: Send + 'static>(
+        &self,
+        pattern: &str,
+        convert: impl FnMut(&ReceivedRef<'_>) -> Result<T, String> + Send + 'static,
+    ) -> Result<Subscription<T>, LcmError> {
+        Subscription::create(self, pattern, convert)
+    }
+}
