@@ -28,7 +28,7 @@ pub use codec::{DecodeError, DecodeErrorKind, DecodeLimits, Decoder, EncodeError
 pub use dispatcher::Dispatcher;
 pub use error::LcmError;
 pub use instance::{HandleOutcome, Lcm, MAX_CHANNEL_LEN, MAX_MESSAGE_SIZE};
-pub use message::{fingerprint_of, Message};
+pub use message::{fingerprint_of, Message, TypeInfo};
 pub use subscription::{
     HandlerResult, RawMessage, Received, ReceivedRef, StatsSnapshot, Subscription,
     SubscriptionStats, DEFAULT_QUEUE_CAPACITY,

@@ -52,3 +52,55 @@ pub fn fingerprint_of(bytes: &[u8]) -> Option<u64> {
     let head: [u8; 8] = bytes.get(..8)?.try_into().ok()?;
     Some(u64::from_be_bytes(head))
 }
+
+/// What a tool needs to handle a type it only knows at run time: its name, its fingerprint, a
+/// dynamic decoder, and a source of sample messages for tests.
+#[derive(Clone, Copy)]
+pub struct TypeInfo {
+    pub name: &'static str,
+    pub fingerprint: u64,
+    /// Decodes a whole message (fingerprint included) into a dynamic value.
+    pub decode_value: fn(&[u8], DecodeLimits) -> Result<Value, DecodeError>,
+    /// Encodes a pseudo-random message of the type (fingerprint included) and returns it with
+    /// its dynamic value.
+    pub sample: fn(&mut crate::sample::SampleGen) -> (Vec<u8>, Value),
+    /// Decodes a whole message and encodes it again.
+    pub reencode: fn(&[u8], DecodeLimits) -> Result<Vec<u8>, DecodeError>,
+}
+
+impl std::fmt::Debug for TypeInfo {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "TypeInfo({}, {:#018x})", self.name, self.fingerprint)
+    }
+}
+
+fn decode_value<M: Message>(bytes: &[u8], limits: DecodeLimits) -> Result<Value, DecodeError> {
+    M::decode_with_limits(bytes, limits).map(|m| m.to_value())
+}
+
+fn sample<M: Message + crate::sample::RandomSample>(
+    g: &mut crate::sample::SampleGen,
+) -> (Vec<u8>, Value) {
+    let m = M::random_sample(g);
+    // Samples are consistent by construction: every size member equals its arrays' length.
+    let bytes = m.encode().unwrap_or_default();
+    (bytes, m.to_value())
+}
+
+fn reencode<M: Message>(bytes: &[u8], limits: DecodeLimits) -> Result<Vec<u8>, DecodeError> {
+    let m = M::decode_with_limits(bytes, limits)?;
+    // A decoded message is consistent: its arrays were read with the lengths its size members give.
+    Ok(m.encode().unwrap_or_default())
+}
+
+impl TypeInfo {
+    pub const fn of<M: Message + crate::sample::RandomSample>() -> TypeInfo {
+        TypeInfo {
+            name: M::TYPE_NAME,
+            fingerprint: M::FINGERPRINT,
+            decode_value: decode_value::<M>,
+            sample: sample::<M>,
+            reencode: reencode::<M>,
+        }
+    }
+}

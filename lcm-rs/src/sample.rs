@@ -76,3 +76,8 @@ impl SampleGen {
             .collect()
     }
 }
+
+/// Types that can make a deterministic pseudo-random instance of themselves.
+pub trait RandomSample {
+    fn random_sample(g: &mut SampleGen) -> Self;
+}
