@@ -20,13 +20,19 @@ fn payload(i: u32, len: usize) -> Vec<u8> {
 }
 
 /// Publishes `count` messages of `len` bytes and checks they all arrive, in order, intact.
-fn many_in_order(url: &str, count: u32, len: usize) {
+/// `burst`: UDP has no flow control, so over udpm the publisher sends bursts of this many
+/// messages 1 ms apart (about 100,000 messages per second in bursts of 100) instead of
+/// overrunning the receive buffers.
+fn many_in_order(url: &str, count: u32, len: usize, burst: Option<u32>) {
     let lcm = Lcm::new(url).unwrap();
     let sub = lcm.subscribe("BULK").unwrap();
     sub.set_queue_capacity(count as usize + 10);
     let _dispatcher = lcm.spawn_dispatcher().unwrap();
     for i in 0..count {
         lcm.publish("BULK", &payload(i, len)).unwrap();
+        if burst.is_some_and(|b| i % b == b - 1) {
+            std::thread::sleep(Duration::from_millis(1));
+        }
     }
     let deadline = Instant::now() + Duration::from_secs(30);
     for i in 0..count {
@@ -42,12 +48,12 @@ fn many_in_order(url: &str, count: u32, len: usize) {
 
 #[test]
 fn memq_10000_messages_in_order() {
-    many_in_order("memq://", 10_000, 1024);
+    many_in_order("memq://", 10_000, 1024, None);
 }
 
 #[test]
 fn udpm_10000_messages_in_order() {
-    many_in_order(&udpm_url(), 10_000, 1024);
+    many_in_order(&udpm_url(), 10_000, 1024, Some(100));
 }
 
 fn large_message_intact(url: &str) {
