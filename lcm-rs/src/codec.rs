@@ -243,7 +243,11 @@ pub struct Decoder<'a> {
 
 impl<'a> Decoder<'a> {
     pub fn new(buf: &'a [u8], limits: DecodeLimits) -> Self {
-        Decoder { buf, pos: 0, limits }
+        Decoder {
+            buf,
+            pos: 0,
+            limits,
+        }
     }
 
     pub fn position(&self) -> usize {

@@ -34,5 +34,6 @@ pub enum LcmError {
 }
 
 /// What the kernel needs for udpm when no route covers the multicast group.
-pub(crate) const UDPM_HINT: &str = "; udpm needs a multicast route, e.g. `sudo ip route add 224.0.0.0/4 dev lo` \
+pub(crate) const UDPM_HINT: &str =
+    "; udpm needs a multicast route, e.g. `sudo ip route add 224.0.0.0/4 dev lo` \
 (and `sudo ip link set lo up`) for a single host, or `dev <interface>` across hosts";

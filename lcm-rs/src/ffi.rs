@@ -21,8 +21,11 @@ pub struct lcm_recv_buf_t {
     pub lcm: *mut lcm_t,
 }
 
-pub type lcm_msg_handler_t =
-    unsafe extern "C" fn(rbuf: *const lcm_recv_buf_t, channel: *const c_char, user_data: *mut c_void);
+pub type lcm_msg_handler_t = unsafe extern "C" fn(
+    rbuf: *const lcm_recv_buf_t,
+    channel: *const c_char,
+    user_data: *mut c_void,
+);
 
 extern "C" {
     pub fn lcm_create(provider: *const c_char) -> *mut lcm_t;

@@ -346,7 +346,11 @@ unsafe extern "C" fn trampoline(
             } else {
                 std::slice::from_raw_parts(rbuf.data.cast::<u8>(), rbuf.data_size as usize)
             };
-            (CStr::from_ptr(channel).to_string_lossy(), data, rbuf.recv_utime)
+            (
+                CStr::from_ptr(channel).to_string_lossy(),
+                data,
+                rbuf.recv_utime,
+            )
         };
         let message = ReceivedRef {
             channel: &channel,

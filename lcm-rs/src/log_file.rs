@@ -55,7 +55,11 @@ impl<R: Read> LogReader<R> {
         while got < buf.len() {
             match self.input.read(&mut buf[got..]) {
                 Ok(0) if got == 0 && at_event_start => return Ok(false),
-                Ok(0) => return Err(LogError::Truncated { offset: self.offset }),
+                Ok(0) => {
+                    return Err(LogError::Truncated {
+                        offset: self.offset,
+                    })
+                }
                 Ok(n) => got += n,
                 Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
                 Err(e) => return Err(e.into()),
@@ -71,11 +75,15 @@ impl<R: Read> LogReader<R> {
         if !self.fill(&mut header, true)? {
             return Ok(None);
         }
-        let word = |i: usize| u32::from_be_bytes([header[i], header[i + 1], header[i + 2], header[i + 3]]);
+        let word =
+            |i: usize| u32::from_be_bytes([header[i], header[i + 1], header[i + 2], header[i + 3]]);
         let long = |i: usize| ((word(i) as u64) << 32 | word(i + 4) as u64) as i64;
         let sync = word(0);
         if sync != SYNC_WORD {
-            return Err(LogError::BadSync { offset: start, found: sync });
+            return Err(LogError::BadSync {
+                offset: start,
+                found: sync,
+            });
         }
         let event_number = long(4);
         let timestamp_us = long(12);
@@ -85,7 +93,13 @@ impl<R: Read> LogReader<R> {
             if (0..=max).contains(&len) {
                 Ok(len as usize)
             } else {
-                Err(LogError::BadLength { offset: start, event: event_number, what, len, max })
+                Err(LogError::BadLength {
+                    offset: start,
+                    event: event_number,
+                    what,
+                    len,
+                    max,
+                })
             }
         };
         let channel_len = check("channel", channel_len, 256)?;
@@ -154,7 +168,10 @@ mod tests {
 
         let cut = &log[..log.len() - 3];
         let results: Vec<_> = LogReader::new(cut).collect();
-        assert!(matches!(results.last(), Some(Err(LogError::Truncated { .. }))));
+        assert!(matches!(
+            results.last(),
+            Some(Err(LogError::Truncated { .. }))
+        ));
 
         let mut bad = log.clone();
         bad[0] = 0;

@@ -25,7 +25,7 @@ impl SampleGen {
     }
 
     /// A length for a variable-size array, in 0..=max_len.
-    pub fn len(&mut self) -> usize {
+    pub fn array_len(&mut self) -> usize {
         (self.next_u64() % (self.max_len as u64 + 1)) as usize
     }
 
@@ -48,20 +48,42 @@ impl SampleGen {
         self.next_u64() & 1 == 1
     }
 
-    /// Any bit pattern one time in eight (NaNs, infinities, subnormals), else a plain number.
+    /// An edge value one time in eight (NaN, infinities, -0, subnormals, extremes), else a
+    /// plain number. Quiet NaN only: a signalling NaN may legally be quietened by any
+    /// implementation that passes a float through a register, which is not a codec bug.
     pub fn f32(&mut self) -> f32 {
+        const SPECIAL: [f32; 8] = [
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -0.0,
+            f32::MIN_POSITIVE,
+            1.0e-40,
+            f32::MAX,
+            f32::MIN,
+        ];
         let bits = self.next_u64();
         if bits % 8 == 0 {
-            f32::from_bits((bits >> 32) as u32)
+            SPECIAL[((bits >> 8) % 8) as usize]
         } else {
             ((bits >> 11) as f64 / (1u64 << 53) as f64 * 200.0 - 100.0) as f32
         }
     }
 
     pub fn f64(&mut self) -> f64 {
+        const SPECIAL: [f64; 8] = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -0.0,
+            f64::MIN_POSITIVE,
+            5.0e-324,
+            f64::MAX,
+            f64::MIN,
+        ];
         let bits = self.next_u64();
         if bits % 8 == 0 {
-            f64::from_bits(self.next_u64())
+            SPECIAL[((bits >> 8) % 8) as usize]
         } else {
             (bits >> 11) as f64 / (1u64 << 53) as f64 * 200.0 - 100.0
         }
@@ -70,7 +92,7 @@ impl SampleGen {
     /// A short string mixing ASCII and multi-byte characters.
     pub fn string(&mut self) -> String {
         const CHARS: &[char] = &['a', 'Z', '0', ' ', '_', '/', 'é', 'θ', '→', '🤖'];
-        let n = self.len();
+        let n = self.array_len();
         (0..n)
             .map(|_| CHARS[(self.next_u64() % CHARS.len() as u64) as usize])
             .collect()

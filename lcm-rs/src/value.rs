@@ -67,8 +67,9 @@ impl Value {
             Value::I32(v) => write!(out, "{v}"),
             Value::I64(v) => write!(out, "{v}"),
             Value::Byte(v) => write!(out, "{v}"),
-            Value::F32(v) => write!(out, "{v}"),
-            Value::F64(v) => write!(out, "{v}"),
+            // Debug switches to exponent notation for very large and small magnitudes.
+            Value::F32(v) => write!(out, "{v:?}"),
+            Value::F64(v) => write!(out, "{v:?}"),
             Value::Bool(v) => write!(out, "{v}"),
             Value::Str(v) => write!(out, "{v:?}"),
             Value::Array(items) => {
@@ -159,7 +160,10 @@ mod tests {
             type_name: "t",
             fields: vec![
                 ("n", Value::I32(2)),
-                ("xs", Value::Array(vec![Value::F64(1.5), Value::F64(f64::NAN)])),
+                (
+                    "xs",
+                    Value::Array(vec![Value::F64(1.5), Value::F64(f64::NAN)]),
+                ),
                 ("s", Value::Str("ab".into())),
             ],
         }
@@ -178,6 +182,9 @@ mod tests {
         let j = sample().to_json();
         assert_eq!(j["n"], 2);
         assert_eq!(j["xs"][1], "NaN");
-        assert_eq!(sample().to_line(1), "{n: 2, xs: [1.5, ... 1 more], s: \"ab\"}");
+        assert_eq!(
+            sample().to_line(1),
+            "{n: 2, xs: [1.5, ... 1 more], s: \"ab\"}"
+        );
     }
 }

@@ -41,7 +41,10 @@ fn wrong_fingerprint() {
     let err = stp::Twist2d::decode(&bytes).unwrap_err();
     assert!(matches!(
         err.kind,
-        DecodeErrorKind::WrongFingerprint { type_name: "stp.twist2d", .. }
+        DecodeErrorKind::WrongFingerprint {
+            type_name: "stp.twist2d",
+            ..
+        }
     ));
 }
 
@@ -61,7 +64,10 @@ fn negative_and_oversized_lengths() {
     let err = stp::VisionFrame::decode_with_limits(&bytes, limits).unwrap_err();
     assert!(matches!(
         err.kind,
-        DecodeErrorKind::LengthOverLimit { value: 1000, limit: 100 }
+        DecodeErrorKind::LengthOverLimit {
+            value: 1000,
+            limit: 100
+        }
     ));
 
     // Within the limit but far beyond the bytes present: a clean truncation error, and the
@@ -75,7 +81,10 @@ fn negative_and_oversized_lengths() {
         },
     )
     .unwrap_err();
-    assert!(matches!(err.kind, DecodeErrorKind::Truncated { .. }), "{err}");
+    assert!(
+        matches!(err.kind, DecodeErrorKind::Truncated { .. }),
+        "{err}"
+    );
 }
 
 #[test]
@@ -104,7 +113,7 @@ fn mutated_packets_never_panic() {
     for info in msgs::ALL_TYPES {
         for _ in 0..300 {
             let (mut bytes, _) = (info.sample)(&mut g);
-            let flips = 1 + g.len();
+            let flips = 1 + g.array_len();
             for _ in 0..flips {
                 if bytes.is_empty() {
                     break;

@@ -31,15 +31,24 @@ fn bytes_written_by_c_decode_in_rust() {
             let file = dir.path().join(format!("{}-{seed}.bin", info.name));
             let file_s = file.to_str().unwrap();
             let max_len = (seed % 4).to_string();
-            let c_dump =
-                support::harness_output(&["encode", info.name, &seed.to_string(), &max_len, file_s])
-                    .unwrap();
+            let c_dump = support::harness_output(&[
+                "encode",
+                info.name,
+                &seed.to_string(),
+                &max_len,
+                file_s,
+            ])
+            .unwrap();
             let bytes = std::fs::read(&file).unwrap();
             let value = (info.decode_value)(&bytes, DecodeLimits::default())
                 .unwrap_or_else(|e| panic!("{} seed {seed}: {e}", info.name));
             assert_eq!(value.canonical_dump(), c_dump, "{} seed {seed}", info.name);
             let again = (info.reencode)(&bytes, DecodeLimits::default()).unwrap();
-            assert_eq!(again, bytes, "{} seed {seed}: Rust re-encodes C's bytes", info.name);
+            assert_eq!(
+                again, bytes,
+                "{} seed {seed}: Rust re-encodes C's bytes",
+                info.name
+            );
         }
     }
 }

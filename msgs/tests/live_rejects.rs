@@ -51,7 +51,10 @@ fn garbage_on_a_typed_subscription_is_counted() {
     assert_eq!(stats.panicked, 0);
     assert_eq!(stats.dropped, 0);
     assert_eq!(stats.rejected + delivered, sent);
-    assert!(delivered >= good, "all {good} intact frames arrive ({delivered} did)");
+    assert!(
+        delivered >= good,
+        "all {good} intact frames arrive ({delivered} did)"
+    );
     assert!(stats.rejected >= 2000, "{stats:?}");
 
     // And the subscription still works afterwards.
@@ -60,6 +63,8 @@ fn garbage_on_a_typed_subscription_is_counted() {
         ..Default::default()
     };
     lcm.publish("VISION", &frame.encode().unwrap()).unwrap();
-    let got = sub.recv_timeout(Duration::from_secs(5)).expect("a frame after the garbage");
+    let got = sub
+        .recv_timeout(Duration::from_secs(5))
+        .expect("a frame after the garbage");
     assert_eq!(got.message.frame_number, 42);
 }

@@ -10,7 +10,10 @@ fn round_trips<M: Message + RandomSample + std::fmt::Debug>(seed: u64, max_len: 
     let bytes = m.encode().expect("samples are consistent");
     let back = M::decode(&bytes).expect("decodes");
     // Compare through the exact dump: NaN != NaN would defeat PartialEq.
-    assert_eq!(back.to_value().canonical_dump(), m.to_value().canonical_dump());
+    assert_eq!(
+        back.to_value().canonical_dump(),
+        m.to_value().canonical_dump()
+    );
     assert_eq!(back.encode().unwrap(), bytes);
 }
 
@@ -64,7 +67,12 @@ fn every_listed_type_round_trips_dynamically() {
         for seed in 0..50 {
             let (bytes, value) = (info.sample)(&mut SampleGen::new(seed, 4));
             let back = (info.decode_value)(&bytes, DecodeLimits::default()).unwrap();
-            assert_eq!(back.canonical_dump(), value.canonical_dump(), "{}", info.name);
+            assert_eq!(
+                back.canonical_dump(),
+                value.canonical_dump(),
+                "{}",
+                info.name
+            );
             assert_eq!(msgs::type_of(&bytes).map(|t| t.name), Some(info.name));
         }
     }

@@ -40,8 +40,11 @@ pub fn harness() -> &'static Path {
             .arg(&dir)
             .args(&files));
         let schema = lcm_typegen::load_dir(&lcmtypes_dir()).expect("schema");
-        std::fs::write(dir.join("harness.c"), lcm_typegen::generate_c_harness(&schema))
-            .expect("write harness");
+        std::fs::write(
+            dir.join("harness.c"),
+            lcm_typegen::generate_c_harness(&schema),
+        )
+        .expect("write harness");
         let sources: Vec<PathBuf> = std::fs::read_dir(&dir)
             .expect("gen dir")
             .map(|e| e.expect("entry").path())

@@ -37,7 +37,7 @@ fn c_dim_len(dim: &Dim) -> String {
     }
 }
 
-fn dump_member(o: &mut String, expr: &str, ty: &MemberType, dims: &[Dim], all_dims: &[Dim], depth: usize) {
+fn dump_member(o: &mut String, expr: &str, ty: &MemberType, dims: &[Dim], depth: usize) {
     match dims.split_first() {
         None => {
             let path = "path";
@@ -67,16 +67,32 @@ fn dump_member(o: &mut String, expr: &str, ty: &MemberType, dims: &[Dim], all_di
         Some((dim, rest)) => {
             let i = format!("i{depth}");
             let indent = "    ".repeat(depth + 1);
-            let _ = writeln!(o, "{indent}for (int {i} = 0; {i} < {}; {i}++) {{", c_dim_len(dim));
+            let _ = writeln!(
+                o,
+                "{indent}for (int {i} = 0; {i} < {}; {i}++) {{",
+                c_dim_len(dim)
+            );
             let _ = writeln!(o, "{indent}    char path[512]; snprintf(path, sizeof path, \"%s[%d]\", path{depth}, {i});");
-            let _ = writeln!(o, "{indent}    const char* path{} = path; (void)path{};", depth + 1, depth + 1);
-            dump_member(o, &format!("{expr}[{i}]"), ty, rest, all_dims, depth + 1);
+            let _ = writeln!(
+                o,
+                "{indent}    const char* path{} = path; (void)path{};",
+                depth + 1,
+                depth + 1
+            );
+            dump_member(o, &format!("{expr}[{i}]"), ty, rest, depth + 1);
             let _ = writeln!(o, "{indent}}}");
         }
     }
 }
 
-fn fill_member(o: &mut String, expr: &str, ty: &MemberType, dims: &[Dim], pointer_dims: bool, depth: usize) {
+fn fill_member(
+    o: &mut String,
+    expr: &str,
+    ty: &MemberType,
+    dims: &[Dim],
+    pointer_dims: bool,
+    depth: usize,
+) {
     let indent = "    ".repeat(depth + 1);
     match dims.split_first() {
         None => {
@@ -84,10 +100,12 @@ fn fill_member(o: &mut String, expr: &str, ty: &MemberType, dims: &[Dim], pointe
                 MemberType::Primitive(Primitive::Float) => format!(
                     "{{ uint32_t bits = (uint32_t)next_u64(); memcpy(&{expr}, &bits, 4); }}"
                 ),
-                MemberType::Primitive(Primitive::Double) => format!(
-                    "{{ uint64_t bits = next_u64(); memcpy(&{expr}, &bits, 8); }}"
-                ),
-                MemberType::Primitive(Primitive::Boolean) => format!("{expr} = (int8_t)(next_u64() & 1);"),
+                MemberType::Primitive(Primitive::Double) => {
+                    format!("{{ uint64_t bits = next_u64(); memcpy(&{expr}, &bits, 8); }}")
+                }
+                MemberType::Primitive(Primitive::Boolean) => {
+                    format!("{expr} = (int8_t)(next_u64() & 1);")
+                }
                 MemberType::Primitive(Primitive::String) => format!("{expr} = random_string();"),
                 MemberType::Struct(t) => format!("fill_{}(&{expr});", c_name(t)),
                 MemberType::Primitive(_) => format!("{expr} = ({})next_u64();", c_leaf_type(ty)),
@@ -107,7 +125,14 @@ fn fill_member(o: &mut String, expr: &str, ty: &MemberType, dims: &[Dim], pointe
                 );
             }
             let _ = writeln!(o, "{indent}for (int {i} = 0; {i} < {len}; {i}++) {{");
-            fill_member(o, &format!("{expr}[{i}]"), ty, rest, pointer_dims, depth + 1);
+            fill_member(
+                o,
+                &format!("{expr}[{i}]"),
+                ty,
+                rest,
+                pointer_dims,
+                depth + 1,
+            );
             let _ = writeln!(o, "{indent}}}");
         }
     }
@@ -117,7 +142,10 @@ fn generate_struct(o: &mut String, schema: &Schema, s: &StructDef) {
     let _ = schema;
     let name = c_name(&s.full_name());
     let sizes = s.size_members();
-    let _ = writeln!(o, "static void dump_{name}(const char* prefix, const {name}* p) {{");
+    let _ = writeln!(
+        o,
+        "static void dump_{name}(const char* prefix, const {name}* p) {{"
+    );
     for m in &s.members {
         let _ = writeln!(o, "    {{");
         let _ = writeln!(
@@ -126,7 +154,7 @@ fn generate_struct(o: &mut String, schema: &Schema, s: &StructDef) {
             n = m.name
         );
         let _ = writeln!(o, "    const char* path = path0; (void)path;");
-        dump_member(o, &format!("p->{}", m.name), &m.ty, &m.dims, &m.dims, 0);
+        dump_member(o, &format!("p->{}", m.name), &m.ty, &m.dims, 0);
         let _ = writeln!(o, "    }}");
     }
     let _ = writeln!(o, "}}\n");
@@ -134,10 +162,22 @@ fn generate_struct(o: &mut String, schema: &Schema, s: &StructDef) {
     let _ = writeln!(o, "static void fill_{name}({name}* p) {{");
     for m in &s.members {
         if sizes.contains(m.name.as_str()) {
-            let _ = writeln!(o, "    p->{} = ({})(next_u64() % (max_len + 1));", m.name, c_leaf_type(&m.ty));
+            let _ = writeln!(
+                o,
+                "    p->{} = ({})(next_u64() % (max_len + 1));",
+                m.name,
+                c_leaf_type(&m.ty)
+            );
         } else {
             let pointer_dims = m.dims.iter().any(|d| matches!(d, Dim::Variable { .. }));
-            fill_member(o, &format!("p->{}", m.name), &m.ty, &m.dims, pointer_dims, 0);
+            fill_member(
+                o,
+                &format!("p->{}", m.name),
+                &m.ty,
+                &m.dims,
+                pointer_dims,
+                0,
+            );
         }
     }
     let _ = writeln!(o, "}}\n");
@@ -208,7 +248,11 @@ pub fn generate_c_harness(schema: &Schema) -> String {
     }
     o.push_str(PRELUDE);
     for s in &all {
-        let _ = writeln!(o, "static void dump_{0}(const char* prefix, const {0}* p);", c_name(&s.full_name()));
+        let _ = writeln!(
+            o,
+            "static void dump_{0}(const char* prefix, const {0}* p);",
+            c_name(&s.full_name())
+        );
         let _ = writeln!(o, "static void fill_{0}({0}* p);", c_name(&s.full_name()));
     }
     for s in &all {
@@ -227,7 +271,9 @@ pub fn generate_c_harness(schema: &Schema) -> String {
     o.push_str("        return 0;\n    }\n");
     o.push_str("    if (argc == 4 && strcmp(argv[1], \"decode\") == 0) {\n");
     o.push_str("        int len = 0; unsigned char* buf = read_file(argv[3], &len);\n");
-    o.push_str("        if (!buf) { fprintf(stderr, \"cannot read %s\\n\", argv[3]); return 3; }\n");
+    o.push_str(
+        "        if (!buf) { fprintf(stderr, \"cannot read %s\\n\", argv[3]); return 3; }\n",
+    );
     for s in &all {
         let n = c_name(&s.full_name());
         let _ = writeln!(
@@ -240,7 +286,9 @@ pub fn generate_c_harness(schema: &Schema) -> String {
     }
     o.push_str("        fprintf(stderr, \"unknown type %s\\n\", argv[2]); return 4;\n    }\n");
     o.push_str("    if (argc == 6 && strcmp(argv[1], \"encode\") == 0) {\n");
-    o.push_str("        rng_state = strtoull(argv[3], NULL, 10); max_len = strtoull(argv[4], NULL, 10);\n");
+    o.push_str(
+        "        rng_state = strtoull(argv[3], NULL, 10); max_len = strtoull(argv[4], NULL, 10);\n",
+    );
     for s in &all {
         let n = c_name(&s.full_name());
         let _ = writeln!(

@@ -151,7 +151,12 @@ impl Schema {
                 let p: &StructDef = &structs[prev];
                 return Err(s.error(
                     s.line,
-                    format!("type `{}` is also defined at {}:{}", s.full_name(), p.file, p.line),
+                    format!(
+                        "type `{}` is also defined at {}:{}",
+                        s.full_name(),
+                        p.file,
+                        p.line
+                    ),
                 ));
             }
             index.insert(s.full_name(), i);
@@ -185,7 +190,9 @@ impl Schema {
             }
             if let MemberType::Struct(t) = &m.ty {
                 if self.get(t).is_none() {
-                    return Err(s.error(m.line, format!("unknown type `{t}` of member `{}`", m.name)));
+                    return Err(
+                        s.error(m.line, format!("unknown type `{t}` of member `{}`", m.name))
+                    );
                 }
             }
             for d in &m.dims {
@@ -215,7 +222,10 @@ impl Schema {
     fn check_finite(&self, s: &StructDef, path: &mut Vec<String>) -> Result<(), TypegenError> {
         let name = s.full_name();
         if path.contains(&name) {
-            return Err(s.error(s.line, format!("type `{name}` contains itself: {}", path.join(" -> "))));
+            return Err(s.error(
+                s.line,
+                format!("type `{name}` contains itself: {}", path.join(" -> ")),
+            ));
         }
         path.push(name);
         for m in &s.members {
@@ -249,7 +259,9 @@ impl Schema {
                 count
                     * match &m.ty {
                         MemberType::Primitive(p) => p.min_size(),
-                        MemberType::Struct(t) => self.get(t).map_or(0, |inner| self.min_size(inner)),
+                        MemberType::Struct(t) => {
+                            self.get(t).map_or(0, |inner| self.min_size(inner))
+                        }
                     }
             })
             .sum()
@@ -346,7 +358,11 @@ mod tests {
 
     #[test]
     fn validation_errors() {
-        let bad = |src: &str| Schema::new(parse_source("t.lcm", src).unwrap()).unwrap_err().to_string();
+        let bad = |src: &str| {
+            Schema::new(parse_source("t.lcm", src).unwrap())
+                .unwrap_err()
+                .to_string()
+        };
         assert!(bad("struct a { b x; }").contains("unknown type"));
         assert!(bad("struct a { double v[n]; int32_t n; }").contains("not an earlier integer"));
         assert!(bad("struct a { double n; double v[n]; }").contains("not an earlier integer"));

@@ -171,7 +171,9 @@ pub fn parse_source(file: &str, source: &str) -> Result<Vec<StructDef>, TypegenE
                 structs.push(parse_struct(&mut lx, &package)?);
             }
             Tok::Word(w) if w == "enum" => {
-                return Err(lx.err("`enum` is deprecated in LCM and not supported; use int constants"));
+                return Err(
+                    lx.err("`enum` is deprecated in LCM and not supported; use int constants")
+                );
             }
             other => {
                 return Err(lx.err(format!(
@@ -236,26 +238,24 @@ fn parse_members(
         let line = lx.line;
         let name = lx.expect_ident("member name")?;
         let mut dims = Vec::new();
-        loop {
-            match lx.peek()? {
-                Tok::Punct('[') => {
-                    lx.next()?;
-                    let size = lx.expect_word("an array size")?;
-                    lx.expect_punct(']')?;
-                    if let Ok(n) = size.parse::<usize>() {
-                        if n == 0 {
-                            return Err(lx.err(format!("array `{name}` has a zero dimension")));
-                        }
-                        dims.push(Dim::Fixed { size: n, written: size });
-                    } else if is_identifier(&size) {
-                        dims.push(Dim::Variable { member: size });
-                    } else {
-                        return Err(lx.err(format!(
-                            "array size `{size}` of `{name}` is neither a positive integer nor a member name"
-                        )));
-                    }
+        while let Tok::Punct('[') = lx.peek()? {
+            lx.next()?;
+            let size = lx.expect_word("an array size")?;
+            lx.expect_punct(']')?;
+            if let Ok(n) = size.parse::<usize>() {
+                if n == 0 {
+                    return Err(lx.err(format!("array `{name}` has a zero dimension")));
                 }
-                _ => break,
+                dims.push(Dim::Fixed {
+                    size: n,
+                    written: size,
+                });
+            } else if is_identifier(&size) {
+                dims.push(Dim::Variable { member: size });
+            } else {
+                return Err(lx.err(format!(
+                    "array size `{size}` of `{name}` is neither a positive integer nor a member name"
+                )));
             }
         }
         def.members.push(Member {
@@ -282,11 +282,7 @@ fn parse_const(lx: &mut Lexer<'_>, def: &mut StructDef) -> Result<(), TypegenErr
     let type_name = lx.expect_word("a constant type")?;
     let ty = match Primitive::from_name(&type_name) {
         Some(p) if p != Primitive::String && p != Primitive::Boolean => p,
-        _ => {
-            return Err(lx.err(format!(
-                "constant type `{type_name}` is not a number type"
-            )))
-        }
+        _ => return Err(lx.err(format!("constant type `{type_name}` is not a number type"))),
     };
     loop {
         let line = lx.line;
@@ -321,7 +317,10 @@ fn check_constant_value(ty: Primitive, value: &str) -> Result<(), String> {
     let ok = match ty {
         Primitive::Float | Primitive::Double => value.parse::<f64>().is_ok(),
         _ => {
-            let magnitude = match digits.strip_prefix("0x").or_else(|| digits.strip_prefix("0X")) {
+            let magnitude = match digits
+                .strip_prefix("0x")
+                .or_else(|| digits.strip_prefix("0X"))
+            {
                 Some(hex) => i128::from_str_radix(hex, 16).ok(),
                 None => digits.parse::<i128>().ok(),
             };

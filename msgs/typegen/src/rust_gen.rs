@@ -10,10 +10,10 @@ use crate::model::{Dim, MemberType, Primitive, Schema, StructDef};
 
 const KEYWORDS: &[&str] = &[
     "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
-    "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub",
-    "ref", "return", "self", "Self", "static", "struct", "super", "trait", "true", "type", "unsafe",
-    "use", "where", "while", "abstract", "become", "box", "do", "final", "macro", "override", "priv",
-    "typeof", "unsized", "virtual", "yield", "try",
+    "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut",
+    "pub", "ref", "return", "self", "Self", "static", "struct", "super", "trait", "true", "type",
+    "unsafe", "use", "where", "while", "abstract", "become", "box", "do", "final", "macro",
+    "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
 ];
 
 /// `vision_frame` -> `VisionFrame`.
@@ -40,7 +40,11 @@ fn field_ident(name: &str) -> String {
 }
 
 fn module_path(package: &str) -> String {
-    package.split('.').map(field_ident).collect::<Vec<_>>().join("::")
+    package
+        .split('.')
+        .map(field_ident)
+        .collect::<Vec<_>>()
+        .join("::")
 }
 
 struct Gen<'a> {
@@ -54,7 +58,11 @@ impl Gen<'_> {
         if s.package.is_empty() {
             format!("crate::{}", rust_type_name(&s.name))
         } else {
-            format!("crate::{}::{}", module_path(&s.package), rust_type_name(&s.name))
+            format!(
+                "crate::{}::{}",
+                module_path(&s.package),
+                rust_type_name(&s.name)
+            )
         }
     }
 
@@ -79,7 +87,9 @@ impl Gen<'_> {
     fn field_type(&self, ty: &MemberType, dims: &[Dim]) -> String {
         match dims.split_first() {
             None => self.leaf_type(ty),
-            Some((Dim::Fixed { size, .. }, rest)) => format!("[{}; {size}]", self.field_type(ty, rest)),
+            Some((Dim::Fixed { size, .. }, rest)) => {
+                format!("[{}; {size}]", self.field_type(ty, rest))
+            }
             Some((Dim::Variable { .. }, rest)) => format!("Vec<{}>", self.field_type(ty, rest)),
         }
     }
@@ -95,7 +105,9 @@ impl Gen<'_> {
         count
             * match ty {
                 MemberType::Primitive(p) => p.min_size(),
-                MemberType::Struct(t) => self.schema.min_size(self.schema.get(t).expect("validated")),
+                MemberType::Struct(t) => {
+                    self.schema.min_size(self.schema.get(t).expect("validated"))
+                }
             }
     }
 
@@ -115,7 +127,14 @@ impl Gen<'_> {
         }
     }
 
-    fn encode_stmts(&self, field: &str, expr: &str, ty: &MemberType, dims: &[Dim], depth: usize) -> String {
+    fn encode_stmts(
+        &self,
+        field: &str,
+        expr: &str,
+        ty: &MemberType,
+        dims: &[Dim],
+        depth: usize,
+    ) -> String {
         match dims.split_first() {
             None => match ty {
                 MemberType::Primitive(Primitive::String) => {
@@ -216,7 +235,7 @@ impl Gen<'_> {
         }
     }
 
-    fn sample_expr(&self, ty: &MemberType, dims: &[Dim], locals: bool) -> String {
+    fn sample_expr(&self, ty: &MemberType, dims: &[Dim]) -> String {
         match dims.split_first() {
             None => match ty {
                 MemberType::Primitive(p) => match p {
@@ -237,11 +256,11 @@ impl Gen<'_> {
                 ),
             },
             Some((Dim::Fixed { .. }, rest)) => {
-                format!("::std::array::from_fn(|_| {})", self.sample_expr(ty, rest, locals))
+                format!("::std::array::from_fn(|_| {})", self.sample_expr(ty, rest))
             }
             Some((Dim::Variable { member }, rest)) => format!(
                 "(0..m_{member} as usize).map(|_| {}).collect()",
-                self.sample_expr(ty, rest, locals)
+                self.sample_expr(ty, rest)
             ),
         }
     }
@@ -269,20 +288,38 @@ impl Gen<'_> {
         let _ = writeln!(o, "#[derive(Debug, Clone, PartialEq)]");
         let _ = writeln!(o, "pub struct {name} {{");
         for m in &s.members {
-            let _ = writeln!(o, "    pub {}: {},", field_ident(&m.name), self.field_type(&m.ty, &m.dims));
+            let _ = writeln!(
+                o,
+                "    pub {}: {},",
+                field_ident(&m.name),
+                self.field_type(&m.ty, &m.dims)
+            );
         }
         let _ = writeln!(o, "}}\n");
 
-        let _ = writeln!(o, "impl Default for {name} {{\n    fn default() -> Self {{\n        {name} {{");
+        let _ = writeln!(
+            o,
+            "impl Default for {name} {{\n    fn default() -> Self {{\n        {name} {{"
+        );
         for m in &s.members {
-            let _ = writeln!(o, "            {}: {},", field_ident(&m.name), self.default_expr(&m.ty, &m.dims));
+            let _ = writeln!(
+                o,
+                "            {}: {},",
+                field_ident(&m.name),
+                self.default_expr(&m.ty, &m.dims)
+            );
         }
         let _ = writeln!(o, "        }}\n    }}\n}}\n");
 
         let _ = writeln!(o, "impl {name} {{");
         for c in &s.constants {
             let ty = self.leaf_type(&MemberType::Primitive(c.ty));
-            let _ = writeln!(o, "    pub const {}: {ty} = {};", c.name, Self::constant_literal(c.ty, &c.value));
+            let _ = writeln!(
+                o,
+                "    pub const {}: {ty} = {};",
+                c.name,
+                Self::constant_literal(c.ty, &c.value)
+            );
         }
         let _ = writeln!(o, "}}\n");
         let _ = writeln!(
@@ -292,11 +329,16 @@ impl Gen<'_> {
         for m in &s.members {
             let expr = if sizes.contains(m.name.as_str()) {
                 let ty = self.leaf_type(&m.ty);
-                format!("g.len() as {ty}")
+                format!("g.array_len() as {ty}")
             } else {
-                self.sample_expr(&m.ty, &m.dims, true)
+                self.sample_expr(&m.ty, &m.dims)
             };
-            let _ = writeln!(o, "        let m_{}: {} = {expr};", m.name, self.field_type(&m.ty, &m.dims));
+            let _ = writeln!(
+                o,
+                "        let m_{}: {} = {expr};",
+                m.name,
+                self.field_type(&m.ty, &m.dims)
+            );
         }
         let _ = write!(o, "        {name} {{");
         for m in &s.members {
@@ -314,7 +356,11 @@ impl Gen<'_> {
         );
         for m in &s.members {
             let expr = format!("self.{}", field_ident(&m.name));
-            let _ = writeln!(o, "        {}", self.encode_stmts(&m.name, &expr, &m.ty, &m.dims, 0));
+            let _ = writeln!(
+                o,
+                "        {}",
+                self.encode_stmts(&m.name, &expr, &m.ty, &m.dims, 0)
+            );
         }
         let _ = writeln!(o, "        Ok(())\n    }}\n");
         let _ = writeln!(
@@ -336,10 +382,18 @@ impl Gen<'_> {
         }
         let _ = writeln!(o, " }})\n    }}\n");
         let _ = writeln!(o, "    fn to_value(&self) -> ::lcm_rs::Value {{");
-        let _ = writeln!(o, "        ::lcm_rs::Value::Struct {{ type_name: {full:?}, fields: vec![");
+        let _ = writeln!(
+            o,
+            "        ::lcm_rs::Value::Struct {{ type_name: {full:?}, fields: vec!["
+        );
         for m in &s.members {
             let expr = format!("self.{}", field_ident(&m.name));
-            let _ = writeln!(o, "            ({:?}, {}),", m.name, self.value_expr(&expr, &m.ty, &m.dims, 0));
+            let _ = writeln!(
+                o,
+                "            ({:?}, {}),",
+                m.name,
+                self.value_expr(&expr, &m.ty, &m.dims, 0)
+            );
         }
         let _ = writeln!(o, "        ] }}\n    }}\n}}\n");
         self.out.push_str(o);
@@ -353,16 +407,25 @@ pub fn generate_rust(schema: &Schema) -> String {
         schema,
         out: String::new(),
     };
-    gen.out.push_str("// Generated by lcm-typegen from the .lcm files. Do not edit.\n\n");
+    gen.out
+        .push_str("// Generated by lcm-typegen from the .lcm files. Do not edit.\n\n");
     let mut packages: Vec<&str> = schema.structs.iter().map(|s| s.package.as_str()).collect();
     packages.sort();
     packages.dedup();
     for package in &packages {
-        let depth = if package.is_empty() { 0 } else { package.split('.').count() };
+        let depth = if package.is_empty() {
+            0
+        } else {
+            package.split('.').count()
+        };
         for part in package.split('.').filter(|p| !p.is_empty()) {
             let _ = writeln!(gen.out, "pub mod {} {{", field_ident(part));
         }
-        let mut structs: Vec<&StructDef> = schema.structs.iter().filter(|s| s.package == *package).collect();
+        let mut structs: Vec<&StructDef> = schema
+            .structs
+            .iter()
+            .filter(|s| s.package == *package)
+            .collect();
         structs.sort_by(|a, b| a.name.cmp(&b.name));
         for s in structs {
             gen.generate_struct(s);
@@ -375,7 +438,11 @@ pub fn generate_rust(schema: &Schema) -> String {
     let mut all: Vec<&StructDef> = schema.structs.iter().collect();
     all.sort_by_key(|s| s.full_name());
     for s in all {
-        let _ = writeln!(gen.out, "    ::lcm_rs::TypeInfo::of::<{}>(),", gen.rust_path(&s.full_name()));
+        let _ = writeln!(
+            gen.out,
+            "    ::lcm_rs::TypeInfo::of::<{}>(),",
+            gen.rust_path(&s.full_name())
+        );
     }
     gen.out.push_str("];\n");
     gen.out

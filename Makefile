@@ -1,0 +1,36 @@
+# make demo  - the main job (for now: a self-check of every message type over memq:// and udpm://)
+# make test  - what CI runs: setup, the whole test suite, fmt and clippy
+# make bench - criterion benchmarks
+# make setup - system packages and the Python LCM client used by the interop tests
+
+SHELL := /bin/bash
+APT_PACKAGES := liblcm-dev liblcm-bin libglib2.0-dev pkg-config gcc
+VENV := .venv
+PY_LCM := lcm==1.5.3
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: setup test demo bench fmt clippy
+
+setup:
+	@missing=""; for p in $(APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "setup: installing$$missing"; \
+	  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	fi
+	@if ! $(VENV)/bin/python -c "import lcm" 2>/dev/null; then \
+	  echo "setup: creating $(VENV) with $(PY_LCM)"; \
+	  python3 -m venv $(VENV) && $(VENV)/bin/pip install -q $(PY_LCM); \
+	fi
+
+test: setup
+	cargo fmt --all -- --check
+	cargo clippy --workspace --all-targets -- -D warnings
+	cargo test --workspace
+
+demo: setup
+	cargo run --quiet --release -p stp-cli -- selfcheck
+
+bench: setup
+	cargo bench --workspace

@@ -1,0 +1,65 @@
+//! `stp`: the command-line front of the STP game AI.
+
+mod describe;
+mod log_show;
+mod selfcheck;
+mod spy;
+
+use clap::{Parser, Subcommand};
+
+/// LCM's default provider: UDP multicast that stays on this host (ttl=0).
+pub const DEFAULT_URL: &str = "udpm://239.255.76.67:7667?ttl=0";
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "stp",
+    version,
+    about = "Skills-Tactics-Plays game AI for RoboCup SSL: tools for the LCM wire",
+    long_about = "Skills-Tactics-Plays game AI for RoboCup SSL.\n\n\
+        Logging goes to stderr and is set with RUST_LOG (e.g. RUST_LOG=debug)."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print every message on matching channels, decoded (the type is found by its fingerprint).
+    Spy(spy::SpyArgs),
+    /// Work with LCM log files.
+    Log {
+        #[command(subcommand)]
+        command: LogCommand,
+    },
+    /// Publish a sample of every message type and check it arrives intact (memq and udpm).
+    Selfcheck(selfcheck::SelfcheckArgs),
+}
+
+#[derive(Debug, Subcommand)]
+enum LogCommand {
+    /// Print the messages of a log written by lcm-logger, decoded.
+    Show(log_show::LogShowArgs),
+}
+
+fn main() {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Spy(args) => spy::run(args),
+        Command::Log {
+            command: LogCommand::Show(args),
+        } => log_show::run(args),
+        Command::Selfcheck(args) => selfcheck::run(args),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
