@@ -265,16 +265,21 @@ fn parse_members(
             dims,
             line,
         });
-        match lx.next()? {
-            Tok::Punct(';') => return Ok(()),
-            Tok::Punct(',') => continue,
-            other => {
-                return Err(lx.err(format!(
-                    "expected `;` or `,` after a member, found {}",
-                    describe(&other)
-                )))
-            }
+        if !list_continues(lx, "member")? {
+            return Ok(());
         }
+    }
+}
+
+/// After one declarator of a `a, b;` list: true on `,`, false on the closing `;`.
+fn list_continues(lx: &mut Lexer<'_>, what: &str) -> Result<bool, TypegenError> {
+    match lx.next()? {
+        Tok::Punct(';') => Ok(false),
+        Tok::Punct(',') => Ok(true),
+        other => Err(lx.err(format!(
+            "expected `;` or `,` after a {what}, found {}",
+            describe(&other)
+        ))),
     }
 }
 
@@ -296,15 +301,8 @@ fn parse_const(lx: &mut Lexer<'_>, def: &mut StructDef) -> Result<(), TypegenErr
             value,
             line,
         });
-        match lx.next()? {
-            Tok::Punct(';') => return Ok(()),
-            Tok::Punct(',') => continue,
-            other => {
-                return Err(lx.err(format!(
-                    "expected `;` or `,` after a constant, found {}",
-                    describe(&other)
-                )))
-            }
+        if !list_continues(lx, "constant")? {
+            return Ok(());
         }
     }
 }
