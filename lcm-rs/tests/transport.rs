@@ -80,7 +80,7 @@ fn udpm_100kb_fragmented_message() {
 }
 
 #[test]
-fn default_capacity_drops_and_counts() {
+fn default_capacity_bounds_the_queue() {
     let lcm = Lcm::new("memq://").unwrap();
     let sub = lcm.subscribe("X").unwrap();
     for i in 0..100u32 {
