@@ -1,5 +1,7 @@
 //! `stp log show` on a log written by LCM's own file:// provider, and on a damaged log.
 
+mod support;
+
 use std::process::Command;
 
 use lcm_rs::{Lcm, Message};
@@ -26,11 +28,7 @@ fn shows_a_log_written_by_lcm_and_names_damage() {
         .output()
         .unwrap();
     assert!(out.status.success());
-    let lines: Vec<serde_json::Value> = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let lines = support::json_lines(out.stdout);
     assert_eq!(lines.len(), 3);
     assert_eq!(lines[2]["message"]["frame_number"], 2);
 
@@ -101,11 +99,9 @@ fn shows_a_log_recorded_by_lcm_logger() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let frames: Vec<i64> = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let v: serde_json::Value = serde_json::from_str(l).unwrap();
+    let frames: Vec<i64> = support::json_lines(out.stdout)
+        .iter()
+        .map(|v| {
             assert_eq!(v["type"], "stp.vision_frame");
             v["message"]["frame_number"].as_i64().unwrap()
         })

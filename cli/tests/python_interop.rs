@@ -2,6 +2,8 @@
 //! Python types that `lcm-gen -p` generates from msgs/lcmtypes/ (installed by `make setup`
 //! into .venv). Python decodes what `stp` publishes, and `stp spy` decodes what Python publishes.
 
+mod support;
+
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -148,11 +150,7 @@ fn stp_spy_decodes_what_python_publishes() {
     let _ = publisher.kill();
     let _ = publisher.wait();
     assert!(out.status.success());
-    let lines: Vec<serde_json::Value> = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let lines = support::json_lines(out.stdout);
     assert_eq!(lines.len(), 9);
     let find = |ch: &str| {
         lines
