@@ -138,8 +138,7 @@ fn fill_member(
     }
 }
 
-fn generate_struct(o: &mut String, schema: &Schema, s: &StructDef) {
-    let _ = schema;
+fn generate_struct(o: &mut String, s: &StructDef) {
     let name = c_name(&s.full_name());
     let sizes = s.size_members();
     let _ = writeln!(
@@ -256,7 +255,7 @@ pub fn generate_c_harness(schema: &Schema) -> String {
         let _ = writeln!(o, "static void fill_{0}({0}* p);", c_name(&s.full_name()));
     }
     for s in &all {
-        generate_struct(&mut o, schema, s);
+        generate_struct(&mut o, s);
     }
     o.push_str("int main(int argc, char** argv) {\n");
     o.push_str("    if (argc >= 2 && strcmp(argv[1], \"hashes\") == 0) {\n");

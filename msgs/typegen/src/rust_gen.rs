@@ -47,6 +47,17 @@ fn module_path(package: &str) -> String {
         .join("::")
 }
 
+/// `Name { a: m_a, b: m_b }`: the struct built from the locals that random_sample and
+/// decode_body fill member by member.
+fn struct_from_locals(s: &StructDef) -> String {
+    let fields: String = s
+        .members
+        .iter()
+        .map(|m| format!(" {}: m_{},", field_ident(&m.name), m.name))
+        .collect();
+    format!("{} {{{fields} }}", rust_type_name(&s.name))
+}
+
 struct Gen<'a> {
     schema: &'a Schema,
     out: String,
@@ -340,11 +351,7 @@ impl Gen<'_> {
                 self.field_type(&m.ty, &m.dims)
             );
         }
-        let _ = write!(o, "        {name} {{");
-        for m in &s.members {
-            let _ = write!(o, " {}: m_{},", field_ident(&m.name), m.name);
-        }
-        let _ = writeln!(o, " }}\n    }}\n}}\n");
+        let _ = writeln!(o, "        {}\n    }}\n}}\n", struct_from_locals(s));
 
         let _ = writeln!(o, "impl ::lcm_rs::Message for {name} {{");
         let _ = writeln!(o, "    const TYPE_NAME: &'static str = {full:?};");
@@ -376,11 +383,7 @@ impl Gen<'_> {
                 e = self.decode_expr(&m.ty, &m.dims)
             );
         }
-        let _ = write!(o, "        Ok({name} {{");
-        for m in &s.members {
-            let _ = write!(o, " {}: m_{},", field_ident(&m.name), m.name);
-        }
-        let _ = writeln!(o, " }})\n    }}\n");
+        let _ = writeln!(o, "        Ok({})\n    }}\n", struct_from_locals(s));
         let _ = writeln!(o, "    fn to_value(&self) -> ::lcm_rs::Value {{");
         let _ = writeln!(
             o,
