@@ -1,0 +1,150 @@
+//! Contacts between robots, walls and the ball. Overlaps are removed by moving the bodies apart
+//! (repeated until none is left, so a robot squeezed between another and a wall ends touching
+//! both, not inside either); approaching velocities are removed with an impulse and a
+//! restitution below one, so contacts never add energy.
+
+use crate::ball::Ball;
+use crate::config::BallConfig;
+use crate::geometry::{Field, Vec2};
+use crate::robot::Robot;
+
+/// Restitution between two robots and between a robot and a wall.
+const ROBOT_RESTITUTION: f64 = 0.2;
+/// Passes over all contacts per step; each pass removes the overlaps it finds.
+const MAX_PASSES: usize = 24;
+/// Overlap that counts as none.
+pub const TOLERANCE: f64 = 1e-9;
+
+/// Separates overlapping robots (circles of `radius`) and keeps them inside the walls and out of
+/// the goal frames. Returns how many contacts were resolved.
+pub fn resolve_robots(robots: &mut [Robot], field: &Field, radius: f64) -> usize {
+    let mut contacts = 0;
+    let reach_sq = (2.0 * radius) * (2.0 * radius);
+    for _ in 0..MAX_PASSES {
+        let mut found = false;
+        for i in 0..robots.len() {
+            for j in (i + 1)..robots.len() {
+                let d = robots[j].position - robots[i].position;
+                let dist_sq = d.norm_squared();
+                if dist_sq >= reach_sq {
+                    continue;
+                }
+                let dist = dist_sq.sqrt();
+                let depth = 2.0 * radius - dist;
+                if depth <= TOLERANCE {
+                    continue;
+                }
+                found = true;
+                contacts += 1;
+                let n = if dist > 1e-12 {
+                    d / dist
+                } else {
+                    Vec2::new(1.0, 0.0)
+                };
+                let push = n * (depth / 2.0 + TOLERANCE);
+                robots[i].position -= push;
+                robots[j].position += push;
+                let approach = (robots[j].velocity - robots[i].velocity).dot(&n);
+                if approach < 0.0 {
+                    // Equal masses: each takes half the impulse.
+                    let impulse = -(1.0 + ROBOT_RESTITUTION) * approach / 2.0;
+                    robots[i].velocity -= n * impulse;
+                    robots[j].velocity += n * impulse;
+                }
+            }
+        }
+        for robot in robots.iter_mut() {
+            if keep_inside(&mut robot.position, &mut robot.velocity, field, radius, ROBOT_RESTITUTION) {
+                found = true;
+                contacts += 1;
+            }
+        }
+        if !found {
+            break;
+        }
+    }
+    contacts
+}
+
+/// Pushes a round body back inside the walls and out of the goal frames; removes the velocity
+/// into the wall, keeping `restitution` of it. True when it touched something.
+fn keep_inside(position: &mut Vec2, velocity: &mut Vec2, field: &Field, radius: f64, restitution: f64) -> bool {
+    let mut touched = false;
+    let limits = [field.wall_x - radius, field.wall_y - radius];
+    for axis in 0..2 {
+        let limit = limits[axis];
+        if position[axis].abs() > limit {
+            let sign = position[axis].signum();
+            position[axis] = sign * limit;
+            if velocity[axis] * sign > 0.0 {
+                velocity[axis] = -restitution * velocity[axis];
+            }
+            touched = true;
+        }
+    }
+    for wall in &field.goal_walls {
+        let nearest = wall.closest_point(*position);
+        let d = *position - nearest;
+        let dist_sq = d.norm_squared();
+        if dist_sq >= radius * radius {
+            continue;
+        }
+        let dist = dist_sq.sqrt();
+        // A centre exactly on the wall leaves towards the field.
+        let n = if dist > 1e-12 {
+            d / dist
+        } else {
+            Vec2::new(-position.x.signum(), 0.0)
+        };
+        *position = nearest + n * (radius + TOLERANCE);
+        let into = velocity.dot(&n);
+        if into < 0.0 {
+            *velocity -= n * ((1.0 + restitution) * into);
+        }
+        touched = true;
+    }
+    touched
+}
+
+/// The ball against the walls and goal frames. True when it touched one.
+pub fn ball_walls(ball: &mut Ball, field: &Field, config: &BallConfig) -> bool {
+    let before = ball.velocity;
+    let touched = keep_inside(
+        &mut ball.position,
+        &mut ball.velocity,
+        field,
+        config.radius,
+        config.restitution_wall,
+    );
+    if touched && ball.velocity != before {
+        let v = ball.velocity;
+        ball.hit(v, config);
+    }
+    touched
+}
+
+/// Resolves an overlap of the ball with a robot along `normal` (robot to ball). The impulse is
+/// shared by mass; `contact_velocity` is the robot's velocity at the contact point. True when the
+/// ball was approaching.
+pub fn ball_robot_impulse(
+    ball: &mut Ball,
+    robot: &mut Robot,
+    normal: Vec2,
+    depth: f64,
+    contact_velocity: Vec2,
+    robot_mass: f64,
+    config: &BallConfig,
+) -> bool {
+    if depth > 0.0 {
+        ball.position += normal * (depth + TOLERANCE);
+    }
+    let approach = (ball.velocity - contact_velocity).dot(&normal);
+    if approach >= 0.0 {
+        return false;
+    }
+    let impulse = -(1.0 + config.restitution_robot) * approach / (1.0 / config.mass + 1.0 / robot_mass);
+    let v = ball.velocity + normal * (impulse / config.mass);
+    ball.hit(v, config);
+    robot.velocity -= normal * (impulse / robot_mass);
+    true
+}

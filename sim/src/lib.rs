@@ -1,0 +1,16 @@
+//! The simulated SSL field: two teams of omnidirectional robots and a ball, with an automatic
+//! referee, served over LCM (`node`) or driven in-process (`Simulator`).
+
+pub mod ball;
+pub mod config;
+pub mod contacts;
+pub mod geometry;
+pub mod ideal;
+pub mod limiter;
+pub mod load;
+pub mod robot;
+pub mod wheels;
+pub mod world;
+
+pub use config::{ModelKind, StepMode, Team};
+pub use load::{ConfigError, SimConfig};
