@@ -3,6 +3,7 @@
 mod describe;
 mod log_show;
 mod selfcheck;
+mod sim_cmd;
 mod spy;
 
 use clap::{Parser, Subcommand};
@@ -14,7 +15,7 @@ pub const DEFAULT_URL: &str = "udpm://239.255.76.67:7667?ttl=0";
 #[command(
     name = "stp",
     version,
-    about = "Skills-Tactics-Plays game AI for RoboCup SSL: tools for the LCM wire",
+    about = "Skills-Tactics-Plays game AI for RoboCup SSL: the simulated field and the tools for the LCM wire",
     long_about = "Skills-Tactics-Plays game AI for RoboCup SSL.\n\n\
         Logging goes to stderr and is set with RUST_LOG (e.g. RUST_LOG=debug)."
 )]
@@ -34,6 +35,8 @@ enum Command {
     },
     /// Publish a sample of every message type and check it arrives intact (memq and udpm).
     Selfcheck(selfcheck::SelfcheckArgs),
+    /// Run the simulated field as an LCM node (VISION, REFEREE, COMMANDS_*, SIM_CONTROL).
+    Sim(sim_cmd::SimArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -57,6 +60,7 @@ fn main() {
             command: LogCommand::Show(args),
         } => log_show::run(args),
         Command::Selfcheck(args) => selfcheck::run(args),
+        Command::Sim(args) => sim_cmd::run(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -25,6 +25,7 @@ fn full_frame() -> stp::VisionFrame {
     stp::VisionFrame {
         frame_number: 123_456,
         sim_time: 1234.56,
+        send_time: 1234.6,
         capture_time_us: 1_797_000_000_000_000,
         ball_visible: true,
         ball_position: [0.1, -0.2, 0.0],

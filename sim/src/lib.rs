@@ -4,13 +4,20 @@
 pub mod ball;
 pub mod config;
 pub mod contacts;
+pub mod control;
 pub mod geometry;
 pub mod ideal;
 pub mod limiter;
 pub mod load;
+pub mod node;
+pub mod realism;
+pub mod referee;
 pub mod robot;
+pub mod simulator;
 pub mod wheels;
 pub mod world;
 
 pub use config::{ModelKind, StepMode, Team};
 pub use load::{ConfigError, SimConfig};
+pub use simulator::{SimStats, Simulator};
+pub use node::{NodeOptions, SimNode, WaitFor};

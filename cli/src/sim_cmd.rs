@@ -1,0 +1,119 @@
+//! `stp sim`: the simulated field as an LCM node.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, StepMode, Team, WaitFor};
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ModeArg {
+    Lockstep,
+    Realtime,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ModelArg {
+    Ideal,
+    Wheels,
+}
+
+#[derive(Debug, Args)]
+pub struct SimArgs {
+    /// Simulator config (RON); the files it names are read relative to it. Without it the
+    /// built-in copy of configs/sim.ron is used.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// LCM URL.
+    #[arg(long, default_value = crate::DEFAULT_URL)]
+    pub url: String,
+    /// Step mode (overrides the config).
+    #[arg(long, value_enum)]
+    pub mode: Option<ModeArg>,
+    /// Robot model (overrides the config).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Realism profile by name (overrides the config).
+    #[arg(long)]
+    pub realism: Option<String>,
+    /// Seed of every random choice (overrides the config).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Lockstep: always wait for these teams (comma-separated: yellow,blue). Without it a team is
+    /// waited for once it answers.
+    #[arg(long, value_delimiter = ',')]
+    pub wait_for: Vec<Team>,
+    /// Stop after this much simulation time, s.
+    #[arg(long)]
+    pub seconds: Option<f64>,
+    /// Turn the automatic referee off (the ball is always in play).
+    #[arg(long)]
+    pub no_referee: bool,
+}
+
+pub fn load_config(args: &SimArgs) -> Result<SimConfig> {
+    let mut config = match &args.config {
+        Some(path) => SimConfig::load(path)?,
+        None => SimConfig::builtin()?,
+    };
+    if let Some(mode) = args.mode {
+        config.mode = match mode {
+            ModeArg::Lockstep => StepMode::Lockstep,
+            ModeArg::Realtime => StepMode::Realtime,
+        };
+    }
+    if let Some(model) = args.model {
+        config.model = match model {
+            ModelArg::Ideal => ModelKind::Ideal,
+            ModelArg::Wheels => ModelKind::Wheels,
+        };
+    }
+    if let Some(name) = &args.realism {
+        config.realism = config.realism_source.load(name)?;
+        config.realism_name = name.clone();
+    }
+    if let Some(seed) = args.seed {
+        config.seed = seed;
+    }
+    if args.no_referee {
+        config.referee.enabled = false;
+    }
+    Ok(config)
+}
+
+pub fn run(args: &SimArgs) -> Result<()> {
+    let config = load_config(args)?;
+    let lcm = lcm_rs::Lcm::new(&args.url)?;
+    let wait_for = if args.wait_for.is_empty() {
+        WaitFor::Auto
+    } else {
+        WaitFor::Teams(args.wait_for.clone())
+    };
+    eprintln!(
+        "stp sim: {} field, {:?} model, realism {:?}, {:?}, seed {}, on {}",
+        config.field.name, config.model, config.realism_name, config.mode, config.seed, args.url
+    );
+    let options = NodeOptions {
+        wait_for,
+        max_sim_time: args.seconds,
+        max_frames: None,
+    };
+    let mut node = SimNode::new(Simulator::new(config), lcm, options).context("starting the simulator")?;
+    let stats = node.run()?;
+    let referee = &node.simulator().referee;
+    println!(
+        "{:.2} s simulated, {} frames, score yellow {} : {} blue, {} lockstep timeouts, \
+         commands: {} applied, {} lost, {} rejected; controls: {} applied, {} rejected",
+        node.simulator().time(),
+        stats.frames,
+        referee.score[0],
+        referee.score[1],
+        stats.lockstep_timeouts,
+        stats.commands_applied,
+        stats.commands_lost,
+        stats.commands_rejected,
+        stats.controls_applied,
+        stats.controls_rejected
+    );
+    Ok(())
+}

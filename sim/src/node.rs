@@ -1,0 +1,306 @@
+//! The simulator as an LCM node: vision frames on `VISION` and the referee on `REFEREE` every
+//! control period, team commands from `COMMANDS_YELLOW` / `COMMANDS_BLUE`, requests from
+//! `SIM_CONTROL`. The node dispatches its own LCM instance; in-process peers sharing that
+//! instance (`memq://`) only read their subscription queues.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+use lcm_rs::{Lcm, LcmError, Received, Subscription};
+use msgs::channels;
+use msgs::stp::{SimControl, TeamCommands};
+use tracing::{info, warn};
+
+use crate::config::{StepMode, Team};
+use crate::simulator::{SimStats, Simulator};
+
+/// Whom lockstep waits for.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum WaitFor {
+    /// A team counts once it has sent commands, and stops counting after three timeouts in a row.
+    /// With no team counting, frames follow the wall clock.
+    Auto,
+    /// Always these teams (matches and tests: deterministic from the first frame).
+    Teams(Vec<Team>),
+}
+
+/// Timeouts in a row after which an automatically detected team is no longer waited for.
+const INACTIVE_AFTER_TIMEOUTS: u32 = 3;
+/// Command queue length per team: a whole second of frames.
+const COMMAND_QUEUE: usize = 128;
+
+#[derive(Debug, Clone)]
+pub struct NodeOptions {
+    pub wait_for: WaitFor,
+    /// Stop when simulation time reaches this.
+    pub max_sim_time: Option<f64>,
+    /// Stop after this many frames.
+    pub max_frames: Option<u64>,
+}
+
+impl Default for NodeOptions {
+    fn default() -> Self {
+        NodeOptions {
+            wait_for: WaitFor::Auto,
+            max_sim_time: None,
+            max_frames: None,
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum NodeError {
+    #[error(transparent)]
+    Lcm(#[from] LcmError),
+    #[error("publishing on {channel}: {source}")]
+    Publish {
+        channel: &'static str,
+        source: LcmError,
+    },
+}
+
+/// Per-team lockstep bookkeeping.
+#[derive(Debug, Clone, Copy, Default)]
+struct TeamLink {
+    active: bool,
+    timeouts_in_a_row: u32,
+    answered: bool,
+}
+
+pub struct SimNode {
+    lcm: Lcm,
+    sim: Simulator,
+    commands: [Subscription<Received<TeamCommands>>; 2],
+    control: Subscription<Received<SimControl>>,
+    options: NodeOptions,
+    links: [TeamLink; 2],
+    stop: Arc<AtomicBool>,
+}
+
+impl SimNode {
+    /// Subscribes on `lcm`; nothing is published before `run`.
+    pub fn new(sim: Simulator, lcm: Lcm, options: NodeOptions) -> Result<SimNode, NodeError> {
+        let yellow = lcm.subscribe_message::<TeamCommands>(channels::COMMANDS_YELLOW)?;
+        let blue = lcm.subscribe_message::<TeamCommands>(channels::COMMANDS_BLUE)?;
+        yellow.set_queue_capacity(COMMAND_QUEUE);
+        blue.set_queue_capacity(COMMAND_QUEUE);
+        let control = lcm.subscribe_message::<SimControl>(channels::SIM_CONTROL)?;
+        control.set_queue_capacity(COMMAND_QUEUE);
+        let mut links = [TeamLink::default(); 2];
+        if let WaitFor::Teams(teams) = &options.wait_for {
+            for team in teams {
+                links[team.index()].active = true;
+            }
+        }
+        Ok(SimNode {
+            lcm,
+            sim,
+            commands: [yellow, blue],
+            control,
+            options,
+            links,
+            stop: Arc::new(AtomicBool::new(false)),
+        })
+    }
+
+    /// Setting this flag ends `run` after the current frame.
+    pub fn stop_flag(&self) -> Arc<AtomicBool> {
+        self.stop.clone()
+    }
+
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+
+    pub fn into_simulator(self) -> Simulator {
+        self.sim
+    }
+
+    /// Subscription counters of the command channels (received, dropped, rejected).
+    pub fn command_stats(&self) -> [lcm_rs::StatsSnapshot; 2] {
+        [self.commands[0].stats(), self.commands[1].stats()]
+    }
+
+    fn finished(&self) -> bool {
+        if self.stop.load(Ordering::Relaxed) {
+            return true;
+        }
+        let stats = self.sim.stats();
+        if let Some(max) = self.options.max_frames {
+            if stats.frames >= max {
+                return true;
+            }
+        }
+        if let Some(max) = self.options.max_sim_time {
+            if self.sim.time() >= max - 1e-9 {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Runs until a limit of the options is reached or the stop flag is set.
+    pub fn run(&mut self) -> Result<SimStats, NodeError> {
+        let mut realtime_clock: Option<(Instant, f64)> = None;
+        while !self.finished() {
+            self.take_controls();
+            // A reset took simulation time back: the wall clock starts again from it.
+            if matches!(realtime_clock, Some((_, t0)) if self.sim.time() + 1e-9 < t0) {
+                realtime_clock = None;
+            }
+            if self.sim.paused() {
+                self.lcm.handle_timeout(Duration::from_millis(20))?;
+                self.take_commands();
+                realtime_clock = None;
+                continue;
+            }
+            match self.sim.mode() {
+                StepMode::Lockstep => {
+                    realtime_clock = None;
+                    self.lockstep_frame()?;
+                }
+                StepMode::Realtime => {
+                    let clock = realtime_clock.get_or_insert_with(|| (Instant::now(), self.sim.time()));
+                    let clock = *clock;
+                    self.realtime_frame(clock)?;
+                }
+            }
+        }
+        Ok(self.sim.stats())
+    }
+
+    fn publish_frame(&mut self) -> Result<(), NodeError> {
+        let frame = self.sim.vision_frame();
+        let referee = self.sim.referee_state();
+        self.lcm
+            .publish_message(channels::REFEREE, &referee)
+            .map_err(|source| NodeError::Publish {
+                channel: channels::REFEREE,
+                source,
+            })?;
+        self.lcm
+            .publish_message(channels::VISION, &frame)
+            .map_err(|source| NodeError::Publish {
+                channel: channels::VISION,
+                source,
+            })?;
+        Ok(())
+    }
+
+    fn take_controls(&mut self) {
+        for request in self.control.drain() {
+            if self.sim.apply_control(&request.message).is_ok() {
+                info!("SIM_CONTROL request {} applied", request.message.request_id);
+            }
+        }
+    }
+
+    /// Hands received commands to the simulator; marks teams that answered `frame`.
+    fn take_commands(&mut self) -> usize {
+        let mut taken = 0;
+        for team in Team::BOTH {
+            let i = team.index();
+            while let Some(received) = self.commands[i].try_recv() {
+                taken += 1;
+                self.sim.receive_commands(team, &received.message);
+                let link = &mut self.links[i];
+                if received.message.frame_number == self.sim.next_frame_number() - 1 {
+                    link.answered = true;
+                }
+                if !link.active && self.options.wait_for == WaitFor::Auto {
+                    info!("{} team is answering: lockstep waits for it", team.name());
+                    link.active = true;
+                    link.timeouts_in_a_row = 0;
+                }
+            }
+        }
+        taken
+    }
+
+    fn waiting_for_someone(&self) -> bool {
+        self.links.iter().any(|l| l.active && !l.answered)
+    }
+
+    fn lockstep_frame(&mut self) -> Result<(), NodeError> {
+        for link in &mut self.links {
+            link.answered = false;
+        }
+        self.publish_frame()?;
+        let started = Instant::now();
+        let timeout = Duration::from_secs_f64(self.sim.config().lockstep_timeout_s);
+        let any_active = self.links.iter().any(|l| l.active);
+        // No team to wait for: pace frames on the wall clock instead of racing.
+        let budget = if any_active {
+            timeout
+        } else {
+            Duration::from_secs_f64(self.sim.config().control_period_s)
+        };
+        loop {
+            self.take_commands();
+            if any_active && !self.waiting_for_someone() {
+                break;
+            }
+            let elapsed = started.elapsed();
+            if elapsed >= budget {
+                if any_active {
+                    self.note_timeout();
+                }
+                break;
+            }
+            self.lcm.handle_timeout(budget - elapsed)?;
+        }
+        self.take_controls();
+        self.sim.advance();
+        Ok(())
+    }
+
+    fn note_timeout(&mut self) {
+        self.sim.count_lockstep_timeout();
+        for team in Team::BOTH {
+            let link = &mut self.links[team.index()];
+            if link.active && !link.answered {
+                link.timeouts_in_a_row += 1;
+                warn!(
+                    "lockstep: {} team did not answer frame {} in time",
+                    team.name(),
+                    self.sim.next_frame_number() - 1
+                );
+                if self.options.wait_for == WaitFor::Auto
+                    && link.timeouts_in_a_row >= INACTIVE_AFTER_TIMEOUTS
+                {
+                    warn!("lockstep: no longer waiting for the {} team", team.name());
+                    link.active = false;
+                }
+            } else {
+                link.timeouts_in_a_row = 0;
+            }
+        }
+    }
+
+    /// One control period on the wall clock: `clock` pairs a wall instant with the simulation
+    /// time it stands for.
+    fn realtime_frame(&mut self, clock: (Instant, f64)) -> Result<(), NodeError> {
+        let (origin, sim_origin) = clock;
+        let now_us = SystemTime::now()
+            .duration_since(UNIX_EPOCH)
+            .map(|d| d.as_micros() as i64)
+            .unwrap_or(0);
+        let elapsed = origin.elapsed().as_secs_f64();
+        self.sim.wall_epoch_us = now_us - ((sim_origin + elapsed) * 1e6) as i64;
+        let period = self.sim.config().control_period_s;
+        let next = sim_origin + ((self.sim.time() - sim_origin) / period).round() * period + period;
+        let due = origin + Duration::from_secs_f64((next - sim_origin).max(0.0));
+        loop {
+            self.take_commands();
+            let now = Instant::now();
+            if now >= due {
+                break;
+            }
+            self.lcm.handle_timeout(due - now)?;
+        }
+        self.take_controls();
+        self.sim.advance();
+        self.publish_frame()
+    }
+}
