@@ -58,6 +58,7 @@ pub struct WheelsConfig {
     pub max_torque: f64,
     pub velocity_gain: f64,
     pub integral_gain: f64,
+    pub feedforward_inertia: f64,
     pub friction: f64,
     pub viscous: f64,
     pub roller_viscous: f64,

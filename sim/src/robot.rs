@@ -77,6 +77,7 @@ impl Robot {
         self.wheels = WheelsState::default();
         if let Model::Wheels(w) = model {
             self.wheels.wheel_speed = w.wheel_speeds_for(self.setpoint);
+            self.wheels.last_target = self.wheels.wheel_speed;
         }
     }
 }

@@ -41,6 +41,8 @@ pub struct WheelsState {
     pub wheel_speed: [f64; 4],
     /// The velocity controllers' integral of the speed error, rad.
     pub error_integral: [f64; 4],
+    /// The wheel speeds asked for in the last step, for the acceleration feedforward.
+    pub last_target: [f64; 4],
     pub acceleration: Vec2,
 }
 
@@ -130,7 +132,13 @@ impl WheelsModel {
             let w = state.wheel_speed[i];
             let (upper, lower) = self.torque_range(w);
             let error = target[i] - w;
-            let wanted = c.velocity_gain * error * implicit + c.integral_gain * state.error_integral[i];
+            // Feedforward of the setpoint's acceleration: without it the PI loop lags the ramp
+            // and overshoots when the ramp ends.
+            let feedforward = c.feedforward_inertia * (target[i] - state.last_target[i]) / dt;
+            state.last_target[i] = target[i];
+            let wanted = c.velocity_gain * error * implicit
+                + c.integral_gain * state.error_integral[i]
+                + feedforward;
             torque[i] = wanted.clamp(lower, upper);
             // Anti-windup: the integral only grows while the motor is not saturated.
             if wanted == torque[i] || wanted.signum() != error.signum() {

@@ -9,6 +9,8 @@ use crate::robot::{Command, Model, Robot};
 
 /// How close (m) the ball must be to the front for the kicker to fire or the dribbler to grip.
 const FRONT_REACH: f64 = 0.002;
+/// A held ball slips out of the dribbler when the front moves this much faster than the ball, m/s.
+const RELEASE_SPEED: f64 = 0.3;
 
 #[derive(Debug, Clone)]
 pub struct World {
@@ -181,14 +183,23 @@ impl World {
             self.kick(index, command, time);
             return false;
         }
+        // The grip is a limited force: the ball's velocity follows the front's by at most the
+        // grip acceleration; when the front runs away from it faster than that, it slips out.
         let (position, velocity) = self.front_point(robot, local_y);
-        let needed = (velocity - self.ball.velocity).norm() / dt;
         let grip = self.robot_config.dribbler.max_grip_acceleration * command.dribbler.min(1.0);
-        if needed > grip {
+        let lag = velocity - self.ball.velocity;
+        let lag_speed = lag.norm();
+        let follow = (grip * dt).min(lag_speed);
+        if lag_speed - follow > RELEASE_SPEED {
             return false;
         }
+        let ball_velocity = if lag_speed > 0.0 {
+            self.ball.velocity + lag * (follow / lag_speed)
+        } else {
+            velocity
+        };
         self.ball.position = position;
-        self.ball.velocity = velocity;
+        self.ball.velocity = ball_velocity;
         // The dribbler's spin pulls the ball towards the middle of the front.
         self.held = Some((index, local_y * (1.0 - (5.0 * dt).min(1.0))));
         self.last_touch = Some(robot.team);
