@@ -44,9 +44,24 @@ extern "C" {
         data: *const c_void,
         datalen: c_uint,
     ) -> c_int;
-    pub fn lcm_handle_timeout(lcm: *mut lcm_t, timeout_millis: c_int) -> c_int;
+    pub fn lcm_handle(lcm: *mut lcm_t) -> c_int;
     pub fn lcm_subscription_set_queue_capacity(
         handler: *mut lcm_subscription_t,
         num_messages: c_int,
     ) -> c_int;
+}
+
+/// `struct pollfd` of POSIX `poll`, used to wait for LCM's file descriptor without holding the
+/// dispatch lock.
+#[repr(C)]
+pub struct PollFd {
+    pub fd: c_int,
+    pub events: std::os::raw::c_short,
+    pub revents: std::os::raw::c_short,
+}
+
+pub const POLLIN: std::os::raw::c_short = 0x1;
+
+extern "C" {
+    pub fn poll(fds: *mut PollFd, nfds: std::os::raw::c_ulong, timeout: c_int) -> c_int;
 }

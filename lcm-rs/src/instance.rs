@@ -1,15 +1,20 @@
 //! The safe owner of one `lcm_t`: create, publish, subscribe, handle, destroy.
 //!
-//! Threads: LCM guards its own data structures with recursive mutexes, so publishing,
-//! subscribing and unsubscribing are safe from any thread, and it lets only one thread at a
-//! time into `lcm_handle`. [`Lcm`] is therefore `Send + Sync` and cheap to clone; handlers run on
+//! Threads: LCM guards its data structures with a recursive mutex, but `lcm_handle` lets go of
+//! it while a handler runs, and a subscribe or unsubscribe from another thread in that window
+//! changes the handler list the dispatching thread is walking (seen here as a crash in
+//! `lcm_dispatch_handlers` under LCM 1.3.1, with a `memq://` instance shared by threads). So
+//! dispatching, subscribing and unsubscribing all take `handle_lock`, which also keeps a second
+//! thread out of `lcm_handle` as LCM requires. Waiting for a message happens outside the lock
+//! (`poll` on LCM's descriptor), so a subscriber never waits for another thread's timeout, only
+//! for a dispatch in progress. [`Lcm`] is `Send + Sync` and cheap to clone; handlers run on
 //! whichever thread calls [`Lcm::handle_timeout`] (usually a [`crate::Dispatcher`]).
 //!
-//! The one hazard LCM leaves to us is the lifetime of a handler's user data: `lcm_unsubscribe`
-//! may return while the handler is still running in another thread's `lcm_handle`. We free a
-//! handler only when no thread is inside `lcm_handle` (checked through `handle_lock`); otherwise it
-//! waits in `retired` until the handling thread comes out.
+//! A handler that subscribes or unsubscribes runs on the dispatching thread, which already holds
+//! the lock (`IN_HANDLE` tells); LCM then defers the removal itself, and we free the handler's
+//! user data in `retired` once `lcm_handle` has returned.
 
+use std::cell::Cell;
 use std::collections::HashMap;
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::{c_char, c_int};
@@ -17,11 +22,16 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr::NonNull;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use crate::error::{LcmError, UDPM_HINT};
 use crate::ffi;
 use crate::subscription::{HandlerResult, ReceivedRef, SubscriptionStats};
+
+thread_local! {
+    /// True while this thread is inside `lcm_handle` (and so holds `handle_lock`).
+    static IN_HANDLE: Cell<bool> = const { Cell::new(false) };
+}
 
 /// LCM's largest message.
 pub const MAX_MESSAGE_SIZE: usize = 1 << 28;
@@ -61,9 +71,9 @@ pub(crate) struct Inner {
     handle_errors: AtomicU64,
 }
 
-// SAFETY: the `lcm_t` is only touched through LCM functions that lock LCM's internal mutexes
-// (publish, subscribe, unsubscribe, set_queue_capacity, get_fileno) or through `lcm_handle_timeout`,
-// which we additionally serialise with `handle_lock`. The raw handler pointers are only
+// SAFETY: the `lcm_t` is only touched through LCM functions that lock LCM's internal mutex
+// (publish, set_queue_capacity, get_fileno) or, for `lcm_handle`, subscribe and unsubscribe,
+// additionally under `handle_lock`. The raw handler pointers are only
 // dereferenced by the handling thread (inside `lcm_handle`) or freed when no thread is handling,
 // and the boxed handlers are `Send`.
 unsafe impl Send for Inner {}
@@ -191,8 +201,10 @@ impl Lcm {
             stats,
             pattern: pattern.to_string(),
         }));
+        let _dispatch = self.dispatch_guard();
         // SAFETY: the instance is alive, the pattern is NUL-terminated, and `userdata` stays
         // valid until `unregister` (or drop of the instance) frees it after LCM stops using it.
+        // No other thread is dispatching (`_dispatch`), so the handler lists are not being walked.
         let raw = unsafe {
             ffi::lcm_subscribe(
                 self.inner.raw.as_ptr(),
@@ -226,43 +238,92 @@ impl Lcm {
         }
     }
 
+    /// `handle_lock`, unless this thread is the one dispatching (a handler subscribing or
+    /// unsubscribing), which holds it already.
+    fn dispatch_guard(&self) -> Option<MutexGuard<'_, ()>> {
+        if IN_HANDLE.with(Cell::get) {
+            None
+        } else {
+            Some(lock(&self.inner.handle_lock))
+        }
+    }
+
     /// Removes a subscription; its handler is never called again once this returns.
     pub(crate) fn unregister(&self, id: u64) {
         let Some(reg) = lock(&self.inner.subscriptions).remove(&id) else {
             return;
         };
+        let dispatch = self.dispatch_guard();
         // SAFETY: `reg.raw` came from `lcm_subscribe` on this instance and was removed from the
-        // map above, so it is unsubscribed exactly once.
+        // map above, so it is unsubscribed exactly once; no other thread is dispatching.
         unsafe {
             ffi::lcm_unsubscribe(self.inner.raw.as_ptr(), reg.raw.as_ptr());
         }
-        match self.inner.handle_lock.try_lock() {
-            Ok(_guard) => {
-                // SAFETY: no thread is inside lcm_handle, so the handler is not running, and LCM
-                // dropped its reference in lcm_unsubscribe.
-                drop(unsafe { Box::from_raw(reg.userdata) });
-            }
-            Err(_) => lock(&self.inner.retired).push(reg.userdata),
+        match dispatch {
+            // SAFETY: we hold `handle_lock`, so no handler runs, and LCM dropped its reference
+            // in lcm_unsubscribe.
+            Some(_guard) => drop(unsafe { Box::from_raw(reg.userdata) }),
+            // Called from a handler: the handler may be this very one; free it after lcm_handle.
+            None => lock(&self.inner.retired).push(reg.userdata),
         }
     }
 
-    /// Waits up to `timeout` for messages and dispatches them to their handlers on this thread.
-    pub fn handle_timeout(&self, timeout: Duration) -> Result<HandleOutcome, LcmError> {
-        let millis = c_int::try_from(timeout.as_millis()).unwrap_or(c_int::MAX);
-        let _guard = lock(&self.inner.handle_lock);
-        // SAFETY: the instance is alive and `handle_lock` keeps a second thread out, which LCM
-        // requires; the handlers it calls are our trampoline with live user data.
-        let rc = unsafe { ffi::lcm_handle_timeout(self.inner.raw.as_ptr(), millis) };
-        self.inner.free_retired();
-        match rc {
-            rc if rc > 0 => Ok(HandleOutcome::Handled),
-            0 => Ok(HandleOutcome::TimedOut),
-            _ => {
-                self.inner.handle_errors.fetch_add(1, Ordering::Relaxed);
-                Err(LcmError::Handle {
-                    url: self.inner.url.clone(),
-                })
+    /// Whether LCM's descriptor becomes readable within `millis` (0: just check).
+    fn wait_readable(&self, millis: c_int) -> Result<bool, LcmError> {
+        let mut fd = ffi::PollFd {
+            fd: self.fileno(),
+            events: ffi::POLLIN,
+            revents: 0,
+        };
+        // SAFETY: `fd` is one valid pollfd for the duration of the call.
+        let rc = unsafe { ffi::poll(&mut fd, 1, millis) };
+        if rc < 0 {
+            if std::io::Error::last_os_error().kind() == std::io::ErrorKind::Interrupted {
+                return Ok(false);
             }
+            self.inner.handle_errors.fetch_add(1, Ordering::Relaxed);
+            return Err(LcmError::Handle {
+                url: self.inner.url.clone(),
+            });
+        }
+        Ok(rc > 0 && fd.revents & ffi::POLLIN != 0)
+    }
+
+    /// Waits up to `timeout` for a message and dispatches it to its handlers on this thread.
+    pub fn handle_timeout(&self, timeout: Duration) -> Result<HandleOutcome, LcmError> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            let remaining = deadline.saturating_duration_since(Instant::now());
+            let millis = c_int::try_from(remaining.as_millis()).unwrap_or(c_int::MAX);
+            if !self.wait_readable(millis)? {
+                if Instant::now() >= deadline {
+                    return Ok(HandleOutcome::TimedOut);
+                }
+                continue;
+            }
+            let _guard = lock(&self.inner.handle_lock);
+            // Another thread may have dispatched the message between the wait and the lock;
+            // lcm_handle would then block.
+            if !self.wait_readable(0)? {
+                if Instant::now() >= deadline {
+                    return Ok(HandleOutcome::TimedOut);
+                }
+                continue;
+            }
+            IN_HANDLE.with(|h| h.set(true));
+            // SAFETY: the instance is alive and `handle_lock` keeps every other thread out of
+            // lcm_handle, subscribe and unsubscribe; the handlers it calls are our trampoline
+            // with live user data. A message is waiting, so it does not block.
+            let rc = unsafe { ffi::lcm_handle(self.inner.raw.as_ptr()) };
+            IN_HANDLE.with(|h| h.set(false));
+            self.inner.free_retired();
+            if rc != 0 {
+                self.inner.handle_errors.fetch_add(1, Ordering::Relaxed);
+                return Err(LcmError::Handle {
+                    url: self.inner.url.clone(),
+                });
+            }
+            return Ok(HandleOutcome::Handled);
         }
     }
 

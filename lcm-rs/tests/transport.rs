@@ -229,3 +229,57 @@ fn file_provider_writes_a_log_that_the_reader_reads() {
     assert_eq!(events[3].data, payload(3, 64));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// LCM lets go of its mutex while a handler runs; a subscription made or dropped by another
+/// thread in that window must not corrupt the handler list being dispatched (it crashed LCM
+/// 1.3.1 before `handle_lock` covered subscribe and unsubscribe).
+#[test]
+fn subscriptions_churn_while_another_thread_dispatches() {
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Arc;
+    let lcm = Lcm::new("memq://").expect("memq");
+    let kept = lcm.subscribe("CHURN").expect("subscribe");
+    kept.set_queue_capacity(0);
+    let stop = Arc::new(AtomicBool::new(false));
+    let dispatcher = {
+        let (lcm, stop) = (lcm.clone(), stop.clone());
+        std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                lcm.handle_timeout(Duration::from_millis(1)).expect("handle");
+            }
+        })
+    };
+    let publisher = {
+        let (lcm, stop) = (lcm.clone(), stop.clone());
+        std::thread::spawn(move || {
+            let mut sent = 0u32;
+            while !stop.load(Ordering::Relaxed) {
+                lcm.publish("CHURN", &sent.to_le_bytes()).expect("publish");
+                sent += 1;
+                if sent % 64 == 0 {
+                    std::thread::yield_now();
+                }
+            }
+            sent
+        })
+    };
+    let churners: Vec<_> = (0..2)
+        .map(|_| {
+            let lcm = lcm.clone();
+            std::thread::spawn(move || {
+                for _ in 0..3000 {
+                    let sub = lcm.subscribe("CHURN").expect("subscribe");
+                    drop(sub);
+                }
+            })
+        })
+        .collect();
+    for c in churners {
+        c.join().expect("churner");
+    }
+    stop.store(true, Ordering::Relaxed);
+    let sent = publisher.join().expect("publisher");
+    dispatcher.join().expect("dispatcher");
+    assert!(sent > 0);
+    assert!(kept.pending() > 0, "the kept subscription received nothing");
+}

@@ -41,7 +41,8 @@ pub struct Realism {
     pub profile: RealismProfile,
     pub name: String,
     vision_rng: Pcg64Mcg,
-    command_rng: Pcg64Mcg,
+    /// One stream per team: which team's commands the node reads first must not matter.
+    command_rng: [Pcg64Mcg; 2],
     next_capture: f64,
     captures: VecDeque<Capture>,
     /// Spent captures whose vectors are reused, so a long run does not allocate per frame.
@@ -54,7 +55,10 @@ impl Realism {
             profile,
             name: name.to_string(),
             vision_rng: stream(seed, VISION_STREAM),
-            command_rng: stream(seed, COMMAND_STREAM),
+            command_rng: [
+                stream(seed, COMMAND_STREAM),
+                stream(seed, COMMAND_STREAM.wrapping_add(1)),
+            ],
             next_capture: 0.0,
             captures: VecDeque::new(),
             spare: Vec::new(),
@@ -157,9 +161,9 @@ impl Realism {
         self.next_capture = time;
     }
 
-    /// Whether the next command is lost on the way to its robot.
-    pub fn command_lost(&mut self) -> bool {
+    /// Whether the next command of `team` is lost on the way to its robot.
+    pub fn command_lost(&mut self, team: crate::config::Team) -> bool {
         let p = self.profile.command_loss_probability;
-        p > 0.0 && self.command_rng.random::<f64>() < p
+        p > 0.0 && self.command_rng[team.index()].random::<f64>() < p
     }
 }

@@ -181,7 +181,7 @@ impl Simulator {
                 continue;
             }
             accepted += 1;
-            if self.realism.command_lost() {
+            if self.realism.command_lost(channel_team) {
                 self.stats.commands_lost += 1;
                 continue;
             }
