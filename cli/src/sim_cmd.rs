@@ -98,7 +98,8 @@ pub fn run(args: &SimArgs) -> Result<()> {
         max_sim_time: args.seconds,
         max_frames: None,
     };
-    let mut node = SimNode::new(Simulator::new(config), lcm, options).context("starting the simulator")?;
+    let mut node =
+        SimNode::new(Simulator::new(config), lcm, options).context("starting the simulator")?;
     let stats = node.run()?;
     let referee = &node.simulator().referee;
     println!(

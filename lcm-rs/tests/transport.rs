@@ -245,7 +245,8 @@ fn subscriptions_churn_while_another_thread_dispatches() {
         let (lcm, stop) = (lcm.clone(), stop.clone());
         std::thread::spawn(move || {
             while !stop.load(Ordering::Relaxed) {
-                lcm.handle_timeout(Duration::from_millis(1)).expect("handle");
+                lcm.handle_timeout(Duration::from_millis(1))
+                    .expect("handle");
             }
         })
     };

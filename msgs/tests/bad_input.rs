@@ -18,8 +18,11 @@ fn frame_with_robots(n: usize) -> stp::VisionFrame {
     }
 }
 
-/// Byte offset of `num_robots` in an encoded vision frame: fingerprint, then the fixed members.
-const NUM_ROBOTS_AT: usize = 8 + 8 + 8 + 8 + 1 + 24 + 24;
+/// Byte offset of `ball_visible` in an encoded vision frame: fingerprint, frame_number,
+/// sim_time, send_time, capture_time_us.
+const BALL_VISIBLE_AT: usize = 8 + 8 + 8 + 8 + 8;
+/// Byte offset of `num_robots`: then the ball flag and the two ball vectors.
+const NUM_ROBOTS_AT: usize = BALL_VISIBLE_AT + 1 + 24 + 24;
 
 #[test]
 fn every_truncation_is_an_error() {
@@ -90,7 +93,7 @@ fn negative_and_oversized_lengths() {
 #[test]
 fn bad_boolean_and_bad_utf8() {
     let mut bytes = frame_with_robots(0).encode().unwrap();
-    bytes[8 + 24] = 7; // ball_visible
+    bytes[BALL_VISIBLE_AT] = 7;
     let err = stp::VisionFrame::decode(&bytes).unwrap_err();
     assert_eq!(err.kind, DecodeErrorKind::BadBoolean { value: 7 });
     assert_eq!(err.field, "ball_visible");

@@ -125,7 +125,11 @@ mod tests {
         let roll_t = 2.56 / 0.26;
         let distance = (4.0 + 2.56) / 2.0 * slide_t + 2.56 * roll_t / 2.0;
         assert!((t - (slide_t + roll_t)).abs() < 0.05, "stopped after {t} s");
-        assert!((ball.position.x - distance).abs() < 0.02, "rolled {}", ball.position.x);
+        assert!(
+            (ball.position.x - distance).abs() < 0.02,
+            "rolled {}",
+            ball.position.x
+        );
     }
 
     #[test]

@@ -54,7 +54,13 @@ pub fn resolve_robots(robots: &mut [Robot], field: &Field, radius: f64) -> usize
             }
         }
         for robot in robots.iter_mut() {
-            if keep_inside(&mut robot.position, &mut robot.velocity, field, radius, ROBOT_RESTITUTION) {
+            if keep_inside(
+                &mut robot.position,
+                &mut robot.velocity,
+                field,
+                radius,
+                ROBOT_RESTITUTION,
+            ) {
                 found = true;
                 contacts += 1;
             }
@@ -68,7 +74,13 @@ pub fn resolve_robots(robots: &mut [Robot], field: &Field, radius: f64) -> usize
 
 /// Pushes a round body back inside the walls and out of the goal frames; removes the velocity
 /// into the wall, keeping `restitution` of it. True when it touched something.
-fn keep_inside(position: &mut Vec2, velocity: &mut Vec2, field: &Field, radius: f64, restitution: f64) -> bool {
+fn keep_inside(
+    position: &mut Vec2,
+    velocity: &mut Vec2,
+    field: &Field,
+    radius: f64,
+    restitution: f64,
+) -> bool {
     let mut touched = false;
     let limits = [field.wall_x - radius, field.wall_y - radius];
     for axis in 0..2 {
@@ -77,7 +89,7 @@ fn keep_inside(position: &mut Vec2, velocity: &mut Vec2, field: &Field, radius: 
             let sign = position[axis].signum();
             position[axis] = sign * limit;
             if velocity[axis] * sign > 0.0 {
-                velocity[axis] = -restitution * velocity[axis];
+                velocity[axis] *= -restitution;
             }
             touched = true;
         }
@@ -142,7 +154,8 @@ pub fn ball_robot_impulse(
     if approach >= 0.0 {
         return false;
     }
-    let impulse = -(1.0 + config.restitution_robot) * approach / (1.0 / config.mass + 1.0 / robot_mass);
+    let impulse =
+        -(1.0 + config.restitution_robot) * approach / (1.0 / config.mass + 1.0 / robot_mass);
     let v = ball.velocity + normal * (impulse / config.mass);
     ball.hit(v, config);
     robot.velocity -= normal * (impulse / robot_mass);

@@ -54,7 +54,10 @@ impl Simulator {
             message,
         };
         if control.reset && control.reset_seed < 0 {
-            return Err(fail("reset_seed".into(), format!("is negative ({})", control.reset_seed)));
+            return Err(fail(
+                "reset_seed".into(),
+                format!("is negative ({})", control.reset_seed),
+            ));
         }
         for (i, t) in control.teleports.iter().enumerate() {
             self.check_teleport(t)
@@ -62,12 +65,16 @@ impl Simulator {
         }
         if control.teleport_ball {
             let [x, y, z] = control.ball_position;
-            let values = control.ball_position.iter().chain(control.ball_velocity.iter());
+            let values = control
+                .ball_position
+                .iter()
+                .chain(control.ball_velocity.iter());
             if values.clone().any(|v| !v.is_finite()) {
                 return Err(fail("ball_position".into(), "not finite".into()));
             }
             let radius = self.world.ball_config.radius;
-            if !self.world.field.inside_walls(Vec2::new(x, y), radius) || z < 0.0 || z > 10.0 {
+            if !self.world.field.inside_walls(Vec2::new(x, y), radius) || !(0.0..=10.0).contains(&z)
+            {
                 return Err(fail(
                     "ball_position".into(),
                     format!("({x}, {y}, {z}) is outside the field"),
@@ -75,10 +82,19 @@ impl Simulator {
             }
         }
         if !matches!(control.pause, PAUSE_NO_CHANGE | PAUSE | RESUME) {
-            return Err(fail("pause".into(), format!("unknown value {}", control.pause)));
+            return Err(fail(
+                "pause".into(),
+                format!("unknown value {}", control.pause),
+            ));
         }
-        if !matches!(control.step_mode, MODE_NO_CHANGE | MODE_LOCKSTEP | MODE_REALTIME) {
-            return Err(fail("step_mode".into(), format!("unknown value {}", control.step_mode)));
+        if !matches!(
+            control.step_mode,
+            MODE_NO_CHANGE | MODE_LOCKSTEP | MODE_REALTIME
+        ) {
+            return Err(fail(
+                "step_mode".into(),
+                format!("unknown value {}", control.step_mode),
+            ));
         }
         if control.realism_profile.is_empty() {
             return Ok(None);
@@ -112,7 +128,11 @@ impl Simulator {
             return Err("pose or velocity not finite".into());
         }
         let radius = self.world.robot_config.radius;
-        if !self.world.field.inside_walls(Vec2::new(t.pose.x, t.pose.y), radius) {
+        if !self
+            .world
+            .field
+            .inside_walls(Vec2::new(t.pose.x, t.pose.y), radius)
+        {
             return Err(format!("({}, {}) is outside the field", t.pose.x, t.pose.y));
         }
         let speed = t.velocity.vx.hypot(t.velocity.vy);
@@ -122,7 +142,11 @@ impl Simulator {
         Ok(())
     }
 
-    fn apply_checked(&mut self, control: &SimControl, profile: Option<crate::config::RealismProfile>) {
+    fn apply_checked(
+        &mut self,
+        control: &SimControl,
+        profile: Option<crate::config::RealismProfile>,
+    ) {
         if control.reset {
             let seed = (control.reset_seed > 0).then_some(control.reset_seed as u64);
             self.reset(seed);
@@ -144,12 +168,20 @@ impl Simulator {
             let model = self.world.model.clone();
             let index = match existing {
                 Some(i) => i,
-                None => self.world.insert_robot(Robot::new(team, id, position, t.pose.theta)),
+                None => self
+                    .world
+                    .insert_robot(Robot::new(team, id, position, t.pose.theta)),
             };
             if matches!(self.world.held, Some((holder, _)) if holder == index) {
                 self.world.held = None;
             }
-            self.world.robots[index].teleport(position, t.pose.theta, velocity, t.velocity.omega, &model);
+            self.world.robots[index].teleport(
+                position,
+                t.pose.theta,
+                velocity,
+                t.velocity.omega,
+                &model,
+            );
         }
         if control.teleport_ball {
             let [x, y, z] = control.ball_position;

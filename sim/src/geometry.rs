@@ -225,7 +225,14 @@ mod tests {
     fn ball_in_front_touches_the_flat_side() {
         let shape = RobotShape::new(0.09, 0.073);
         let c = shape
-            .contact(Vec2::zeros(), 1.0, 0.0, Vec2::new(0.073 + 0.02, 0.0), 0.0215, 0.0)
+            .contact(
+                Vec2::zeros(),
+                1.0,
+                0.0,
+                Vec2::new(0.073 + 0.02, 0.0),
+                0.0215,
+                0.0,
+            )
             .expect("overlapping");
         assert!(c.on_front);
         assert!((c.depth - 0.0015).abs() < 1e-12);

@@ -246,7 +246,10 @@ impl SimConfig {
             ),
             ("robot.wheels.radius", self.robot.wheels.radius),
             ("robot.wheels.inertia", self.robot.wheels.inertia),
-            ("robot.wheels.no_load_speed", self.robot.wheels.no_load_speed),
+            (
+                "robot.wheels.no_load_speed",
+                self.robot.wheels.no_load_speed,
+            ),
             ("ball.radius", self.ball.radius),
             ("ball.mass", self.ball.mass),
         ];
@@ -258,7 +261,10 @@ impl SimConfig {
         if self.physics_step_s > 0.01 {
             return Err(invalid(
                 "physics_step_s",
-                format!("{} s is too coarse for the contacts (at most 0.01)", self.physics_step_s),
+                format!(
+                    "{} s is too coarse for the contacts (at most 0.01)",
+                    self.physics_step_s
+                ),
             ));
         }
         let ratio = self.control_period_s / self.physics_step_s;
@@ -332,7 +338,10 @@ pub fn check_realism(profile: &RealismProfile, origin: &str) -> Result<(), Confi
         }
     }
     if profile.vision_delay_s > 1.0 || profile.command_delay_s > 1.0 {
-        return Err(invalid("vision_delay_s", "delays above 1 s are not supported".into()));
+        return Err(invalid(
+            "vision_delay_s",
+            "delays above 1 s are not supported".into(),
+        ));
     }
     Ok(())
 }

@@ -161,7 +161,8 @@ impl SimNode {
                     self.lockstep_frame()?;
                 }
                 StepMode::Realtime => {
-                    let clock = realtime_clock.get_or_insert_with(|| (Instant::now(), self.sim.time()));
+                    let clock =
+                        realtime_clock.get_or_insert_with(|| (Instant::now(), self.sim.time()));
                     let clock = *clock;
                     self.realtime_frame(clock)?;
                 }

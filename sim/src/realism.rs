@@ -24,7 +24,7 @@ pub struct Capture {
 
 /// Seeds of the independent random streams, so turning one effect on does not shift another.
 const VISION_STREAM: u64 = 0x5649_5349_4f4e;
-const COMMAND_STREAM: u64 = 0x434f_4d4d_414e_44;
+const COMMAND_STREAM: u64 = 0x0043_4f4d_4d41_4e44;
 
 fn stream(seed: u64, salt: u64) -> Pcg64Mcg {
     // splitmix64 of seed and salt: nearby seeds give unrelated streams.

@@ -128,7 +128,11 @@ impl Referee {
                     self.stage_time_left = self.config.half_duration_s;
                     self.blue_on_positive_half = !self.blue_on_positive_half;
                     world.line_up(self.blue_on_positive_half);
-                    self.restart(Restart::Kickoff(self.second_half_kickoff), Vec2::zeros(), time);
+                    self.restart(
+                        Restart::Kickoff(self.second_half_kickoff),
+                        Vec2::zeros(),
+                        time,
+                    );
                 }
                 return None;
             }
@@ -156,11 +160,11 @@ impl Referee {
                 }
                 return None;
             }
-            PREPARE_KICKOFF_YELLOW | PREPARE_KICKOFF_BLUE => {
-                if elapsed >= self.config.prepare_kickoff_s {
-                    self.kick_spot = world.ball.position;
-                    self.set(NORMAL_START, time);
-                }
+            PREPARE_KICKOFF_YELLOW | PREPARE_KICKOFF_BLUE
+                if elapsed >= self.config.prepare_kickoff_s =>
+            {
+                self.kick_spot = world.ball.position;
+                self.set(NORMAL_START, time);
             }
             NORMAL_START | DIRECT_FREE_YELLOW | DIRECT_FREE_BLUE => {
                 let taken = (world.ball.position - self.kick_spot).norm() > KICK_TAKEN_DISTANCE;
@@ -233,7 +237,10 @@ impl Referee {
         let field = &world.field;
         let x_limit = field.half_length - RESTART_MARGIN;
         let y_limit = field.half_width - RESTART_MARGIN;
-        let mut spot = Vec2::new(exit.x.clamp(-x_limit, x_limit), exit.y.clamp(-y_limit, y_limit));
+        let mut spot = Vec2::new(
+            exit.x.clamp(-x_limit, x_limit),
+            exit.y.clamp(-y_limit, y_limit),
+        );
         for side in [1.0, -1.0] {
             if field.in_penalty_area(spot, side, RESTART_MARGIN) {
                 spot.x = side

@@ -68,7 +68,14 @@ impl Robot {
     }
 
     /// Puts the robot at a pose with a velocity, its motors in step with it.
-    pub fn teleport(&mut self, position: Vec2, heading: f64, velocity: Vec2, angular: f64, model: &Model) {
+    pub fn teleport(
+        &mut self,
+        position: Vec2,
+        heading: f64,
+        velocity: Vec2,
+        angular: f64,
+        model: &Model,
+    ) {
         self.position = position;
         self.heading = wrap_angle(heading);
         self.velocity = velocity;
@@ -99,7 +106,14 @@ impl Model {
 
     /// One physics step of one robot: the limiter, then the model. A command older than
     /// `command_timeout` counts as "stop".
-    pub fn step(&self, robot: &mut Robot, config: &RobotConfig, time: f64, command_timeout: f64, dt: f64) {
+    pub fn step(
+        &self,
+        robot: &mut Robot,
+        config: &RobotConfig,
+        time: f64,
+        command_timeout: f64,
+        dt: f64,
+    ) {
         let fresh = time - robot.command_time <= command_timeout;
         let wanted = if fresh {
             clamp_command(robot.command.velocity, &config.limits)

@@ -259,7 +259,8 @@ impl Simulator {
     pub fn step_physics(&mut self) {
         let dt = self.config.physics_step_s;
         self.deliver_commands();
-        self.world.step(self.time, dt, self.config.command_timeout_s);
+        self.world
+            .step(self.time, dt, self.config.command_timeout_s);
         self.time += dt;
         self.stats.physics_steps += 1;
         self.realism.after_step(&self.world, self.time);
@@ -277,7 +278,11 @@ impl Simulator {
                 }
                 GameEvent::BallOut { free_kick_for } => {
                     self.stats.balls_out += 1;
-                    info!("t={:.2}: ball out, free kick for {}", self.time, free_kick_for.name());
+                    info!(
+                        "t={:.2}: ball out, free kick for {}",
+                        self.time,
+                        free_kick_for.name()
+                    );
                 }
                 GameEvent::HalfTime | GameEvent::FullTime => info!("t={:.2}: {event:?}", self.time),
             }

@@ -154,11 +154,9 @@ impl WheelsModel {
 
         // Friction limits from the normal forces, shifted by the last acceleration.
         let tilt = self.load_inverse * state.acceleration * (self.mass * c.center_of_mass_height);
-        let mut limit = [0.0; 4];
-        for i in 0..4 {
-            let normal = (self.mass * GRAVITY / 4.0 - self.contact[i].dot(&tilt)).max(0.0);
-            limit[i] = c.friction * normal;
-        }
+        let limit = self
+            .contact
+            .map(|p| c.friction * (self.mass * GRAVITY / 4.0 - p.dot(&tilt)).max(0.0));
 
         // Traction that makes every wheel roll without slipping at the end of the step.
         let mut rhs = Vector4::zeros();

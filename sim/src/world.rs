@@ -173,7 +173,14 @@ impl World {
     }
 
     /// Moves a held ball with its robot; false when the grip is lost or released.
-    fn carry_ball(&mut self, index: usize, local_y: f64, time: f64, dt: f64, command_timeout: f64) -> bool {
+    fn carry_ball(
+        &mut self,
+        index: usize,
+        local_y: f64,
+        time: f64,
+        dt: f64,
+        command_timeout: f64,
+    ) -> bool {
         let robot = &self.robots[index];
         let command = Self::effective_command(robot, time, command_timeout);
         if command.dribbler <= 0.0 {

@@ -3,7 +3,7 @@
 
 mod support;
 
-use msgs::stp::{SimControl, Twist2d};
+use msgs::stp::SimControl;
 use sim::geometry::Vec2;
 use sim::robot::Command;
 use sim::{ModelKind, Simulator, Team};
@@ -20,12 +20,24 @@ fn assert_no_overlap(sim: &Simulator, context: &str) {
         );
         for (j, b) in world.robots.iter().enumerate().skip(i + 1) {
             let gap = (a.position - b.position).norm() - 2.0 * radius;
-            assert!(gap > -1e-6, "{context}: robots {i} and {j} overlap by {}", -gap);
+            assert!(
+                gap > -1e-6,
+                "{context}: robots {i} and {j} overlap by {}",
+                -gap
+            );
         }
         let (s, c) = a.heading.sin_cos();
         let ball_radius = world.ball_config.radius;
-        if let Some(contact) = world.shape.contact(a.position, c, s, world.ball.position, ball_radius, 0.0) {
-            assert!(contact.depth < 1e-6, "{context}: ball {} m inside robot {i}", contact.depth);
+        if let Some(contact) =
+            world
+                .shape
+                .contact(a.position, c, s, world.ball.position, ball_radius, 0.0)
+        {
+            assert!(
+                contact.depth < 1e-6,
+                "{context}: ball {} m inside robot {i}",
+                contact.depth
+            );
         }
     }
 }
@@ -41,7 +53,10 @@ fn robots_driven_into_each_other_and_the_walls_never_overlap() {
                     let r = robot(&sim, team, id);
                     let to_corner = Vec2::new(4.0, 2.8) - r.position;
                     let (s, c) = r.heading.sin_cos();
-                    let local = Vec2::new(c * to_corner.x + s * to_corner.y, -s * to_corner.x + c * to_corner.y);
+                    let local = Vec2::new(
+                        c * to_corner.x + s * to_corner.y,
+                        -s * to_corner.x + c * to_corner.y,
+                    );
                     let v = local.normalize() * 3.0;
                     sim.set_command(team, id, drive([v.x, v.y, 2.0]));
                 }
@@ -56,7 +71,10 @@ fn robots_driven_into_each_other_and_the_walls_never_overlap() {
             .iter()
             .filter(|r| (r.position - Vec2::new(4.0, 2.8)).norm() < 1.0)
             .count();
-        assert!(in_corner >= 8, "{model:?}: only {in_corner} robots reached the corner");
+        assert!(
+            in_corner >= 8,
+            "{model:?}: only {in_corner} robots reached the corner"
+        );
     }
 }
 
@@ -83,7 +101,10 @@ fn a_ball_shot_among_resting_robots_only_loses_energy() {
     for step in 0..5000 {
         sim.step_physics();
         let now = sim.world.kinetic_energy();
-        assert!(now <= energy + 1e-12, "step {step}: energy rose from {energy} to {now}");
+        assert!(
+            now <= energy + 1e-12,
+            "step {step}: energy rose from {energy} to {now}"
+        );
         energy = now;
         touched_robot |= sim.world.last_touch.is_some();
         for team in Team::BOTH {
@@ -161,7 +182,10 @@ fn the_kicker_fires_on_the_front_at_the_commanded_speed_capped_by_the_rules() {
         sim.set_command(Team::Yellow, 0, kick);
         sim.advance();
         let v = sim.world.ball.velocity;
-        assert!((v.x - expected).abs() < 0.05, "asked {asked}: ball at {v:?}");
+        assert!(
+            (v.x - expected).abs() < 0.05,
+            "asked {asked}: ball at {v:?}"
+        );
         assert!(v.y.abs() < 1e-9);
         assert_eq!(sim.world.last_touch, Some(Team::Yellow));
     }
@@ -169,7 +193,14 @@ fn the_kicker_fires_on_the_front_at_the_commanded_speed_capped_by_the_rules() {
     let mut sim = simulator(ModelKind::Ideal, 1, 0);
     place(&mut sim, Team::Yellow, 0, 0.0, 0.0, 0.0);
     sim.place_ball(Vec2::new(-0.112, 0.0), Vec2::zeros());
-    sim.set_command(Team::Yellow, 0, Command { kick_speed: 5.0, ..Command::default() });
+    sim.set_command(
+        Team::Yellow,
+        0,
+        Command {
+            kick_speed: 5.0,
+            ..Command::default()
+        },
+    );
     sim.advance();
     assert!(sim.world.ball.velocity.norm() < 0.1);
 }

@@ -34,7 +34,9 @@ fn lockstep_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats)
     let lcm = Lcm::new("memq://").expect("memq");
     let mut teams = Vec::new();
     for team in Team::BOTH {
-        let vision = lcm.subscribe_message::<VisionFrame>(channels::VISION).expect("subscribe");
+        let vision = lcm
+            .subscribe_message::<VisionFrame>(channels::VISION)
+            .expect("subscribe");
         vision.set_queue_capacity(0);
         let lcm = lcm.clone();
         teams.push(thread::spawn(move || {
@@ -66,7 +68,8 @@ fn lockstep_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats)
     };
     let mut node = SimNode::new(Simulator::new(config), lcm, options).expect("node");
     let stats = node.run().expect("run");
-    let mut received: Vec<Vec<Vec<u8>>> = teams.into_iter().map(|t| t.join().expect("team")).collect();
+    let mut received: Vec<Vec<Vec<u8>>> =
+        teams.into_iter().map(|t| t.join().expect("team")).collect();
     let yellow = received.remove(0);
     (yellow, stats)
 }
@@ -107,7 +110,10 @@ fn the_same_seed_gives_byte_identical_frames_and_another_seed_does_not() {
     let (second, _) = lockstep_run(realistic(11), 250);
     assert_eq!(first.len(), second.len());
     for (k, (a, b)) in first.iter().zip(&second).enumerate() {
-        assert!(a == b, "frame {k} differs between two runs with the same seed");
+        assert!(
+            a == b,
+            "frame {k} differs between two runs with the same seed"
+        );
     }
     let (other, _) = lockstep_run(realistic(12), 250);
     assert!(first != other, "a different seed gave the same frames");
@@ -118,7 +124,9 @@ fn in_realtime_a_robot_without_fresh_commands_brakes_to_a_stop() {
     let mut config = support::config(ModelKind::Wheels, 1, 0);
     config.mode = StepMode::Realtime;
     let lcm = Lcm::new("memq://").expect("memq");
-    let vision = lcm.subscribe_message::<VisionFrame>(channels::VISION).expect("subscribe");
+    let vision = lcm
+        .subscribe_message::<VisionFrame>(channels::VISION)
+        .expect("subscribe");
     vision.set_queue_capacity(0);
     let options = NodeOptions {
         wait_for: WaitFor::Auto,
@@ -133,11 +141,17 @@ fn in_realtime_a_robot_without_fresh_commands_brakes_to_a_stop() {
     let mut samples = Vec::new();
     while let Some(received) = vision.recv_timeout(Duration::from_secs(3)) {
         let frame = received.message;
-        let speed = frame.robots[0].velocity.vx.hypot(frame.robots[0].velocity.vy);
+        let speed = frame.robots[0]
+            .velocity
+            .vx
+            .hypot(frame.robots[0].velocity.vy);
         samples.push((frame.send_time, speed));
         if started.elapsed() < Duration::from_millis(600) {
-            lcm.publish_message(channels::COMMANDS_YELLOW, &command(Team::Yellow, frame.frame_number, 1, 1.5, 0.0))
-                .expect("publish");
+            lcm.publish_message(
+                channels::COMMANDS_YELLOW,
+                &command(Team::Yellow, frame.frame_number, 1, 1.5, 0.0),
+            )
+            .expect("publish");
             last_command_at = frame.send_time;
         }
         if frame.send_time >= 1.95 {
@@ -165,7 +179,10 @@ fn in_realtime_a_robot_without_fresh_commands_brakes_to_a_stop() {
     assert!(speed_at(last_command_at + 0.4) < speed_at(last_command_at + 0.2));
     for (t, v) in &samples {
         if *t > last_command_at + 1.0 {
-            assert!(*v < 0.02, "still at {v} m/s at {t} s (last command at {last_command_at} s)");
+            assert!(
+                *v < 0.02,
+                "still at {v} m/s at {t} s (last command at {last_command_at} s)"
+            );
         }
     }
     assert!(samples.iter().any(|(t, _)| *t > last_command_at + 1.2));
@@ -175,7 +192,9 @@ fn in_realtime_a_robot_without_fresh_commands_brakes_to_a_stop() {
 fn sim_control_over_lcm_teleports_pauses_and_refuses_bad_requests() {
     let config = support::config(ModelKind::Ideal, 2, 0);
     let lcm = Lcm::new("memq://").expect("memq");
-    let vision = lcm.subscribe_message::<VisionFrame>(channels::VISION).expect("subscribe");
+    let vision = lcm
+        .subscribe_message::<VisionFrame>(channels::VISION)
+        .expect("subscribe");
     vision.set_queue_capacity(0);
     let options = NodeOptions {
         wait_for: WaitFor::Auto,
@@ -200,9 +219,12 @@ fn sim_control_over_lcm_teleports_pauses_and_refuses_bad_requests() {
         ..SimControl::default()
     };
     let mut node = SimNode::new(Simulator::new(config), lcm.clone(), options).expect("node");
-    lcm.publish_message(channels::SIM_CONTROL, &good).expect("publish");
-    lcm.publish_message(channels::SIM_CONTROL, &outside).expect("publish");
-    lcm.publish_message(channels::SIM_CONTROL, &unknown_profile).expect("publish");
+    lcm.publish_message(channels::SIM_CONTROL, &good)
+        .expect("publish");
+    lcm.publish_message(channels::SIM_CONTROL, &outside)
+        .expect("publish");
+    lcm.publish_message(channels::SIM_CONTROL, &unknown_profile)
+        .expect("publish");
     let stats = node.run().expect("run");
     assert_eq!(stats.controls_applied, 1);
     assert_eq!(stats.controls_rejected, 2);
@@ -214,6 +236,9 @@ fn sim_control_over_lcm_teleports_pauses_and_refuses_bad_requests() {
     let moved = last.robots.iter().find(|r| r.id == 1).expect("robot 1");
     assert!((moved.pose.x - 2.0).abs() < 1e-9 && (moved.pose.theta - 0.5).abs() < 1e-9);
     let kept = last.robots.iter().find(|r| r.id == 0).expect("robot 0");
-    assert!(kept.pose.x.abs() < 5.0, "the refused teleport moved robot 0");
+    assert!(
+        kept.pose.x.abs() < 5.0,
+        "the refused teleport moved robot 0"
+    );
     assert_eq!(node.simulator().realism_name(), "none");
 }

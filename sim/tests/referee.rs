@@ -67,9 +67,10 @@ fn a_goal_counts_for_the_attacker_and_the_conceding_team_kicks_off() {
     run_until_command(&mut sim, STOP, 2.0);
     assert_eq!(sim.referee.score, [1, 0]);
     let events = sim.take_events();
-    assert!(events
-        .iter()
-        .any(|(_, e)| *e == GameEvent::Goal { scored_by: Team::Yellow }));
+    assert!(events.iter().any(|(_, e)| *e
+        == GameEvent::Goal {
+            scored_by: Team::Yellow
+        }));
     run_until_command(&mut sim, PREPARE_KICKOFF_BLUE, 3.0);
     // The simulator put the ball back on the centre spot.
     assert!(sim.world.ball.position.norm() < 1e-9);
@@ -81,7 +82,14 @@ fn a_ball_touched_out_by_yellow_is_a_free_kick_for_blue_placed_inside() {
     let mut sim = refereed(1, 0);
     run_until_command(&mut sim, NORMAL_START, 10.0);
     // Yellow 0 kicks the ball over the touch line.
-    place(&mut sim, Team::Yellow, 0, 1.0, 2.0, std::f64::consts::FRAC_PI_2);
+    place(
+        &mut sim,
+        Team::Yellow,
+        0,
+        1.0,
+        2.0,
+        std::f64::consts::FRAC_PI_2,
+    );
     shoot(&mut sim, [1.0, 2.0 + 0.0945 + 0.001], [0.0, 0.0]);
     sim.set_command(
         Team::Yellow,
@@ -93,13 +101,16 @@ fn a_ball_touched_out_by_yellow_is_a_free_kick_for_blue_placed_inside() {
     );
     run_until_command(&mut sim, STOP, 3.0);
     assert_eq!(sim.world.last_touch, Some(Team::Yellow));
-    assert!(sim
-        .take_events()
-        .iter()
-        .any(|(_, e)| *e == GameEvent::BallOut { free_kick_for: Team::Blue }));
+    assert!(sim.take_events().iter().any(|(_, e)| *e
+        == GameEvent::BallOut {
+            free_kick_for: Team::Blue
+        }));
     let spot = sim.referee.designated_position;
     let half_width = sim.config().field.width / 2.0;
-    assert!((spot.y - (half_width - 0.2)).abs() < 1e-9, "placed at {spot:?}");
+    assert!(
+        (spot.y - (half_width - 0.2)).abs() < 1e-9,
+        "placed at {spot:?}"
+    );
     assert!((spot.x - 1.0).abs() < 0.05);
     run_until_command(&mut sim, DIRECT_FREE_BLUE, 3.0);
     assert!((sim.world.ball.position - spot).norm() < 1e-9);

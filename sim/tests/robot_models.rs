@@ -10,7 +10,12 @@ const Y: Team = Team::Yellow;
 
 #[test]
 fn ideal_robot_settles_at_the_commanded_velocity() {
-    for command in [[1.5, 0.0, 0.0], [0.0, -2.0, 0.0], [1.0, 1.0, 2.0], [-0.5, 0.3, -4.0]] {
+    for command in [
+        [1.5, 0.0, 0.0],
+        [0.0, -2.0, 0.0],
+        [1.0, 1.0, 2.0],
+        [-0.5, 0.3, -4.0],
+    ] {
         let mut sim = simulator(ModelKind::Ideal, 1, 0);
         place(&mut sim, Y, 0, 0.0, 0.0, 0.3);
         run_with(&mut sim, Y, 0, drive(command), 150);
@@ -49,11 +54,20 @@ fn wheeled_robot_responds_differently_by_direction() {
     let (sideways, _) = response(ModelKind::Wheels, 2.0 * FRAC_PI_4);
     let (diagonal, diagonal_turn) = response(ModelKind::Wheels, FRAC_PI_4);
     // Forward has the most wheel projection: fastest.
-    assert!(sideways > forward * 1.1, "forward {forward} s, sideways {sideways} s");
-    assert!(diagonal > forward * 1.1, "forward {forward} s, diagonal {diagonal} s");
+    assert!(
+        sideways > forward * 1.1,
+        "forward {forward} s, sideways {sideways} s"
+    );
+    assert!(
+        diagonal > forward * 1.1,
+        "forward {forward} s, diagonal {diagonal} s"
+    );
     // A diagonal move turns the robot although no rotation was commanded; forward does not.
     assert!(forward_turn < 0.01, "forward turned {forward_turn} rad");
-    assert!(diagonal_turn > 0.1, "diagonal turned only {diagonal_turn} rad");
+    assert!(
+        diagonal_turn > 0.1,
+        "diagonal turned only {diagonal_turn} rad"
+    );
     // The ideal model has no such preference.
     let (ideal_forward, _) = response(ModelKind::Ideal, 0.0);
     let (ideal_diagonal, ideal_turn) = response(ModelKind::Ideal, FRAC_PI_4);
@@ -88,7 +102,12 @@ fn both_models_keep_to_the_speed_and_acceleration_limits() {
         // A command sequence far beyond the limits, changing direction abruptly. (Turning while
         // moving swings the field-frame velocity with the robot, as commanded: that is not the
         // limiter's business, so translation and rotation are tested apart.)
-        let commands = [[8.0, 0.0, 0.0], [-8.0, 3.0, 0.0], [0.0, 8.0, 0.0], [5.0, -5.0, 0.0]];
+        let commands = [
+            [8.0, 0.0, 0.0],
+            [-8.0, 3.0, 0.0],
+            [0.0, 8.0, 0.0],
+            [5.0, -5.0, 0.0],
+        ];
         for (k, command) in commands.iter().cycle().take(40).enumerate() {
             // Keep inside the field: come back to the centre every other leg.
             if k % 4 == 0 {

@@ -37,7 +37,8 @@ pub fn place(sim: &mut Simulator, team: Team, id: u32, x: f64, y: f64, theta: f6
         teleports: vec![teleport(team, id as i32, x, y, theta)],
         ..SimControl::default()
     };
-    sim.apply_control(&control).expect("teleport inside the field");
+    sim.apply_control(&control)
+        .expect("teleport inside the field");
 }
 
 pub fn drive(velocity: [f64; 3]) -> Command {
