@@ -94,6 +94,10 @@ fn keep_inside(
             touched = true;
         }
     }
+    // Goal frames stand behind the goal lines: far from them there is nothing to check.
+    if position.x.abs() < field.half_length - radius {
+        return touched;
+    }
     for wall in &field.goal_walls {
         let nearest = wall.closest_point(*position);
         let d = *position - nearest;

@@ -94,6 +94,16 @@ impl Field {
 /// Wraps an angle to (-pi, pi].
 pub fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
+    // Physics steps move the heading by far less than a turn: one add or subtract suffices.
+    if a > -PI && a <= PI {
+        return a;
+    }
+    if a > PI && a <= 3.0 * PI {
+        return a - TAU;
+    }
+    if a <= -PI && a > -3.0 * PI {
+        return a + TAU;
+    }
     let mut r = a % TAU;
     if r > PI {
         r -= TAU;
@@ -101,6 +111,18 @@ pub fn wrap_angle(a: f64) -> f64 {
         r += TAU;
     }
     r
+}
+
+/// `(sin x, cos x)`, cheaply for the small angles a robot turns in one physics step (the Taylor
+/// series to x^7 is exact to the last bit below 0.05 rad), through libm otherwise.
+pub fn small_angle_sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > 0.05 {
+        return x.sin_cos();
+    }
+    let x2 = x * x;
+    let sin = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
+    let cos = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+    (sin, cos)
 }
 
 /// `v` rotated by the angle whose cosine and sine are given.
@@ -219,6 +241,18 @@ mod tests {
         assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
         assert!((wrap_angle(3.0 * PI + 0.1) - (-PI + 0.1)).abs() < 1e-9);
         assert!((wrap_angle(-0.2) + 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn small_angle_sin_cos_matches_libm() {
+        for k in -200..=200 {
+            let x = k as f64 * 0.0005;
+            let (s, c) = small_angle_sin_cos(x);
+            assert!(
+                (s - x.sin()).abs() < 1e-16 && (c - x.cos()).abs() < 1e-16,
+                "{x}"
+            );
+        }
     }
 
     #[test]

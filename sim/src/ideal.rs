@@ -3,7 +3,7 @@
 //! turned with the robot (eqs. 22-23).
 
 use crate::config::IdealConfig;
-use crate::geometry::{rotate, Vec2};
+use crate::geometry::{rotate, small_angle_sin_cos, Vec2};
 use crate::limiter::BodyVelocity;
 
 /// The damping of eq. 21 converted to one physics step.
@@ -22,18 +22,19 @@ impl IdealModel {
         IdealModel { per_step }
     }
 
-    /// One step: returns the new field-frame velocity and angular velocity, and moves `position`
-    /// and `heading`.
+    /// One step: sets the new field-frame velocity and angular velocity, and moves `position`
+    /// and `heading`; `sin_cos` is that of the heading.
+    #[allow(clippy::too_many_arguments)]
     pub fn step(
         &self,
         setpoint: BodyVelocity,
         position: &mut Vec2,
         heading: &mut f64,
+        (sin, cos): (f64, f64),
         velocity: &mut Vec2,
         angular: &mut f64,
         dt: f64,
     ) {
-        let (sin, cos) = heading.sin_cos();
         let body = rotate(*velocity, cos, -sin);
         let k = self.per_step;
         // eq. 21 per axis.
@@ -44,11 +45,19 @@ impl IdealModel {
         *angular += k[2] * (setpoint[2] - *angular);
         // eqs. 22-23: move along the robot-frame velocity while the frame turns; integrating at
         // the middle of the turn is the rotation of eq. 23 applied to half the step each side.
+        // (The headings at mid-step and at the end are composed from the turn, which is small.)
         let turn = *angular * dt;
-        let (sin_mid, cos_mid) = (*heading + turn / 2.0).sin_cos();
+        let (sin_half, cos_half) = small_angle_sin_cos(turn / 2.0);
+        let (sin_mid, cos_mid) = (
+            sin * cos_half + cos * sin_half,
+            cos * cos_half - sin * sin_half,
+        );
         *position += rotate(body, cos_mid, sin_mid) * dt;
         *heading += turn;
-        let (sin_new, cos_new) = heading.sin_cos();
+        let (sin_new, cos_new) = (
+            sin_mid * cos_half + cos_mid * sin_half,
+            cos_mid * cos_half - sin_mid * sin_half,
+        );
         *velocity = rotate(body, cos_new, sin_new);
     }
 }

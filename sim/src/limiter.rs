@@ -10,7 +10,7 @@ pub type BodyVelocity = [f64; 3];
 /// The command clamped to the speed limits: translation as a vector, rotation on its own.
 pub fn clamp_command(command: BodyVelocity, limits: &Limits) -> BodyVelocity {
     let [vx, vy, omega] = command;
-    let speed = vx.hypot(vy);
+    let speed = (vx * vx + vy * vy).sqrt();
     let scale = if speed > limits.max_speed {
         limits.max_speed / speed
     } else {
@@ -27,8 +27,11 @@ pub fn clamp_command(command: BodyVelocity, limits: &Limits) -> BodyVelocity {
 /// down (the target is slower than the setpoint, or points away from it) uses the deceleration
 /// limit, everything else the acceleration limit.
 pub fn ramp(setpoint: &mut BodyVelocity, target: BodyVelocity, limits: &Limits, dt: f64) {
+    if *setpoint == target {
+        return;
+    }
     let (dx, dy) = (target[0] - setpoint[0], target[1] - setpoint[1]);
-    let change = dx.hypot(dy);
+    let change = (dx * dx + dy * dy).sqrt();
     if change > 0.0 {
         let speed_sq = setpoint[0] * setpoint[0] + setpoint[1] * setpoint[1];
         let target_sq = target[0] * target[0] + target[1] * target[1];

@@ -1,7 +1,7 @@
 //! One simulated robot: its state, its current command and the model that moves it.
 
 use crate::config::{ModelKind, RobotConfig, Team};
-use crate::geometry::{wrap_angle, Vec2};
+use crate::geometry::{small_angle_sin_cos, wrap_angle, Vec2};
 use crate::ideal::IdealModel;
 use crate::limiter::{clamp_command, ramp, BodyVelocity};
 use crate::wheels::{WheelsModel, WheelsState};
@@ -16,6 +16,56 @@ pub struct Command {
     pub chip: bool,
     /// 0..1 of the dribbler's maximum.
     pub dribbler: f64,
+}
+
+/// The sine and cosine of a heading, carried along with it: each step composes them with the
+/// (small) turn instead of calling libm, which was a tenth of the physics time. Recomputed from
+/// the heading when the heading was set from outside, and every few thousand steps so rounding
+/// cannot build up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadingTrig {
+    heading: f64,
+    sin: f64,
+    cos: f64,
+    steps: u32,
+}
+
+const TRIG_REFRESH_STEPS: u32 = 4096;
+
+impl HeadingTrig {
+    pub fn of(heading: f64) -> HeadingTrig {
+        let (sin, cos) = heading.sin_cos();
+        HeadingTrig {
+            heading,
+            sin,
+            cos,
+            steps: 0,
+        }
+    }
+
+    /// `(sin, cos)` of `heading`.
+    pub fn get(&mut self, heading: f64) -> (f64, f64) {
+        if self.heading.to_bits() != heading.to_bits() {
+            *self = HeadingTrig::of(heading);
+        }
+        (self.sin, self.cos)
+    }
+
+    /// The heading turned by `turn` and is now `heading`.
+    fn turned(&mut self, turn: f64, heading: f64) {
+        if self.steps >= TRIG_REFRESH_STEPS {
+            *self = HeadingTrig::of(heading);
+            return;
+        }
+        let (s, c) = small_angle_sin_cos(turn);
+        let (sin, cos) = (self.sin * c + self.cos * s, self.cos * c - self.sin * s);
+        *self = HeadingTrig {
+            heading,
+            sin,
+            cos,
+            steps: self.steps + 1,
+        };
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -36,6 +86,7 @@ pub struct Robot {
     pub command_time: f64,
     /// The kicker can fire again from this time.
     pub kicker_ready_at: f64,
+    trig: HeadingTrig,
 }
 
 impl Robot {
@@ -52,12 +103,22 @@ impl Robot {
             command: Command::default(),
             command_time: f64::NEG_INFINITY,
             kicker_ready_at: 0.0,
+            trig: HeadingTrig::of(wrap_angle(heading)),
         }
+    }
+
+    /// `(sin, cos)` of the heading.
+    pub fn heading_sin_cos(&mut self) -> (f64, f64) {
+        self.trig.get(self.heading)
     }
 
     /// Velocity in the robot frame.
     pub fn body_velocity(&self) -> BodyVelocity {
-        let (s, c) = self.heading.sin_cos();
+        let (s, c) = if self.trig.heading.to_bits() == self.heading.to_bits() {
+            (self.trig.sin, self.trig.cos)
+        } else {
+            self.heading.sin_cos()
+        };
         let v = self.velocity;
         [c * v.x + s * v.y, -s * v.x + c * v.y, self.angular]
     }
@@ -100,7 +161,7 @@ impl Model {
     pub fn new(kind: ModelKind, robot: &RobotConfig, dt: f64) -> Model {
         match kind {
             ModelKind::Ideal => Model::Ideal(IdealModel::new(&robot.ideal, dt)),
-            ModelKind::Wheels => Model::Wheels(Box::new(WheelsModel::new(robot))),
+            ModelKind::Wheels => Model::Wheels(Box::new(WheelsModel::new(robot, dt))),
         }
     }
 
@@ -122,6 +183,8 @@ impl Model {
         };
         ramp(&mut robot.setpoint, wanted, &config.limits, dt);
         let setpoint = robot.setpoint;
+        let trig = robot.heading_sin_cos();
+        let before = robot.heading;
         let Robot {
             position,
             heading,
@@ -131,9 +194,13 @@ impl Model {
             ..
         } = robot;
         match self {
-            Model::Ideal(m) => m.step(setpoint, position, heading, velocity, angular, dt),
-            Model::Wheels(m) => m.step(wheels, setpoint, position, heading, velocity, angular, dt),
+            Model::Ideal(m) => m.step(setpoint, position, heading, trig, velocity, angular, dt),
+            Model::Wheels(m) => m.step(
+                wheels, setpoint, position, heading, trig, velocity, angular, dt,
+            ),
         }
+        let turn = robot.heading - before;
         robot.heading = wrap_angle(robot.heading);
+        robot.trig.turned(turn, robot.heading);
     }
 }

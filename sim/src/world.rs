@@ -234,8 +234,12 @@ impl World {
     }
 
     fn ball_against_robot(&mut self, index: usize, time: f64, command_timeout: f64) {
+        let reach = self.shape.radius + self.ball_config.radius + FRONT_REACH;
+        if (self.ball.position - self.robots[index].position).norm_squared() > reach * reach {
+            return;
+        }
+        let (s, c) = self.robots[index].heading_sin_cos();
         let robot = &self.robots[index];
-        let (s, c) = robot.heading.sin_cos();
         let Some(contact) = self.shape.contact(
             robot.position,
             c,

@@ -1,0 +1,225 @@
+//! Simulator speed: in-process physics, and lockstep over memq:// and udpm:// with two scripted
+//! teams answering every frame. Figures are time per simulated second; the real-time factor is
+//! its inverse.
+
+use std::sync::atomic::{AtomicBool, AtomicU16, AtomicU64, Ordering};
+use std::sync::Arc;
+use std::thread;
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use lcm_rs::Lcm;
+use msgs::channels;
+use msgs::stp::{RobotCommand, TeamCommands, Twist2d, VisionFrame};
+use sim::robot::Command;
+use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, Team, WaitFor};
+
+fn config(model: ModelKind) -> SimConfig {
+    let mut config = SimConfig::builtin().expect("built-in config");
+    config.model = model;
+    config.referee.enabled = true;
+    config
+}
+
+/// A robot-frame command that chases a point running round a 0.6 m circle about the robot's
+/// kickoff spot (at about 1.3 m/s) while turning: all robots always move, as in a match, and
+/// neighbours brush each other now and then.
+fn chase(sim: &Simulator, team: Team, id: u32, k: usize) -> [f64; 3] {
+    let Some(i) = sim.world.robot_index(team, id) else {
+        return [0.0; 3];
+    };
+    let robot = &sim.world.robots[i];
+    let side = if team == Team::Blue { 1.0 } else { -1.0 };
+    let home = sim::geometry::Vec2::new(
+        side * (0.9 + 0.5 * (id % 3) as f64),
+        (id as f64 - 2.5) * 0.9,
+    );
+    let phase = k as f64 * 0.02 + id as f64;
+    let target = home + sim::geometry::Vec2::new(phase.cos(), phase.sin()) * 0.6;
+    let error = target - robot.position;
+    let (s, c) = robot.heading.sin_cos();
+    let local =
+        sim::geometry::Vec2::new(c * error.x + s * error.y, -s * error.x + c * error.y) * 4.0;
+    [local.x, local.y, 1.0 - 0.5 * (phase * 0.5).sin()]
+}
+
+/// The same pattern for a team that only knows the frame: a fixed robot-frame swirl.
+fn swirl(n: usize, id: u32) -> [f64; 3] {
+    let phase = n as f64 * 0.02 + id as f64;
+    [1.0 * phase.cos(), 1.0 * phase.sin(), 1.0]
+}
+
+fn in_process(c: &mut Criterion) {
+    let mut group = c.benchmark_group("sim_in_process");
+    for model in [ModelKind::Wheels, ModelKind::Ideal] {
+        let mut sim = Simulator::new(config(model));
+        let mut k = 0usize;
+        group.bench_function(
+            format!("{model:?}_12_robots_1ms_per_sim_second").to_lowercase(),
+            |b| {
+                b.iter(|| {
+                    for _ in 0..100 {
+                        for team in Team::BOTH {
+                            for id in 0..6 {
+                                let command = Command {
+                                    velocity: chase(&sim, team, id, k),
+                                    ..Command::default()
+                                };
+                                sim.set_command(team, id, command);
+                            }
+                        }
+                        sim.advance();
+                        k += 1;
+                    }
+                    sim.vision_frame()
+                })
+            },
+        );
+    }
+    let mut sim = Simulator::new(config(ModelKind::Wheels));
+    group.bench_function("vision_frame_12_robots", |b| b.iter(|| sim.vision_frame()));
+    group.finish();
+}
+
+/// A team that answers every vision frame for its six robots. With `own_dispatch` it handles
+/// its own LCM instance (a separate node); otherwise the simulator dispatches the shared one.
+fn spawn_team(
+    lcm: Lcm,
+    team: Team,
+    own_dispatch: bool,
+    stop: Arc<AtomicBool>,
+    answered: Arc<AtomicU64>,
+) -> thread::JoinHandle<()> {
+    let vision = lcm
+        .subscribe_message::<VisionFrame>(channels::VISION)
+        .expect("subscribe");
+    vision.set_queue_capacity(0);
+    thread::spawn(move || {
+        let channel = match team {
+            Team::Yellow => channels::COMMANDS_YELLOW,
+            Team::Blue => channels::COMMANDS_BLUE,
+        };
+        while !stop.load(Ordering::Relaxed) {
+            if own_dispatch {
+                lcm.handle_timeout(Duration::from_millis(50))
+                    .expect("handle");
+            }
+            let wait = if own_dispatch {
+                Duration::ZERO
+            } else {
+                Duration::from_millis(50)
+            };
+            while let Some(received) = vision.recv_timeout(wait) {
+                let n = received.message.frame_number;
+                let commands = TeamCommands {
+                    frame_number: n,
+                    team: team.index() as i8,
+                    num_commands: 6,
+                    commands: (0..6)
+                        .map(|id| {
+                            let [vx, vy, omega] = swirl(n as usize, id);
+                            RobotCommand {
+                                id: id as i32,
+                                velocity: Twist2d { vx, vy, omega },
+                                ..RobotCommand::default()
+                            }
+                        })
+                        .collect(),
+                };
+                lcm.publish_message(channel, &commands).expect("publish");
+                answered.fetch_add(1, Ordering::Relaxed);
+                if own_dispatch {
+                    break;
+                }
+            }
+        }
+    })
+}
+
+fn udpm_url() -> String {
+    static NEXT: AtomicU16 = AtomicU16::new(0);
+    let port =
+        21000 + (std::process::id() % 1000) as u16 * 8 + NEXT.fetch_add(1, Ordering::Relaxed);
+    format!("udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=4194304")
+}
+
+/// Runs `frames` lockstep frames with two scripted teams; returns the wall time and the number
+/// of frames that timed out (a lost frame or answer).
+fn lockstep(url: &str, separate_instances: bool, frames: u64) -> (Duration, u64) {
+    let sim_lcm = Lcm::new(url).expect("lcm");
+    let stop = Arc::new(AtomicBool::new(false));
+    let answered = Arc::new(AtomicU64::new(0));
+    let teams: Vec<_> = Team::BOTH
+        .iter()
+        .map(|&team| {
+            let lcm = if separate_instances {
+                Lcm::new(url).expect("team lcm")
+            } else {
+                sim_lcm.clone()
+            };
+            spawn_team(
+                lcm,
+                team,
+                separate_instances,
+                stop.clone(),
+                answered.clone(),
+            )
+        })
+        .collect();
+    let options = NodeOptions {
+        wait_for: WaitFor::Teams(Team::BOTH.to_vec()),
+        max_frames: Some(frames),
+        max_sim_time: None,
+    };
+    let mut node =
+        SimNode::new(Simulator::new(config(ModelKind::Wheels)), sim_lcm, options).expect("node");
+    let started = Instant::now();
+    let stats = node.run().expect("run");
+    let elapsed = started.elapsed();
+    stop.store(true, Ordering::Relaxed);
+    for t in teams {
+        t.join().expect("team");
+    }
+    (elapsed, stats.lockstep_timeouts)
+}
+
+fn lockstep_benches(c: &mut Criterion) {
+    let mut group = c.benchmark_group("sim_lockstep");
+    group.sample_size(10);
+    // 100 frames of 10 ms: one simulated second per iteration.
+    group.bench_function("memq_two_teams_per_sim_second", |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let (elapsed, timeouts) = lockstep("memq://", false, 100);
+                assert_eq!(timeouts, 0, "memq lockstep lost frames");
+                total += elapsed;
+            }
+            total
+        })
+    });
+    // udpm: each iteration is 10,000 frames (100 simulated seconds), 10 samples = 100,000 frames.
+    let lost = Arc::new(AtomicU64::new(0));
+    let frames_run = Arc::new(AtomicU64::new(0));
+    group.bench_function("udpm_two_teams_per_100_sim_seconds", |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let (elapsed, timeouts) = lockstep(&udpm_url(), true, 10_000);
+                lost.fetch_add(timeouts, Ordering::Relaxed);
+                frames_run.fetch_add(10_000, Ordering::Relaxed);
+                total += elapsed;
+            }
+            total
+        })
+    });
+    group.finish();
+    println!(
+        "udpm lockstep: {} frames answered late or lost out of {}",
+        lost.load(Ordering::Relaxed),
+        frames_run.load(Ordering::Relaxed)
+    );
+}
+
+criterion_group!(benches, in_process, lockstep_benches);
+criterion_main!(benches);
