@@ -12,7 +12,7 @@ use lcm_rs::Lcm;
 use msgs::channels;
 use msgs::stp::{RobotCommand, TeamCommands, Twist2d, VisionFrame};
 use sim::robot::Command;
-use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, Team, WaitFor};
+use sim::{ModelKind, NodeOptions, Peer, SimConfig, SimNode, Simulator, Team, WaitFor};
 
 fn config(model: ModelKind) -> SimConfig {
     let mut config = SimConfig::builtin().expect("built-in config");
@@ -81,59 +81,96 @@ fn in_process(c: &mut Criterion) {
     group.finish();
 }
 
-/// A team that answers every vision frame for its six robots. With `own_dispatch` it handles
-/// its own LCM instance (a separate node); otherwise the simulator dispatches the shared one.
-fn spawn_team(
+/// A team that answers every vision frame for its six robots.
+struct ScriptedTeam {
     lcm: Lcm,
     team: Team,
-    own_dispatch: bool,
-    stop: Arc<AtomicBool>,
+    vision: lcm_rs::Subscription<lcm_rs::Received<VisionFrame>>,
     answered: Arc<AtomicU64>,
-) -> thread::JoinHandle<()> {
-    let vision = lcm
-        .subscribe_message::<VisionFrame>(channels::VISION)
-        .expect("subscribe");
-    vision.set_queue_capacity(0);
-    thread::spawn(move || {
-        let channel = match team {
+}
+
+impl ScriptedTeam {
+    fn new(lcm: Lcm, team: Team, answered: Arc<AtomicU64>) -> ScriptedTeam {
+        let vision = lcm
+            .subscribe_message::<VisionFrame>(channels::VISION)
+            .expect("subscribe");
+        vision.set_queue_capacity(0);
+        ScriptedTeam {
+            lcm,
+            team,
+            vision,
+            answered,
+        }
+    }
+
+    fn answer(&self, frame: &VisionFrame) {
+        let channel = match self.team {
             Team::Yellow => channels::COMMANDS_YELLOW,
             Team::Blue => channels::COMMANDS_BLUE,
         };
-        while !stop.load(Ordering::Relaxed) {
-            if own_dispatch {
-                lcm.handle_timeout(Duration::from_millis(50))
-                    .expect("handle");
-            }
-            let wait = if own_dispatch {
-                Duration::ZERO
-            } else {
-                Duration::from_millis(50)
-            };
-            while let Some(received) = vision.recv_timeout(wait) {
-                let n = received.message.frame_number;
-                let commands = TeamCommands {
-                    frame_number: n,
-                    team: team.index() as i8,
-                    num_commands: 6,
-                    commands: (0..6)
-                        .map(|id| {
-                            let [vx, vy, omega] = swirl(n as usize, id);
-                            RobotCommand {
-                                id: id as i32,
-                                velocity: Twist2d { vx, vy, omega },
-                                ..RobotCommand::default()
-                            }
-                        })
-                        .collect(),
-                };
-                lcm.publish_message(channel, &commands).expect("publish");
-                answered.fetch_add(1, Ordering::Relaxed);
+        let n = frame.frame_number;
+        let commands = TeamCommands {
+            frame_number: n,
+            team: self.team.index() as i8,
+            num_commands: 6,
+            commands: (0..6)
+                .map(|id| {
+                    let [vx, vy, omega] = swirl(n as usize, id);
+                    RobotCommand {
+                        id: id as i32,
+                        velocity: Twist2d { vx, vy, omega },
+                        ..RobotCommand::default()
+                    }
+                })
+                .collect(),
+        };
+        self.lcm
+            .publish_message(channel, &commands)
+            .expect("publish");
+        self.answered.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// On a thread of its own; with `own_dispatch` it handles its own LCM instance (a separate
+    /// node), otherwise the simulator dispatches the shared one and wakes it.
+    fn spawn(self, own_dispatch: bool, stop: Arc<AtomicBool>) -> thread::JoinHandle<()> {
+        thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
                 if own_dispatch {
-                    break;
+                    self.lcm
+                        .handle_timeout(Duration::from_millis(50))
+                        .expect("handle");
+                    while let Some(received) = self.vision.try_recv() {
+                        self.answer(&received.message);
+                    }
+                } else if let Some(received) = self.vision.recv_timeout(Duration::from_millis(50)) {
+                    self.answer(&received.message);
                 }
             }
+        })
+    }
+}
+
+impl Peer for ScriptedTeam {
+    fn pump(&mut self) -> Result<(), String> {
+        while let Some(received) = self.vision.try_recv() {
+            self.answer(&received.message);
         }
-    })
+        Ok(())
+    }
+    fn name(&self) -> String {
+        format!("scripted {} team", self.team.name())
+    }
+}
+
+/// How the two teams run beside the simulator.
+#[derive(Clone, Copy, PartialEq)]
+enum Teams {
+    /// On the simulator's thread, sharing its memq:// instance.
+    Embedded,
+    /// On threads of their own, sharing the simulator's instance.
+    Threads,
+    /// On threads with LCM instances of their own (as separate processes would).
+    Nodes,
 }
 
 fn udpm_url() -> String {
@@ -145,39 +182,39 @@ fn udpm_url() -> String {
 
 /// Runs `frames` lockstep frames with two scripted teams; returns the wall time and the number
 /// of frames that timed out (a lost frame or answer).
-fn lockstep(url: &str, separate_instances: bool, frames: u64) -> (Duration, u64) {
+fn lockstep(url: &str, teams: Teams, frames: u64) -> (Duration, u64) {
     let sim_lcm = Lcm::new(url).expect("lcm");
     let stop = Arc::new(AtomicBool::new(false));
     let answered = Arc::new(AtomicU64::new(0));
-    let teams: Vec<_> = Team::BOTH
-        .iter()
-        .map(|&team| {
-            let lcm = if separate_instances {
-                Lcm::new(url).expect("team lcm")
-            } else {
-                sim_lcm.clone()
-            };
-            spawn_team(
-                lcm,
-                team,
-                separate_instances,
-                stop.clone(),
-                answered.clone(),
-            )
-        })
-        .collect();
     let options = NodeOptions {
         wait_for: WaitFor::Teams(Team::BOTH.to_vec()),
         max_frames: Some(frames),
         max_sim_time: None,
     };
+    let mut threads = Vec::new();
+    let mut peers = Vec::new();
+    for team in Team::BOTH {
+        let lcm = match teams {
+            Teams::Nodes => Lcm::new(url).expect("team lcm"),
+            _ => sim_lcm.clone(),
+        };
+        let scripted = ScriptedTeam::new(lcm, team, answered.clone());
+        match teams {
+            Teams::Embedded => peers.push(scripted),
+            Teams::Threads => threads.push(scripted.spawn(false, stop.clone())),
+            Teams::Nodes => threads.push(scripted.spawn(true, stop.clone())),
+        }
+    }
     let mut node =
         SimNode::new(Simulator::new(config(ModelKind::Wheels)), sim_lcm, options).expect("node");
+    for peer in peers {
+        node.add_peer(Box::new(peer));
+    }
     let started = Instant::now();
     let stats = node.run().expect("run");
     let elapsed = started.elapsed();
     stop.store(true, Ordering::Relaxed);
-    for t in teams {
+    for t in threads {
         t.join().expect("team");
     }
     (elapsed, stats.lockstep_timeouts)
@@ -187,17 +224,22 @@ fn lockstep_benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("sim_lockstep");
     group.sample_size(10);
     // 100 frames of 10 ms: one simulated second per iteration.
-    group.bench_function("memq_two_teams_per_sim_second", |b| {
-        b.iter_custom(|iters| {
-            let mut total = Duration::ZERO;
-            for _ in 0..iters {
-                let (elapsed, timeouts) = lockstep("memq://", false, 100);
-                assert_eq!(timeouts, 0, "memq lockstep lost frames");
-                total += elapsed;
-            }
-            total
-        })
-    });
+    for (name, teams) in [
+        ("memq_embedded_teams_per_sim_second", Teams::Embedded),
+        ("memq_team_threads_per_sim_second", Teams::Threads),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let (elapsed, timeouts) = lockstep("memq://", teams, 100);
+                    assert_eq!(timeouts, 0, "memq lockstep lost frames");
+                    total += elapsed;
+                }
+                total
+            })
+        });
+    }
     // udpm: each iteration is 10,000 frames (100 simulated seconds), 10 samples = 100,000 frames.
     let lost = Arc::new(AtomicU64::new(0));
     let frames_run = Arc::new(AtomicU64::new(0));
@@ -205,7 +247,7 @@ fn lockstep_benches(c: &mut Criterion) {
         b.iter_custom(|iters| {
             let mut total = Duration::ZERO;
             for _ in 0..iters {
-                let (elapsed, timeouts) = lockstep(&udpm_url(), true, 10_000);
+                let (elapsed, timeouts) = lockstep(&udpm_url(), Teams::Nodes, 10_000);
                 lost.fetch_add(timeouts, Ordering::Relaxed);
                 frames_run.fetch_add(10_000, Ordering::Relaxed);
                 total += elapsed;

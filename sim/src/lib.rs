@@ -19,5 +19,5 @@ pub mod world;
 
 pub use config::{ModelKind, StepMode, Team};
 pub use load::{ConfigError, SimConfig};
-pub use node::{NodeOptions, SimNode, WaitFor};
+pub use node::{NodeOptions, Peer, SimNode, WaitFor};
 pub use simulator::{SimStats, Simulator};

@@ -1,7 +1,12 @@
-//! The simulator as an LCM node: vision frames on `VISION` and the referee on `REFEREE` every
-//! control period, team commands from `COMMANDS_YELLOW` / `COMMANDS_BLUE`, requests from
-//! `SIM_CONTROL`. The node dispatches its own LCM instance; in-process peers sharing that
-//! instance (`memq://`) only read their subscription queues.
+//! The simulator as an LCM node: vision frames on `VISION` every control period and the referee
+//! on `REFEREE` when it changes (and ten times a second), team commands from `COMMANDS_YELLOW` /
+//! `COMMANDS_BLUE`, requests from `SIM_CONTROL`. The node dispatches its own LCM instance.
+//!
+//! Peers sharing that instance (`memq://`) come in two kinds. Threaded ones only read their
+//! subscription queues, woken by the node's dispatch. [`Peer`]s run on the node's own thread:
+//! after each frame is dispatched the node calls their `pump`, they read their queues and publish
+//! their answers, and the node dispatches those at once. The messages still go through LCM, but
+//! no thread has to wake up per frame, which on this machine is what a frame costs.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -14,6 +19,16 @@ use tracing::{info, warn};
 
 use crate::config::{StepMode, Team};
 use crate::simulator::{SimStats, Simulator};
+
+/// A participant stepped on the node's thread (an embedded team, a recorder): `pump` is called
+/// after every frame has been dispatched, and whatever it publishes is dispatched before the
+/// node decides whether the frame was answered.
+pub trait Peer: Send {
+    /// Reads what arrived on the peer's subscriptions and publishes its answers.
+    fn pump(&mut self) -> Result<(), String>;
+    /// Named in errors.
+    fn name(&self) -> String;
+}
 
 /// Whom lockstep waits for.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -29,6 +44,11 @@ pub enum WaitFor {
 const INACTIVE_AFTER_TIMEOUTS: u32 = 3;
 /// Command queue length per team: a whole second of frames.
 const COMMAND_QUEUE: usize = 128;
+/// The referee state is sent when it changes and at least this often, s.
+const REFEREE_PERIOD_S: f64 = 0.1;
+
+/// What identifies a referee state for "has it changed": command, counter, stage, score, sides.
+type RefereeKey = (i8, i32, i8, [i32; 2], bool);
 
 #[derive(Debug, Clone)]
 pub struct NodeOptions {
@@ -76,6 +96,8 @@ pub struct SimNode {
     options: NodeOptions,
     links: [TeamLink; 2],
     stop: Arc<AtomicBool>,
+    last_referee: Option<(RefereeKey, f64)>,
+    peers: Vec<Box<dyn Peer>>,
 }
 
 impl SimNode {
@@ -101,7 +123,29 @@ impl SimNode {
             options,
             links,
             stop: Arc::new(AtomicBool::new(false)),
+            last_referee: None,
+            peers: Vec::new(),
         })
+    }
+
+    /// Adds a peer stepped on the node's thread after every frame.
+    pub fn add_peer(&mut self, peer: Box<dyn Peer>) {
+        self.peers.push(peer);
+    }
+
+    /// Dispatches what is waiting, lets every peer answer, and dispatches the answers.
+    fn pump_peers(&mut self) -> Result<(), NodeError> {
+        if self.peers.is_empty() {
+            return Ok(());
+        }
+        self.lcm.handle_pending()?;
+        for peer in &mut self.peers {
+            if let Err(e) = peer.pump() {
+                warn!("peer {}: {e}", peer.name());
+            }
+        }
+        self.lcm.handle_pending()?;
+        Ok(())
     }
 
     /// Setting this flag ends `run` after the current frame.
@@ -171,15 +215,35 @@ impl SimNode {
         Ok(self.sim.stats())
     }
 
+    /// The vision frame, preceded by the referee state when it changed or `REFEREE_PERIOD_S`
+    /// passed (a game controller's keep-alive), so a team always has the referee of the frame.
     fn publish_frame(&mut self) -> Result<(), NodeError> {
         let frame = self.sim.vision_frame();
         let referee = self.sim.referee_state();
-        self.lcm
-            .publish_message(channels::REFEREE, &referee)
-            .map_err(|source| NodeError::Publish {
-                channel: channels::REFEREE,
-                source,
-            })?;
+        let key = (
+            referee.command,
+            referee.command_counter,
+            referee.stage,
+            referee.score,
+            referee.blue_on_positive_half,
+        );
+        let due = match self.last_referee {
+            Some((last_key, last_time)) => {
+                last_key != key
+                    || referee.sim_time - last_time >= REFEREE_PERIOD_S - 1e-9
+                    || referee.sim_time < last_time
+            }
+            None => true,
+        };
+        if due {
+            self.last_referee = Some((key, referee.sim_time));
+            self.lcm
+                .publish_message(channels::REFEREE, &referee)
+                .map_err(|source| NodeError::Publish {
+                    channel: channels::REFEREE,
+                    source,
+                })?;
+        }
         self.lcm
             .publish_message(channels::VISION, &frame)
             .map_err(|source| NodeError::Publish {
@@ -228,6 +292,7 @@ impl SimNode {
             link.answered = false;
         }
         self.publish_frame()?;
+        self.pump_peers()?;
         let started = Instant::now();
         let timeout = Duration::from_secs_f64(self.sim.config().lockstep_timeout_s);
         let any_active = self.links.iter().any(|l| l.active);
@@ -302,6 +367,7 @@ impl SimNode {
         }
         self.take_controls();
         self.sim.advance();
-        self.publish_frame()
+        self.publish_frame()?;
+        self.pump_peers()
     }
 }
