@@ -74,6 +74,72 @@ fn lockstep_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats)
     (yellow, stats)
 }
 
+/// The same scripted team as a peer on the simulator's thread.
+struct ScriptedPeer {
+    lcm: Lcm,
+    team: Team,
+    vision: lcm_rs::Subscription<lcm_rs::Received<VisionFrame>>,
+    seen: std::sync::Arc<std::sync::Mutex<Vec<Vec<u8>>>>,
+}
+
+impl sim::Peer for ScriptedPeer {
+    fn pump(&mut self) -> Result<(), String> {
+        let channel = match self.team {
+            Team::Yellow => channels::COMMANDS_YELLOW,
+            Team::Blue => channels::COMMANDS_BLUE,
+        };
+        while let Some(received) = self.vision.try_recv() {
+            let frame = received.message;
+            let n = frame.frame_number;
+            let x = frame.robots.first().map(|r| r.pose.x).unwrap_or(0.0);
+            let vx = 1.0 + 0.5 * (n as f64 * 0.05).sin() - 0.1 * x;
+            self.lcm
+                .publish_message(channel, &command(self.team, n, 3, vx, 0.8))
+                .map_err(|e| e.to_string())?;
+            self.seen
+                .lock()
+                .map_err(|_| "poisoned".to_string())?
+                .push(frame.encode().map_err(|e| e.to_string())?);
+        }
+        Ok(())
+    }
+    fn name(&self) -> String {
+        format!("scripted {}", self.team.name())
+    }
+}
+
+/// `lockstep_run` with both teams as peers on the simulator's thread.
+fn embedded_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats) {
+    let lcm = Lcm::new("memq://").expect("memq");
+    let options = NodeOptions {
+        wait_for: WaitFor::Teams(Team::BOTH.to_vec()),
+        max_frames: Some(frames),
+        max_sim_time: None,
+    };
+    let mut node = SimNode::new(Simulator::new(config), lcm.clone(), options).expect("node");
+    let yellow_seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    for team in Team::BOTH {
+        let vision = lcm
+            .subscribe_message::<VisionFrame>(channels::VISION)
+            .expect("subscribe");
+        vision.set_queue_capacity(0);
+        let seen = if team == Team::Yellow {
+            yellow_seen.clone()
+        } else {
+            std::sync::Arc::new(std::sync::Mutex::new(Vec::new()))
+        };
+        node.add_peer(Box::new(ScriptedPeer {
+            lcm: lcm.clone(),
+            team,
+            vision,
+            seen,
+        }));
+    }
+    let stats = node.run().expect("run");
+    let seen = yellow_seen.lock().expect("lock").clone();
+    (seen, stats)
+}
+
 fn realistic(seed: u64) -> SimConfig {
     let mut config = support::config(ModelKind::Wheels, 3, 3);
     config.referee.enabled = true;
@@ -117,6 +183,19 @@ fn the_same_seed_gives_byte_identical_frames_and_another_seed_does_not() {
     }
     let (other, _) = lockstep_run(realistic(12), 250);
     assert!(first != other, "a different seed gave the same frames");
+}
+
+#[test]
+fn embedded_peers_answer_every_frame_and_see_what_threaded_teams_see() {
+    let (embedded, stats) = embedded_run(realistic(5), 200);
+    assert_eq!(stats.lockstep_timeouts, 0);
+    assert_eq!(stats.commands_applied + stats.commands_lost, 200 * 2 * 3);
+    let (threaded, _) = lockstep_run(realistic(5), 200);
+    assert_eq!(embedded.len(), 200);
+    assert!(
+        embedded == threaded,
+        "peers and threads saw different frames"
+    );
 }
 
 #[test]

@@ -1,0 +1,160 @@
+//! `stp sim` as a separate process: a team in this process drives it over udpm:// in lockstep;
+//! and bad arguments fail with one clear line.
+
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use lcm_rs::Lcm;
+use msgs::channels;
+use msgs::stp::{RobotCommand, TeamCommands, Twist2d, VisionFrame};
+
+fn stp() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_stp"))
+}
+
+fn udpm_url() -> String {
+    let port = 24000 + (std::process::id() % 4000) as u16;
+    format!("udpm://239.255.76.67:{port}?ttl=0")
+}
+
+#[test]
+fn a_team_in_another_process_drives_the_simulator_in_lockstep_over_udpm() {
+    let url = udpm_url();
+    let lcm = Lcm::new(&url).expect("udpm (is there a multicast route?)");
+    let vision = lcm
+        .subscribe_message::<VisionFrame>(channels::VISION)
+        .expect("subscribe");
+    vision.set_queue_capacity(0);
+    let child = stp()
+        .args([
+            "sim",
+            "--url",
+            &url,
+            "--wait-for",
+            "yellow",
+            "--seconds",
+            "2",
+            "--no-referee",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("stp sim starts");
+    let mut frames = 0;
+    let mut last_x = None;
+    let mut first_x = None;
+    // Answer every frame: yellow 1 drives forward.
+    loop {
+        match lcm.handle_timeout(Duration::from_secs(5)).expect("handle") {
+            lcm_rs::HandleOutcome::TimedOut => break,
+            lcm_rs::HandleOutcome::Handled => {}
+        }
+        while let Some(received) = vision.try_recv() {
+            let frame = received.message;
+            frames += 1;
+            let robot = frame
+                .robots
+                .iter()
+                .find(|r| r.team == 0 && r.id == 1)
+                .expect("yellow 1");
+            first_x.get_or_insert(robot.pose.x);
+            last_x = Some(robot.pose.x);
+            let commands = TeamCommands {
+                frame_number: frame.frame_number,
+                team: 0,
+                num_commands: 1,
+                commands: vec![RobotCommand {
+                    id: 1,
+                    velocity: Twist2d {
+                        vx: 1.0,
+                        vy: 0.0,
+                        omega: 0.0,
+                    },
+                    ..RobotCommand::default()
+                }],
+            };
+            lcm.publish_message(channels::COMMANDS_YELLOW, &commands)
+                .expect("publish");
+        }
+        if frames >= 200 {
+            break;
+        }
+    }
+    let out = child.wait_with_output().expect("stp sim ends");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(frames, 200);
+    assert!(stdout.contains("2.00 s simulated, 200 frames"), "{stdout}");
+    assert!(stdout.contains(" 0 lockstep timeouts"), "{stdout}");
+    assert!(stdout.contains("200 applied"), "{stdout}");
+    let moved = last_x.unwrap_or(0.0) - first_x.unwrap_or(0.0);
+    assert!(moved > 1.0, "yellow 1 moved {moved} m");
+}
+
+#[test]
+fn bad_arguments_fail_with_one_clear_line() {
+    let out = stp()
+        .args(["sim", "--config", "no/such/sim.ron"])
+        .output()
+        .expect("runs");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.starts_with("error: no/such/sim.ron: "), "{err}");
+
+    let out = stp()
+        .args(["sim", "--realism", "nonsense", "--url", "memq://"])
+        .output()
+        .expect("runs");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("unknown realism profile \"nonsense\" (known: none, realistic)"),
+        "{err}"
+    );
+
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bad = dir.path().join("sim.ron");
+    std::fs::write(&bad, "(field: \"field_div_b.ron\",\n  robot: 7)").expect("write");
+    let out = stp()
+        .arg("sim")
+        .arg("--config")
+        .arg(&bad)
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("sim.ron:2:"), "{err}");
+}
+
+#[test]
+fn the_config_files_run_in_process() {
+    let config = concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/sim.ron");
+    let out = stp()
+        .args([
+            "sim",
+            "--config",
+            config,
+            "--url",
+            "memq://",
+            "--seconds",
+            "0.3",
+            "--model",
+            "ideal",
+        ])
+        .args(["--realism", "realistic", "--seed", "4"])
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.starts_with("0.30 s simulated, 30 frames"),
+        "{stdout}"
+    );
+}

@@ -1,0 +1,101 @@
+//! `SIM_CONTROL` while running: pause and resume, realism and mode changes, reset with a seed.
+
+mod support;
+
+use msgs::stp::SimControl;
+use sim::{ModelKind, Simulator, StepMode, Team};
+use support::*;
+
+#[test]
+fn pause_stops_time_and_resume_continues() {
+    let mut sim = simulator(ModelKind::Wheels, 1, 0);
+    sim.advance();
+    let pause = SimControl {
+        pause: 1,
+        ..SimControl::default()
+    };
+    sim.apply_control(&pause).expect("pause");
+    let t = sim.time();
+    for _ in 0..10 {
+        sim.advance();
+    }
+    assert_eq!(sim.time(), t);
+    let resume = SimControl {
+        pause: 2,
+        ..SimControl::default()
+    };
+    sim.apply_control(&resume).expect("resume");
+    sim.advance();
+    assert!(sim.time() > t);
+}
+
+#[test]
+fn realism_and_mode_change_while_running() {
+    let mut sim = simulator(ModelKind::Ideal, 2, 0);
+    let exact = sim.vision_frame();
+    let change = SimControl {
+        realism_profile: "realistic".into(),
+        step_mode: 2,
+        ..SimControl::default()
+    };
+    sim.apply_control(&change).expect("known profile");
+    assert_eq!(sim.realism_name(), "realistic");
+    assert_eq!(sim.mode(), StepMode::Realtime);
+    for _ in 0..20 {
+        sim.advance();
+    }
+    let noisy = sim.vision_frame();
+    // Same robots at rest, now seen with noise and from a 45 ms old capture.
+    let dx = noisy.robots[0].pose.x - exact.robots[0].pose.x;
+    assert!(dx != 0.0 && dx.abs() < 0.01, "noise {dx}");
+    assert!((noisy.send_time - noisy.sim_time) >= 0.045 - 1e-9);
+}
+
+#[test]
+fn reset_restores_the_start_and_takes_a_new_seed() {
+    let mut config = support::config(ModelKind::Wheels, 2, 2);
+    config.realism = config.realism_source.load("realistic").expect("profile");
+    let mut sim = Simulator::new(config);
+    let start = sim.vision_frame();
+    run_with(&mut sim, Team::Yellow, 1, drive([2.0, 0.0, 1.0]), 50);
+    assert!(robot(&sim, Team::Yellow, 1).velocity.norm() > 0.5);
+    let reset = SimControl {
+        reset: true,
+        reset_seed: 99,
+        ..SimControl::default()
+    };
+    sim.apply_control(&reset).expect("reset");
+    assert_eq!(sim.time(), 0.0);
+    assert_eq!(sim.seed(), 99);
+    let after = sim.vision_frame();
+    // Frame numbers go on; the robots are back where they started (up to the new noise).
+    assert!(after.frame_number > start.frame_number);
+    for (a, b) in start.robots.iter().zip(&after.robots) {
+        assert!((a.pose.x - b.pose.x).abs() < 0.01 && (a.pose.y - b.pose.y).abs() < 0.01);
+    }
+    assert!(robot(&sim, Team::Yellow, 1).velocity.norm() < 1e-12);
+}
+
+#[test]
+fn teleport_adds_and_removes_robots() {
+    let mut sim = simulator(ModelKind::Ideal, 1, 0);
+    let mut remove = teleport(Team::Yellow, 0, 0.0, 0.0, 0.0);
+    remove.present = false;
+    let control = SimControl {
+        num_teleports: 2,
+        teleports: vec![teleport(Team::Blue, 7, 1.0, 2.0, 0.3), remove],
+        ..SimControl::default()
+    };
+    sim.apply_control(&control).expect("valid");
+    let frame = sim.vision_frame();
+    assert_eq!(frame.robots.len(), 1);
+    assert_eq!((frame.robots[0].team, frame.robots[0].id), (1, 7));
+    // A command for the removed robot is now refused.
+    let commands = msgs::stp::TeamCommands {
+        frame_number: 0,
+        team: 0,
+        num_commands: 1,
+        commands: vec![msgs::stp::RobotCommand::default()],
+    };
+    assert_eq!(sim.receive_commands(Team::Yellow, &commands), 0);
+}
