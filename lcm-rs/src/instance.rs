@@ -294,7 +294,9 @@ impl Lcm {
         let deadline = Instant::now() + timeout;
         loop {
             let remaining = deadline.saturating_duration_since(Instant::now());
-            let millis = c_int::try_from(remaining.as_millis()).unwrap_or(c_int::MAX);
+            // Rounded up: poll counts in milliseconds, and rounding down would spin through the
+            // last one.
+            let millis = c_int::try_from(remaining.as_micros().div_ceil(1000)).unwrap_or(c_int::MAX);
             if !self.wait_readable(millis)? {
                 if Instant::now() >= deadline {
                     return Ok(HandleOutcome::TimedOut);
