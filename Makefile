@@ -31,6 +31,7 @@ test: setup
 
 demo: setup
 	cargo run --quiet --release -p stp-cli -- selfcheck
+	cargo run --quiet --release -p stp-cli -- sim --url memq:// --realism realistic --seconds 2
 
 bench: setup
 	cargo bench --workspace

@@ -296,7 +296,8 @@ impl Lcm {
             let remaining = deadline.saturating_duration_since(Instant::now());
             // Rounded up: poll counts in milliseconds, and rounding down would spin through the
             // last one.
-            let millis = c_int::try_from(remaining.as_micros().div_ceil(1000)).unwrap_or(c_int::MAX);
+            let millis =
+                c_int::try_from(remaining.as_micros().div_ceil(1000)).unwrap_or(c_int::MAX);
             if !self.wait_readable(millis)? {
                 if Instant::now() >= deadline {
                     return Ok(HandleOutcome::TimedOut);
