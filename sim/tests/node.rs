@@ -11,6 +11,17 @@ use msgs::channels;
 use msgs::stp::{RobotCommand, SimControl, TeamCommands, Twist2d, VisionFrame};
 use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, StepMode, Team, WaitFor};
 
+type VisionQueue = lcm_rs::Subscription<lcm_rs::Received<VisionFrame>>;
+
+/// A subscription to every vision frame, unbounded so a test never misses one.
+fn vision_queue(lcm: &Lcm) -> VisionQueue {
+    let vision = lcm
+        .subscribe_message::<VisionFrame>(channels::VISION)
+        .expect("subscribe");
+    vision.set_queue_capacity(0);
+    vision
+}
+
 /// One team's answer to a frame: the same velocity for robots `0..robots`.
 fn command(team: Team, frame: i64, robots: i32, vx: f64, omega: f64) -> TeamCommands {
     TeamCommands {
@@ -34,10 +45,7 @@ fn lockstep_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats)
     let lcm = Lcm::new("memq://").expect("memq");
     let mut teams = Vec::new();
     for team in Team::BOTH {
-        let vision = lcm
-            .subscribe_message::<VisionFrame>(channels::VISION)
-            .expect("subscribe");
-        vision.set_queue_capacity(0);
+        let vision = vision_queue(&lcm);
         let lcm = lcm.clone();
         teams.push(thread::spawn(move || {
             let channel = match team {
@@ -78,7 +86,7 @@ fn lockstep_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats)
 struct ScriptedPeer {
     lcm: Lcm,
     team: Team,
-    vision: lcm_rs::Subscription<lcm_rs::Received<VisionFrame>>,
+    vision: VisionQueue,
     seen: std::sync::Arc<std::sync::Mutex<Vec<Vec<u8>>>>,
 }
 
@@ -119,10 +127,7 @@ fn embedded_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats)
     let mut node = SimNode::new(Simulator::new(config), lcm.clone(), options).expect("node");
     let yellow_seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
     for team in Team::BOTH {
-        let vision = lcm
-            .subscribe_message::<VisionFrame>(channels::VISION)
-            .expect("subscribe");
-        vision.set_queue_capacity(0);
+        let vision = vision_queue(&lcm);
         let seen = if team == Team::Yellow {
             yellow_seen.clone()
         } else {
@@ -203,10 +208,7 @@ fn in_realtime_a_robot_without_fresh_commands_brakes_to_a_stop() {
     let mut config = support::config(ModelKind::Wheels, 1, 0);
     config.mode = StepMode::Realtime;
     let lcm = Lcm::new("memq://").expect("memq");
-    let vision = lcm
-        .subscribe_message::<VisionFrame>(channels::VISION)
-        .expect("subscribe");
-    vision.set_queue_capacity(0);
+    let vision = vision_queue(&lcm);
     let options = NodeOptions {
         wait_for: WaitFor::Auto,
         max_sim_time: Some(2.0),
@@ -271,10 +273,7 @@ fn in_realtime_a_robot_without_fresh_commands_brakes_to_a_stop() {
 fn sim_control_over_lcm_teleports_pauses_and_refuses_bad_requests() {
     let config = support::config(ModelKind::Ideal, 2, 0);
     let lcm = Lcm::new("memq://").expect("memq");
-    let vision = lcm
-        .subscribe_message::<VisionFrame>(channels::VISION)
-        .expect("subscribe");
-    vision.set_queue_capacity(0);
+    let vision = vision_queue(&lcm);
     let options = NodeOptions {
         wait_for: WaitFor::Auto,
         max_frames: Some(40),
