@@ -1,0 +1,317 @@
+//! The weighted GP of section 3.3: one output, cost-regularised weights (sample `i` has noise
+//! `lambda / w_i`), an optional linear part (eqs. 19-20) under it.
+//!
+//! `mean(s) = plane(s) + k(s)^T A^-1 (y - plane)`, `var(s) = k(s, s) + lambda - k(s)^T A^-1 k(s)`
+//! with `A = K + lambda W^-1`. The weights are scaled so the largest is 1: `lambda` is then the
+//! noise of the best sample. Samples whose weight is below `MIN_RELATIVE_WEIGHT` of the largest
+//! are left out (their noise would be infinite in the limit, and they only cost time).
+
+use faer::linalg::solvers::Solve;
+use faer::{Mat, MatRef, Side};
+use serde::{Deserialize, Serialize};
+
+use crate::error::LearnError;
+use crate::kernel::Kernel;
+use crate::linear::LinearPart;
+
+/// Weights below this share of the largest count as zero.
+pub const MIN_RELATIVE_WEIGHT: f64 = 1e-10;
+
+/// Priors of the linear part (eq. 19).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearPrior {
+    pub sigma_v: f64,
+    pub sigma_b: f64,
+}
+
+/// A fitted weighted GP, with what evaluation needs and nothing else.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WeightedGp {
+    pub kernel: Kernel,
+    pub lambda: f64,
+    pub linear: Option<LinearPart>,
+    /// Support points in feature space (`Kernel::features_into`), row after row.
+    pub support_features: Vec<f64>,
+    pub support_len: usize,
+    /// `A^-1 (y - plane(x))`.
+    pub coefficients: Vec<f64>,
+    /// The lower Cholesky factor of `A`, row `i` holding columns `0..=i`, rows one after another.
+    pub cholesky: Vec<f64>,
+}
+
+/// The inputs of one fit, kept together.
+#[derive(Debug, Clone, Copy)]
+pub struct GpData<'a> {
+    /// n x input rows.
+    pub inputs: MatRef<'a, f64>,
+    pub targets: &'a [f64],
+    pub weights: &'a [f64],
+}
+
+impl GpData<'_> {
+    fn check(&self) -> Result<(), LearnError> {
+        let n = self.inputs.nrows();
+        if self.targets.len() != n || self.weights.len() != n {
+            return Err(LearnError::Shape {
+                what: "weighted GP",
+                detail: format!(
+                    "{n} inputs, {} targets, {} weights",
+                    self.targets.len(),
+                    self.weights.len()
+                ),
+            });
+        }
+        if let Some(bad) = self.weights.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
+            return Err(LearnError::Invalid {
+                what: "weighted GP",
+                detail: format!("weight {bad} (weights must be finite and not negative)"),
+            });
+        }
+        if self.targets.iter().any(|t| !t.is_finite()) {
+            return Err(LearnError::Invalid {
+                what: "weighted GP",
+                detail: "a target is not finite".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Indices kept and their weights scaled to a maximum of 1.
+    fn kept(&self) -> Result<(Vec<usize>, Vec<f64>), LearnError> {
+        let largest = self.weights.iter().cloned().fold(0.0, f64::max);
+        if largest <= 0.0 {
+            return Err(LearnError::Invalid {
+                what: "weighted GP",
+                detail: "every weight is zero".into(),
+            });
+        }
+        let kept: Vec<usize> = (0..self.weights.len())
+            .filter(|&i| self.weights[i] >= MIN_RELATIVE_WEIGHT * largest)
+            .collect();
+        let scaled = kept.iter().map(|&i| self.weights[i] / largest).collect();
+        Ok((kept, scaled))
+    }
+}
+
+/// The factorised system of one fit, shared by the fit and the marginal likelihood.
+struct Factorised {
+    kept: Vec<usize>,
+    features: Mat<f64>,
+    llt: faer::linalg::solvers::Llt<f64>,
+    residual: Mat<f64>,
+    linear: Option<LinearPart>,
+}
+
+fn factorise(
+    kernel: &Kernel,
+    data: GpData<'_>,
+    lambda: f64,
+    prior: Option<LinearPrior>,
+) -> Result<Factorised, LearnError> {
+    data.check()?;
+    kernel.check().map_err(|detail| LearnError::Invalid {
+        what: "weighted GP kernel",
+        detail,
+    })?;
+    if !(lambda.is_finite() && lambda > 0.0) {
+        return Err(LearnError::Invalid {
+            what: "weighted GP",
+            detail: format!("lambda must be positive, is {lambda}"),
+        });
+    }
+    let (kept, w) = data.kept()?;
+    let d = data.inputs.ncols();
+    let x = Mat::from_fn(kept.len(), d, |i, j| data.inputs[(kept[i], j)]);
+    let y: Vec<f64> = kept.iter().map(|&i| data.targets[i]).collect();
+    let linear = match prior {
+        Some(p) => Some(LinearPart::fit(x.as_ref(), &y, &w, lambda, p.sigma_v, p.sigma_b)?),
+        None => None,
+    };
+    let features = kernel.features(x.as_ref());
+    let mut a = kernel.cross_features(features.as_ref(), features.as_ref());
+    for (i, wi) in w.iter().enumerate() {
+        a[(i, i)] += lambda / wi;
+    }
+    let llt = a.llt(Side::Lower).map_err(|_| LearnError::NotPositiveDefinite {
+        what: "weighted GP",
+        hint: "a larger lambda",
+    })?;
+    let residual = Mat::from_fn(kept.len(), 1, |i, _| {
+        let row: Vec<f64> = (0..d).map(|j| x[(i, j)]).collect();
+        y[i] - linear.as_ref().map(|l| l.value(&row)).unwrap_or(0.0)
+    });
+    Ok(Factorised {
+        kept,
+        features,
+        llt,
+        residual,
+        linear,
+    })
+}
+
+impl WeightedGp {
+    /// Fits the GP to the data with noise `lambda` and, if given, a linear part first.
+    pub fn fit(
+        kernel: &Kernel,
+        data: GpData<'_>,
+        lambda: f64,
+        prior: Option<LinearPrior>,
+    ) -> Result<WeightedGp, LearnError> {
+        let f = factorise(kernel, data, lambda, prior)?;
+        let n = f.kept.len();
+        let coefficients = f.llt.solve(&f.residual);
+        let l = f.llt.L();
+        let mut cholesky = Vec::with_capacity(n * (n + 1) / 2);
+        for i in 0..n {
+            for j in 0..=i {
+                cholesky.push(l[(i, j)]);
+            }
+        }
+        Ok(WeightedGp {
+            kernel: kernel.clone(),
+            lambda,
+            linear: f.linear,
+            support_features: crate::kernel::row_major(f.features.as_ref()),
+            support_len: n,
+            coefficients: (0..n).map(|i| coefficients[(i, 0)]).collect(),
+            cholesky,
+        })
+    }
+
+    /// The weighted log marginal likelihood `-1/2 r^T A^-1 r - 1/2 log|A| - n/2 log(2 pi)` of the
+    /// residual `r` after the linear part.
+    pub fn log_marginal_likelihood(
+        kernel: &Kernel,
+        data: GpData<'_>,
+        lambda: f64,
+        prior: Option<LinearPrior>,
+    ) -> Result<f64, LearnError> {
+        let f = factorise(kernel, data, lambda, prior)?;
+        let n = f.kept.len();
+        let alpha = f.llt.solve(&f.residual);
+        let fit: f64 = (0..n).map(|i| f.residual[(i, 0)] * alpha[(i, 0)]).sum();
+        let l = f.llt.L();
+        let log_det: f64 = (0..n).map(|i| l[(i, i)].ln()).sum::<f64>() * 2.0;
+        Ok(-0.5 * fit - 0.5 * log_det - 0.5 * n as f64 * (2.0 * std::f64::consts::PI).ln())
+    }
+
+    /// Buffers for evaluation without allocating.
+    pub fn scratch(&self) -> GpScratch {
+        GpScratch {
+            features: vec![0.0; self.kernel.feature_len()],
+            k: vec![0.0; self.support_len],
+            v: vec![0.0; self.support_len],
+        }
+    }
+
+    fn kernel_vector(&self, x: &[f64], scratch: &mut GpScratch) {
+        let f = self.kernel.feature_len();
+        self.kernel.features_into(x, &mut scratch.features);
+        let q = &scratch.features;
+        for (i, k) in scratch.k.iter_mut().enumerate() {
+            *k = self
+                .kernel
+                .from_features(q, &self.support_features[i * f..(i + 1) * f]);
+        }
+    }
+
+    /// The predictive mean at `x`.
+    pub fn mean(&self, x: &[f64], scratch: &mut GpScratch) -> f64 {
+        self.kernel_vector(x, scratch);
+        let plane = self.linear.as_ref().map(|l| l.value(x)).unwrap_or(0.0);
+        plane + dot(&scratch.k, &self.coefficients)
+    }
+
+    /// The predictive mean and variance (including the noise `lambda`) at `x`.
+    pub fn mean_and_variance(&self, x: &[f64], scratch: &mut GpScratch) -> (f64, f64) {
+        let mean = self.mean(x, scratch);
+        // v = L^-1 k by forward substitution over the packed rows.
+        let mut offset = 0;
+        for i in 0..self.support_len {
+            let row = &self.cholesky[offset..offset + i + 1];
+            let partial = dot(&row[..i], &scratch.v[..i]);
+            scratch.v[i] = (scratch.k[i] - partial) / row[i];
+            offset += i + 1;
+        }
+        let explained = dot(&scratch.v, &scratch.v);
+        let variance = (self.kernel.scale + self.lambda - explained).max(self.lambda);
+        (mean, variance)
+    }
+
+    /// Checks what a loaded GP must satisfy before evaluation (sizes, finite numbers).
+    pub fn check(&self, input_len: usize) -> Result<(), String> {
+        self.kernel.check()?;
+        let n = self.support_len;
+        let f = self.kernel.feature_len();
+        if self.kernel.input_len() > input_len {
+            return Err(format!(
+                "kernel reads input {} of a {input_len}-dimensional state",
+                self.kernel.input_len() - 1
+            ));
+        }
+        if self.support_features.len() != n * f {
+            return Err(format!(
+                "{} support features for {n} points of {f} features",
+                self.support_features.len()
+            ));
+        }
+        if self.coefficients.len() != n {
+            return Err(format!("{} coefficients for {n} points", self.coefficients.len()));
+        }
+        if self.cholesky.len() != n * (n + 1) / 2 {
+            return Err(format!("{} Cholesky entries for {n} points", self.cholesky.len()));
+        }
+        if let Some(l) = &self.linear {
+            if l.slopes.len() != input_len {
+                return Err(format!("{} slopes for {input_len} inputs", l.slopes.len()));
+            }
+        }
+        let numbers = self
+            .support_features
+            .iter()
+            .chain(&self.coefficients)
+            .chain(&self.cholesky);
+        if numbers.clone().any(|v| !v.is_finite()) || !self.lambda.is_finite() || self.lambda <= 0.0 {
+            return Err("a number is not finite (or lambda not positive)".into());
+        }
+        let mut offset = 0;
+        for i in 0..n {
+            if self.cholesky[offset + i] <= 0.0 {
+                return Err(format!("Cholesky diagonal {i} is not positive"));
+            }
+            offset += i + 1;
+        }
+        Ok(())
+    }
+}
+
+/// Buffers of one evaluation.
+#[derive(Debug, Clone)]
+pub struct GpScratch {
+    features: Vec<f64>,
+    k: Vec<f64>,
+    v: Vec<f64>,
+}
+
+/// A dot product with four accumulators, so the compiler can keep several lanes busy.
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0; 4];
+    let chunks = n / 4;
+    for c in 0..chunks {
+        let i = c * 4;
+        acc[0] += a[i] * b[i];
+        acc[1] += a[i + 1] * b[i + 1];
+        acc[2] += a[i + 2] * b[i + 2];
+        acc[3] += a[i + 3] * b[i + 3];
+    }
+    let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for i in chunks * 4..n {
+        sum += a[i] * b[i];
+    }
+    sum
+}

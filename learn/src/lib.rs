@@ -1,0 +1,19 @@
+//! The learning method of the paper (sections 3 and 4): kernels, the model learner, infinite
+//! horizon REPS and the weighted multi-GP policy, with its policy file. Pure computation: no
+//! LCM, no engine.
+
+pub mod fastmath;
+pub mod kernel;
+
+pub use kernel::{DimKind, Kernel, KernelDim};
+pub mod error;
+pub mod gp;
+pub mod linear;
+
+pub use error::LearnError;
+pub use gp::{GpData, LinearPrior, WeightedGp};
+pub mod model;
+pub mod reps;
+
+pub use model::TransitionModel;
+pub use reps::{RepsConfig, RepsProblem, RepsSolution};
