@@ -3,7 +3,10 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LearnError {
     #[error("{what}: the matrix is not positive definite (add regularisation: {hint})")]
-    NotPositiveDefinite { what: &'static str, hint: &'static str },
+    NotPositiveDefinite {
+        what: &'static str,
+        hint: &'static str,
+    },
     #[error("{what}: sizes disagree: {detail}")]
     Shape { what: &'static str, detail: String },
     #[error("{what}: {detail}")]

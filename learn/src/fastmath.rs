@@ -3,8 +3,9 @@
 //! has no branches in the core (so loops over support points vectorise) and is within 2 ulp of
 //! libm for every argument the kernels produce (x <= 0).
 
-const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
-const LN2_LO: f64 = 1.908_214_929_270_587_700_0e-10;
+/// ln 2 split so that `n * LN2_HI` is exact for the `n` that occur (fdlibm's constants).
+const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
+const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
 const INV_LN2: f64 = std::f64::consts::LOG2_E;
 
 /// `e^x` for `x <= 0` (a larger `x` is clamped to 0); 0 below -708.

@@ -126,7 +126,14 @@ fn factorise(
     let x = Mat::from_fn(kept.len(), d, |i, j| data.inputs[(kept[i], j)]);
     let y: Vec<f64> = kept.iter().map(|&i| data.targets[i]).collect();
     let linear = match prior {
-        Some(p) => Some(LinearPart::fit(x.as_ref(), &y, &w, lambda, p.sigma_v, p.sigma_b)?),
+        Some(p) => Some(LinearPart::fit(
+            x.as_ref(),
+            &y,
+            &w,
+            lambda,
+            p.sigma_v,
+            p.sigma_b,
+        )?),
         None => None,
     };
     let features = kernel.features(x.as_ref());
@@ -134,10 +141,12 @@ fn factorise(
     for (i, wi) in w.iter().enumerate() {
         a[(i, i)] += lambda / wi;
     }
-    let llt = a.llt(Side::Lower).map_err(|_| LearnError::NotPositiveDefinite {
-        what: "weighted GP",
-        hint: "a larger lambda",
-    })?;
+    let llt = a
+        .llt(Side::Lower)
+        .map_err(|_| LearnError::NotPositiveDefinite {
+            what: "weighted GP",
+            hint: "a larger lambda",
+        })?;
     let residual = Mat::from_fn(kept.len(), 1, |i, _| {
         let row: Vec<f64> = (0..d).map(|j| x[(i, j)]).collect();
         y[i] - linear.as_ref().map(|l| l.value(&row)).unwrap_or(0.0)
@@ -258,10 +267,16 @@ impl WeightedGp {
             ));
         }
         if self.coefficients.len() != n {
-            return Err(format!("{} coefficients for {n} points", self.coefficients.len()));
+            return Err(format!(
+                "{} coefficients for {n} points",
+                self.coefficients.len()
+            ));
         }
         if self.cholesky.len() != n * (n + 1) / 2 {
-            return Err(format!("{} Cholesky entries for {n} points", self.cholesky.len()));
+            return Err(format!(
+                "{} Cholesky entries for {n} points",
+                self.cholesky.len()
+            ));
         }
         if let Some(l) = &self.linear {
             if l.slopes.len() != input_len {
@@ -273,7 +288,8 @@ impl WeightedGp {
             .iter()
             .chain(&self.coefficients)
             .chain(&self.cholesky);
-        if numbers.clone().any(|v| !v.is_finite()) || !self.lambda.is_finite() || self.lambda <= 0.0 {
+        if numbers.clone().any(|v| !v.is_finite()) || !self.lambda.is_finite() || self.lambda <= 0.0
+        {
             return Err("a number is not finite (or lambda not positive)".into());
         }
         let mut offset = 0;

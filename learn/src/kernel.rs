@@ -249,7 +249,10 @@ impl Kernel {
         }
         for d in &self.dims {
             if !(d.bandwidth.is_finite() && d.bandwidth > 0.0) {
-                return Err(format!("{}: bandwidth must be positive, is {}", d.name, d.bandwidth));
+                return Err(format!(
+                    "{}: bandwidth must be positive, is {}",
+                    d.name, d.bandwidth
+                ));
             }
             if let DimKind::Periodic { period } = d.kind {
                 if !(period.is_finite() && period > 0.0) {
@@ -258,7 +261,10 @@ impl Kernel {
             }
             if let Some(t0) = d.squash {
                 if !(t0.is_finite() && t0 > 0.0) {
-                    return Err(format!("{}: squash width must be positive, is {t0}", d.name));
+                    return Err(format!(
+                        "{}: squash width must be positive, is {t0}",
+                        d.name
+                    ));
                 }
             }
         }
@@ -371,7 +377,11 @@ mod tests {
         let points = Mat::from_fn(101, 2, |i, j| if j == 0 { i as f64 } else { 5.0 });
         k.set_median_bandwidths(points.as_ref(), 1.0);
         // Distances 1..100 between 101 evenly spaced points: median about 29.
-        assert!((k.dims[0].bandwidth - 29.0).abs() < 2.0, "{}", k.dims[0].bandwidth);
+        assert!(
+            (k.dims[0].bandwidth - 29.0).abs() < 2.0,
+            "{}",
+            k.dims[0].bandwidth
+        );
         // A constant dimension keeps its bandwidth.
         assert_eq!(k.dims[1].bandwidth, 1.0);
     }

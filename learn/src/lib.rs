@@ -17,3 +17,12 @@ pub mod reps;
 
 pub use model::TransitionModel;
 pub use reps::{RepsConfig, RepsProblem, RepsSolution};
+pub mod policy;
+pub mod policy_file;
+
+pub use policy::{MultiGpPolicy, PolicyEvaluator, PolicyMetadata, SupportRecord};
+pub mod hyper;
+pub mod iteration;
+
+pub use iteration::{reps_iteration, IterationConfig, IterationOutput, Samples, SupportMethod};
+pub mod presets;

@@ -3,8 +3,8 @@
 //! offset) and the GP's noise `lambda / w_i`, the plane is the posterior mean of Bayesian linear
 //! regression: `(X^T W X + lambda diag(1/sigma_v^2 .., 1/sigma_b^2)) theta = X^T W y`.
 
-use faer::{Mat, MatRef, Side};
 use faer::linalg::solvers::Solve;
+use faer::{Mat, MatRef, Side};
 use serde::{Deserialize, Serialize};
 
 use crate::error::LearnError;
@@ -54,10 +54,12 @@ impl LinearPart {
             normal[(a, a)] += lambda / (sigma_v * sigma_v);
         }
         normal[(d, d)] += lambda / (sigma_b * sigma_b);
-        let llt = normal.llt(Side::Lower).map_err(|_| LearnError::NotPositiveDefinite {
-            what: "linear part",
-            hint: "positive sigma_v, sigma_b and lambda",
-        })?;
+        let llt = normal
+            .llt(Side::Lower)
+            .map_err(|_| LearnError::NotPositiveDefinite {
+                what: "linear part",
+                hint: "positive sigma_v, sigma_b and lambda",
+            })?;
         let theta = llt.solve(&rhs);
         Ok(LinearPart {
             slopes: (0..d).map(|a| theta[(a, 0)]).collect(),
@@ -73,7 +75,9 @@ mod tests {
     #[test]
     fn recovers_a_plane_and_follows_the_weights() {
         let x = Mat::from_fn(50, 2, |i, j| (i as f64 * 0.37 + j as f64 * 1.3).sin());
-        let y: Vec<f64> = (0..50).map(|i| 2.0 * x[(i, 0)] - 0.5 * x[(i, 1)] + 0.3).collect();
+        let y: Vec<f64> = (0..50)
+            .map(|i| 2.0 * x[(i, 0)] - 0.5 * x[(i, 1)] + 0.3)
+            .collect();
         let w = vec![1.0; 50];
         let p = LinearPart::fit(x.as_ref(), &y, &w, 1e-9, 10.0, 10.0).expect("fits");
         assert!((p.slopes[0] - 2.0).abs() < 1e-6 && (p.slopes[1] + 0.5).abs() < 1e-6);

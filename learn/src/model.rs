@@ -21,7 +21,11 @@ pub struct TransitionModel {
 impl TransitionModel {
     /// Fits on the rows of `inputs` (each a state followed by its action, as `kernel` reads
     /// them) with ridge `lambda`.
-    pub fn fit(kernel: &Kernel, inputs: MatRef<'_, f64>, lambda: f64) -> Result<TransitionModel, LearnError> {
+    pub fn fit(
+        kernel: &Kernel,
+        inputs: MatRef<'_, f64>,
+        lambda: f64,
+    ) -> Result<TransitionModel, LearnError> {
         kernel.check().map_err(|detail| LearnError::Invalid {
             what: "model learner kernel",
             detail,
@@ -48,10 +52,12 @@ impl TransitionModel {
         for i in 0..regularised.nrows() {
             regularised[(i, i)] += lambda;
         }
-        let llt = regularised.llt(Side::Lower).map_err(|_| LearnError::NotPositiveDefinite {
-            what: "model learner",
-            hint: "a larger lambda",
-        })?;
+        let llt = regularised
+            .llt(Side::Lower)
+            .map_err(|_| LearnError::NotPositiveDefinite {
+                what: "model learner",
+                hint: "a larger lambda",
+            })?;
         Ok(TransitionModel {
             kernel: kernel.clone(),
             features,
@@ -82,10 +88,16 @@ impl TransitionModel {
     }
 
     /// `E[k(c_j, s') | x]` for every row `x` of `queries`.
-    pub fn expected(&self, queries: MatRef<'_, f64>, next: MatRef<'_, f64>) -> Result<Mat<f64>, LearnError> {
+    pub fn expected(
+        &self,
+        queries: MatRef<'_, f64>,
+        next: MatRef<'_, f64>,
+    ) -> Result<Mat<f64>, LearnError> {
         self.check_next(next)?;
         let q = self.kernel.features(queries);
-        let cross = self.kernel.cross_features(q.as_ref(), self.features.as_ref());
+        let cross = self
+            .kernel
+            .cross_features(q.as_ref(), self.features.as_ref());
         let solved = self.llt.solve(next);
         Ok(&cross * &solved)
     }
@@ -94,7 +106,11 @@ impl TransitionModel {
         if next.nrows() != self.len() {
             return Err(LearnError::Shape {
                 what: "model learner",
-                detail: format!("{} next-state rows for {} samples", next.nrows(), self.len()),
+                detail: format!(
+                    "{} next-state rows for {} samples",
+                    next.nrows(),
+                    self.len()
+                ),
             });
         }
         Ok(())

@@ -106,13 +106,17 @@ fn softmax(delta: &[f64], eta: f64) -> (Vec<f64>, f64, f64) {
 /// `sum p log(n p)`.
 pub fn kl_to_uniform(p: &[f64]) -> f64 {
     let n = p.len() as f64;
-    p.iter().filter(|&&v| v > 0.0).map(|&v| v * (n * v).ln()).sum()
+    p.iter()
+        .filter(|&&v| v > 0.0)
+        .map(|&v| v * (n * v).ln())
+        .sum()
 }
 
 impl RepsProblem<'_> {
     fn check(&self) -> Result<(), LearnError> {
         let (n, m) = (self.h.nrows(), self.h.ncols());
-        if self.rewards.len() != n || self.centre_gram.nrows() != m || self.centre_gram.ncols() != m {
+        if self.rewards.len() != n || self.centre_gram.nrows() != m || self.centre_gram.ncols() != m
+        {
             return Err(LearnError::Shape {
                 what: "REPS",
                 detail: format!(
@@ -139,7 +143,14 @@ impl RepsProblem<'_> {
     }
 
     /// The dual for (already standardised) `rewards` at `(eta, alpha)`.
-    pub fn dual(&self, rewards: &[f64], epsilon: f64, rho: f64, eta: f64, alpha: &[f64]) -> DualValue {
+    pub fn dual(
+        &self,
+        rewards: &[f64],
+        epsilon: f64,
+        rho: f64,
+        eta: f64,
+        alpha: &[f64],
+    ) -> DualValue {
         let (n, m) = (self.h.nrows(), self.h.ncols());
         let delta: Vec<f64> = (0..n)
             .map(|i| rewards[i] + (0..m).map(|j| self.h[(i, j)] * alpha[j]).sum::<f64>())
@@ -150,7 +161,12 @@ impl RepsProblem<'_> {
             .collect();
         let reg: f64 = rho * alpha.iter().zip(&k_alpha).map(|(a, k)| a * k).sum::<f64>();
         let value = eta * epsilon + max + eta * log_mean + reg;
-        let spread: f64 = p.iter().zip(&delta).map(|(pi, d)| pi * (d - max)).sum::<f64>() / eta;
+        let spread: f64 = p
+            .iter()
+            .zip(&delta)
+            .map(|(pi, d)| pi * (d - max))
+            .sum::<f64>()
+            / eta;
         let d_eta = epsilon + log_mean - spread;
         let d_alpha = (0..m)
             .map(|j| (0..n).map(|i| self.h[(i, j)] * p[i]).sum::<f64>() + 2.0 * rho * k_alpha[j])
@@ -186,7 +202,12 @@ pub fn solve(problem: &RepsProblem<'_>, config: &RepsConfig) -> Result<RepsSolut
         iterations += 1;
         let step = newton_step(problem, &current, eta, rho)?;
         let slope = current.d_eta * step[0]
-            + current.d_alpha.iter().zip(&step[1..]).map(|(g, s)| g * s).sum::<f64>();
+            + current
+                .d_alpha
+                .iter()
+                .zip(&step[1..])
+                .map(|(g, s)| g * s)
+                .sum::<f64>();
         if -slope / 2.0 <= config.tolerance * (1.0 + current.value.abs()) {
             converged = true;
             break;
@@ -199,7 +220,11 @@ pub fn solve(problem: &RepsProblem<'_>, config: &RepsConfig) -> Result<RepsSolut
         let mut accepted = None;
         for _ in 0..60 {
             let eta_new = eta + t * step[0];
-            let alpha_new: Vec<f64> = alpha.iter().zip(&step[1..]).map(|(a, s)| a + t * s).collect();
+            let alpha_new: Vec<f64> = alpha
+                .iter()
+                .zip(&step[1..])
+                .map(|(a, s)| a + t * s)
+                .collect();
             let trial = problem.dual(&rewards, eps, rho, eta_new, &alpha_new);
             if trial.value <= current.value + 1e-4 * t * slope {
                 accepted = Some((eta_new, alpha_new, trial));
@@ -215,13 +240,22 @@ pub fn solve(problem: &RepsProblem<'_>, config: &RepsConfig) -> Result<RepsSolut
             }
             None => {
                 // No decrease left at machine precision: as converged as it gets.
-                converged = current.d_alpha.iter().all(|g| g.abs() < 1e-6) && current.d_eta.abs() < 1e-6;
+                converged =
+                    current.d_alpha.iter().all(|g| g.abs() < 1e-6) && current.d_eta.abs() < 1e-6;
                 break;
             }
         }
     }
-    let max = current.delta.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let relative_weights = current.delta.iter().map(|d| ((d - max) / eta).exp()).collect();
+    let max = current
+        .delta
+        .iter()
+        .cloned()
+        .fold(f64::NEG_INFINITY, f64::max);
+    let relative_weights = current
+        .delta
+        .iter()
+        .map(|d| ((d - max) / eta).exp())
+        .collect();
     let constraint_violation = current.d_alpha.iter().fold(0.0f64, |a, g| a.max(g.abs()));
     let _ = n;
     Ok(RepsSolution {
@@ -251,13 +285,18 @@ fn newton_step(
     let variance: f64 = p.iter().zip(&centred).map(|(pi, c)| pi * c * c).sum();
     // Rows of H scaled by sqrt(p): H^T diag(p) H = S^T S.
     let scaled = Mat::from_fn(n, m, |i, j| problem.h[(i, j)] * p[i].sqrt());
-    let hp: Vec<f64> = (0..m).map(|j| (0..n).map(|i| problem.h[(i, j)] * p[i]).sum()).collect();
+    let hp: Vec<f64> = (0..m)
+        .map(|j| (0..n).map(|i| problem.h[(i, j)] * p[i]).sum())
+        .collect();
     let gram = scaled.transpose() * &scaled;
     let size = m + 1;
     let mut hessian = Mat::<f64>::zeros(size, size);
     hessian[(0, 0)] = variance / (eta * eta * eta);
     for j in 0..m {
-        let cross = -(0..n).map(|i| problem.h[(i, j)] * p[i] * centred[i]).sum::<f64>() / (eta * eta);
+        let cross = -(0..n)
+            .map(|i| problem.h[(i, j)] * p[i] * centred[i])
+            .sum::<f64>()
+            / (eta * eta);
         hessian[(0, j + 1)] = cross;
         hessian[(j + 1, 0)] = cross;
         for l in 0..m {
@@ -285,7 +324,11 @@ fn newton_step(
                 return Ok(step);
             }
         }
-        damping = if damping == 0.0 { 1e-12 * trace.max(1e-300) } else { damping * 10.0 };
+        damping = if damping == 0.0 {
+            1e-12 * trace.max(1e-300)
+        } else {
+            damping * 10.0
+        };
     }
     Err(LearnError::NotPositiveDefinite {
         what: "REPS Newton step",
@@ -352,7 +395,11 @@ pub fn solve_bandit(rewards: &[f64], epsilon: f64) -> Result<BanditSolution, Lea
         }
         // dKL/deta = -Var_p(r) / eta^3 (the dual's second derivative, negated).
         let mean: f64 = p.iter().zip(&r).map(|(a, b)| a * b).sum();
-        let var: f64 = p.iter().zip(&r).map(|(a, b)| a * (b - mean) * (b - mean)).sum();
+        let var: f64 = p
+            .iter()
+            .zip(&r)
+            .map(|(a, b)| a * (b - mean) * (b - mean))
+            .sum();
         let derivative = -var / (eta * eta * eta);
         let newton = eta - f / derivative;
         eta = if derivative < 0.0 && newton > lo && newton < hi {

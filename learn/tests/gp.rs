@@ -18,9 +18,15 @@ fn kernel() -> Kernel {
 }
 
 fn data(n: usize) -> (Mat<f64>, Vec<f64>, Vec<f64>) {
-    let x = Mat::from_fn(n, 3, |i, j| ((i * 13 + j * 7) % 17) as f64 * 0.23 - 1.9 + 0.01 * j as f64);
-    let y = (0..n).map(|i| (x[(i, 0)] * 1.3).sin() + 0.4 * x[(i, 1)] - 0.2 * x[(i, 2)].cos()).collect();
-    let w = (0..n).map(|i| 0.05 + ((i * 31) % 10) as f64 / 10.0).collect();
+    let x = Mat::from_fn(n, 3, |i, j| {
+        ((i * 13 + j * 7) % 17) as f64 * 0.23 - 1.9 + 0.01 * j as f64
+    });
+    let y = (0..n)
+        .map(|i| (x[(i, 0)] * 1.3).sin() + 0.4 * x[(i, 1)] - 0.2 * x[(i, 2)].cos())
+        .collect();
+    let w = (0..n)
+        .map(|i| 0.05 + ((i * 31) % 10) as f64 / 10.0)
+        .collect();
     (x, y, w)
 }
 
@@ -29,9 +35,24 @@ fn mean_and_variance_equal_a_dense_computation_with_an_explicit_inverse() {
     let (x, y, w) = data(40);
     let k = kernel();
     let lambda = 0.05;
-    for prior in [None, Some(LinearPrior { sigma_v: 2.0, sigma_b: 3.0 })] {
-        let gp = WeightedGp::fit(&k, GpData { inputs: x.as_ref(), targets: &y, weights: &w }, lambda, prior)
-            .expect("fits");
+    for prior in [
+        None,
+        Some(LinearPrior {
+            sigma_v: 2.0,
+            sigma_b: 3.0,
+        }),
+    ] {
+        let gp = WeightedGp::fit(
+            &k,
+            GpData {
+                inputs: x.as_ref(),
+                targets: &y,
+                weights: &w,
+            },
+            lambda,
+            prior,
+        )
+        .expect("fits");
         let largest = w.iter().cloned().fold(0.0, f64::max);
         let mut a = Mat::from_fn(40, 40, |i, j| {
             let xi: Vec<f64> = (0..3).map(|d| x[(i, d)]).collect();
@@ -93,8 +114,17 @@ fn a_weighted_gp_follows_high_weight_samples_and_ignores_zero_weight_ones() {
     }
     let mut k = Kernel::squared_exponential(&["x"]);
     k.dims[0].bandwidth = 0.5;
-    let gp = WeightedGp::fit(&k, GpData { inputs: x.as_ref(), targets: &y, weights: &w }, 0.01, None)
-        .expect("fits");
+    let gp = WeightedGp::fit(
+        &k,
+        GpData {
+            inputs: x.as_ref(),
+            targets: &y,
+            weights: &w,
+        },
+        0.01,
+        None,
+    )
+    .expect("fits");
     assert_eq!(gp.support_len, 40, "zero-weight samples are left out");
     let mut scratch = gp.scratch();
     for q in 0..25 {
@@ -104,8 +134,17 @@ fn a_weighted_gp_follows_high_weight_samples_and_ignores_zero_weight_ones() {
     }
     // Giving the +2 samples the same weight pulls the mean half-way.
     let w_equal: Vec<f64> = w.iter().map(|&v| if v > 0.0 { 1.0 } else { 0.0 }).collect();
-    let equal = WeightedGp::fit(&k, GpData { inputs: x.as_ref(), targets: &y, weights: &w_equal }, 0.01, None)
-        .expect("fits");
+    let equal = WeightedGp::fit(
+        &k,
+        GpData {
+            inputs: x.as_ref(),
+            targets: &y,
+            weights: &w_equal,
+        },
+        0.01,
+        None,
+    )
+    .expect("fits");
     let mut scratch = equal.scratch();
     let m = equal.mean(&[0.0], &mut scratch);
     assert!((m - 1.0).abs() < 0.1, "equal weights: {m}");
@@ -120,7 +159,16 @@ fn bad_fits_are_errors_not_panics() {
     let (x, y, w) = data(10);
     let k = kernel();
     let fit = |y: &[f64], w: &[f64], lambda: f64| {
-        WeightedGp::fit(&k, GpData { inputs: x.as_ref(), targets: y, weights: w }, lambda, None)
+        WeightedGp::fit(
+            &k,
+            GpData {
+                inputs: x.as_ref(),
+                targets: y,
+                weights: w,
+            },
+            lambda,
+            None,
+        )
     };
     assert!(fit(&y, &w[..9], 0.1).is_err());
     assert!(fit(&y, &[0.0; 10], 0.1).is_err());

@@ -35,7 +35,11 @@ fn dual_gradients_match_finite_differences() {
             - problem.dual(&rewards, eps, rho, eta - step, &alpha).value)
             / (2.0 * step);
         let relative = |a: f64, b: f64| (a - b).abs() / a.abs().max(b.abs()).max(1e-3);
-        assert!(relative(at.d_eta, numeric_eta) < 1e-5, "d/deta {} vs {numeric_eta}", at.d_eta);
+        assert!(
+            relative(at.d_eta, numeric_eta) < 1e-5,
+            "d/deta {} vs {numeric_eta}",
+            at.d_eta
+        );
         for j in 0..7 {
             let mut plus = alpha.clone();
             let mut minus = alpha.clone();
@@ -130,7 +134,9 @@ fn a_solve_on_a_synthetic_mdp_meets_the_kl_bound_and_the_bellman_constraint() {
     let states = Mat::from_fn(n, 1, |i, _| sa[(i, 0)]);
     let phi = value_kernel.cross(states.as_ref(), centres.as_ref());
     let phi_next = value_kernel.cross(next.as_ref(), centres.as_ref());
-    let expected = model.expected_at_samples(phi_next.as_ref()).expect("expectation");
+    let expected = model
+        .expected_at_samples(phi_next.as_ref())
+        .expect("expectation");
     let h = &expected - &phi;
     let gram = value_kernel.gram(centres.as_ref());
     let problem = RepsProblem {
@@ -159,9 +165,14 @@ fn a_solve_on_a_synthetic_mdp_meets_the_kl_bound_and_the_bellman_constraint() {
     );
     assert!((solution.weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     // The weights favour actions that drive the state towards 0: a s < 0.
-    let weighted: f64 = (0..n).map(|i| solution.weights[i] * sa[(i, 0)] * sa[(i, 1)]).sum();
+    let weighted: f64 = (0..n)
+        .map(|i| solution.weights[i] * sa[(i, 0)] * sa[(i, 1)])
+        .sum();
     let uniform: f64 = (0..n).map(|i| sa[(i, 0)] * sa[(i, 1)]).sum::<f64>() / n as f64;
-    assert!(weighted < uniform - 0.01, "weighted a*s {weighted}, uniform {uniform}");
+    assert!(
+        weighted < uniform - 0.01,
+        "weighted a*s {weighted}, uniform {uniform}"
+    );
     // A shift of all rewards changes no weight.
     let shifted: Vec<f64> = rewards.iter().map(|r| r - 50.0).collect();
     let again = reps::solve(

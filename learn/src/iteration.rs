@@ -1,0 +1,329 @@
+//! One REPS iteration from samples to a policy: fit the model learner on (s, a) -> s', set up
+//! the value features on centres drawn from the sampled states, solve the dual for the sample
+//! weights, choose the support set, and fit one weighted GP per action.
+
+use std::time::Instant;
+
+use faer::Mat;
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+use serde::{Deserialize, Serialize};
+
+use crate::error::LearnError;
+use crate::gp::{GpData, LinearPrior, WeightedGp};
+use crate::hyper::{choose, LambdaRule};
+use crate::kernel::Kernel;
+use crate::model::TransitionModel;
+use crate::policy::{MultiGpPolicy, PolicyMetadata, SupportRecord};
+use crate::reps::{self, RepsConfig, RepsProblem, RepsSolution};
+
+/// The samples of one iteration: row `i` of each matrix belongs to sample `i`.
+#[derive(Debug, Clone)]
+pub struct Samples {
+    pub states: Mat<f64>,
+    pub actions: Mat<f64>,
+    pub rewards: Vec<f64>,
+    pub next_states: Mat<f64>,
+}
+
+impl Samples {
+    pub fn len(&self) -> usize {
+        self.rewards.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.rewards.is_empty()
+    }
+    fn check(&self) -> Result<(), LearnError> {
+        let n = self.rewards.len();
+        if self.states.nrows() != n || self.actions.nrows() != n || self.next_states.nrows() != n {
+            return Err(LearnError::Shape {
+                what: "samples",
+                detail: format!(
+                    "{n} rewards, {} states, {} actions, {} next states",
+                    self.states.nrows(),
+                    self.actions.nrows(),
+                    self.next_states.nrows()
+                ),
+            });
+        }
+        if self.next_states.ncols() != self.states.ncols() {
+            return Err(LearnError::Shape {
+                what: "samples",
+                detail: "states and next states differ in width".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SupportMethod {
+    /// The samples with the largest weights.
+    HighestWeight,
+    /// Drawn without replacement with probability proportional to weight (seeded).
+    WeightedSample,
+}
+
+/// The GP of one action.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActionConfig {
+    pub kernel: Kernel,
+    pub lambda: LambdaRule,
+    /// Set the bandwidths to this multiple of the median distance (on the support set).
+    pub median_bandwidths: Option<f64>,
+    /// Let the marginal likelihood also choose the kernel scale, inside these bounds.
+    pub scale_bounds: Option<(f64, f64)>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IterationConfig {
+    pub state_names: Vec<String>,
+    pub action_names: Vec<String>,
+    pub action_limits: Vec<(f64, f64)>,
+    /// Over the state followed by the action.
+    pub model_kernel: Kernel,
+    pub model_lambda: f64,
+    pub model_median_bandwidths: Option<f64>,
+    /// Over the state: the features of V.
+    pub value_kernel: Kernel,
+    pub value_centres: usize,
+    pub value_median_bandwidths: Option<f64>,
+    pub reps: RepsConfig,
+    pub actions: Vec<ActionConfig>,
+    pub linear: Option<LinearPrior>,
+    pub support_points: usize,
+    pub support_method: SupportMethod,
+}
+
+/// Seconds spent in each part.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Timings {
+    pub model_s: f64,
+    pub dual_s: f64,
+    pub policy_s: f64,
+}
+
+#[derive(Debug, Clone)]
+pub struct IterationOutput {
+    pub policy: MultiGpPolicy,
+    pub reps: RepsSolution,
+    pub lambdas: Vec<f64>,
+    pub timings: Timings,
+}
+
+/// `k` distinct indices of `0..n`, drawn by a seeded partial shuffle.
+fn random_subset(n: usize, k: usize, rng: &mut Pcg64Mcg) -> Vec<usize> {
+    let mut indices: Vec<usize> = (0..n).collect();
+    let k = k.min(n);
+    for i in 0..k {
+        let j = i + (rng.random::<u64>() % (n - i) as u64) as usize;
+        indices.swap(i, j);
+    }
+    indices.truncate(k);
+    indices.sort_unstable();
+    indices
+}
+
+/// The support set: at most `max` sample indices, by `method`.
+pub fn choose_support(
+    weights: &[f64],
+    max: usize,
+    method: SupportMethod,
+    rng: &mut Pcg64Mcg,
+) -> Vec<usize> {
+    let positive: Vec<usize> = (0..weights.len()).filter(|&i| weights[i] > 0.0).collect();
+    let mut chosen = match method {
+        SupportMethod::HighestWeight => {
+            let mut order = positive;
+            order.sort_by(|&a, &b| weights[b].total_cmp(&weights[a]).then(a.cmp(&b)));
+            order.truncate(max);
+            order
+        }
+        SupportMethod::WeightedSample => {
+            // Efraimidis-Spirakis: the largest keys u^(1/w) are a weighted sample without
+            // replacement; compared as log(u) / w.
+            let mut keyed: Vec<(f64, usize)> = positive
+                .iter()
+                .map(|&i| {
+                    let u: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+                    (u.ln() / weights[i], i)
+                })
+                .collect();
+            keyed.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            keyed.into_iter().take(max).map(|(_, i)| i).collect()
+        }
+    };
+    chosen.sort_unstable();
+    chosen
+}
+
+fn rows(m: &Mat<f64>, indices: &[usize]) -> Mat<f64> {
+    Mat::from_fn(indices.len(), m.ncols(), |i, j| m[(indices[i], j)])
+}
+
+/// Runs one iteration; `seed` draws the centres and (for weighted sampling) the support.
+pub fn reps_iteration(
+    samples: &Samples,
+    config: &IterationConfig,
+    iteration: u32,
+    seed: u64,
+    created_by: &str,
+) -> Result<IterationOutput, LearnError> {
+    samples.check()?;
+    let n = samples.len();
+    let (ds, da) = (samples.states.ncols(), samples.actions.ncols());
+    if config.actions.len() != da
+        || config.action_names.len() != da
+        || config.action_limits.len() != da
+    {
+        return Err(LearnError::Shape {
+            what: "iteration config",
+            detail: format!(
+                "{da} action columns, {} action configs, {} names, {} limits",
+                config.actions.len(),
+                config.action_names.len(),
+                config.action_limits.len()
+            ),
+        });
+    }
+    if config.state_names.len() != ds {
+        return Err(LearnError::Shape {
+            what: "iteration config",
+            detail: format!(
+                "{ds} state columns, {} state names",
+                config.state_names.len()
+            ),
+        });
+    }
+    let mut rng =
+        Pcg64Mcg::seed_from_u64(seed ^ (iteration as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+
+    // Model learner.
+    let started = Instant::now();
+    let inputs = Mat::from_fn(n, ds + da, |i, j| {
+        if j < ds {
+            samples.states[(i, j)]
+        } else {
+            samples.actions[(i, j - ds)]
+        }
+    });
+    let mut model_kernel = config.model_kernel.clone();
+    if let Some(factor) = config.model_median_bandwidths {
+        model_kernel.set_median_bandwidths(inputs.as_ref(), factor);
+    }
+    let model = TransitionModel::fit(&model_kernel, inputs.as_ref(), config.model_lambda)?;
+    let mut value_kernel = config.value_kernel.clone();
+    if let Some(factor) = config.value_median_bandwidths {
+        value_kernel.set_median_bandwidths(samples.states.as_ref(), factor);
+    }
+    let centre_rows = random_subset(n, config.value_centres.max(1), &mut rng);
+    let centres = rows(&samples.states, &centre_rows);
+    let centre_features = value_kernel.features(centres.as_ref());
+    let phi = value_kernel.cross_features(
+        value_kernel.features(samples.states.as_ref()).as_ref(),
+        centre_features.as_ref(),
+    );
+    let phi_next = value_kernel.cross_features(
+        value_kernel.features(samples.next_states.as_ref()).as_ref(),
+        centre_features.as_ref(),
+    );
+    let expected = model.expected_at_samples(phi_next.as_ref())?;
+    let h = &expected - &phi;
+    let centre_gram =
+        value_kernel.cross_features(centre_features.as_ref(), centre_features.as_ref());
+    let model_s = started.elapsed().as_secs_f64();
+
+    // Dual.
+    let started = Instant::now();
+    let solution = reps::solve(
+        &RepsProblem {
+            rewards: &samples.rewards,
+            h: h.as_ref(),
+            centre_gram: centre_gram.as_ref(),
+        },
+        &config.reps,
+    )?;
+    let dual_s = started.elapsed().as_secs_f64();
+
+    // Policy.
+    let started = Instant::now();
+    let support = choose_support(
+        &solution.relative_weights,
+        config.support_points,
+        config.support_method,
+        &mut rng,
+    );
+    if support.is_empty() {
+        return Err(LearnError::Invalid {
+            what: "support set",
+            detail: "no sample has a positive weight".into(),
+        });
+    }
+    let x = rows(&samples.states, &support);
+    let weights: Vec<f64> = support
+        .iter()
+        .map(|&i| solution.relative_weights[i])
+        .collect();
+    let mut gps = Vec::with_capacity(da);
+    let mut lambdas = Vec::with_capacity(da);
+    for (a, action) in config.actions.iter().enumerate() {
+        let targets: Vec<f64> = support.iter().map(|&i| samples.actions[(i, a)]).collect();
+        let data = GpData {
+            inputs: x.as_ref(),
+            targets: &targets,
+            weights: &weights,
+        };
+        let mut kernel = action.kernel.clone();
+        if let Some(factor) = action.median_bandwidths {
+            kernel.set_median_bandwidths(x.as_ref(), factor);
+        }
+        let lambda = choose(
+            &action.lambda,
+            iteration,
+            &mut kernel,
+            action.scale_bounds,
+            data,
+            config.linear,
+        )?;
+        gps.push(WeightedGp::fit(&kernel, data, lambda, config.linear)?);
+        lambdas.push(lambda);
+    }
+    let policy_s = started.elapsed().as_secs_f64();
+    let mean_reward = samples.rewards.iter().sum::<f64>() / n.max(1) as f64;
+    let policy = MultiGpPolicy {
+        state_names: config.state_names.clone(),
+        action_names: config.action_names.clone(),
+        action_limits: config.action_limits.clone(),
+        gps,
+        support: SupportRecord {
+            method: match config.support_method {
+                SupportMethod::HighestWeight => "highest_weight",
+                SupportMethod::WeightedSample => "weighted_sample",
+            }
+            .to_string(),
+            max_points: config.support_points,
+            from_samples: n,
+            chosen: support.len(),
+        },
+        metadata: PolicyMetadata {
+            iteration,
+            seed,
+            samples: n,
+            mean_reward,
+            created_by: created_by.to_string(),
+        },
+    };
+    Ok(IterationOutput {
+        policy,
+        reps: solution,
+        lambdas,
+        timings: Timings {
+            model_s,
+            dual_s,
+            policy_s,
+        },
+    })
+}
