@@ -5,7 +5,7 @@ use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use crate::gp::{GpScratch, WeightedGp};
+use crate::gp::{CompactFactor, GpScratch, WeightedGp};
 
 /// How the support points were chosen from the weighted samples.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -74,6 +74,7 @@ impl MultiGpPolicy {
         PolicyEvaluator {
             policy: self,
             scratch: self.gps.iter().map(WeightedGp::scratch).collect(),
+            factors: self.gps.iter().map(CompactFactor::new).collect(),
         }
     }
 }
@@ -82,6 +83,7 @@ impl MultiGpPolicy {
 pub struct PolicyEvaluator<'a> {
     policy: &'a MultiGpPolicy,
     scratch: Vec<GpScratch>,
+    factors: Vec<CompactFactor>,
 }
 
 impl PolicyEvaluator<'_> {
@@ -93,11 +95,20 @@ impl PolicyEvaluator<'_> {
         }
     }
 
+    /// The mean and predictive variance of action `a` (the variance through the compact
+    /// factor).
+    fn moments(&mut self, a: usize, state: &[f64]) -> (f64, f64) {
+        let gp = &self.policy.gps[a];
+        let m = gp.mean(state, &mut self.scratch[a]);
+        let explained = self.factors[a].explained(&self.scratch[a].k);
+        (m, (gp.kernel.scale + gp.lambda - explained).max(gp.lambda))
+    }
+
     /// The mean (clamped) and the predictive standard deviation of every action.
     pub fn mean_and_std(&mut self, state: &[f64], mean: &mut [f64], std: &mut [f64]) {
-        for (a, gp) in self.policy.gps.iter().enumerate() {
+        for a in 0..self.policy.gps.len() {
             let (low, high) = self.policy.action_limits[a];
-            let (m, v) = gp.mean_and_variance(state, &mut self.scratch[a]);
+            let (m, v) = self.moments(a, state);
             mean[a] = m.clamp(low, high);
             std[a] = v.sqrt();
         }
@@ -105,9 +116,9 @@ impl PolicyEvaluator<'_> {
 
     /// An exploring action: the mean plus Gaussian noise of the predictive deviation, clamped.
     pub fn sample<R: Rng>(&mut self, state: &[f64], rng: &mut R, action: &mut [f64]) {
-        for (a, gp) in self.policy.gps.iter().enumerate() {
+        for a in 0..self.policy.gps.len() {
             let (low, high) = self.policy.action_limits[a];
-            let (m, v) = gp.mean_and_variance(state, &mut self.scratch[a]);
+            let (m, v) = self.moments(a, state);
             let z: f64 = StandardNormal.sample(rng);
             action[a] = (m + v.sqrt() * z).clamp(low, high);
         }

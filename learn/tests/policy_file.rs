@@ -33,6 +33,28 @@ fn an_iteration_yields_a_policy_that_drives_towards_the_target() {
     let mut std = [0.0; 3];
     eval.mean_and_std(&[0.5, 0.0, 0.0, 0.0, 0.0, 0.0], &mut mean, &mut std);
     assert!(std.iter().all(|s| *s > 0.0 && s.is_finite()));
+    // The evaluator's single-precision deviation against the GP's exact one.
+    for q in 0..30 {
+        let s = [
+            q as f64 * 0.13 - 2.0,
+            1.0 - q as f64 * 0.07,
+            q as f64 * 0.2 - 3.0,
+            0.3,
+            -0.2,
+            0.1 * q as f64,
+        ];
+        eval.mean_and_std(&s, &mut mean, &mut std);
+        for (a, gp) in policy.gps.iter().enumerate() {
+            let (m, v) = gp.mean_and_variance(&s, &mut gp.scratch());
+            let (low, high) = policy.action_limits[a];
+            assert!((mean[a] - m.clamp(low, high)).abs() < 1e-12);
+            assert!(
+                (std[a] * std[a] - v).abs() < 1e-5 * gp.kernel.scale,
+                "action {a}: variance {} vs exact {v}",
+                std[a] * std[a]
+            );
+        }
+    }
 }
 
 #[test]
