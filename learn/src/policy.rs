@@ -116,11 +116,11 @@ impl PolicyEvaluator<'_> {
 
     /// An exploring action: the mean plus Gaussian noise of the predictive deviation, clamped.
     pub fn sample<R: Rng>(&mut self, state: &[f64], rng: &mut R, action: &mut [f64]) {
-        for a in 0..self.policy.gps.len() {
+        for (a, out) in action.iter_mut().enumerate().take(self.policy.gps.len()) {
             let (low, high) = self.policy.action_limits[a];
             let (m, v) = self.moments(a, state);
             let z: f64 = StandardNormal.sample(rng);
-            action[a] = (m + v.sqrt() * z).clamp(low, high);
+            *out = (m + v.sqrt() * z).clamp(low, high);
         }
     }
 }
