@@ -1,0 +1,235 @@
+//! Time-optimal bang-bang moves: in one dimension from any start velocity to rest at a target,
+//! and in two dimensions with the speed and acceleration limited as vectors, both axes arriving
+//! together (the limits are split between the axes by an angle found by bisection, as TIGERs
+//! do). They are the `trajectory_move` skill and the estimate of the time to reach a point.
+
+use crate::geometry::Vec2;
+
+/// One piece of constant acceleration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Phase {
+    duration: f64,
+    acceleration: f64,
+}
+
+/// A 1-D profile: start position and velocity and up to five phases (slowing to the limit,
+/// braking, accelerating,
+/// cruising, decelerating), ending at rest on the target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile1d {
+    start: f64,
+    velocity: f64,
+    phases: [Phase; 5],
+    count: usize,
+}
+
+impl Profile1d {
+    /// The time-optimal move from `start` with velocity `v0` to rest at `target`, with
+    /// `|v| <= v_max` (a start beyond it is brought down) and `|a| <= a_max`.
+    pub fn new(start: f64, v0: f64, target: f64, v_max: f64, a_max: f64) -> Profile1d {
+        let mut profile = Profile1d {
+            start,
+            velocity: v0,
+            phases: [Phase {
+                duration: 0.0,
+                acceleration: 0.0,
+            }; 5],
+            count: 0,
+        };
+        let (v_max, a) = (v_max.max(1e-9), a_max.max(1e-9));
+        // Work towards +d; `sign` turns the phases back.
+        let d0 = target - start;
+        let sign = if d0 >= 0.0 { 1.0 } else { -1.0 };
+        let (mut d, mut v) = (d0 * sign, v0 * sign);
+        let mut push = |duration: f64, acceleration: f64| {
+            if duration > 0.0 {
+                profile.phases[profile.count] = Phase {
+                    duration,
+                    acceleration: acceleration * sign,
+                };
+                profile.count += 1;
+            }
+        };
+        if v > v_max {
+            // Faster than allowed towards the target: down to the limit first.
+            push((v - v_max) / a, -a);
+            d -= (v * v - v_max * v_max) / (2.0 * a);
+            v = v_max;
+        }
+        let stopping = if v > 0.0 { v * v / (2.0 * a) } else { 0.0 };
+        if v < 0.0 || stopping > d {
+            // Moving away, or too fast to stop in time: brake to rest first, then a rest-to-rest
+            // move from where the robot stopped.
+            let brake = v.abs() / a;
+            let stopped_at = v * brake - v.signum() * a * brake * brake / 2.0;
+            push(brake, -v.signum() * a);
+            let remaining = d - stopped_at;
+            let dir = remaining.signum();
+            let r = remaining.abs();
+            let (accel_t, cruise_t) = rest_to_rest_phases(r, v_max, a);
+            push(accel_t, dir * a);
+            push(cruise_t, 0.0);
+            push(accel_t, -dir * a);
+        } else {
+            // Reachable: accelerate (or slow down to v_max), cruise, decelerate to rest.
+            let peak_sq = a * d + v * v / 2.0;
+            if peak_sq.sqrt() <= v_max {
+                let peak = peak_sq.sqrt();
+                push((peak - v) / a, a);
+                push(peak / a, -a);
+            } else {
+                let d_first = (v_max * v_max - v * v) / (2.0 * a);
+                let d_last = v_max * v_max / (2.0 * a);
+                push((v_max - v) / a, a);
+                push((d - d_first - d_last).max(0.0) / v_max, 0.0);
+                push(v_max / a, -a);
+            }
+        }
+        profile
+    }
+
+    /// Total time.
+    pub fn duration(&self) -> f64 {
+        self.phases[..self.count].iter().map(|p| p.duration).sum()
+    }
+
+    /// Position and velocity at time `t` (at rest on the target after the end).
+    pub fn at(&self, t: f64) -> (f64, f64) {
+        let (mut x, mut v) = (self.start, self.velocity);
+        let mut left = t.max(0.0);
+        for p in &self.phases[..self.count] {
+            let dt = left.min(p.duration);
+            x += v * dt + 0.5 * p.acceleration * dt * dt;
+            v += p.acceleration * dt;
+            left -= dt;
+            if left <= 0.0 {
+                return (x, v);
+            }
+        }
+        (x, 0.0)
+    }
+
+    /// Where the profile ends.
+    pub fn end(&self) -> f64 {
+        self.at(f64::INFINITY).0
+    }
+}
+
+/// Acceleration time (= deceleration time) and cruise time of a rest-to-rest move over `d >= 0`.
+fn rest_to_rest_phases(d: f64, v_max: f64, a: f64) -> (f64, f64) {
+    if d < v_max * v_max / a {
+        ((d / a).sqrt(), 0.0)
+    } else {
+        (v_max / a, d / v_max - v_max / a)
+    }
+}
+
+/// The 1-D time-optimal duration (see `Profile1d::new`).
+pub fn time_1d(distance: f64, v0: f64, v_max: f64, a_max: f64) -> f64 {
+    Profile1d::new(0.0, v0, distance, v_max, a_max).duration()
+}
+
+/// A 2-D move with vector limits: each axis gets the share `cos alpha` / `sin alpha` of the
+/// limits, with `alpha` chosen so both arrive at once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile2d {
+    pub x: Profile1d,
+    pub y: Profile1d,
+}
+
+impl Profile2d {
+    pub fn new(start: Vec2, v0: Vec2, target: Vec2, v_max: f64, a_max: f64) -> Profile2d {
+        let make = |alpha: f64| {
+            let (s, c) = alpha.sin_cos();
+            (
+                Profile1d::new(start.x, v0.x, target.x, v_max * c, a_max * c),
+                Profile1d::new(start.y, v0.y, target.y, v_max * s, a_max * s),
+            )
+        };
+        // T_x grows with alpha (less of the limits for x), T_y shrinks: bisect on the sign of
+        // the difference.
+        let (mut lo, mut hi) = (1e-4, std::f64::consts::FRAC_PI_2 - 1e-4);
+        let (mut x, mut y) = make(std::f64::consts::FRAC_PI_4);
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            let (px, py) = make(mid);
+            let diff = px.duration() - py.duration();
+            x = px;
+            y = py;
+            if diff.abs() < 1e-6 {
+                break;
+            }
+            if diff > 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Profile2d { x, y }
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.x.duration().max(self.y.duration())
+    }
+
+    /// Position and velocity at time `t`.
+    pub fn at(&self, t: f64) -> (Vec2, Vec2) {
+        let (x, vx) = self.x.at(t);
+        let (y, vy) = self.y.at(t);
+        (Vec2::new(x, y), Vec2::new(vx, vy))
+    }
+}
+
+/// The time to move from `start` (velocity `v0`) to rest at `target` under vector limits.
+pub fn time_to_reach(start: Vec2, v0: Vec2, target: Vec2, v_max: f64, a_max: f64) -> f64 {
+    Profile2d::new(start, v0, target, v_max, a_max).duration()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn rest_to_rest_matches_the_closed_form() {
+        // ssl.md: 3 m/s and 3 m/s^2: 1 m in 1.15 s, 4 m in 2.33 s.
+        assert!((time_1d(1.0, 0.0, 3.0, 3.0) - 2.0 * (1.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        assert!((time_1d(4.0, 0.0, 3.0, 3.0) - (4.0 / 3.0 + 1.0)).abs() < 1e-12);
+        assert!((time_1d(-4.0, 0.0, 3.0, 3.0) - 7.0 / 3.0).abs() < 1e-12);
+    }
+
+    proptest! {
+        #[test]
+        fn every_profile_ends_at_rest_on_the_target_within_the_limits(
+            start in -5.0f64..5.0, v0 in -4.0f64..4.0, target in -5.0f64..5.0,
+            v_max in 0.5f64..4.0, a_max in 0.5f64..6.0,
+        ) {
+            let p = Profile1d::new(start, v0, target, v_max, a_max);
+            let (end, v_end) = p.at(p.duration() + 1e-9);
+            prop_assert!((end - target).abs() < 1e-6, "ends at {} not {}", end, target);
+            prop_assert!(v_end.abs() < 1e-6);
+            // Never faster than the limit once it is reached (a fast start only slows down).
+            let mut t = 0.0;
+            while t < p.duration() {
+                let (_, v) = p.at(t);
+                prop_assert!(v.abs() <= v_max.max(v0.abs()) + 1e-9);
+                t += 0.01;
+            }
+        }
+
+        #[test]
+        fn a_2d_move_arrives_on_both_axes_together_within_the_vector_limits(
+            sx in -4.0f64..4.0, sy in -3.0f64..3.0, tx in -4.0f64..4.0, ty in -3.0f64..3.0,
+            vx in -1.5f64..1.5, vy in -1.5f64..1.5,
+        ) {
+            let p = Profile2d::new(Vec2::new(sx, sy), Vec2::new(vx, vy), Vec2::new(tx, ty), 3.0, 3.0);
+            let (end, v) = p.at(p.duration() + 1e-9);
+            prop_assert!((end - Vec2::new(tx, ty)).norm() < 1e-5);
+            prop_assert!(v.norm() < 1e-6);
+            let moving = (Vec2::new(tx, ty) - Vec2::new(sx, sy)).norm() > 0.05;
+            if moving && (p.x.duration() > 0.05 && p.y.duration() > 0.05) {
+                prop_assert!((p.x.duration() - p.y.duration()).abs() < 1e-3);
+            }
+        }
+    }
+}

@@ -1,0 +1,208 @@
+//! The world as one team sees it: our robots and theirs from the tracker, predicted to the
+//! frame's "now", the ball, the game state from the referee, our colour and side.
+
+use std::collections::VecDeque;
+
+use msgs::stp::{RefereeState, VisionFrame};
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::{Pose, Vec2};
+use crate::tracker::{BallTracker, Estimate, RobotTracker, SentCommand, TrackerConfig};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TeamColor {
+    Yellow,
+    Blue,
+}
+
+impl TeamColor {
+    /// `vision_frame.TEAM_YELLOW` / `TEAM_BLUE`, also the index of per-team arrays.
+    pub fn wire(self) -> i8 {
+        match self {
+            TeamColor::Yellow => 0,
+            TeamColor::Blue => 1,
+        }
+    }
+
+    pub fn other(self) -> TeamColor {
+        match self {
+            TeamColor::Yellow => TeamColor::Blue,
+            TeamColor::Blue => TeamColor::Yellow,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TeamColor::Yellow => "yellow",
+            TeamColor::Blue => "blue",
+        }
+    }
+}
+
+/// The referee's state from our side.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct GameState {
+    /// `referee_state.command` as sent.
+    pub command: i8,
+    pub command_counter: i32,
+    pub stage: i8,
+    pub our_score: i32,
+    pub their_score: i32,
+    pub our_goalie: u32,
+    pub their_goalie: u32,
+    pub designated_position: Vec2,
+    pub stage_time_left: f64,
+}
+
+/// The ball estimate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ball {
+    pub position: Vec2,
+    pub velocity: Vec2,
+    /// Capture time of the last sighting.
+    pub seen_at: f64,
+}
+
+/// What skills, roles and plays read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct World {
+    /// Simulation (or wall) time of the frame: "now".
+    pub time: f64,
+    pub frame_number: i64,
+    pub color: TeamColor,
+    /// +1 when we defend the goal at positive x.
+    pub our_side: f64,
+    pub ours: Vec<Estimate>,
+    pub theirs: Vec<Estimate>,
+    pub ball: Option<Ball>,
+    pub game: GameState,
+}
+
+impl World {
+    pub fn our_robot(&self, id: u32) -> Option<&Estimate> {
+        self.ours.iter().find(|r| r.id == id)
+    }
+}
+
+/// How long commands are kept for the prediction over the delay, s.
+const COMMAND_MEMORY_S: f64 = 0.5;
+
+/// Builds the world frame by frame.
+#[derive(Debug, Clone)]
+pub struct WorldModel {
+    color: TeamColor,
+    config: TrackerConfig,
+    ours: RobotTracker,
+    theirs: RobotTracker,
+    ball: BallTracker,
+    game: GameState,
+    blue_on_positive_half: bool,
+    sent: VecDeque<SentCommand>,
+    last_capture: Option<f64>,
+}
+
+impl WorldModel {
+    pub fn new(color: TeamColor, config: TrackerConfig) -> WorldModel {
+        WorldModel {
+            color,
+            config,
+            ours: RobotTracker::default(),
+            theirs: RobotTracker::default(),
+            ball: BallTracker::default(),
+            game: GameState::default(),
+            blue_on_positive_half: true,
+            sent: VecDeque::new(),
+            last_capture: None,
+        }
+    }
+
+    pub fn color(&self) -> TeamColor {
+        self.color
+    }
+
+    pub fn on_referee(&mut self, referee: &RefereeState) {
+        let (us, them) = (self.color.wire() as usize, self.color.other().wire() as usize);
+        self.game = GameState {
+            command: referee.command,
+            command_counter: referee.command_counter,
+            stage: referee.stage,
+            our_score: referee.score[us],
+            their_score: referee.score[them],
+            our_goalie: referee.goalie_id[us].max(0) as u32,
+            their_goalie: referee.goalie_id[them].max(0) as u32,
+            designated_position: Vec2::new(referee.designated_position[0], referee.designated_position[1]),
+            stage_time_left: referee.stage_time_left,
+        };
+        self.blue_on_positive_half = referee.blue_on_positive_half;
+    }
+
+    /// Remembers a command sent to one of our robots at `time` (robot-frame velocity).
+    pub fn record_command(&mut self, time: f64, id: u32, velocity: [f64; 3]) {
+        self.sent.push_back(SentCommand { time, id, velocity });
+        while self
+            .sent
+            .front()
+            .is_some_and(|c| c.time < time - COMMAND_MEMORY_S)
+        {
+            self.sent.pop_front();
+        }
+    }
+
+    /// Folds in a vision frame and returns the world at the frame's send time.
+    pub fn on_vision(&mut self, frame: &VisionFrame) -> World {
+        let capture = frame.sim_time;
+        // Time went back: the field was reset; what we knew is stale.
+        if self.last_capture.is_some_and(|last| capture < last - 0.05) {
+            self.ours.clear();
+            self.theirs.clear();
+            self.ball.clear();
+            self.sent.clear();
+        }
+        if self.last_capture != Some(capture) {
+            let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+            for r in &frame.robots {
+                let seen = (
+                    r.id.max(0) as u32,
+                    Pose {
+                        x: r.pose.x,
+                        y: r.pose.y,
+                        theta: r.pose.theta,
+                    },
+                    r.visible,
+                );
+                if r.team == self.color.wire() {
+                    ours.push(seen);
+                } else {
+                    theirs.push(seen);
+                }
+            }
+            self.ours.update(&ours, capture, &self.config);
+            self.theirs.update(&theirs, capture, &self.config);
+            self.ball.update(
+                frame.ball_visible,
+                Vec2::new(frame.ball_position[0], frame.ball_position[1]),
+                capture,
+                &self.config,
+            );
+            self.last_capture = Some(capture);
+        }
+        let now = frame.send_time.max(capture);
+        let sent: Vec<SentCommand> = self.sent.iter().copied().collect();
+        let our_positive = (self.color == TeamColor::Blue) == self.blue_on_positive_half;
+        World {
+            time: now,
+            frame_number: frame.frame_number,
+            color: self.color,
+            our_side: if our_positive { 1.0 } else { -1.0 },
+            ours: self.ours.estimates(now, Some(&sent), &self.config),
+            theirs: self.theirs.estimates(now, None, &self.config),
+            ball: self.ball.estimate(now).map(|(position, velocity, seen_at)| Ball {
+                position,
+                velocity,
+                seen_at,
+            }),
+            game: self.game.clone(),
+        }
+    }
+}
