@@ -64,7 +64,10 @@ pub trait Skill: Send {
 }
 
 /// Typed parameters from a RON value, the error naming the skill.
-pub fn parse_params<T: DeserializeOwned>(skill: &str, params: &ron::Value) -> Result<T, SkillError> {
+pub fn parse_params<T: DeserializeOwned>(
+    skill: &str,
+    params: &ron::Value,
+) -> Result<T, SkillError> {
     params.clone().into_rust().map_err(|e| SkillError::Params {
         skill: skill.to_string(),
         detail: e.to_string(),
@@ -110,10 +113,13 @@ impl SkillRegistry {
     }
 
     pub fn create(&self, name: &str, params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        let factory = self.factories.get(name).ok_or_else(|| SkillError::Unknown {
-            name: name.to_string(),
-            known: self.names().join(", "),
-        })?;
+        let factory = self
+            .factories
+            .get(name)
+            .ok_or_else(|| SkillError::Unknown {
+                name: name.to_string(),
+                known: self.names().join(", "),
+            })?;
         factory(params)
     }
 }
@@ -137,9 +143,12 @@ mod tests {
         let text: ron::Value = ron::from_str("(target: (x: 1, y: 2, theta: 0))").expect("ron");
         let parsed: MoveParams = parse_params("test", &text).expect("integers are numbers too");
         assert_eq!(parsed.target.y, 2.0);
-        assert!(parse_params::<MoveParams>("pd_move", &ron::from_str("(targett: 1)").expect("ron"))
-            .expect_err("unknown field")
-            .to_string()
-            .contains("pd_move"));
+        assert!(parse_params::<MoveParams>(
+            "pd_move",
+            &ron::from_str("(targett: 1)").expect("ron")
+        )
+        .expect_err("unknown field")
+        .to_string()
+        .contains("pd_move"));
     }
 }

@@ -117,8 +117,10 @@ impl TrackedRobot {
         self.theta.predict(dt, 10.0 * q);
         self.x.update(pose.x - self.x.x, config.position_noise_m);
         self.y.update(pose.y - self.y.x, config.position_noise_m);
-        self.theta
-            .update(wrap_angle(pose.theta - self.theta.x), config.angle_noise_rad);
+        self.theta.update(
+            wrap_angle(pose.theta - self.theta.x),
+            config.angle_noise_rad,
+        );
         self.theta.x = wrap_angle(self.theta.x);
         self.seen_at = time;
         self.visible = true;
@@ -153,12 +155,17 @@ pub struct RobotTracker {
 
 impl RobotTracker {
     /// Folds in one capture's robots of this team (id, pose, seen) taken at `capture_time`.
-    pub fn update(&mut self, seen: &[(u32, Pose, bool)], capture_time: f64, config: &TrackerConfig) {
+    pub fn update(
+        &mut self,
+        seen: &[(u32, Pose, bool)],
+        capture_time: f64,
+        config: &TrackerConfig,
+    ) {
         for robot in &mut self.robots {
             robot.visible = false;
         }
         for &(id, pose, visible) in seen {
-            if !visible || !(pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite()) {
+            if !(visible && pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite()) {
                 continue;
             }
             match self.robots.iter_mut().find(|r| r.id == id) {
@@ -183,7 +190,12 @@ impl RobotTracker {
 
     /// Every robot predicted to `now`. With `commands` (ours), the velocity over the delay
     /// follows the commands sent since the capture, ramped by the acceleration limit.
-    pub fn estimates(&self, now: f64, commands: Option<&[SentCommand]>, config: &TrackerConfig) -> Vec<Estimate> {
+    pub fn estimates(
+        &self,
+        now: f64,
+        commands: Option<&[SentCommand]>,
+        config: &TrackerConfig,
+    ) -> Vec<Estimate> {
         self.robots
             .iter()
             .map(|r| predict(r, now, commands, config))
@@ -191,7 +203,12 @@ impl RobotTracker {
     }
 }
 
-fn predict(r: &TrackedRobot, now: f64, commands: Option<&[SentCommand]>, config: &TrackerConfig) -> Estimate {
+fn predict(
+    r: &TrackedRobot,
+    now: f64,
+    commands: Option<&[SentCommand]>,
+    config: &TrackerConfig,
+) -> Estimate {
     let mut position = Vec2::new(r.x.x, r.y.x);
     let mut velocity = Vec2::new(r.x.v, r.y.v);
     let mut heading = r.theta.x;
@@ -246,8 +263,14 @@ pub struct BallTracker {
 }
 
 impl BallTracker {
-    pub fn update(&mut self, visible: bool, position: Vec2, capture_time: f64, config: &TrackerConfig) {
-        if !visible || !(position.x.is_finite() && position.y.is_finite()) {
+    pub fn update(
+        &mut self,
+        visible: bool,
+        position: Vec2,
+        capture_time: f64,
+        config: &TrackerConfig,
+    ) {
+        if !(visible && position.x.is_finite() && position.y.is_finite()) {
             return;
         }
         match &mut self.state {
@@ -298,7 +321,10 @@ mod tests {
             tracker.update(&[(3, pose, true)], t, &config);
         }
         let e = tracker.estimates(119.0 / 60.0 + 0.045, None, &config)[0];
-        assert!((e.velocity.x - 1.5).abs() < 0.05 && (e.velocity.y + 0.5).abs() < 0.05, "{e:?}");
+        assert!(
+            (e.velocity.x - 1.5).abs() < 0.05 && (e.velocity.y + 0.5).abs() < 0.05,
+            "{e:?}"
+        );
         // Predicted over the 45 ms delay.
         assert!((e.pose.x - 1.5 * (119.0 / 60.0 + 0.045)).abs() < 0.01);
     }
@@ -309,7 +335,19 @@ mod tests {
         let mut tracker = RobotTracker::default();
         for k in 0..60 {
             let t = k as f64 / 60.0;
-            tracker.update(&[(0, Pose { x: 2.0 * t, y: 0.0, theta: 0.0 }, true)], t, &config);
+            tracker.update(
+                &[(
+                    0,
+                    Pose {
+                        x: 2.0 * t,
+                        y: 0.0,
+                        theta: 0.0,
+                    },
+                    true,
+                )],
+                t,
+                &config,
+            );
         }
         let capture = 59.0 / 60.0;
         // Told to stop right after the capture: 50 ms later it has slowed by 0.15 m/s.

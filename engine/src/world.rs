@@ -122,7 +122,10 @@ impl WorldModel {
     }
 
     pub fn on_referee(&mut self, referee: &RefereeState) {
-        let (us, them) = (self.color.wire() as usize, self.color.other().wire() as usize);
+        let (us, them) = (
+            self.color.wire() as usize,
+            self.color.other().wire() as usize,
+        );
         self.game = GameState {
             command: referee.command,
             command_counter: referee.command_counter,
@@ -131,7 +134,10 @@ impl WorldModel {
             their_score: referee.score[them],
             our_goalie: referee.goalie_id[us].max(0) as u32,
             their_goalie: referee.goalie_id[them].max(0) as u32,
-            designated_position: Vec2::new(referee.designated_position[0], referee.designated_position[1]),
+            designated_position: Vec2::new(
+                referee.designated_position[0],
+                referee.designated_position[1],
+            ),
             stage_time_left: referee.stage_time_left,
         };
         self.blue_on_positive_half = referee.blue_on_positive_half;
@@ -197,11 +203,14 @@ impl WorldModel {
             our_side: if our_positive { 1.0 } else { -1.0 },
             ours: self.ours.estimates(now, Some(&sent), &self.config),
             theirs: self.theirs.estimates(now, None, &self.config),
-            ball: self.ball.estimate(now).map(|(position, velocity, seen_at)| Ball {
-                position,
-                velocity,
-                seen_at,
-            }),
+            ball: self
+                .ball
+                .estimate(now)
+                .map(|(position, velocity, seen_at)| Ball {
+                    position,
+                    velocity,
+                    seen_at,
+                }),
             game: self.game.clone(),
         }
     }

@@ -1,0 +1,96 @@
+//! `halt` (stand still) and `stop` (the STOP rules: at most 1.5 m/s and 0.5 m from the ball,
+//! moving to a target pushed out of that circle).
+
+use engine::geometry::{Pose, Vec2};
+use engine::skill::{
+    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
+};
+
+use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
+
+pub struct Halt;
+
+impl Halt {
+    pub fn factory(_params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+        Ok(Box::new(Halt))
+    }
+}
+
+impl Skill for Halt {
+    fn name(&self) -> &'static str {
+        "halt"
+    }
+    fn set_params(&mut self, _params: &ron::Value) -> Result<(), SkillError> {
+        Ok(())
+    }
+    fn tick(&mut self, _ctx: &SkillContext<'_>) -> SkillOutput {
+        SkillOutput::drive([0.0; 3], SkillStatus::Running)
+    }
+}
+
+/// STOP's speed limit with a margin, m/s.
+pub const STOP_SPEED: f64 = 1.4;
+/// STOP's distance from the ball with a margin (robot centre to ball), m.
+pub const STOP_BALL_DISTANCE: f64 = 0.6;
+
+pub struct Stop {
+    params: MoveParams,
+    inner: TrajectoryMove,
+}
+
+impl Stop {
+    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+        let params: MoveParams = parse_params("stop", params)?;
+        Ok(Box::new(Stop {
+            inner: TrajectoryMove::new(params.clone(), TrajectoryLimits::default()),
+            params,
+        }))
+    }
+}
+
+/// `target` moved out of the circle of `radius` around `ball` (straight away from the ball).
+pub fn outside_circle(target: Pose, ball: Vec2, radius: f64) -> Pose {
+    let offset = Vec2::new(target.x, target.y) - ball;
+    let distance = offset.norm();
+    if distance >= radius {
+        return target;
+    }
+    let direction = if distance > 1e-6 {
+        offset / distance
+    } else {
+        Vec2::new(-1.0, 0.0)
+    };
+    let p = ball + direction * radius;
+    Pose {
+        x: p.x,
+        y: p.y,
+        theta: target.theta,
+    }
+}
+
+impl Skill for Stop {
+    fn name(&self) -> &'static str {
+        "stop"
+    }
+    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
+        self.params = parse_params("stop", params)?;
+        Ok(())
+    }
+    fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
+        let mut target = self.params.target;
+        if let Some(ball) = ctx.world.ball {
+            target = outside_circle(target, ball.position, STOP_BALL_DISTANCE);
+        }
+        let speed = self
+            .params
+            .max_speed
+            .map_or(STOP_SPEED, |m| m.min(STOP_SPEED));
+        let inner = MoveParams {
+            target,
+            max_speed: Some(speed),
+        };
+        // Always valid: it is a MoveParams we just made.
+        let _ = self.inner.set_params(&inner.to_value());
+        self.inner.tick(ctx)
+    }
+}

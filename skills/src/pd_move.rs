@@ -1,0 +1,138 @@
+//! `pd_move`: the paper's baseline controller. Per action a PD law on the target's offset in the
+//! robot frame, `v = kp e - kd v_measured`, then the speed clamped (translation as a vector) and
+//! the change from the last command limited by the acceleration.
+
+use engine::geometry::{to_robot_frame, wrap_angle, Vec2};
+use engine::skill::{
+    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
+};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PdGains {
+    pub kp_xy: f64,
+    pub kd_xy: f64,
+    pub kp_theta: f64,
+    pub kd_theta: f64,
+    pub max_speed: f64,
+    pub max_acceleration: f64,
+    pub max_angular_speed: f64,
+    pub max_angular_acceleration: f64,
+    pub position_tolerance: f64,
+    pub angle_tolerance: f64,
+    pub settle_speed: f64,
+}
+
+const BUILTIN_GAINS: &str = include_str!("../../configs/pd.ron");
+
+impl PdGains {
+    /// The gains of `configs/pd.ron` as compiled in.
+    pub fn builtin() -> PdGains {
+        // The file is part of the program and checked by a test, so it always parses; if it
+        // ever did not, these conservative values keep the skill usable.
+        ron::from_str(BUILTIN_GAINS).unwrap_or(PdGains {
+            kp_xy: 2.0,
+            kd_xy: 0.2,
+            kp_theta: 3.0,
+            kd_theta: 0.1,
+            max_speed: 1.5,
+            max_acceleration: 2.0,
+            max_angular_speed: 4.0,
+            max_angular_acceleration: 20.0,
+            position_tolerance: 0.02,
+            angle_tolerance: 0.035,
+            settle_speed: 0.1,
+        })
+    }
+}
+
+pub struct PdMove {
+    params: MoveParams,
+    gains: PdGains,
+    last: [f64; 3],
+}
+
+impl PdMove {
+    pub fn new(params: MoveParams, gains: PdGains) -> PdMove {
+        PdMove {
+            params,
+            gains,
+            last: [0.0; 3],
+        }
+    }
+
+    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+        let params = parse_params("pd_move", params)?;
+        Ok(Box::new(PdMove::new(params, PdGains::builtin())))
+    }
+}
+
+/// Moves `from` towards `to` by at most `limit` (as a vector over the first two entries).
+pub fn limit_change(from: [f64; 3], to: [f64; 3], linear: f64, angular: f64) -> [f64; 3] {
+    let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
+    let change = (dx * dx + dy * dy).sqrt();
+    let scale = if change > linear {
+        linear / change
+    } else {
+        1.0
+    };
+    [
+        from[0] + dx * scale,
+        from[1] + dy * scale,
+        from[2] + (to[2] - from[2]).clamp(-angular, angular),
+    ]
+}
+
+impl Skill for PdMove {
+    fn name(&self) -> &'static str {
+        "pd_move"
+    }
+
+    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
+        self.params = parse_params("pd_move", params)?;
+        Ok(())
+    }
+
+    fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
+        let g = &self.gains;
+        let pose = ctx.robot.pose;
+        let target = self.params.target;
+        let offset = to_robot_frame(Vec2::new(target.x - pose.x, target.y - pose.y), pose.theta);
+        let angle = wrap_angle(target.theta - pose.theta);
+        let velocity = to_robot_frame(ctx.robot.velocity, pose.theta);
+        let mut wanted = [
+            g.kp_xy * offset.x - g.kd_xy * velocity.x,
+            g.kp_xy * offset.y - g.kd_xy * velocity.y,
+            g.kp_theta * angle - g.kd_theta * ctx.robot.angular,
+        ];
+        let max_speed = self
+            .params
+            .max_speed
+            .map_or(g.max_speed, |m| m.min(g.max_speed));
+        let speed = wanted[0].hypot(wanted[1]);
+        if speed > max_speed {
+            wanted[0] *= max_speed / speed;
+            wanted[1] *= max_speed / speed;
+        }
+        wanted[2] = wanted[2].clamp(-g.max_angular_speed, g.max_angular_speed);
+        let command = limit_change(
+            self.last,
+            wanted,
+            g.max_acceleration * ctx.dt,
+            g.max_angular_acceleration * ctx.dt,
+        );
+        self.last = command;
+        let settled = offset.norm() < g.position_tolerance
+            && angle.abs() < g.angle_tolerance
+            && ctx.robot.velocity.norm() < g.settle_speed;
+        SkillOutput::drive(
+            command,
+            if settled {
+                SkillStatus::Succeeded
+            } else {
+                SkillStatus::Running
+            },
+        )
+    }
+}

@@ -1,0 +1,161 @@
+//! `trajectory_move`: the time-optimal bang-bang move (2-D with vector limits, axes
+//! synchronised; the heading on its own) planned from the robot's estimated state, then followed:
+//! the command is the plan's velocity a little ahead (the robot takes a few control periods to
+//! follow a command) plus a proportional pull towards where the plan says the robot should be.
+//! It replans when the target changes or the robot strays from the plan. The plan's duration is
+//! the time-to-reach estimate used elsewhere.
+
+use engine::geometry::{to_robot_frame, wrap_angle, Pose, Vec2};
+use engine::skill::{
+    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
+};
+use engine::trajectory::{Profile1d, Profile2d};
+use serde::{Deserialize, Serialize};
+
+/// The limits the plan respects (the robot's own: `configs/robot.ron`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectoryLimits {
+    pub max_speed: f64,
+    pub max_acceleration: f64,
+    pub max_angular_speed: f64,
+    pub max_angular_acceleration: f64,
+    pub position_tolerance: f64,
+    pub angle_tolerance: f64,
+    pub settle_speed: f64,
+}
+
+impl Default for TrajectoryLimits {
+    fn default() -> Self {
+        TrajectoryLimits {
+            max_speed: 3.0,
+            max_acceleration: 3.0,
+            max_angular_speed: 8.0,
+            max_angular_acceleration: 40.0,
+            position_tolerance: 0.02,
+            angle_tolerance: 0.035,
+            settle_speed: 0.1,
+        }
+    }
+}
+
+/// How far ahead on the plan the command looks, s (the robot's response time).
+const LOOKAHEAD_S: f64 = 0.04;
+/// The pull towards the plan's position, (m/s) per m and (rad/s) per rad.
+const TRACKING_GAIN: f64 = 4.0;
+/// Straying farther than this from the plan starts a new one, m.
+const REPLAN_DISTANCE: f64 = 0.1;
+
+/// A plan in progress.
+struct Plan {
+    start_time: f64,
+    moves: Profile2d,
+    /// Heading plan as an offset from the heading at the start.
+    turn: Profile1d,
+    start_heading: f64,
+    target: Pose,
+}
+
+pub struct TrajectoryMove {
+    params: MoveParams,
+    limits: TrajectoryLimits,
+    plan: Option<Plan>,
+}
+
+impl TrajectoryMove {
+    pub fn new(params: MoveParams, limits: TrajectoryLimits) -> TrajectoryMove {
+        TrajectoryMove {
+            params,
+            limits,
+            plan: None,
+        }
+    }
+
+    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+        let params = parse_params("trajectory_move", params)?;
+        Ok(Box::new(TrajectoryMove::new(
+            params,
+            TrajectoryLimits::default(),
+        )))
+    }
+}
+
+impl Skill for TrajectoryMove {
+    fn name(&self) -> &'static str {
+        "trajectory_move"
+    }
+
+    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
+        self.params = parse_params("trajectory_move", params)?;
+        Ok(())
+    }
+
+    fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
+        let l = self.limits;
+        let pose = ctx.robot.pose;
+        let target = self.params.target;
+        let speed = self
+            .params
+            .max_speed
+            .map_or(l.max_speed, |m| m.min(l.max_speed));
+        let position = Vec2::new(pose.x, pose.y);
+        let goal = Vec2::new(target.x, target.y);
+        let now = ctx.world.time;
+        let stale = match &self.plan {
+            None => true,
+            Some(plan) => {
+                let (expected, _) = plan.moves.at(now - plan.start_time);
+                plan.target != target || (expected - position).norm() > REPLAN_DISTANCE
+            }
+        };
+        if stale {
+            self.plan = Some(Plan {
+                start_time: now,
+                moves: Profile2d::new(
+                    position,
+                    ctx.robot.velocity,
+                    goal,
+                    speed,
+                    l.max_acceleration,
+                ),
+                turn: Profile1d::new(
+                    0.0,
+                    ctx.robot.angular,
+                    wrap_angle(target.theta - pose.theta),
+                    l.max_angular_speed,
+                    l.max_angular_acceleration,
+                ),
+                start_heading: pose.theta,
+                target,
+            });
+        }
+        let Some(plan) = &self.plan else {
+            return SkillOutput::drive([0.0; 3], SkillStatus::Running);
+        };
+        let t = now - plan.start_time;
+        let (here, _) = plan.moves.at(t);
+        let (_, ahead) = plan.moves.at(t + LOOKAHEAD_S);
+        let mut v = ahead + (here - position) * TRACKING_GAIN;
+        if v.norm() > speed {
+            v *= speed / v.norm();
+        }
+        let (turned, _) = plan.turn.at(t);
+        let (_, omega_ahead) = plan.turn.at(t + LOOKAHEAD_S);
+        let heading_error = wrap_angle(plan.start_heading + turned - pose.theta);
+        let omega = (omega_ahead + heading_error * TRACKING_GAIN)
+            .clamp(-l.max_angular_speed, l.max_angular_speed);
+        let local = to_robot_frame(v, pose.theta);
+        let angle = wrap_angle(target.theta - pose.theta);
+        let settled = (goal - position).norm() < l.position_tolerance
+            && angle.abs() < l.angle_tolerance
+            && ctx.robot.velocity.norm() < l.settle_speed;
+        SkillOutput::drive(
+            [local.x, local.y, omega],
+            if settled {
+                SkillStatus::Succeeded
+            } else {
+                SkillStatus::Running
+            },
+        )
+    }
+}

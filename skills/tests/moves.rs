@@ -1,0 +1,228 @@
+//! Scenario tests of the move skills on the simulated field (in-process): the skill sees the
+//! world through the tracker, its commands go to the simulator as team commands, and the checks
+//! are "eventually within 2 cm and 2 degrees, and stays there".
+
+use engine::geometry::{Pose, Vec2};
+use engine::skill::{MoveParams, SkillContext, SkillRegistry, SkillStatus};
+use engine::tracker::TrackerConfig;
+use engine::world::{TeamColor, WorldModel};
+use msgs::stp::{RobotCommand, TeamCommands, Twist2d};
+use sim::{ModelKind, SimConfig, Simulator, Team};
+
+struct Outcome {
+    /// First time within tolerance for good (s from the start), if it happened.
+    reached: Option<f64>,
+    final_offset: f64,
+    final_angle: f64,
+}
+
+/// Drives yellow 0 from `start` to `target` with the named skill for at most `seconds`.
+fn run(
+    skill: &str,
+    model: ModelKind,
+    realism: &str,
+    start: Pose,
+    target: Pose,
+    seconds: f64,
+) -> Outcome {
+    let mut config = SimConfig::builtin().expect("config");
+    config.model = model;
+    config.robots.yellow = 1;
+    config.robots.blue = 0;
+    config.referee.enabled = false;
+    config.realism = config.realism_source.load(realism).expect("profile");
+    let mut sim = Simulator::new(config);
+    let teleport = msgs::stp::SimControl {
+        num_teleports: 1,
+        teleports: vec![msgs::stp::RobotTeleport {
+            team: 0,
+            id: 0,
+            present: true,
+            pose: msgs::stp::Pose2d {
+                x: start.x,
+                y: start.y,
+                theta: start.theta,
+            },
+            velocity: Twist2d::default(),
+        }],
+        ..Default::default()
+    };
+    sim.apply_control(&teleport).expect("teleport");
+    let mut registry = SkillRegistry::default();
+    skills::register(&mut registry);
+    let params = MoveParams {
+        target,
+        max_speed: None,
+    };
+    let mut skill = registry.create(skill, &params.to_value()).expect("skill");
+    let mut world_model = WorldModel::new(TeamColor::Yellow, TrackerConfig::default());
+    let dt = sim.config().control_period_s;
+    let (mut reached, mut inside_since) = (None, None::<f64>);
+    while sim.time() < seconds {
+        let frame = sim.vision_frame();
+        let world = world_model.on_vision(&frame);
+        let Some(robot) = world.our_robot(0).copied() else {
+            sim.advance();
+            continue;
+        };
+        let out = skill.tick(&SkillContext {
+            world: &world,
+            robot: &robot,
+            dt,
+        });
+        let commands = TeamCommands {
+            frame_number: frame.frame_number,
+            team: 0,
+            num_commands: 1,
+            commands: vec![RobotCommand {
+                id: 0,
+                velocity: Twist2d {
+                    vx: out.velocity[0],
+                    vy: out.velocity[1],
+                    omega: out.velocity[2],
+                },
+                ..RobotCommand::default()
+            }],
+        };
+        sim.receive_commands(Team::Yellow, &commands);
+        world_model.record_command(world.time, 0, out.velocity);
+        sim.advance();
+        // Judge on the truth, not the estimate.
+        let truth = &sim.world.robots[0];
+        let offset = (truth.position - Vec2::new(target.x, target.y)).norm();
+        let angle = engine::geometry::wrap_angle(truth.heading - target.theta).abs();
+        if offset < 0.02 && angle < 2f64.to_radians() {
+            let since = *inside_since.get_or_insert(sim.time());
+            if reached.is_none() && sim.time() - since >= 0.5 {
+                reached = Some(since);
+            }
+        } else {
+            inside_since = None;
+            if out.status == SkillStatus::Succeeded && reached.is_some() {
+                reached = None;
+            }
+        }
+    }
+    let truth = &sim.world.robots[0];
+    Outcome {
+        reached,
+        final_offset: (truth.position - Vec2::new(target.x, target.y)).norm(),
+        final_angle: engine::geometry::wrap_angle(truth.heading - target.theta).abs(),
+    }
+}
+
+fn moves() -> Vec<(Pose, Pose)> {
+    let p = |x, y, theta| Pose { x, y, theta };
+    vec![
+        (p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0)),
+        (p(-3.0, -2.0, 0.0), p(1.0, 1.0, 1.5)),
+        (p(2.0, 1.0, 3.0), p(-0.5, -1.5, -2.0)),
+        (p(0.0, 0.0, 1.0), p(0.0, 2.5, 1.0)),
+        (p(-1.0, 1.0, -1.0), p(-1.3, 0.6, 2.5)),
+        (p(3.0, -2.0, 0.5), p(-3.5, 2.0, 0.5)),
+    ]
+}
+
+fn check_all(skill: &str, model: ModelKind, realism: &str, limit: f64, tolerance: f64) {
+    for (start, target) in moves() {
+        let distance = (Vec2::new(target.x, target.y) - Vec2::new(start.x, start.y)).norm();
+        let out = run(skill, model, realism, start, target, limit);
+        if tolerance <= 0.02 {
+            assert!(
+                out.reached.is_some(),
+                "{skill} {model:?} {realism}: {start:?} -> {target:?} ({distance:.2} m) not settled within {limit} s: \
+                 ended {:.3} m / {:.1} deg off",
+                out.final_offset,
+                out.final_angle.to_degrees()
+            );
+        }
+        assert!(
+            out.final_offset < tolerance && out.final_angle < 3f64.to_radians(),
+            "{skill} {model:?} {realism}: {start:?} -> {target:?} ended {:.3} m / {:.1} deg off",
+            out.final_offset,
+            out.final_angle.to_degrees()
+        );
+    }
+}
+
+#[test]
+fn pd_move_reaches_every_target_in_both_models() {
+    check_all("pd_move", ModelKind::Ideal, "none", 8.0, 0.02);
+    check_all("pd_move", ModelKind::Wheels, "none", 8.0, 0.02);
+}
+
+#[test]
+fn trajectory_move_reaches_every_target_in_both_models() {
+    check_all("trajectory_move", ModelKind::Ideal, "none", 8.0, 0.02);
+    check_all("trajectory_move", ModelKind::Wheels, "none", 8.0, 0.02);
+}
+
+#[test]
+fn both_move_skills_cope_with_realistic_vision() {
+    check_all("pd_move", ModelKind::Wheels, "realistic", 8.0, 0.03);
+    check_all("trajectory_move", ModelKind::Wheels, "realistic", 8.0, 0.03);
+}
+
+#[test]
+fn trajectory_move_is_near_the_time_optimal_bound() {
+    // 4 m straight ahead: the bound is 2.33 s; the replanned move arrives within 30 % of it.
+    let start = Pose {
+        x: -2.0,
+        y: 0.0,
+        theta: 0.0,
+    };
+    let target = Pose {
+        x: 2.0,
+        y: 0.0,
+        theta: 0.0,
+    };
+    let bound = engine::trajectory::time_to_reach(
+        Vec2::new(-2.0, 0.0),
+        Vec2::zeros(),
+        Vec2::new(2.0, 0.0),
+        3.0,
+        3.0,
+    );
+    let out = run(
+        "trajectory_move",
+        ModelKind::Ideal,
+        "none",
+        start,
+        target,
+        6.0,
+    );
+    let reached = out.reached.expect("reached");
+    assert!(
+        reached < 1.3 * bound,
+        "reached after {reached} s, bound {bound} s"
+    );
+    assert!(
+        reached > 0.95 * bound,
+        "faster than the bound? {reached} s vs {bound} s"
+    );
+}
+
+#[test]
+fn the_registry_names_unknown_skills_and_bad_parameters() {
+    let mut registry = SkillRegistry::default();
+    skills::register(&mut registry);
+    let error = registry
+        .create("teleport", &ron::Value::Unit)
+        .err()
+        .expect("unknown");
+    assert!(
+        error
+            .to_string()
+            .contains("known: halt, pd_move, stop, trajectory_move"),
+        "{error}"
+    );
+    let bad: ron::Value = ron::from_str("(target: (x: 1.0, y: 2.0))").expect("ron");
+    let error = registry
+        .create("pd_move", &bad)
+        .err()
+        .expect("missing theta");
+    assert!(
+        error.to_string().contains("pd_move") && error.to_string().contains("theta"),
+        "{error}"
+    );
+}
