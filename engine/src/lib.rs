@@ -2,7 +2,9 @@
 //! the control loop of one team.
 
 pub mod geometry;
+pub mod node;
 pub mod skill;
+pub mod team;
 pub mod tracker;
 pub mod trajectory;
 pub mod world;

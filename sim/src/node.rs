@@ -55,7 +55,8 @@ pub struct NodeOptions {
     pub wait_for: WaitFor,
     /// Stop when simulation time reaches this.
     pub max_sim_time: Option<f64>,
-    /// Stop after this many frames.
+    /// Stop after this many frames (of this node's run: a simulator handed on from an earlier
+    /// node starts counting again).
     pub max_frames: Option<u64>,
 }
 
@@ -166,13 +167,13 @@ impl SimNode {
         [self.commands[0].stats(), self.commands[1].stats()]
     }
 
-    fn finished(&self) -> bool {
+    fn finished(&self, frames_at_start: u64) -> bool {
         if self.stop.load(Ordering::Relaxed) {
             return true;
         }
         let stats = self.sim.stats();
         if let Some(max) = self.options.max_frames {
-            if stats.frames >= max {
+            if stats.frames - frames_at_start >= max {
                 return true;
             }
         }
@@ -187,7 +188,8 @@ impl SimNode {
     /// Runs until a limit of the options is reached or the stop flag is set.
     pub fn run(&mut self) -> Result<SimStats, NodeError> {
         let mut realtime_clock: Option<(Instant, f64)> = None;
-        while !self.finished() {
+        let frames_at_start = self.sim.stats().frames;
+        while !self.finished(frames_at_start) {
             self.take_controls();
             // A reset took simulation time back: the wall clock starts again from it.
             if matches!(realtime_clock, Some((_, t0)) if self.sim.time() + 1e-9 < t0) {

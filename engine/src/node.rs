@@ -1,0 +1,99 @@
+//! A team as an LCM node: reads `VISION`, `REFEREE` and `SKILL_REQUEST`, answers every frame on
+//! `COMMANDS_<TEAM>` and reports on `TELEMETRY_<TEAM>`. `pump` handles what has arrived (for a
+//! node stepped by someone else, e.g. on the simulator's thread); `run` dispatches its own LCM
+//! instance until stopped.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use lcm_rs::{Lcm, LcmError, Received, Subscription};
+use msgs::channels;
+use msgs::stp::{RefereeState, SkillRequest, VisionFrame};
+use tracing::warn;
+
+use crate::team::Team;
+use crate::world::TeamColor;
+
+#[derive(Debug, thiserror::Error)]
+pub enum NodeError {
+    #[error(transparent)]
+    Lcm(#[from] LcmError),
+}
+
+pub struct TeamNode {
+    lcm: Lcm,
+    team: Team,
+    vision: Subscription<Received<VisionFrame>>,
+    referee: Subscription<Received<RefereeState>>,
+    requests: Subscription<Received<SkillRequest>>,
+    commands_channel: &'static str,
+    telemetry_channel: &'static str,
+    frames: u64,
+}
+
+impl TeamNode {
+    pub fn new(team: Team, lcm: Lcm) -> Result<TeamNode, NodeError> {
+        let vision = lcm.subscribe_message::<VisionFrame>(channels::VISION)?;
+        vision.set_queue_capacity(0);
+        let referee = lcm.subscribe_message::<RefereeState>(channels::REFEREE)?;
+        referee.set_queue_capacity(0);
+        let requests = lcm.subscribe_message::<SkillRequest>(channels::SKILL_REQUEST)?;
+        requests.set_queue_capacity(0);
+        let (commands_channel, telemetry_channel) = match team.color() {
+            TeamColor::Yellow => (channels::COMMANDS_YELLOW, channels::TELEMETRY_YELLOW),
+            TeamColor::Blue => (channels::COMMANDS_BLUE, channels::TELEMETRY_BLUE),
+        };
+        Ok(TeamNode {
+            lcm,
+            team,
+            vision,
+            referee,
+            requests,
+            commands_channel,
+            telemetry_channel,
+            frames: 0,
+        })
+    }
+
+    pub fn team(&self) -> &Team {
+        &self.team
+    }
+
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+
+    /// Handles every queued message: referee states and requests first, then each vision frame
+    /// in order, answered at once. Returns the number of frames answered.
+    pub fn pump(&mut self) -> Result<usize, NodeError> {
+        for referee in self.referee.drain() {
+            self.team.on_referee(&referee.message);
+        }
+        for request in self.requests.drain() {
+            if let Err(e) = self.team.on_skill_request(&request.message) {
+                warn!("{e}");
+            }
+        }
+        let mut answered = 0;
+        while let Some(frame) = self.vision.try_recv() {
+            let out = self.team.on_vision(&frame.message);
+            self.lcm
+                .publish_message(self.commands_channel, &out.commands)?;
+            self.lcm
+                .publish_message(self.telemetry_channel, &out.telemetry)?;
+            answered += 1;
+            self.frames += 1;
+        }
+        Ok(answered)
+    }
+
+    /// Dispatches the LCM instance and answers frames until `stop` is set.
+    pub fn run(&mut self, stop: &Arc<AtomicBool>) -> Result<(), NodeError> {
+        while !stop.load(Ordering::Relaxed) {
+            self.lcm.handle_timeout(Duration::from_millis(50))?;
+            self.pump()?;
+        }
+        Ok(())
+    }
+}
