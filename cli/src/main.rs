@@ -1,5 +1,6 @@
 //! `stp`: the command-line front of the STP game AI.
 
+mod ai;
 mod describe;
 mod log_show;
 mod selfcheck;
@@ -37,6 +38,10 @@ enum Command {
     Selfcheck(selfcheck::SelfcheckArgs),
     /// Run the simulated field as an LCM node (VISION, REFEREE, COMMANDS_*, SIM_CONTROL).
     Sim(sim_cmd::SimArgs),
+    /// Run one team as an LCM node (answers VISION on COMMANDS_<TEAM>, takes SKILL_REQUEST).
+    Ai(ai::AiArgs),
+    /// Drive one robot of a running team with a named skill (or release it).
+    Skill(ai::SkillArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -61,6 +66,8 @@ fn main() {
         } => log_show::run(args),
         Command::Selfcheck(args) => selfcheck::run(args),
         Command::Sim(args) => sim_cmd::run(args),
+        Command::Ai(args) => ai::run_ai(args),
+        Command::Skill(args) => ai::run_skill(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -158,3 +158,91 @@ fn the_config_files_run_in_process() {
         "{stdout}"
     );
 }
+
+#[test]
+fn stp_ai_and_stp_skill_drive_a_robot_of_stp_sim_over_udpm() {
+    let url = format!(
+        "udpm://239.255.76.67:{}?ttl=0",
+        28000 + (std::process::id() % 4000) as u16
+    );
+    let lcm = Lcm::new(&url).expect("udpm");
+    let vision = lcm
+        .subscribe_message::<VisionFrame>(channels::VISION)
+        .expect("subscribe");
+    vision.set_queue_capacity(0);
+    let telemetry = lcm
+        .subscribe_message::<msgs::stp::Telemetry>(channels::TELEMETRY_YELLOW)
+        .expect("subscribe");
+    telemetry.set_queue_capacity(0);
+    let mut ai = stp()
+        .args(["ai", "--team", "yellow", "--url", &url])
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("stp ai starts");
+    let sim = stp()
+        .args([
+            "sim",
+            "--url",
+            &url,
+            "--wait-for",
+            "yellow",
+            "--seconds",
+            "5",
+            "--no-referee",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("stp sim starts");
+    // Wait until the team answers frames, then ask robot 1 to move.
+    let mut answering = false;
+    for _ in 0..100 {
+        lcm.handle_timeout(Duration::from_millis(100))
+            .expect("handle");
+        if telemetry.try_recv().is_some() {
+            answering = true;
+            break;
+        }
+    }
+    assert!(answering, "stp ai never answered");
+    let status = stp()
+        .args([
+            "skill", "--team", "yellow", "--robot", "1", "--skill", "pd_move", "--url", &url,
+        ])
+        .args(["--params", "(target: (x: 0.5, y: -1.0, theta: 0.5))"])
+        .status()
+        .expect("stp skill runs");
+    assert!(status.success());
+    let mut last = None;
+    loop {
+        match lcm.handle_timeout(Duration::from_secs(3)).expect("handle") {
+            lcm_rs::HandleOutcome::TimedOut => break,
+            lcm_rs::HandleOutcome::Handled => {}
+        }
+        while let Some(frame) = vision.try_recv() {
+            last = Some(frame.message);
+        }
+        let _ = telemetry.drain();
+    }
+    let out = sim.wait_with_output().expect("stp sim ends");
+    let _ = ai.kill();
+    let _ = ai.wait();
+    assert!(out.status.success());
+    let last = last.expect("frames");
+    assert!(
+        last.send_time > 4.9,
+        "the simulation stopped at {}",
+        last.send_time
+    );
+    let robot = last
+        .robots
+        .iter()
+        .find(|r| r.team == 0 && r.id == 1)
+        .expect("yellow 1");
+    let offset = (robot.pose.x - 0.5).hypot(robot.pose.y + 1.0);
+    assert!(
+        offset < 0.03,
+        "yellow 1 ended {offset} m from its target: {:?}",
+        robot.pose
+    );
+}

@@ -1,0 +1,108 @@
+//! `stp ai`: one team as an LCM node; `stp skill`: drive one robot of a running team.
+
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use engine::node::TeamNode;
+use engine::skill::SkillRegistry;
+use engine::team::{Team, TeamConfig};
+use engine::world::TeamColor;
+use msgs::stp::SkillRequest;
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ColorArg {
+    Yellow,
+    Blue,
+}
+
+impl From<ColorArg> for TeamColor {
+    fn from(c: ColorArg) -> TeamColor {
+        match c {
+            ColorArg::Yellow => TeamColor::Yellow,
+            ColorArg::Blue => TeamColor::Blue,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct AiArgs {
+    /// The team this node plays.
+    #[arg(long, value_enum)]
+    pub team: ColorArg,
+    /// LCM URL.
+    #[arg(long, default_value = crate::DEFAULT_URL)]
+    pub url: String,
+    /// What a robot with nothing to do runs.
+    #[arg(long, default_value = "halt")]
+    pub idle_skill: String,
+}
+
+/// Every skill the program knows.
+pub fn registry() -> SkillRegistry {
+    let mut registry = SkillRegistry::default();
+    skills::register(&mut registry);
+    registry
+}
+
+pub fn run_ai(args: &AiArgs) -> Result<()> {
+    let mut config = TeamConfig::new(args.team.into());
+    config.idle_skill = args.idle_skill.clone();
+    let team = Team::new(config, registry())?;
+    let lcm = lcm_rs::Lcm::new(&args.url)?;
+    let mut node = TeamNode::new(team, lcm).context("starting the team")?;
+    eprintln!(
+        "stp ai: {} team on {} (skills: {})",
+        TeamColor::from(args.team).name(),
+        args.url,
+        registry().names().join(", ")
+    );
+    let stop = Arc::new(AtomicBool::new(false));
+    node.run(&stop)?;
+    Ok(())
+}
+
+#[derive(Debug, Args)]
+pub struct SkillArgs {
+    #[arg(long, value_enum)]
+    pub team: ColorArg,
+    /// Robot id.
+    #[arg(long)]
+    pub robot: i32,
+    /// Skill name (see `stp ai`'s start line), e.g. pd_move.
+    #[arg(long, required_unless_present = "release")]
+    pub skill: Option<String>,
+    /// The skill's parameters in RON, e.g. "(target: (x: 1.0, y: 0.5, theta: 0.0))".
+    #[arg(long, default_value = "")]
+    pub params: String,
+    /// Hand the robot back to its play.
+    #[arg(long)]
+    pub release: bool,
+    #[arg(long, default_value = crate::DEFAULT_URL)]
+    pub url: String,
+}
+
+pub fn run_skill(args: &SkillArgs) -> Result<()> {
+    let skill = args.skill.clone().unwrap_or_default();
+    if !args.release {
+        // Check here what the team would refuse, so the mistake is reported where it was made.
+        let params: ron::Value = if args.params.trim().is_empty() {
+            ron::Value::Unit
+        } else {
+            ron::from_str(&args.params).with_context(|| format!("--params {:?}", args.params))?
+        };
+        registry().create(&skill, &params)?;
+    }
+    let request = SkillRequest {
+        request_id: std::process::id() as i64,
+        team: TeamColor::from(args.team).wire(),
+        robot_id: args.robot,
+        release: args.release,
+        skill,
+        parameters: args.params.clone(),
+    };
+    let lcm = lcm_rs::Lcm::new(&args.url)?;
+    lcm.publish_message(msgs::channels::SKILL_REQUEST, &request)?;
+    Ok(())
+}
