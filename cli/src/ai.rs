@@ -46,10 +46,17 @@ pub fn registry() -> SkillRegistry {
     registry
 }
 
+/// Every role the program knows.
+pub fn role_registry() -> engine::role::RoleRegistry {
+    let mut registry = engine::role::RoleRegistry::default();
+    roles::register(&mut registry);
+    registry
+}
+
 pub fn run_ai(args: &AiArgs) -> Result<()> {
     let mut config = TeamConfig::new(args.team.into());
     config.idle_skill = args.idle_skill.clone();
-    let team = Team::new(config, registry())?;
+    let team = Team::new(config, registry(), role_registry())?;
     let lcm = lcm_rs::Lcm::new(&args.url)?;
     let mut node = TeamNode::new(team, lcm).context("starting the team")?;
     eprintln!(

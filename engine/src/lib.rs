@@ -1,8 +1,10 @@
 //! The STP runtime: world model, skills, roles and plays, their registries, role assignment and
 //! the control loop of one team.
 
+pub mod assign;
 pub mod geometry;
 pub mod node;
+pub mod role;
 pub mod skill;
 pub mod team;
 pub mod tracker;

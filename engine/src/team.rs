@@ -1,6 +1,7 @@
-//! The control loop of one team, one vision frame at a time: vision -> tracker -> (plays and
-//! roles, to come) -> skills -> commands and telemetry. A `SKILL_REQUEST` drives one robot with
-//! a named skill until it is released; robots without one run the idle skill.
+//! The control loop of one team, one vision frame at a time: vision -> tracker -> role
+//! assignment -> roles -> skills -> commands and telemetry. The play (set by the Lua host, or
+//! directly) is a list of roles in priority order. A `SKILL_REQUEST` drives one robot with a
+//! named skill until it is released; robots without a role or request run the idle skill.
 
 use std::collections::BTreeMap;
 
@@ -11,7 +12,9 @@ use msgs::stp::{
 use serde::{Deserialize, Serialize};
 use tracing::warn;
 
+use crate::assign::{assign, AssignConfig, RoleSlot};
 use crate::geometry::Pose;
+use crate::role::{Role, RoleContext, RoleError, RoleRegistry};
 use crate::skill::{MoveParams, Skill, SkillContext, SkillError, SkillRegistry, SkillStatus};
 use crate::tracker::TrackerConfig;
 use crate::world::{TeamColor, World, WorldModel};
@@ -24,6 +27,8 @@ pub struct TeamConfig {
     pub tracker: TrackerConfig,
     /// What a robot with nothing else to do runs.
     pub idle_skill: String,
+    /// The move skill every role moves with.
+    pub move_skill: String,
 }
 
 impl TeamConfig {
@@ -33,6 +38,7 @@ impl TeamConfig {
             control_period_s: 0.01,
             tracker: TrackerConfig::default(),
             idle_skill: "halt".into(),
+            move_skill: "pd_move".into(),
         }
     }
 }
@@ -43,15 +49,74 @@ pub enum TeamError {
     Request { request_id: i64, detail: String },
     #[error(transparent)]
     Skill(#[from] SkillError),
+    #[error(transparent)]
+    Role(#[from] RoleError),
 }
 
 /// What one robot runs.
 struct Slot {
     skill_name: String,
     skill: Box<dyn Skill>,
+    params: ron::Value,
     requested: bool,
     status: SkillStatus,
     target: Option<Pose>,
+    role: Option<String>,
+}
+
+impl Slot {
+    fn new(registry: &SkillRegistry, name: &str, params: ron::Value) -> Result<Slot, SkillError> {
+        let skill = registry.create(name, &params)?;
+        Ok(Slot {
+            skill_name: name.to_string(),
+            skill,
+            target: target_of(&params),
+            params,
+            requested: false,
+            status: SkillStatus::Running,
+            role: None,
+        })
+    }
+
+    /// Runs `name` with `params`: the running skill takes the new parameters when it is the
+    /// same one, otherwise a new one starts.
+    fn ensure(
+        &mut self,
+        registry: &SkillRegistry,
+        name: &str,
+        params: ron::Value,
+    ) -> Result<(), SkillError> {
+        if self.skill_name == name {
+            if self.params != params {
+                self.skill.set_params(&params)?;
+                self.target = target_of(&params);
+                self.params = params;
+            }
+            return Ok(());
+        }
+        let fresh = Slot::new(registry, name, params)?;
+        *self = Slot {
+            requested: self.requested,
+            role: self.role.take(),
+            ..fresh
+        };
+        Ok(())
+    }
+}
+
+fn target_of(params: &ron::Value) -> Option<Pose> {
+    params
+        .clone()
+        .into_rust::<MoveParams>()
+        .ok()
+        .map(|m| m.target)
+}
+
+/// A role of the current play.
+struct ActiveRole {
+    name: String,
+    params: ron::Value,
+    role: Box<dyn Role>,
 }
 
 /// One frame's answer.
@@ -66,7 +131,12 @@ pub struct Team {
     config: TeamConfig,
     model: WorldModel,
     registry: SkillRegistry,
+    role_registry: RoleRegistry,
     slots: BTreeMap<u32, Slot>,
+    roles: Vec<ActiveRole>,
+    /// Last frame's holder of each role.
+    holders: Vec<Option<u32>>,
+    play: String,
 }
 
 fn status_code(status: &SkillStatus) -> i8 {
@@ -79,13 +149,21 @@ fn status_code(status: &SkillStatus) -> i8 {
 
 impl Team {
     /// A team; fails when the idle skill is not in the registry.
-    pub fn new(config: TeamConfig, registry: SkillRegistry) -> Result<Team, TeamError> {
+    pub fn new(
+        config: TeamConfig,
+        registry: SkillRegistry,
+        role_registry: RoleRegistry,
+    ) -> Result<Team, TeamError> {
         registry.create(&config.idle_skill, &ron::Value::Unit)?;
         Ok(Team {
             model: WorldModel::new(config.color, config.tracker),
             config,
             registry,
+            role_registry,
             slots: BTreeMap::new(),
+            roles: Vec::new(),
+            holders: Vec::new(),
+            play: String::new(),
         })
     }
 
@@ -95,6 +173,57 @@ impl Team {
 
     pub fn on_referee(&mut self, referee: &RefereeState) {
         self.model.on_referee(referee);
+    }
+
+    /// Sets the play: its name and its roles in priority order, each a registered role with
+    /// parameters. A role at the same place with the same name keeps running with the new
+    /// parameters. All or nothing: an unknown role or bad parameters keep the old play.
+    pub fn set_roles(
+        &mut self,
+        play: &str,
+        roles: &[(String, ron::Value)],
+    ) -> Result<(), TeamError> {
+        // Check everything first, so a failure changes nothing.
+        for (i, (name, params)) in roles.iter().enumerate() {
+            match self.roles.get(i) {
+                Some(active) if &active.name == name => {
+                    if &active.params != params {
+                        // A fresh instance takes the parameters or says why not.
+                        self.role_registry.create(name, params)?;
+                    }
+                }
+                _ => {
+                    self.role_registry.create(name, params)?;
+                }
+            }
+        }
+        let mut old: Vec<Option<ActiveRole>> = std::mem::take(&mut self.roles)
+            .into_iter()
+            .map(Some)
+            .collect();
+        for (i, (name, params)) in roles.iter().enumerate() {
+            let reused = old
+                .get_mut(i)
+                .and_then(|slot| slot.take_if(|r| &r.name == name));
+            let active = match reused {
+                Some(mut active) => {
+                    if &active.params != params {
+                        active.role.set_params(params)?;
+                        active.params = params.clone();
+                    }
+                    active
+                }
+                None => ActiveRole {
+                    name: name.clone(),
+                    params: params.clone(),
+                    role: self.role_registry.create(name, params)?,
+                },
+            };
+            self.roles.push(active);
+        }
+        self.holders.resize(self.roles.len(), None);
+        self.play = play.to_string();
+        Ok(())
     }
 
     /// Takes a skill request for one of our robots (requests for the other team are ignored).
@@ -111,9 +240,8 @@ impl Team {
         }
         let id = request.robot_id as u32;
         if request.release {
-            if self.slots.get(&id).is_some_and(|s| s.requested) {
-                let idle = self.idle_slot()?;
-                self.slots.insert(id, idle);
+            if let Some(slot) = self.slots.get_mut(&id) {
+                slot.requested = false;
             }
             return Ok(true);
         }
@@ -122,61 +250,65 @@ impl Team {
         } else {
             ron::from_str(&request.parameters).map_err(|e| fail(format!("parameters: {e}")))?
         };
-        let target = params
-            .clone()
-            .into_rust::<MoveParams>()
-            .ok()
-            .map(|m| m.target);
-        let existing = self.slots.get_mut(&id);
-        match existing {
-            // The same skill keeps running with new parameters (a new target, say).
-            Some(slot) if slot.skill_name == request.skill => {
-                slot.skill
-                    .set_params(&params)
+        match self.slots.get_mut(&id) {
+            Some(slot) => slot
+                .ensure(&self.registry, &request.skill, params)
+                .map_err(|e| fail(e.to_string()))?,
+            None => {
+                let slot = Slot::new(&self.registry, &request.skill, params)
                     .map_err(|e| fail(e.to_string()))?;
-                slot.requested = true;
-                slot.target = target;
+                self.slots.insert(id, slot);
             }
-            _ => {
-                let skill = self
-                    .registry
-                    .create(&request.skill, &params)
-                    .map_err(|e| fail(e.to_string()))?;
-                self.slots.insert(
-                    id,
-                    Slot {
-                        skill_name: request.skill.clone(),
-                        skill,
-                        requested: true,
-                        status: SkillStatus::Running,
-                        target,
-                    },
-                );
-            }
+        }
+        if let Some(slot) = self.slots.get_mut(&id) {
+            slot.requested = true;
+            slot.role = None;
         }
         Ok(true)
     }
 
-    fn idle_slot(&self) -> Result<Slot, TeamError> {
-        Ok(Slot {
-            skill_name: self.config.idle_skill.clone(),
-            skill: self
-                .registry
-                .create(&self.config.idle_skill, &ron::Value::Unit)?,
-            requested: false,
-            status: SkillStatus::Running,
-            target: None,
-        })
+    /// Robots to roles for this frame (robots driven by a request take no role).
+    fn assign_roles(&mut self, world: &World) -> BTreeMap<u32, usize> {
+        let available: Vec<_> = world
+            .ours
+            .iter()
+            .filter(|r| !self.slots.get(&r.id).is_some_and(|s| s.requested))
+            .copied()
+            .collect();
+        let wanted: Vec<RoleSlot> = self
+            .roles
+            .iter()
+            .map(|r| RoleSlot {
+                name: r.name.clone(),
+                position: r.role.position(world),
+                goalie: r.role.is_goalie(),
+            })
+            .collect();
+        let holders = assign(
+            &available,
+            &wanted,
+            Some(world.game.our_goalie),
+            &self.holders,
+            &AssignConfig::default(),
+        );
+        let by_robot = holders
+            .iter()
+            .enumerate()
+            .filter_map(|(r, h)| h.map(|id| (id, r)))
+            .collect();
+        self.holders = holders;
+        by_robot
     }
 
     /// Runs one frame: every robot of ours the tracker knows gets its skill ticked.
     pub fn on_vision(&mut self, frame: &VisionFrame) -> FrameOutput {
         let world = self.model.on_vision(frame);
+        let role_of = self.assign_roles(&world);
         let mut commands = Vec::with_capacity(world.ours.len());
         let mut robots = Vec::with_capacity(world.ours.len());
         for robot in &world.ours {
             if !self.slots.contains_key(&robot.id) {
-                match self.idle_slot() {
+                match Slot::new(&self.registry, &self.config.idle_skill, ron::Value::Unit) {
                     Ok(slot) => {
                         self.slots.insert(robot.id, slot);
                     }
@@ -189,6 +321,25 @@ impl Team {
             let Some(slot) = self.slots.get_mut(&robot.id) else {
                 continue;
             };
+            if !slot.requested {
+                let (name, params, role) = match role_of.get(&robot.id) {
+                    Some(&r) => {
+                        let active = &mut self.roles[r];
+                        let decision = active.role.decide(&RoleContext {
+                            world: &world,
+                            robot,
+                            move_skill: &self.config.move_skill,
+                        });
+                        (decision.skill, decision.params, Some(active.name.clone()))
+                    }
+                    None => (self.config.idle_skill.clone(), ron::Value::Unit, None),
+                };
+                if let Err(e) = slot.ensure(&self.registry, &name, params) {
+                    warn!("robot {}: {e}; it idles", robot.id);
+                    let _ = slot.ensure(&self.registry, &self.config.idle_skill, ron::Value::Unit);
+                }
+                slot.role = role;
+            }
             let out = slot.skill.tick(&SkillContext {
                 world: &world,
                 robot,
@@ -218,10 +369,10 @@ impl Team {
             let target = slot.target.unwrap_or_default();
             robots.push(RobotTelemetry {
                 id: robot.id as i32,
-                role: if slot.requested {
-                    "requested".into()
-                } else {
-                    "idle".into()
+                role: match (&slot.role, slot.requested) {
+                    (_, true) => "requested".into(),
+                    (Some(role), false) => role.clone(),
+                    (None, false) => "idle".into(),
                 },
                 skill: slot.skill_name.clone(),
                 status: status_code(&slot.status),
@@ -245,7 +396,7 @@ impl Team {
                 frame_number: frame.frame_number,
                 sim_time: world.time,
                 team,
-                play: String::new(),
+                play: self.play.clone(),
                 num_robots: robots.len() as i32,
                 robots,
             },

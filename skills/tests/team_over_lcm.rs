@@ -47,7 +47,12 @@ fn a_skill_request_drives_a_robot_to_its_target_and_a_release_stops_it() {
     config.referee.enabled = false;
     let mut registry = SkillRegistry::default();
     skills::register(&mut registry);
-    let team = Team::new(TeamConfig::new(TeamColor::Yellow), registry).expect("team");
+    let team = Team::new(
+        TeamConfig::new(TeamColor::Yellow),
+        registry,
+        Default::default(),
+    )
+    .expect("team");
     let team_node = Arc::new(Mutex::new(
         TeamNode::new(team, lcm.clone()).expect("team node"),
     ));

@@ -1,0 +1,72 @@
+//! A play of three waiters for four robots on the simulated field: the assignment gives each
+//! waiter spot its own robot, does not flip once made, leaves the fourth robot idle, and a bad
+//! play is refused while the old one keeps running.
+
+use engine::geometry::Vec2;
+use engine::role::RoleRegistry;
+use engine::skill::SkillRegistry;
+use engine::team::{Team, TeamConfig};
+use engine::world::TeamColor;
+use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
+
+fn waiter(x: f64, y: f64) -> (String, ron::Value) {
+    let text = format!("(at: (x: {x}, y: {y}, theta: 0.0))");
+    ("waiter".to_string(), ron::from_str(&text).expect("ron"))
+}
+
+#[test]
+fn waiters_are_assigned_distinct_robots_that_reach_their_spots_and_stay_assigned() {
+    let mut config = SimConfig::builtin().expect("config");
+    config.model = ModelKind::Ideal;
+    config.robots.yellow = 4;
+    config.robots.blue = 0;
+    config.referee.enabled = false;
+    let mut sim = Simulator::new(config);
+    let mut skills = SkillRegistry::default();
+    skills::register(&mut skills);
+    let mut roles = RoleRegistry::default();
+    roles::register(&mut roles);
+    let mut team = Team::new(TeamConfig::new(TeamColor::Yellow), skills, roles).expect("team");
+    let spots = [(-1.0, 1.5), (-1.0, -1.5), (-2.5, 0.0)];
+    let play: Vec<_> = spots.iter().map(|&(x, y)| waiter(x, y)).collect();
+    team.set_roles("waiters", &play).expect("play");
+    // A play with an unknown role is refused and the waiters stay.
+    let bad = vec![waiter(0.0, 0.0), ("juggler".to_string(), ron::Value::Unit)];
+    let error = team.set_roles("bad", &bad).expect_err("unknown role");
+    assert!(
+        error.to_string().contains("juggler") && error.to_string().contains("waiter"),
+        "{error}"
+    );
+    let mut holders: Vec<Vec<(i32, String)>> = Vec::new();
+    for _ in 0..500 {
+        let frame = sim.vision_frame();
+        let out = team.on_vision(&frame);
+        assert_eq!(out.telemetry.play, "waiters");
+        holders.push(
+            out.telemetry
+                .robots
+                .iter()
+                .map(|r| (r.id, r.role.clone()))
+                .collect(),
+        );
+        sim.receive_commands(SimTeam::Yellow, &out.commands);
+        sim.advance();
+    }
+    // Each spot has a robot on it; the roles did not change hands after the first second.
+    for &(x, y) in &spots {
+        let near = sim
+            .world
+            .robots
+            .iter()
+            .filter(|r| (r.position - Vec2::new(x, y)).norm() < 0.03)
+            .count();
+        assert_eq!(near, 1, "spot ({x}, {y})");
+    }
+    let last = holders.last().expect("frames").clone();
+    assert!(
+        holders[100..].iter().all(|h| *h == last),
+        "assignments flipped"
+    );
+    assert_eq!(last.iter().filter(|(_, role)| role == "waiter").count(), 3);
+    assert_eq!(last.iter().filter(|(_, role)| role == "idle").count(), 1);
+}
