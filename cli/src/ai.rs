@@ -37,6 +37,15 @@ pub struct AiArgs {
     /// What a robot with nothing to do runs.
     #[arg(long, default_value = "halt")]
     pub idle_skill: String,
+    /// The move skill the roles use.
+    #[arg(long, default_value = "pd_move")]
+    pub move_skill: String,
+    /// A folder of Lua plays; without it the robots only follow skill requests.
+    #[arg(long)]
+    pub plays: Option<std::path::PathBuf>,
+    /// Reload a play file when it changes.
+    #[arg(long)]
+    pub watch: bool,
 }
 
 /// Every skill the program knows.
@@ -56,7 +65,23 @@ pub fn role_registry() -> engine::role::RoleRegistry {
 pub fn run_ai(args: &AiArgs) -> Result<()> {
     let mut config = TeamConfig::new(args.team.into());
     config.idle_skill = args.idle_skill.clone();
-    let team = Team::new(config, registry(), role_registry())?;
+    config.move_skill = args.move_skill.clone();
+    registry()
+        .create(
+            &config.move_skill,
+            &engine::skill::MoveParams {
+                target: engine::geometry::Pose::default(),
+                max_speed: None,
+            }
+            .to_value(),
+        )
+        .context("--move-skill")?;
+    let mut team = Team::new(config, registry(), role_registry())?;
+    if let Some(dir) = &args.plays {
+        let playbook = engine::playbook::Playbook::load_dir(dir)?;
+        eprintln!("stp ai: plays {}", playbook.play_names().join(", "));
+        team.set_playbook(playbook);
+    }
     let lcm = lcm_rs::Lcm::new(&args.url)?;
     let mut node = TeamNode::new(team, lcm).context("starting the team")?;
     eprintln!(
@@ -66,6 +91,9 @@ pub fn run_ai(args: &AiArgs) -> Result<()> {
         registry().names().join(", ")
     );
     let stop = Arc::new(AtomicBool::new(false));
+    if args.watch {
+        node.set_watch(std::time::Duration::from_millis(500));
+    }
     node.run(&stop)?;
     Ok(())
 }

@@ -246,3 +246,69 @@ fn stp_ai_and_stp_skill_drive_a_robot_of_stp_sim_over_udpm() {
         robot.pose
     );
 }
+
+#[test]
+fn stp_ai_plays_the_lua_formation_on_stp_sim() {
+    let url = format!(
+        "udpm://239.255.76.67:{}?ttl=0",
+        32000 + (std::process::id() % 4000) as u16
+    );
+    let lcm = Lcm::new(&url).expect("udpm");
+    let vision = lcm
+        .subscribe_message::<VisionFrame>(channels::VISION)
+        .expect("subscribe");
+    vision.set_queue_capacity(0);
+    let plays = concat!(env!("CARGO_MANIFEST_DIR"), "/../plays");
+    let mut ai = stp()
+        .args(["ai", "--team", "yellow", "--url", &url, "--plays", plays])
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("stp ai starts");
+    let sim = stp()
+        .args([
+            "sim",
+            "--url",
+            &url,
+            "--wait-for",
+            "yellow",
+            "--seconds",
+            "6",
+            "--no-referee",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("stp sim starts");
+    let mut last = None;
+    loop {
+        match lcm.handle_timeout(Duration::from_secs(4)).expect("handle") {
+            lcm_rs::HandleOutcome::TimedOut => break,
+            lcm_rs::HandleOutcome::Handled => {}
+        }
+        while let Some(frame) = vision.try_recv() {
+            last = Some(frame.message);
+        }
+    }
+    let out = sim.wait_with_output().expect("stp sim ends");
+    let _ = ai.kill();
+    let _ = ai.wait();
+    assert!(out.status.success());
+    let last = last.expect("frames");
+    // Yellow defends the negative goal: the spots of plays/formation.lua mirrored.
+    let spots = [
+        (-4.2, 0.0),
+        (-3.0, 1.0),
+        (-3.0, -1.0),
+        (-1.8, 0.0),
+        (-1.2, 1.8),
+        (-1.2, -1.8),
+    ];
+    for (x, y) in spots {
+        let taken = last
+            .robots
+            .iter()
+            .filter(|r| r.team == 0)
+            .any(|r| (r.pose.x - x).hypot(r.pose.y - y) < 0.05 && r.pose.theta.abs() < 0.05);
+        assert!(taken, "no yellow robot on ({x}, {y}): {:?}", last.robots);
+    }
+}

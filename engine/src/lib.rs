@@ -4,6 +4,7 @@
 pub mod assign;
 pub mod geometry;
 pub mod node;
+pub mod playbook;
 pub mod role;
 pub mod skill;
 pub mod team;

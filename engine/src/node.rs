@@ -30,6 +30,8 @@ pub struct TeamNode {
     commands_channel: &'static str,
     telemetry_channel: &'static str,
     frames: u64,
+    /// Reload changed play files this often (wall clock: editing happens outside the game).
+    watch: Option<(std::time::Duration, std::time::Instant)>,
 }
 
 impl TeamNode {
@@ -53,7 +55,28 @@ impl TeamNode {
             commands_channel,
             telemetry_channel,
             frames: 0,
+            watch: None,
         })
+    }
+
+    /// Reloads changed play files every `period` while running.
+    pub fn set_watch(&mut self, period: std::time::Duration) {
+        self.watch = Some((period, std::time::Instant::now()));
+    }
+
+    fn check_plays(&mut self) {
+        let Some((period, last)) = self.watch else {
+            return;
+        };
+        if last.elapsed() < period {
+            return;
+        }
+        self.watch = Some((period, std::time::Instant::now()));
+        if let Some(book) = self.team.playbook_mut() {
+            for e in book.reload_changed() {
+                warn!("{e}; the old version goes on");
+            }
+        }
     }
 
     pub fn team(&self) -> &Team {
@@ -93,6 +116,7 @@ impl TeamNode {
         while !stop.load(Ordering::Relaxed) {
             self.lcm.handle_timeout(Duration::from_millis(50))?;
             self.pump()?;
+            self.check_plays();
         }
         Ok(())
     }

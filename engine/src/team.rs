@@ -14,6 +14,7 @@ use tracing::warn;
 
 use crate::assign::{assign, AssignConfig, RoleSlot};
 use crate::geometry::Pose;
+use crate::playbook::{Playbook, RoleList};
 use crate::role::{Role, RoleContext, RoleError, RoleRegistry};
 use crate::skill::{MoveParams, Skill, SkillContext, SkillError, SkillRegistry, SkillStatus};
 use crate::tracker::TrackerConfig;
@@ -137,6 +138,10 @@ pub struct Team {
     /// Last frame's holder of each role.
     holders: Vec<Option<u32>>,
     play: String,
+    playbook: Option<Playbook>,
+    /// The roles last taken from the playbook, and its last error (logged once).
+    applied: Option<(String, RoleList)>,
+    last_play_error: Option<String>,
 }
 
 fn status_code(status: &SkillStatus) -> i8 {
@@ -164,7 +169,52 @@ impl Team {
             roles: Vec::new(),
             holders: Vec::new(),
             play: String::new(),
+            playbook: None,
+            applied: None,
+            last_play_error: None,
         })
+    }
+
+    /// Lets the Lua playbook choose the play every frame.
+    pub fn set_playbook(&mut self, playbook: Playbook) {
+        self.playbook = Some(playbook);
+        self.applied = None;
+    }
+
+    pub fn playbook_mut(&mut self) -> Option<&mut Playbook> {
+        self.playbook.as_mut()
+    }
+
+    /// Asks the playbook for this frame's roles; on any error the last good play goes on.
+    fn run_playbook(&mut self, world: &World) {
+        let Some(book) = self.playbook.as_mut() else {
+            return;
+        };
+        let chosen = book.select(world);
+        match chosen {
+            Ok(choice) => {
+                self.last_play_error = None;
+                if self.applied.as_ref() != Some(&choice) {
+                    match self.set_roles(&choice.0, &choice.1) {
+                        Ok(()) => self.applied = Some(choice),
+                        Err(e) => self.report_play_error(format!("play {}: {e}", choice.0)),
+                    }
+                }
+            }
+            Err(e) => self.report_play_error(e.to_string()),
+        }
+    }
+
+    fn report_play_error(&mut self, message: String) {
+        if self.last_play_error.as_deref() != Some(message.as_str()) {
+            warn!("{message}; the last good play goes on");
+            self.last_play_error = Some(message);
+        }
+    }
+
+    /// The last playbook error, while it persists.
+    pub fn play_error(&self) -> Option<&str> {
+        self.last_play_error.as_deref()
     }
 
     pub fn color(&self) -> TeamColor {
@@ -303,6 +353,7 @@ impl Team {
     /// Runs one frame: every robot of ours the tracker knows gets its skill ticked.
     pub fn on_vision(&mut self, frame: &VisionFrame) -> FrameOutput {
         let world = self.model.on_vision(frame);
+        self.run_playbook(&world);
         let role_of = self.assign_roles(&world);
         let mut commands = Vec::with_capacity(world.ours.len());
         let mut robots = Vec::with_capacity(world.ours.len());

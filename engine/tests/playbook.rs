@@ -1,0 +1,201 @@
+//! The Lua playbook: selection by applicability and priority, parameters from Lua tables, and
+//! every kind of broken play reported with file and line while the last good play goes on.
+
+use std::path::PathBuf;
+
+use engine::geometry::Vec2;
+use engine::playbook::{PlayError, Playbook};
+use engine::world::{Ball, GameState, TeamColor, World};
+
+fn world(command: i8, ball_x: f64) -> World {
+    World {
+        time: 1.0,
+        frame_number: 100,
+        color: TeamColor::Yellow,
+        our_side: -1.0,
+        ours: Vec::new(),
+        theirs: Vec::new(),
+        ball: Some(Ball {
+            position: Vec2::new(ball_x, 0.0),
+            velocity: Vec2::zeros(),
+            seen_at: 1.0,
+        }),
+        game: GameState {
+            command,
+            ..GameState::default()
+        },
+    }
+}
+
+const DEFENSE: &str = r#"
+return {
+  name = "defense",
+  priority = 5,
+  applicable = function(world) return world.game.state == "running" and world.ball.x < 0 end,
+  roles = function(world)
+    return {
+      { role = "goalie" },
+      { role = "waiter", params = { at = { x = world.ball.x - 1, y = 0.5, theta = 0 } } },
+    }
+  end,
+}
+"#;
+
+const OFFENSE: &str = r#"
+return {
+  name = "offense",
+  applicable = function(world) return world.game.state == "running" end,
+  done = function(world) return world.ball.x < -4 end,
+  roles = function(world)
+    return { { role = "waiter", params = { at = { x = 2, y = -1, theta = 1.5 }, tags = { "a", "b" } } } }
+  end,
+}
+"#;
+
+fn book(sources: &[(&str, &str)]) -> Result<Playbook, PlayError> {
+    let sources: Vec<(PathBuf, String)> = sources
+        .iter()
+        .map(|(path, text)| (PathBuf::from(path), text.to_string()))
+        .collect();
+    Playbook::from_sources(&sources)
+}
+
+#[test]
+fn the_applicable_play_of_highest_priority_gives_its_roles() {
+    let mut playbook = book(&[
+        ("plays/defense.lua", DEFENSE),
+        ("plays/offense.lua", OFFENSE),
+    ])
+    .expect("loads");
+    assert_eq!(playbook.play_names(), vec!["defense", "offense"]);
+    // Ball in our half: defense (priority 5) beats offense.
+    let (name, roles) = playbook.select(&world(3, -1.0)).expect("selects");
+    assert_eq!(name, "defense");
+    assert_eq!(roles.len(), 2);
+    assert_eq!(roles[0], ("goalie".to_string(), ron::Value::Unit));
+    #[derive(serde::Deserialize, Debug, PartialEq)]
+    struct At {
+        at: engine::geometry::Pose,
+    }
+    let at: At = roles[1].1.clone().into_rust().expect("a pose");
+    assert_eq!(
+        at.at,
+        engine::geometry::Pose {
+            x: -2.0,
+            y: 0.5,
+            theta: 0.0
+        }
+    );
+    // Ball in their half: only offense applies.
+    let (name, roles) = playbook.select(&world(3, 1.0)).expect("selects");
+    assert_eq!(name, "offense");
+    let params = format!("{:?}", roles[0].1);
+    assert!(
+        params.contains("\"a\"") && params.contains("1.5"),
+        "{params}"
+    );
+    // A stopped game: nothing applies.
+    assert_eq!(
+        playbook.select(&world(1, 1.0)),
+        Err(PlayError::NoneApplicable)
+    );
+}
+
+#[test]
+fn a_syntax_error_names_file_and_line() {
+    let broken =
+        "return {\n  name = 'x',\n  applicable = function(world) return true end\n  roles = 3\n}\n";
+    let error = book(&[("plays/broken.lua", broken)])
+        .err()
+        .expect("syntax error");
+    let text = error.to_string();
+    assert!(text.contains("plays/broken.lua:4"), "{text}");
+    let missing = book(&[("plays/empty.lua", "return { name = 'e' }")])
+        .err()
+        .expect("no functions");
+    assert!(
+        missing.to_string().contains("plays/empty.lua")
+            && missing.to_string().contains("applicable")
+    );
+}
+
+#[test]
+fn a_runtime_error_and_an_endless_loop_are_reported_not_fatal() {
+    let faulty = r#"
+return {
+  name = "faulty",
+  applicable = function(world) return true end,
+  roles = function(world)
+    if world.ball.x > 0 then
+      local t = nil
+      return t.field
+    end
+    return { { role = "waiter", params = { at = { x = 0, y = 0, theta = 0 } } } }
+  end,
+}
+"#;
+    let mut playbook = book(&[("plays/faulty.lua", faulty)]).expect("loads");
+    assert!(playbook.select(&world(3, -1.0)).is_ok());
+    let error = playbook
+        .select(&world(3, 1.0))
+        .expect_err("runtime error")
+        .to_string();
+    assert!(error.contains("plays/faulty.lua:8"), "{error}");
+    assert_eq!(playbook.errors(), 1);
+
+    let spinning = r#"
+return {
+  name = "spin",
+  applicable = function(world) while true do end end,
+  roles = function(world) return {} end,
+}
+"#;
+    let mut playbook = book(&[("plays/spin.lua", spinning)]).expect("loads");
+    playbook.set_instruction_limit(100_000);
+    let started = std::time::Instant::now();
+    let error = playbook
+        .select(&world(3, 0.0))
+        .expect_err("limit")
+        .to_string();
+    assert!(error.contains("instructions in one frame"), "{error}");
+    assert!(started.elapsed() < std::time::Duration::from_secs(1));
+    // The next frame gets a fresh budget (and fails the same way, without hanging).
+    assert!(playbook.select(&world(3, 0.0)).is_err());
+}
+
+#[test]
+fn an_edited_play_is_reloaded_and_a_broken_edit_keeps_the_old_version() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("offense.lua");
+    std::fs::write(&path, OFFENSE).expect("write");
+    let mut playbook = Playbook::load_dir(dir.path()).expect("loads");
+    assert_eq!(playbook.select(&world(3, 1.0)).expect("selects").1.len(), 1);
+    let edited = OFFENSE.replace(
+        "return { { role = \"waiter\"",
+        "return { { role = \"goalie\" }, { role = \"waiter\"",
+    );
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    std::fs::write(&path, &edited).expect("write");
+    let file = std::fs::File::options()
+        .write(true)
+        .open(&path)
+        .expect("open");
+    file.set_modified(std::time::SystemTime::now() + std::time::Duration::from_secs(2))
+        .expect("mtime");
+    assert!(playbook.reload_changed().is_empty());
+    assert_eq!(playbook.select(&world(3, 1.0)).expect("selects").1.len(), 2);
+    std::fs::write(&path, "return {").expect("write");
+    file.set_modified(std::time::SystemTime::now() + std::time::Duration::from_secs(4))
+        .expect("mtime");
+    let errors = playbook.reload_changed();
+    assert_eq!(errors.len(), 1);
+    assert!(errors[0].to_string().contains("offense.lua"));
+    assert_eq!(
+        playbook
+            .select(&world(3, 1.0))
+            .expect("old version")
+            .1
+            .len(),
+        2
+    );
+}
