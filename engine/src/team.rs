@@ -30,6 +30,7 @@ pub struct TeamConfig {
     pub idle_skill: String,
     /// The move skill every role moves with.
     pub move_skill: String,
+    pub field: crate::world::FieldConfig,
 }
 
 impl TeamConfig {
@@ -40,6 +41,7 @@ impl TeamConfig {
             tracker: TrackerConfig::default(),
             idle_skill: "halt".into(),
             move_skill: "pd_move".into(),
+            field: crate::world::FieldConfig::division_b(),
         }
     }
 }
@@ -161,7 +163,7 @@ impl Team {
     ) -> Result<Team, TeamError> {
         registry.create(&config.idle_skill, &ron::Value::Unit)?;
         Ok(Team {
-            model: WorldModel::new(config.color, config.tracker),
+            model: WorldModel::new(config.color, config.tracker, config.field.clone()),
             config,
             registry,
             role_registry,

@@ -2,6 +2,9 @@
 //! frame's "now", the ball, the game state from the referee, our colour and side.
 
 use std::collections::VecDeque;
+use std::sync::Arc;
+
+pub use field::FieldConfig;
 
 use msgs::stp::{RefereeState, VisionFrame};
 use serde::{Deserialize, Serialize};
@@ -77,11 +80,22 @@ pub struct World {
     pub theirs: Vec<Estimate>,
     pub ball: Option<Ball>,
     pub game: GameState,
+    pub field: Arc<FieldConfig>,
 }
 
 impl World {
     pub fn our_robot(&self, id: u32) -> Option<&Estimate> {
         self.ours.iter().find(|r| r.id == id)
+    }
+
+    /// The centre of the goal we defend.
+    pub fn our_goal(&self) -> Vec2 {
+        Vec2::new(self.our_side * self.field.half_length(), 0.0)
+    }
+
+    /// The centre of the goal we attack.
+    pub fn their_goal(&self) -> Vec2 {
+        Vec2::new(-self.our_side * self.field.half_length(), 0.0)
     }
 }
 
@@ -100,10 +114,11 @@ pub struct WorldModel {
     blue_on_positive_half: bool,
     sent: VecDeque<SentCommand>,
     last_capture: Option<f64>,
+    field: Arc<FieldConfig>,
 }
 
 impl WorldModel {
-    pub fn new(color: TeamColor, config: TrackerConfig) -> WorldModel {
+    pub fn new(color: TeamColor, config: TrackerConfig, field: FieldConfig) -> WorldModel {
         WorldModel {
             color,
             config,
@@ -114,6 +129,7 @@ impl WorldModel {
             blue_on_positive_half: true,
             sent: VecDeque::new(),
             last_capture: None,
+            field: Arc::new(field),
         }
     }
 
@@ -212,6 +228,7 @@ impl WorldModel {
                     seen_at,
                 }),
             game: self.game.clone(),
+            field: self.field.clone(),
         }
     }
 }

@@ -24,6 +24,7 @@ fn world(command: i8, ball_x: f64) -> World {
             command,
             ..GameState::default()
         },
+        field: std::sync::Arc::new(engine::world::FieldConfig::division_b()),
     }
 }
 

@@ -3,27 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The field: playing area, boundary, goals and penalty areas (`configs/field_div_*.ron`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FieldConfig {
-    pub name: String,
-    /// Along x, between the goal lines, m.
-    pub length: f64,
-    /// Along y, between the touch lines, m.
-    pub width: f64,
-    /// From the field lines to the walls, m.
-    pub boundary_width: f64,
-    pub goal_width: f64,
-    pub goal_depth: f64,
-    pub goal_height: f64,
-    /// Along x, from the goal line into the field.
-    pub penalty_area_depth: f64,
-    /// Along y.
-    pub penalty_area_width: f64,
-    pub center_circle_radius: f64,
-    pub robots_per_team: u32,
-}
+pub use field::FieldConfig;
 
 /// Speed and acceleration limits the robot's firmware enforces on every command.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

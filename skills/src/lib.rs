@@ -1,7 +1,8 @@
 //! Skill plugins: `pd_move` (the paper's baseline), `trajectory_move` (time-optimal), `stop`,
-//! `halt`. `register` adds them to a registry by name.
+//! `halt`, `kick`. `register` adds them to a registry by name.
 
 pub mod basic;
+pub mod kick;
 pub mod pd_move;
 pub mod trajectory_move;
 
@@ -13,4 +14,5 @@ pub fn register(registry: &mut SkillRegistry) {
     registry.register("trajectory_move", trajectory_move::TrajectoryMove::factory);
     registry.register("stop", basic::Stop::factory);
     registry.register("halt", basic::Halt::factory);
+    registry.register("kick", kick::Kick::factory);
 }

@@ -2,12 +2,11 @@
 //! world through the tracker, its commands go to the simulator as team commands, and the checks
 //! are "eventually within 2 cm and 2 degrees, and stays there".
 
+mod support;
+
 use engine::geometry::{Pose, Vec2};
-use engine::skill::{MoveParams, SkillContext, SkillRegistry, SkillStatus};
-use engine::tracker::TrackerConfig;
-use engine::world::{TeamColor, WorldModel};
-use msgs::stp::{RobotCommand, TeamCommands, Twist2d};
-use sim::{ModelKind, SimConfig, Simulator, Team};
+use engine::skill::{MoveParams, SkillRegistry};
+use sim::ModelKind;
 
 struct Outcome {
     /// First time within tolerance for good (s from the start), if it happened.
@@ -25,84 +24,34 @@ fn run(
     target: Pose,
     seconds: f64,
 ) -> Outcome {
-    let mut config = SimConfig::builtin().expect("config");
-    config.model = model;
-    config.robots.yellow = 1;
-    config.robots.blue = 0;
-    config.referee.enabled = false;
-    config.realism = config.realism_source.load(realism).expect("profile");
-    let mut sim = Simulator::new(config);
-    let teleport = msgs::stp::SimControl {
-        num_teleports: 1,
-        teleports: vec![msgs::stp::RobotTeleport {
-            team: 0,
-            id: 0,
-            present: true,
-            pose: msgs::stp::Pose2d {
-                x: start.x,
-                y: start.y,
-                theta: start.theta,
-            },
-            velocity: Twist2d::default(),
-        }],
-        ..Default::default()
-    };
-    sim.apply_control(&teleport).expect("teleport");
-    let mut registry = SkillRegistry::default();
-    skills::register(&mut registry);
+    let mut sim = support::field(model, realism, start);
     let params = MoveParams {
         target,
         max_speed: None,
     };
-    let mut skill = registry.create(skill, &params.to_value()).expect("skill");
-    let mut world_model = WorldModel::new(TeamColor::Yellow, TrackerConfig::default());
-    let dt = sim.config().control_period_s;
     let (mut reached, mut inside_since) = (None, None::<f64>);
-    while sim.time() < seconds {
-        let frame = sim.vision_frame();
-        let world = world_model.on_vision(&frame);
-        let Some(robot) = world.our_robot(0).copied() else {
-            sim.advance();
-            continue;
-        };
-        let out = skill.tick(&SkillContext {
-            world: &world,
-            robot: &robot,
-            dt,
-        });
-        let commands = TeamCommands {
-            frame_number: frame.frame_number,
-            team: 0,
-            num_commands: 1,
-            commands: vec![RobotCommand {
-                id: 0,
-                velocity: Twist2d {
-                    vx: out.velocity[0],
-                    vy: out.velocity[1],
-                    omega: out.velocity[2],
-                },
-                ..RobotCommand::default()
-            }],
-        };
-        sim.receive_commands(Team::Yellow, &commands);
-        world_model.record_command(world.time, 0, out.velocity);
-        sim.advance();
-        // Judge on the truth, not the estimate.
-        let truth = &sim.world.robots[0];
-        let offset = (truth.position - Vec2::new(target.x, target.y)).norm();
-        let angle = engine::geometry::wrap_angle(truth.heading - target.theta).abs();
-        if offset < 0.02 && angle < 2f64.to_radians() {
-            let since = *inside_since.get_or_insert(sim.time());
-            if reached.is_none() && sim.time() - since >= 0.5 {
-                reached = Some(since);
-            }
-        } else {
-            inside_since = None;
-            if out.status == SkillStatus::Succeeded && reached.is_some() {
+    support::drive(
+        &mut sim,
+        skill,
+        &params.to_value(),
+        seconds,
+        |sim, _status| {
+            // Judge on the truth, not the estimate.
+            let truth = &sim.world.robots[0];
+            let offset = (truth.position - Vec2::new(target.x, target.y)).norm();
+            let angle = engine::geometry::wrap_angle(truth.heading - target.theta).abs();
+            if offset < 0.02 && angle < 2f64.to_radians() {
+                let since = *inside_since.get_or_insert(sim.time());
+                if reached.is_none() && sim.time() - since >= 0.5 {
+                    reached = Some(since);
+                }
+            } else {
+                inside_since = None;
                 reached = None;
             }
-        }
-    }
+            false
+        },
+    );
     let truth = &sim.world.robots[0];
     Outcome {
         reached,
@@ -213,7 +162,7 @@ fn the_registry_names_unknown_skills_and_bad_parameters() {
     assert!(
         error
             .to_string()
-            .contains("known: halt, pd_move, stop, trajectory_move"),
+            .contains("known: halt, kick, pd_move, stop, trajectory_move"),
         "{error}"
     );
     let bad: ron::Value = ron::from_str("(target: (x: 1.0, y: 2.0))").expect("ron");

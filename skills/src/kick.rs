@@ -1,0 +1,135 @@
+//! `kick`: get behind the ball on the line to the target, face the target, drive into the ball
+//! with the kicker armed. The simulator's (and a robot's) kicker fires when the ball touches the
+//! flat front.
+
+use engine::geometry::{to_robot_frame, wrap_angle, Pose, Vec2};
+use engine::skill::{
+    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KickParams {
+    /// Where the ball should go, field frame.
+    pub target: (f64, f64),
+    /// m/s (the rules cap it at 6.5).
+    #[serde(default = "default_speed")]
+    pub speed: f64,
+    #[serde(default)]
+    pub chip: bool,
+}
+
+fn default_speed() -> f64 {
+    5.0
+}
+
+/// Centre of the robot to the ball's centre when it touches the front, m.
+const FRONT_TO_BALL: f64 = 0.073 + 0.0215;
+/// Where the approach waits behind the ball, beyond touching, m.
+const BEHIND: f64 = 0.08;
+/// Aligned enough to go for the ball: across the line, m, and heading, rad.
+const ALIGNED_M: f64 = 0.025;
+const ALIGNED_RAD: f64 = 0.08;
+/// Speed into the ball, m/s.
+const PUSH_SPEED: f64 = 0.6;
+
+pub struct Kick {
+    params: KickParams,
+    approach: TrajectoryMove,
+    kicked: bool,
+}
+
+impl Kick {
+    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+        let params: KickParams = parse_params("kick", params)?;
+        let placeholder = MoveParams {
+            target: Pose::default(),
+            max_speed: None,
+        };
+        Ok(Box::new(Kick {
+            params,
+            approach: TrajectoryMove::new(placeholder, TrajectoryLimits::default()),
+            kicked: false,
+        }))
+    }
+}
+
+impl Skill for Kick {
+    fn name(&self) -> &'static str {
+        "kick"
+    }
+
+    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
+        self.params = parse_params("kick", params)?;
+        Ok(())
+    }
+
+    fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
+        let Some(ball) = ctx.world.ball else {
+            return SkillOutput::drive([0.0; 3], SkillStatus::Failed("no ball in sight".into()));
+        };
+        let target = Vec2::new(self.params.target.0, self.params.target.1);
+        let to_target = target - ball.position;
+        if to_target.norm() < 1e-6 {
+            return SkillOutput::drive([0.0; 3], SkillStatus::Failed("target on the ball".into()));
+        }
+        let direction = to_target.normalize();
+        // The ball leaving fast along the line: done.
+        if self.kicked && ball.velocity.dot(&direction) > 1.0 {
+            return SkillOutput::drive([0.0; 3], SkillStatus::Succeeded);
+        }
+        let heading = direction.y.atan2(direction.x);
+        let position = ctx.robot.pose.position();
+        let relative = position - ball.position;
+        let along = relative.dot(&direction);
+        let across = (relative - direction * along).norm();
+        let heading_error = wrap_angle(heading - ctx.robot.pose.theta);
+        let lined_up = along < -FRONT_TO_BALL + 0.02
+            && along > -(FRONT_TO_BALL + BEHIND + 0.1)
+            && across < ALIGNED_M
+            && heading_error.abs() < ALIGNED_RAD;
+        if lined_up {
+            // Into the ball with the kicker armed, steering onto the line.
+            let normal = Vec2::new(-direction.y, direction.x);
+            let side = relative.dot(&normal);
+            let field = direction * PUSH_SPEED - normal * (side * 4.0);
+            let local = to_robot_frame(field, ctx.robot.pose.theta);
+            self.kicked = true;
+            return SkillOutput {
+                velocity: [local.x, local.y, heading_error * 4.0],
+                kick_speed: self.params.speed.clamp(0.0, 6.5),
+                chip: self.params.chip,
+                dribbler: 0.0,
+                status: SkillStatus::Running,
+            };
+        }
+        // Behind the ball; from in front of it, first out to the side so as not to push it.
+        let behind = ball.position - direction * (FRONT_TO_BALL + BEHIND);
+        let waypoint = if along > -FRONT_TO_BALL && across < 0.25 {
+            let normal = Vec2::new(-direction.y, direction.x);
+            let side = if relative.dot(&normal) >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            };
+            ball.position + normal * (side * 0.3) - direction * 0.1
+        } else {
+            behind
+        };
+        let goal = MoveParams {
+            target: Pose {
+                x: waypoint.x,
+                y: waypoint.y,
+                theta: heading,
+            },
+            max_speed: None,
+        };
+        let _ = self.approach.set_params(&goal.to_value());
+        let mut out = self.approach.tick(ctx);
+        out.status = SkillStatus::Running;
+        out
+    }
+}

@@ -1,0 +1,94 @@
+//! The simulated field for skill tests: one skill drives yellow 0 through the tracker, its
+//! commands go to the simulator as team commands.
+#![allow(dead_code)]
+
+use engine::geometry::Pose;
+use engine::skill::{SkillContext, SkillRegistry, SkillStatus};
+use engine::tracker::TrackerConfig;
+use engine::world::{TeamColor, WorldModel};
+use msgs::stp::{RobotCommand, TeamCommands, Twist2d};
+use sim::{ModelKind, SimConfig, Simulator, Team};
+
+/// A simulator with yellow 0 at `start`, the referee off.
+pub fn field(model: ModelKind, realism: &str, start: Pose) -> Simulator {
+    let mut config = SimConfig::builtin().expect("config");
+    config.model = model;
+    config.robots.yellow = 1;
+    config.robots.blue = 0;
+    config.referee.enabled = false;
+    config.realism = config.realism_source.load(realism).expect("profile");
+    let mut sim = Simulator::new(config);
+    let teleport = msgs::stp::SimControl {
+        num_teleports: 1,
+        teleports: vec![msgs::stp::RobotTeleport {
+            team: 0,
+            id: 0,
+            present: true,
+            pose: msgs::stp::Pose2d {
+                x: start.x,
+                y: start.y,
+                theta: start.theta,
+            },
+            velocity: Twist2d::default(),
+        }],
+        ..Default::default()
+    };
+    sim.apply_control(&teleport).expect("teleport");
+    sim
+}
+
+/// Runs the named skill on yellow 0 for at most `seconds`; after every control period
+/// `after(sim, status)` may end the run by returning true.
+pub fn drive(
+    sim: &mut Simulator,
+    skill: &str,
+    params: &ron::Value,
+    seconds: f64,
+    mut after: impl FnMut(&Simulator, &SkillStatus) -> bool,
+) {
+    let mut registry = SkillRegistry::default();
+    skills::register(&mut registry);
+    let mut skill = registry.create(skill, params).expect("skill");
+    let mut world_model = WorldModel::new(
+        TeamColor::Yellow,
+        TrackerConfig::default(),
+        sim.config().field.clone(),
+    );
+    let dt = sim.config().control_period_s;
+    let end = sim.time() + seconds;
+    while sim.time() < end {
+        let frame = sim.vision_frame();
+        let world = world_model.on_vision(&frame);
+        let Some(robot) = world.our_robot(0).copied() else {
+            sim.advance();
+            continue;
+        };
+        let out = skill.tick(&SkillContext {
+            world: &world,
+            robot: &robot,
+            dt,
+        });
+        let commands = TeamCommands {
+            frame_number: frame.frame_number,
+            team: 0,
+            num_commands: 1,
+            commands: vec![RobotCommand {
+                id: 0,
+                velocity: Twist2d {
+                    vx: out.velocity[0],
+                    vy: out.velocity[1],
+                    omega: out.velocity[2],
+                },
+                kick_speed: out.kick_speed as f32,
+                chip: out.chip,
+                dribbler: out.dribbler as f32,
+            }],
+        };
+        sim.receive_commands(Team::Yellow, &commands);
+        world_model.record_command(world.time, 0, out.velocity);
+        sim.advance();
+        if after(sim, &out.status) {
+            return;
+        }
+    }
+}
