@@ -3,6 +3,7 @@
 mod ai;
 mod describe;
 mod log_show;
+mod match_cmd;
 mod selfcheck;
 mod sim_cmd;
 mod spy;
@@ -42,6 +43,8 @@ enum Command {
     Ai(ai::AiArgs),
     /// Drive one robot of a running team with a named skill (or release it).
     Skill(ai::SkillArgs),
+    /// Play a whole game in one process (simulator, referee and both teams over memq://).
+    Match(match_cmd::MatchArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -68,6 +71,7 @@ fn main() {
         Command::Sim(args) => sim_cmd::run(args),
         Command::Ai(args) => ai::run_ai(args),
         Command::Skill(args) => ai::run_skill(args),
+        Command::Match(args) => match_cmd::run(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -81,7 +81,7 @@ pub struct MoveParams {
     /// Field frame.
     pub target: Pose,
     /// A lower speed limit than the skill's own (STOP: 1.5 m/s).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "lenient_option")]
     pub max_speed: Option<f64>,
 }
 
@@ -93,6 +93,25 @@ impl MoveParams {
             .and_then(|text| ron::from_str(&text).ok())
             .unwrap_or(ron::Value::Unit)
     }
+}
+
+/// An optional parameter that may come as RON's `Some(x)` / `None` or, from Lua, as a bare
+/// value (Lua has no option type: a missing field is the `None`).
+pub fn lenient_option<'de, D, T>(deserializer: D) -> Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Either<T> {
+        Wrapped(Option<T>),
+        Bare(T),
+    }
+    Ok(match Either::deserialize(deserializer)? {
+        Either::Wrapped(v) => v,
+        Either::Bare(v) => Some(v),
+    })
 }
 
 pub type SkillFactory = fn(&ron::Value) -> Result<Box<dyn Skill>, SkillError>;
@@ -143,6 +162,11 @@ mod tests {
         let text: ron::Value = ron::from_str("(target: (x: 1, y: 2, theta: 0))").expect("ron");
         let parsed: MoveParams = parse_params("test", &text).expect("integers are numbers too");
         assert_eq!(parsed.target.y, 2.0);
+        // From Lua an optional number comes bare.
+        let bare: ron::Value =
+            ron::from_str("{\"target\": (x: 1, y: 2, theta: 0), \"max_speed\": 1.5}").expect("ron");
+        let parsed: MoveParams = parse_params("test", &bare).expect("bare option");
+        assert_eq!(parsed.max_speed, Some(1.5));
         assert!(parse_params::<MoveParams>(
             "pd_move",
             &ron::from_str("(targett: 1)").expect("ron")

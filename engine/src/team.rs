@@ -195,10 +195,12 @@ impl Team {
         let chosen = book.select(world);
         match chosen {
             Ok(choice) => {
-                self.last_play_error = None;
                 if self.applied.as_ref() != Some(&choice) {
                     match self.set_roles(&choice.0, &choice.1) {
-                        Ok(()) => self.applied = Some(choice),
+                        Ok(()) => {
+                            self.applied = Some(choice);
+                            self.last_play_error = None;
+                        }
                         Err(e) => self.report_play_error(format!("play {}: {e}", choice.0)),
                     }
                 }

@@ -1,5 +1,7 @@
-//! Role plugins. `register` adds them to a registry by name.
+//! Role plugins: `goalie`, `defender`, `attacker`, `waiter`. `register` adds them to a registry by name.
 
+pub mod field_player;
+pub mod goalie;
 pub mod waiter;
 
 use engine::role::RoleRegistry;
@@ -7,4 +9,7 @@ use engine::role::RoleRegistry;
 /// Adds every role of this crate to `registry`.
 pub fn register(registry: &mut RoleRegistry) {
     registry.register("waiter", waiter::Waiter::factory);
+    registry.register("goalie", goalie::Goalie::factory);
+    registry.register("defender", field_player::Defender::factory);
+    registry.register("attacker", field_player::Attacker::factory);
 }

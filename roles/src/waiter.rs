@@ -1,4 +1,4 @@
-//! `waiter`: go to a given pose with the team's move skill and stay there.
+//! `waiter`: go to a given pose with the team's move skill (or a named one) and stay there.
 
 use engine::geometry::{Pose, Vec2};
 use engine::role::{parse_role_params, Role, RoleContext, RoleDecision, RoleError};
@@ -11,6 +11,9 @@ use serde::{Deserialize, Serialize};
 pub struct WaiterParams {
     /// Field frame.
     pub at: Pose,
+    /// Another skill than the team's move skill (`stop` in STOP).
+    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    pub skill: Option<String>,
 }
 
 pub struct Waiter {
@@ -41,7 +44,11 @@ impl Role for Waiter {
 
     fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
         RoleDecision {
-            skill: ctx.move_skill.to_string(),
+            skill: self
+                .params
+                .skill
+                .clone()
+                .unwrap_or_else(|| ctx.move_skill.to_string()),
             params: MoveParams {
                 target: self.params.at,
                 max_speed: None,

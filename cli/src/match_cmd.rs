@@ -1,0 +1,151 @@
+//! `stp match`: a whole game in one process: the simulator with its referee and both teams over
+//! memq://, in lockstep (the teams stepped on the simulator's thread), and a report.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use engine::node::TeamNode;
+use engine::playbook::Playbook;
+use engine::team::{Team, TeamConfig};
+use engine::world::TeamColor;
+use serde::Deserialize;
+use sim::referee::GameEvent;
+use sim::{NodeOptions, SimNode, Simulator, WaitFor};
+
+use crate::ai::{registry, role_registry};
+use crate::sim_cmd::{ModeArg, ModelArg, SimArgs};
+
+#[derive(Debug, Args)]
+pub struct MatchArgs {
+    /// Team config of yellow (RON: plays folder and move skill).
+    #[arg(long, default_value = "configs/team_default.ron")]
+    pub yellow: PathBuf,
+    /// Team config of blue.
+    #[arg(long, default_value = "configs/team_default.ron")]
+    pub blue: PathBuf,
+    /// Game length (two halves), simulated minutes.
+    #[arg(long, default_value_t = 2.0)]
+    pub minutes: f64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long, value_enum, default_value = "wheels")]
+    pub model: ModelArg,
+    #[arg(long, default_value = "realistic")]
+    pub realism: String,
+    /// Write the report here as JSON.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TeamFile {
+    plays: String,
+    move_skill: String,
+}
+
+fn team_node(path: &Path, color: TeamColor, lcm: &lcm_rs::Lcm) -> Result<TeamNode> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+    let file: TeamFile =
+        ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", path.display()))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut config = TeamConfig::new(color);
+    config.move_skill = file.move_skill;
+    let mut team = Team::new(config, registry(), role_registry())?;
+    team.set_playbook(Playbook::load_dir(&dir.join(&file.plays))?);
+    Ok(TeamNode::new(team, lcm.clone())?)
+}
+
+/// A team node stepped on the simulator's thread.
+struct Embedded(TeamNode, &'static str);
+
+impl sim::Peer for Embedded {
+    fn pump(&mut self) -> Result<(), String> {
+        self.0.pump().map(|_| ()).map_err(|e| e.to_string())
+    }
+    fn name(&self) -> String {
+        self.1.to_string()
+    }
+}
+
+pub fn run(args: &MatchArgs) -> Result<()> {
+    if !(args.minutes > 0.0 && args.minutes <= 60.0) {
+        anyhow::bail!("--minutes must lie in (0, 60], is {}", args.minutes);
+    }
+    let sim_args = SimArgs {
+        config: None,
+        url: "memq://".into(),
+        mode: Some(ModeArg::Lockstep),
+        model: Some(args.model),
+        realism: Some(args.realism.clone()),
+        seed: Some(args.seed),
+        wait_for: vec![],
+        seconds: None,
+        no_referee: false,
+    };
+    let mut config = crate::sim_cmd::load_config(&sim_args)?;
+    let half = args.minutes * 30.0;
+    config.referee.half_duration_s = half;
+    config.referee.half_time_s = 2.0;
+    let lcm = lcm_rs::Lcm::new("memq://")?;
+    let yellow = team_node(&args.yellow, TeamColor::Yellow, &lcm).context("yellow team")?;
+    let blue = team_node(&args.blue, TeamColor::Blue, &lcm).context("blue team")?;
+    let options = NodeOptions {
+        wait_for: WaitFor::Teams(vec![sim::Team::Yellow, sim::Team::Blue]),
+        max_sim_time: Some(2.0 * half + config.referee.half_time_s + 0.5),
+        max_frames: None,
+    };
+    let mut node = SimNode::new(Simulator::new(config), lcm, options)?;
+    node.add_peer(Box::new(Embedded(yellow, "yellow team")));
+    node.add_peer(Box::new(Embedded(blue, "blue team")));
+    let started = Instant::now();
+    let stats = node.run()?;
+    let wall = started.elapsed().as_secs_f64();
+    let mut sim = node.into_simulator();
+    let goals: Vec<serde_json::Value> = sim
+        .take_events()
+        .into_iter()
+        .filter_map(|(t, e)| match e {
+            GameEvent::Goal { scored_by } => {
+                Some(serde_json::json!({"time_s": t, "team": scored_by.name()}))
+            }
+            _ => None,
+        })
+        .collect();
+    let score = sim.referee.score;
+    let report = serde_json::json!({
+        "yellow": {"score": score[0], "config": args.yellow.display().to_string()},
+        "blue": {"score": score[1], "config": args.blue.display().to_string()},
+        "goals": goals,
+        "balls_out": stats.balls_out,
+        "kicks": sim.world.kicks,
+        "minutes": args.minutes,
+        "seed": args.seed,
+        "model": format!("{:?}", args.model).to_lowercase(),
+        "realism": args.realism,
+        "sim_seconds": sim.time(),
+        "wall_seconds": wall,
+        "frames": stats.frames,
+        "lockstep_timeouts": stats.lockstep_timeouts,
+        "commands_rejected": stats.commands_rejected,
+        "version": env!("CARGO_PKG_VERSION"),
+    });
+    println!(
+        "{:.1} simulated minutes in {wall:.1} s: yellow {} : {} blue ({} balls out, {} kicks, {} frames, {} lockstep timeouts)",
+        sim.time() / 60.0,
+        score[0],
+        score[1],
+        stats.balls_out,
+        sim.world.kicks,
+        stats.frames,
+        stats.lockstep_timeouts
+    );
+    if let Some(path) = &args.json {
+        let text = serde_json::to_string_pretty(&report)?;
+        std::fs::write(path, text).with_context(|| format!("{}", path.display()))?;
+        println!("report: {}", path.display());
+    }
+    Ok(())
+}

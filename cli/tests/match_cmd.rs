@@ -1,0 +1,79 @@
+//! `stp match`: a short embedded game runs from kickoff to full time, with the same report for
+//! the same seed; a broken play or team config fails with one clear line.
+
+use std::process::Command;
+
+fn stp() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_stp"));
+    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+    c
+}
+
+fn report(seed: &str, dir: &std::path::Path) -> serde_json::Value {
+    let path = dir.join(format!("report-{seed}.json"));
+    let out = stp()
+        .args(["match", "--minutes", "0.5", "--seed", seed, "--json"])
+        .arg(&path)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut value: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("report")).expect("json");
+    value
+        .as_object_mut()
+        .expect("object")
+        .remove("wall_seconds");
+    value
+}
+
+#[test]
+fn a_short_match_plays_to_full_time_and_repeats_exactly() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let first = report("3", dir.path());
+    assert!(first["sim_seconds"].as_f64().expect("time") >= 32.0);
+    assert_eq!(first["lockstep_timeouts"], 0);
+    assert_eq!(first["commands_rejected"], 0);
+    assert!(
+        first["kicks"].as_u64().expect("kicks") > 0,
+        "nobody kicked: {first}"
+    );
+    assert_eq!(first, report("3", dir.path()));
+}
+
+#[test]
+fn a_broken_play_or_config_is_one_clear_error() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::create_dir(dir.path().join("plays")).expect("mkdir");
+    std::fs::write(dir.path().join("plays/bad.lua"), "return {\n name = 'bad',\n applicable = function(w) return true end,\n roles = function(w) return { { role = 'waiter' } end,\n}\n").expect("write");
+    let team = dir.path().join("team.ron");
+    std::fs::write(&team, "(plays: \"plays\", move_skill: \"pd_move\")").expect("write");
+    let out = stp()
+        .arg("match")
+        .arg("--yellow")
+        .arg(&team)
+        .output()
+        .expect("runs");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.starts_with("error: yellow team:") && err.contains("bad.lua:4"),
+        "{err}"
+    );
+
+    std::fs::write(&team, "(plays: \"plays\", move_skil: \"pd_move\")").expect("write");
+    let out = stp()
+        .arg("match")
+        .arg("--blue")
+        .arg(&team)
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("team.ron:1:") && err.contains("move_skil"),
+        "{err}"
+    );
+}

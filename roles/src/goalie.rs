@@ -1,0 +1,83 @@
+//! `goalie`: on a line just in front of our goal, between the ball and the goal (or where a shot
+//! would cross the line), facing the ball. Always the goalie's robot.
+
+use engine::geometry::{Pose, Vec2};
+use engine::role::{Role, RoleContext, RoleDecision, RoleError};
+use engine::skill::MoveParams;
+use engine::world::World;
+
+/// How far in front of the goal line the goalie stands, m.
+const IN_FRONT: f64 = 0.15;
+/// The ball towards our goal faster than this counts as a shot, m/s.
+const SHOT_SPEED: f64 = 0.5;
+
+pub struct Goalie;
+
+impl Goalie {
+    pub fn factory(_params: &ron::Value) -> Result<Box<dyn Role>, RoleError> {
+        Ok(Box::new(Goalie))
+    }
+
+    /// Where to stand.
+    pub fn spot(world: &World) -> Pose {
+        let field = &world.field;
+        let x = world.our_side * (field.half_length() - IN_FRONT);
+        let reach = field.goal_width / 2.0 - 0.05;
+        let Some(ball) = world.ball else {
+            return Pose {
+                x,
+                y: 0.0,
+                theta: if world.our_side > 0.0 {
+                    std::f64::consts::PI
+                } else {
+                    0.0
+                },
+            };
+        };
+        let towards_goal = ball.velocity.x * world.our_side;
+        let y = if towards_goal > SHOT_SPEED && (x - ball.position.x) * world.our_side > 0.0 {
+            // Where the shot crosses our line.
+            ball.position.y + ball.velocity.y * (x - ball.position.x) / ball.velocity.x
+        } else {
+            // On the line from the goal centre to the ball.
+            let goal = world.our_goal();
+            let dx = ball.position.x - goal.x;
+            if dx.abs() < 1e-6 || (x - goal.x) / dx < 0.0 {
+                ball.position.y
+            } else {
+                goal.y + (ball.position.y - goal.y) * ((x - goal.x) / dx).min(1.0)
+            }
+        };
+        let facing = ball.position - Vec2::new(x, y);
+        Pose {
+            x,
+            y: y.clamp(-reach, reach),
+            theta: facing.y.atan2(facing.x),
+        }
+    }
+}
+
+impl Role for Goalie {
+    fn name(&self) -> &'static str {
+        "goalie"
+    }
+    fn set_params(&mut self, _params: &ron::Value) -> Result<(), RoleError> {
+        Ok(())
+    }
+    fn position(&self, world: &World) -> Option<Vec2> {
+        Some(Goalie::spot(world).position())
+    }
+    fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
+        RoleDecision {
+            skill: ctx.move_skill.to_string(),
+            params: MoveParams {
+                target: Goalie::spot(ctx.world),
+                max_speed: None,
+            }
+            .to_value(),
+        }
+    }
+    fn is_goalie(&self) -> bool {
+        true
+    }
+}
