@@ -1,23 +1,21 @@
--- Our kickoff or free kick: the attacker goes to the ball and kicks as soon as the referee lets
--- it (the skill approaches in PREPARE_KICKOFF too, kicking only takes the ball when it gets
--- there); the goalie in goal, two defenders, the rest spread in our half.
+-- Preparing our kickoff: the kicker waits behind the ball on our side, the others in our half
+-- outside the centre circle. At NORMAL_START the game counts as running and `offense` takes
+-- over, whose attacker takes the kick.
 return {
-  name = "restart_ours",
+  name = "kickoff_ours",
   priority = 40,
-  applicable = function(world)
-    local s = world.game.state
-    return s == "kickoff_ours" or s == "free_kick_ours"
-  end,
+  applicable = function(world) return world.game.state == "kickoff_ours" end,
   roles = function(world)
     local side = world.our_side
     local facing = side > 0 and math.pi or 0.0
+    local spot = function(x, y) return { at = { x = side * x, y = y, theta = facing } } end
     return {
       { role = "goalie" },
-      { role = "attacker" },
+      { role = "waiter", params = spot(0.2, 0.0) },
       { role = "defender", params = { offset = -0.3 } },
       { role = "defender", params = { offset = 0.3 } },
-      { role = "waiter", params = { at = { x = side * 0.8, y = 1.8, theta = facing } } },
-      { role = "waiter", params = { at = { x = side * 0.8, y = -1.8, theta = facing } } },
+      { role = "waiter", params = spot(0.8, 1.8) },
+      { role = "waiter", params = spot(0.8, -1.8) },
     }
   end,
 }

@@ -68,8 +68,17 @@ impl Role for Goalie {
         Some(Goalie::spot(world).position())
     }
     fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
+        // Against a shot the fastest move there is, whatever the team's move skill.
+        let shot = ctx
+            .world
+            .ball
+            .is_some_and(|b| b.velocity.x * ctx.world.our_side > SHOT_SPEED);
         RoleDecision {
-            skill: ctx.move_skill.to_string(),
+            skill: if shot {
+                "trajectory_move".to_string()
+            } else {
+                ctx.move_skill.to_string()
+            },
             params: MoveParams {
                 target: Goalie::spot(ctx.world),
                 max_speed: None,

@@ -1,0 +1,78 @@
+//! One AI frame of a six-robot team (tracker, Lua play selection, role assignment, roles and
+//! skills) on frames of a real game.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use engine::playbook::Playbook;
+use engine::role::RoleRegistry;
+use engine::skill::SkillRegistry;
+use engine::team::{Team, TeamConfig};
+use engine::world::TeamColor;
+use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
+
+fn bench(c: &mut Criterion) {
+    let mut config = SimConfig::builtin().expect("config");
+    config.model = ModelKind::Wheels;
+    config.realism = config.realism_source.load("realistic").expect("profile");
+    let mut sim = Simulator::new(config);
+    let make_team = |color| {
+        let mut skills = SkillRegistry::default();
+        skills::register(&mut skills);
+        let mut roles = RoleRegistry::default();
+        roles::register(&mut roles);
+        let mut team = Team::new(TeamConfig::new(color), skills, roles).expect("team");
+        let plays = concat!(env!("CARGO_MANIFEST_DIR"), "/../plays");
+        team.set_playbook(Playbook::load_dir(std::path::Path::new(plays)).expect("plays"));
+        team
+    };
+    let mut yellow = make_team(TeamColor::Yellow);
+    let mut blue = make_team(TeamColor::Blue);
+    // Record 20 s of a game (kickoff and play), then time yellow's frames on them.
+    let mut frames = Vec::new();
+    let mut referees = Vec::new();
+    for _ in 0..2000 {
+        let frame = sim.vision_frame();
+        let referee = sim.referee_state();
+        yellow.on_referee(&referee);
+        blue.on_referee(&referee);
+        let y = yellow.on_vision(&frame);
+        let b = blue.on_vision(&frame);
+        sim.receive_commands(SimTeam::Yellow, &y.commands);
+        sim.receive_commands(SimTeam::Blue, &b.commands);
+        sim.advance();
+        frames.push(frame);
+        referees.push(referee);
+    }
+    let mut team = make_team(TeamColor::Yellow);
+    let mut k = 0;
+    c.bench_function("team_frame_six_robots", |b| {
+        b.iter(|| {
+            let i = k % frames.len();
+            k += 1;
+            if i == 0 {
+                team = make_team(TeamColor::Yellow);
+            }
+            team.on_referee(&referees[i]);
+            team.on_vision(&frames[i])
+        })
+    });
+    // The 99th percentile, which criterion does not print.
+    let mut team = make_team(TeamColor::Yellow);
+    let mut times: Vec<f64> = Vec::with_capacity(frames.len());
+    for (frame, referee) in frames.iter().zip(&referees) {
+        let started = std::time::Instant::now();
+        team.on_referee(referee);
+        criterion::black_box(team.on_vision(frame));
+        times.push(started.elapsed().as_secs_f64() * 1e6);
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "team_frame_six_robots over {} game frames: median {:.1} us, 99th percentile {:.1} us, max {:.1} us",
+        times.len(),
+        times[times.len() / 2],
+        times[times.len() * 99 / 100],
+        times[times.len() - 1]
+    );
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

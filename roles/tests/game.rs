@@ -1,0 +1,193 @@
+//! Scenario checks in a refereed six-against-six game on the simulated field: STOP is obeyed,
+//! kickoff positions are legal, and the goalie stops a straight shot.
+
+use engine::playbook::Playbook;
+use engine::role::RoleRegistry;
+use engine::skill::SkillRegistry;
+use engine::team::{Team, TeamConfig};
+use engine::world::TeamColor;
+use sim::geometry::Vec2;
+use sim::referee::{NORMAL_START, PREPARE_KICKOFF_BLUE, PREPARE_KICKOFF_YELLOW, STOP};
+use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
+
+/// A team with the shipped playbook, or with `play` (Lua source) alone.
+fn team_with(color: TeamColor, play: Option<&str>) -> Team {
+    let mut skills = SkillRegistry::default();
+    skills::register(&mut skills);
+    let mut roles = RoleRegistry::default();
+    roles::register(&mut roles);
+    let mut team = Team::new(TeamConfig::new(color), skills, roles).expect("team");
+    let playbook = match play {
+        Some(source) => Playbook::from_sources(&[("test.lua".into(), source.to_string())]),
+        None => Playbook::load_dir(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../plays"
+        ))),
+    };
+    team.set_playbook(playbook.expect("plays"));
+    team
+}
+
+fn team(color: TeamColor) -> Team {
+    team_with(color, None)
+}
+
+/// Plays `seconds` of a game, calling `check(sim, command_age)` after every period.
+fn play(sim: &mut Simulator, seconds: f64, mut check: impl FnMut(&Simulator, f64)) {
+    let (mut yellow, mut blue) = (team(TeamColor::Yellow), team(TeamColor::Blue));
+    let (mut command, mut since) = (sim.referee.command, sim.time());
+    let end = sim.time() + seconds;
+    while sim.time() < end {
+        let frame = sim.vision_frame();
+        let referee = sim.referee_state();
+        yellow.on_referee(&referee);
+        blue.on_referee(&referee);
+        let y = yellow.on_vision(&frame);
+        let b = blue.on_vision(&frame);
+        sim.receive_commands(SimTeam::Yellow, &y.commands);
+        sim.receive_commands(SimTeam::Blue, &b.commands);
+        sim.advance();
+        if sim.referee.command != command {
+            command = sim.referee.command;
+            since = sim.time();
+        }
+        check(sim, sim.time() - since);
+    }
+}
+
+fn game_config() -> SimConfig {
+    let mut config = SimConfig::builtin().expect("config");
+    config.model = ModelKind::Wheels;
+    config.realism = config.realism_source.load("realistic").expect("profile");
+    config.referee.half_duration_s = 45.0;
+    config
+}
+
+#[test]
+fn in_stop_every_robot_keeps_to_1_5_m_s_and_away_from_the_ball() {
+    let mut sim = Simulator::new(game_config());
+    let mut stops = 0;
+    let mut checked = 0;
+    play(&mut sim, 60.0, |sim, age| {
+        if sim.referee.command != STOP {
+            return;
+        }
+        if age < 0.02 {
+            stops += 1;
+        }
+        // Half a second to brake from full speed, two to clear the ball's circle.
+        for r in &sim.world.robots {
+            if age > 0.5 {
+                let speed = r.velocity.norm();
+                assert!(
+                    speed <= 1.55,
+                    "{:?} {} at {speed:.2} m/s in STOP (t = {:.2})",
+                    r.team,
+                    r.id,
+                    sim.time()
+                );
+                checked += 1;
+            }
+            if age > 2.0 && age < sim.config().referee.stop_s {
+                let gap = (r.position - sim.world.ball.position).norm();
+                assert!(
+                    gap >= 0.45,
+                    "{:?} {} {gap:.2} m from the ball in STOP",
+                    r.team,
+                    r.id
+                );
+            }
+        }
+    });
+    assert!(stops >= 1 && checked > 0, "no STOP seen");
+}
+
+#[test]
+fn kickoff_positions_are_legal_when_play_starts() {
+    let mut sim = Simulator::new(game_config());
+    let mut kickoffs = 0;
+    let mut previous = sim.referee.command;
+    play(&mut sim, 30.0, |sim, _| {
+        let command = sim.referee.command;
+        if command == NORMAL_START
+            && matches!(previous, PREPARE_KICKOFF_YELLOW | PREPARE_KICKOFF_BLUE)
+        {
+            kickoffs += 1;
+            let kicking = if previous == PREPARE_KICKOFF_YELLOW {
+                SimTeam::Yellow
+            } else {
+                SimTeam::Blue
+            };
+            for r in &sim.world.robots {
+                let side = sim.referee.own_side(r.team);
+                // In the own half (a robot's radius of tolerance on the line).
+                assert!(
+                    r.position.x * side >= -0.1,
+                    "{:?} {} in the other half at kickoff: {:?}",
+                    r.team,
+                    r.id,
+                    r.position
+                );
+                if r.team != kicking {
+                    assert!(
+                        r.position.norm() >= 0.5,
+                        "{:?} {} in the centre circle",
+                        r.team,
+                        r.id
+                    );
+                }
+            }
+        }
+        previous = command;
+    });
+    assert!(kickoffs >= 1, "no kickoff happened");
+}
+
+const GOALIE_ONLY: &str = r#"
+return {
+  name = "goalie_only",
+  applicable = function(world) return true end,
+  roles = function(world) return { { role = "goalie" } } end,
+}
+"#;
+
+#[test]
+fn the_goalie_stops_a_straight_shot() {
+    let mut config = game_config();
+    config.referee.enabled = false;
+    config.robots.yellow = 1;
+    config.robots.blue = 0;
+    let mut sim = Simulator::new(config);
+    let mut goalie = team_with(TeamColor::Yellow, Some(GOALIE_ONLY));
+    let mut play =
+        |sim: &mut Simulator, seconds: f64, mut check: Box<dyn FnMut(&Simulator) + '_>| {
+            let end = sim.time() + seconds;
+            while sim.time() < end {
+                let frame = sim.vision_frame();
+                let out = goalie.on_vision(&frame);
+                sim.receive_commands(SimTeam::Yellow, &out.commands);
+                sim.advance();
+                check(sim);
+            }
+        };
+    // Yellow defends the negative goal; its goalie gets a moment to take its place.
+    play(&mut sim, 1.5, Box::new(|_| {}));
+    let mut stopped = 0;
+    // Straight shots from the centre line at the middle and at both halves of the goal.
+    for y in [0.0, 0.25, -0.25] {
+        sim.place_ball(Vec2::new(0.0, y), Vec2::new(-4.0, 0.0));
+        let mut entered = false;
+        play(
+            &mut sim,
+            2.5,
+            Box::new(|sim: &Simulator| {
+                let b = sim.world.ball.position;
+                entered |= b.x < -4.5 && b.y.abs() < 0.5;
+            }),
+        );
+        if !entered {
+            stopped += 1;
+        }
+    }
+    assert_eq!(stopped, 3, "the goalie let shots in");
+}
