@@ -32,6 +32,7 @@ test: setup
 demo: setup
 	cargo run --quiet --release -p stp-cli -- selfcheck
 	cargo run --quiet --release -p stp-cli -- sim --url memq:// --realism realistic --seconds 2
+	cargo run --quiet --release -p stp-cli -- match --minutes 1 --seed 1 --json target/demo-match.json
 
 bench: setup
 	cargo bench --workspace
