@@ -258,9 +258,16 @@ fn stp_ai_plays_the_lua_formation_on_stp_sim() {
         .subscribe_message::<VisionFrame>(channels::VISION)
         .expect("subscribe");
     vision.set_queue_capacity(0);
-    let plays = concat!(env!("CARGO_MANIFEST_DIR"), "/../plays");
+    // The formation play alone (the whole playbook would play offense in a game without referee).
+    let plays = tempfile::tempdir().expect("tempdir");
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../plays/formation.lua"),
+        plays.path().join("formation.lua"),
+    )
+    .expect("copy");
     let mut ai = stp()
-        .args(["ai", "--team", "yellow", "--url", &url, "--plays", plays])
+        .args(["ai", "--team", "yellow", "--url", &url, "--plays"])
+        .arg(plays.path())
         .stderr(Stdio::null())
         .spawn()
         .expect("stp ai starts");
