@@ -100,8 +100,23 @@ pub fn run(args: &MatchArgs) -> Result<()> {
     let mut node = SimNode::new(Simulator::new(config), lcm, options)?;
     node.add_peer(Box::new(Embedded(yellow, "yellow team")));
     node.add_peer(Box::new(Embedded(blue, "blue team")));
+    let total = 2.0 * half + 2.0;
+    let bar = indicatif::ProgressBar::new(total.ceil() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} simulated s  {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
     let started = Instant::now();
-    let stats = node.run()?;
+    let stats = node.run_with(|sim| {
+        if sim.stats().frames % 100 == 0 {
+            bar.set_position(sim.time() as u64);
+            bar.set_message(format!(
+                "yellow {} : {} blue",
+                sim.referee.score[0], sim.referee.score[1]
+            ));
+        }
+    })?;
+    bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     let mut sim = node.into_simulator();
     let goals: Vec<serde_json::Value> = sim

@@ -187,6 +187,14 @@ impl SimNode {
 
     /// Runs until a limit of the options is reached or the stop flag is set.
     pub fn run(&mut self) -> Result<SimStats, NodeError> {
+        self.run_with(|_| {})
+    }
+
+    /// As `run`, calling `each_frame` with the simulator after every frame (progress bars).
+    pub fn run_with(
+        &mut self,
+        mut each_frame: impl FnMut(&Simulator),
+    ) -> Result<SimStats, NodeError> {
         let mut realtime_clock: Option<(Instant, f64)> = None;
         let frames_at_start = self.sim.stats().frames;
         while !self.finished(frames_at_start) {
@@ -205,12 +213,14 @@ impl SimNode {
                 StepMode::Lockstep => {
                     realtime_clock = None;
                     self.lockstep_frame()?;
+                    each_frame(&self.sim);
                 }
                 StepMode::Realtime => {
                     let clock =
                         realtime_clock.get_or_insert_with(|| (Instant::now(), self.sim.time()));
                     let clock = *clock;
                     self.realtime_frame(clock)?;
+                    each_frame(&self.sim);
                 }
             }
         }
