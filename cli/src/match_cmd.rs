@@ -106,8 +106,29 @@ pub fn run(args: &MatchArgs) -> Result<()> {
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} simulated s  {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
+    // Watched on the truth every frame: STOP speed (after a second to brake, as the rules allow
+    // some grace) and possession
+    // (the team that touched the ball last).
+    let mut stop_since: Option<f64> = None;
+    let mut stop_violations = [0u64; 2];
+    let mut possession = [0u64; 2];
     let started = Instant::now();
     let stats = node.run_with(|sim| {
+        if sim.referee.command == sim::referee::STOP {
+            let since = *stop_since.get_or_insert(sim.time());
+            if sim.time() - since > 1.0 {
+                for r in &sim.world.robots {
+                    if r.velocity.norm() > 1.5 {
+                        stop_violations[r.team.index()] += 1;
+                    }
+                }
+            }
+        } else {
+            stop_since = None;
+        }
+        if let Some(team) = sim.world.last_touch {
+            possession[team.index()] += 1;
+        }
         if sim.stats().frames % 100 == 0 {
             bar.set_position(sim.time() as u64);
             bar.set_message(format!(
@@ -130,9 +151,20 @@ pub fn run(args: &MatchArgs) -> Result<()> {
         })
         .collect();
     let score = sim.referee.score;
+    let touched = (possession[0] + possession[1]).max(1) as f64;
+    let team_report = |i: usize, config: &Path| {
+        serde_json::json!({
+            "score": score[i],
+            "kicks": sim.world.kicks_by_team[i],
+            "possession_share": possession[i] as f64 / touched,
+            "stop_speed_violation_robot_frames": stop_violations[i],
+            "config": config.display().to_string(),
+        })
+    };
     let report = serde_json::json!({
-        "yellow": {"score": score[0], "config": args.yellow.display().to_string()},
-        "blue": {"score": score[1], "config": args.blue.display().to_string()},
+        "yellow": team_report(0, &args.yellow),
+        "blue": team_report(1, &args.blue),
+        "robot_collisions": sim.world.collisions,
         "goals": goals,
         "balls_out": stats.balls_out,
         "kicks": sim.world.kicks,

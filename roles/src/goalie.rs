@@ -10,6 +10,9 @@ use engine::world::World;
 const IN_FRONT: f64 = 0.15;
 /// The ball towards our goal faster than this counts as a shot, m/s.
 const SHOT_SPEED: f64 = 0.5;
+/// `referee_state.STOP`, and the speed kept under it (1.5 m/s with a margin).
+const STOP_COMMAND: i8 = 1;
+const STOP_SPEED: f64 = 1.4;
 
 pub struct Goalie;
 
@@ -73,6 +76,8 @@ impl Role for Goalie {
             .world
             .ball
             .is_some_and(|b| b.velocity.x * ctx.world.our_side > SHOT_SPEED);
+        // In STOP everyone keeps to 1.5 m/s, the goalie too.
+        let stopped = ctx.world.game.command == STOP_COMMAND;
         RoleDecision {
             skill: if shot {
                 "trajectory_move".to_string()
@@ -81,7 +86,7 @@ impl Role for Goalie {
             },
             params: MoveParams {
                 target: Goalie::spot(ctx.world),
-                max_speed: None,
+                max_speed: stopped.then_some(STOP_SPEED),
             }
             .to_value(),
         }

@@ -15,10 +15,15 @@ const MAX_PASSES: usize = 24;
 /// Overlap that counts as none.
 pub const TOLERANCE: f64 = 1e-9;
 
+/// A robot-robot contact closing faster than this counts as a collision, m/s.
+pub const COLLISION_SPEED: f64 = 0.5;
+
 /// Separates overlapping robots (circles of `radius`) and keeps them inside the walls and out of
-/// the goal frames. Returns how many contacts were resolved.
-pub fn resolve_robots(robots: &mut [Robot], field: &Field, radius: f64) -> usize {
+/// the goal frames. Returns how many contacts were resolved, and how many of them were
+/// collisions (closing faster than `COLLISION_SPEED`).
+pub fn resolve_robots(robots: &mut [Robot], field: &Field, radius: f64) -> (usize, usize) {
     let mut contacts = 0;
+    let mut collisions = 0;
     let reach_sq = (2.0 * radius) * (2.0 * radius);
     for _ in 0..MAX_PASSES {
         let mut found = false;
@@ -45,6 +50,9 @@ pub fn resolve_robots(robots: &mut [Robot], field: &Field, radius: f64) -> usize
                 robots[i].position -= push;
                 robots[j].position += push;
                 let approach = (robots[j].velocity - robots[i].velocity).dot(&n);
+                if approach < -COLLISION_SPEED {
+                    collisions += 1;
+                }
                 if approach < 0.0 {
                     // Equal masses: each takes half the impulse.
                     let impulse = -(1.0 + ROBOT_RESTITUTION) * approach / 2.0;
@@ -69,7 +77,7 @@ pub fn resolve_robots(robots: &mut [Robot], field: &Field, radius: f64) -> usize
             break;
         }
     }
-    contacts
+    (contacts, collisions)
 }
 
 /// Pushes a round body back inside the walls and out of the goal frames; removes the velocity

@@ -27,6 +27,10 @@ pub struct World {
     /// The team that touched the ball last.
     pub last_touch: Option<Team>,
     pub kicks: u64,
+    /// Kicks per team (`Team::index`).
+    pub kicks_by_team: [u64; 2],
+    /// Robot-robot contacts closing faster than `contacts::COLLISION_SPEED`.
+    pub collisions: u64,
 }
 
 impl World {
@@ -43,6 +47,8 @@ impl World {
             held: None,
             last_touch: None,
             kicks: 0,
+            kicks_by_team: [0; 2],
+            collisions: 0,
         };
         for (team, count) in [
             (Team::Yellow, config.robots.yellow),
@@ -130,7 +136,9 @@ impl World {
             self.model
                 .step(robot, &self.robot_config, time, command_timeout, dt);
         }
-        resolve_robots(&mut self.robots, &self.field, self.robot_config.radius);
+        let (_, collisions) =
+            resolve_robots(&mut self.robots, &self.field, self.robot_config.radius);
+        self.collisions += collisions as u64;
         self.step_ball(time, dt, command_timeout);
     }
 
@@ -230,6 +238,7 @@ impl World {
         self.ball.vz = up;
         robot.kicker_ready_at = time + kicker.recharge_s;
         self.kicks += 1;
+        self.kicks_by_team[robot.team.index()] += 1;
         self.last_touch = Some(robot.team);
     }
 
