@@ -4,6 +4,7 @@ mod ai;
 mod describe;
 mod log_show;
 mod match_cmd;
+mod script;
 mod selfcheck;
 mod sim_cmd;
 mod spy;
@@ -45,6 +46,8 @@ enum Command {
     Skill(ai::SkillArgs),
     /// Play a whole game in one process (simulator, referee and both teams over memq://).
     Match(match_cmd::MatchArgs),
+    /// Run an experiment script (Lua; see scripts/README.md).
+    Run(script::RunArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -72,6 +75,7 @@ fn main() {
         Command::Ai(args) => ai::run_ai(args),
         Command::Skill(args) => ai::run_skill(args),
         Command::Match(args) => match_cmd::run(args),
+        Command::Run(args) => script::run(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -71,6 +71,29 @@ impl sim::Peer for Embedded {
 }
 
 pub fn run(args: &MatchArgs) -> Result<()> {
+    let report = play(args, true)?;
+    let score = |team: &str| report[team]["score"].as_i64().unwrap_or(0);
+    println!(
+        "{:.1} simulated minutes in {:.1} s: yellow {} : {} blue ({} balls out, {} kicks, {} frames, {} lockstep timeouts)",
+        report["sim_seconds"].as_f64().unwrap_or(0.0) / 60.0,
+        report["wall_seconds"].as_f64().unwrap_or(0.0),
+        score("yellow"),
+        score("blue"),
+        report["balls_out"],
+        report["kicks"],
+        report["frames"],
+        report["lockstep_timeouts"]
+    );
+    if let Some(path) = &args.json {
+        let text = serde_json::to_string_pretty(&report)?;
+        std::fs::write(path, text).with_context(|| format!("{}", path.display()))?;
+        println!("report: {}", path.display());
+    }
+    Ok(())
+}
+
+/// Plays one match and returns its report; `progress` shows a bar on a terminal.
+pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
     if !(args.minutes > 0.0 && args.minutes <= 60.0) {
         anyhow::bail!("--minutes must lie in (0, 60], is {}", args.minutes);
     }
@@ -101,7 +124,11 @@ pub fn run(args: &MatchArgs) -> Result<()> {
     node.add_peer(Box::new(Embedded(yellow, "yellow team")));
     node.add_peer(Box::new(Embedded(blue, "blue team")));
     let total = 2.0 * half + 2.0;
-    let bar = indicatif::ProgressBar::new(total.ceil() as u64);
+    let bar = if progress {
+        indicatif::ProgressBar::new(total.ceil() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} simulated s  {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
@@ -179,20 +206,5 @@ pub fn run(args: &MatchArgs) -> Result<()> {
         "commands_rejected": stats.commands_rejected,
         "version": env!("CARGO_PKG_VERSION"),
     });
-    println!(
-        "{:.1} simulated minutes in {wall:.1} s: yellow {} : {} blue ({} balls out, {} kicks, {} frames, {} lockstep timeouts)",
-        sim.time() / 60.0,
-        score[0],
-        score[1],
-        stats.balls_out,
-        sim.world.kicks,
-        stats.frames,
-        stats.lockstep_timeouts
-    );
-    if let Some(path) = &args.json {
-        let text = serde_json::to_string_pretty(&report)?;
-        std::fs::write(path, text).with_context(|| format!("{}", path.display()))?;
-        println!("report: {}", path.display());
-    }
-    Ok(())
+    Ok(report)
 }

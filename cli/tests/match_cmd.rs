@@ -77,3 +77,43 @@ fn a_broken_play_or_config_is_one_clear_error() {
         "{err}"
     );
 }
+
+#[test]
+fn stp_run_plays_matches_from_lua_and_writes_their_reports() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("results.json");
+    let run = stp()
+        .args(["run", "scripts/match.lua", "0.3", "2"])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        stdout.contains("seed") && stdout.contains("results:"),
+        "{stdout}"
+    );
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).expect("results")).expect("json");
+    let list = results.as_array().expect("a list");
+    assert_eq!(list.len(), 2);
+    assert_eq!(list[1]["seed"], 2);
+    // A script error names the script and line.
+    let bad = dir.path().join("bad.lua");
+    std::fs::write(
+        &bad,
+        "local x = 1\nlocal r = stp.match{ model = 'hovercraft' }\n",
+    )
+    .expect("write");
+    let run = stp().arg("run").arg(&bad).output().expect("runs");
+    assert!(!run.status.success());
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        err.contains("hovercraft") && err.contains("bad.lua:2"),
+        "{err}"
+    );
+}

@@ -1,0 +1,120 @@
+//! `stp run SCRIPT.lua [ARGS...]`: experiment scripts in Lua. The script gets a global `stp`:
+//!
+//! - `stp.args`: the arguments after the script, as strings;
+//! - `stp.match{ yellow=, blue=, minutes=, seed=, model=, realism= }`: plays a match (the fields
+//!   are optional, with `stp match`'s defaults) and returns its report as a table;
+//! - `stp.write_json(path, value)`: writes a table as JSON;
+//! - `stp.read_json(path)`: reads JSON into a table.
+//!
+//! Errors in the script, or from a call, stop it with the file and line.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Args;
+use mlua::{Lua, LuaSerdeExt, Table, Value};
+
+use crate::match_cmd::{play, MatchArgs};
+use crate::sim_cmd::ModelArg;
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The Lua script.
+    pub script: PathBuf,
+    /// Passed to the script as `stp.args`.
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+    pub args: Vec<String>,
+}
+
+fn match_args(table: Option<Table>) -> mlua::Result<MatchArgs> {
+    let mut args = MatchArgs {
+        yellow: "configs/team_default.ron".into(),
+        blue: "configs/team_default.ron".into(),
+        minutes: 2.0,
+        seed: 1,
+        model: ModelArg::Wheels,
+        realism: "realistic".into(),
+        json: None,
+    };
+    let Some(t) = table else {
+        return Ok(args);
+    };
+    if let Some(v) = t.get::<Option<String>>("yellow")? {
+        args.yellow = v.into();
+    }
+    if let Some(v) = t.get::<Option<String>>("blue")? {
+        args.blue = v.into();
+    }
+    if let Some(v) = t.get::<Option<f64>>("minutes")? {
+        args.minutes = v;
+    }
+    if let Some(v) = t.get::<Option<u64>>("seed")? {
+        args.seed = v;
+    }
+    if let Some(v) = t.get::<Option<String>>("model")? {
+        args.model = match v.as_str() {
+            "ideal" => ModelArg::Ideal,
+            "wheels" => ModelArg::Wheels,
+            other => {
+                return Err(mlua::Error::runtime(format!(
+                    "model {other:?} (ideal or wheels)"
+                )))
+            }
+        };
+    }
+    if let Some(v) = t.get::<Option<String>>("realism")? {
+        args.realism = v;
+    }
+    Ok(args)
+}
+
+/// A Lua state with the `stp` table.
+pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
+    let lua = Lua::new();
+    let stp = lua.create_table()?;
+    stp.set("args", script_args.to_vec())?;
+    stp.set(
+        "match",
+        lua.create_function(|lua, settings: Option<Table>| {
+            let args = match_args(settings)?;
+            let report = play(&args, false).map_err(|e| mlua::Error::runtime(format!("{e:#}")))?;
+            lua.to_value(&report)
+        })?,
+    )?;
+    stp.set(
+        "write_json",
+        lua.create_function(|lua, (path, value): (String, Value)| {
+            let json: serde_json::Value = lua.from_value(value)?;
+            let text = serde_json::to_string_pretty(&json).map_err(mlua::Error::external)?;
+            std::fs::write(&path, text).map_err(|e| mlua::Error::runtime(format!("{path}: {e}")))
+        })?,
+    )?;
+    stp.set(
+        "read_json",
+        lua.create_function(|lua, path: String| {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| mlua::Error::runtime(format!("{path}: {e}")))?;
+            let json: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| mlua::Error::runtime(format!("{path}: {e}")))?;
+            lua.to_value(&json)
+        })?,
+    )?;
+    lua.globals().set("stp", stp)?;
+    Ok(lua)
+}
+
+pub fn run(args: &RunArgs) -> Result<()> {
+    let source = std::fs::read_to_string(&args.script)
+        .with_context(|| format!("{}", args.script.display()))?;
+    let lua = host(&args.args).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let name = display(&args.script);
+    lua.load(&source)
+        .set_name(format!("@{name}"))
+        .exec()
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(())
+}
+
+fn display(path: &Path) -> String {
+    path.display().to_string()
+}
