@@ -37,6 +37,10 @@ pub struct MatchArgs {
     /// Write the report here as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// `memq://` (default) plays in one process; any other URL (udpm://...) runs `stp sim` and
+    /// two `stp ai` as separate processes on it.
+    #[arg(long, default_value = "memq://")]
+    pub url: String,
 }
 
 #[derive(Debug, Deserialize)]
@@ -47,14 +51,11 @@ struct TeamFile {
 }
 
 fn team_node(path: &Path, color: TeamColor, lcm: &lcm_rs::Lcm) -> Result<TeamNode> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
-    let file: TeamFile =
-        ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", path.display()))?;
-    let dir = path.parent().unwrap_or(Path::new("."));
+    let (plays, move_skill) = read_team(path)?;
     let mut config = TeamConfig::new(color);
-    config.move_skill = file.move_skill;
+    config.move_skill = move_skill;
     let mut team = Team::new(config, registry(), role_registry())?;
-    team.set_playbook(Playbook::load_dir(&dir.join(&file.plays))?);
+    team.set_playbook(Playbook::load_dir(&plays)?);
     Ok(TeamNode::new(team, lcm.clone())?)
 }
 
@@ -71,7 +72,11 @@ impl sim::Peer for Embedded {
 }
 
 pub fn run(args: &MatchArgs) -> Result<()> {
-    let report = play(args, true)?;
+    let report = if args.url.starts_with("memq") {
+        play(args, true)?
+    } else {
+        play_as_nodes(args)?
+    };
     let score = |team: &str| report[team]["score"].as_i64().unwrap_or(0);
     println!(
         "{:.1} simulated minutes in {:.1} s: yellow {} : {} blue ({} balls out, {} kicks, {} frames, {} lockstep timeouts)",
@@ -92,6 +97,97 @@ pub fn run(args: &MatchArgs) -> Result<()> {
     Ok(())
 }
 
+/// The same match as separate processes on `args.url`: `stp sim` and one `stp ai` per team.
+fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
+    let exe = std::env::current_exe().context("finding the stp program")?;
+    let mut ais = Vec::new();
+    for (color, path) in [("yellow", &args.yellow), ("blue", &args.blue)] {
+        let (plays, move_skill) = read_team(path)?;
+        let child = std::process::Command::new(&exe)
+            .args([
+                "ai",
+                "--team",
+                color,
+                "--url",
+                &args.url,
+                "--move-skill",
+                &move_skill,
+                "--plays",
+            ])
+            .arg(&plays)
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .context("starting stp ai")?;
+        ais.push(child);
+    }
+    let half = args.minutes * 30.0;
+    let summary_file = std::env::temp_dir().join(format!("stp-match-{}.json", std::process::id()));
+    let started = Instant::now();
+    let status = std::process::Command::new(&exe)
+        .args([
+            "sim",
+            "--url",
+            &args.url,
+            "--wait-for",
+            "yellow,blue",
+            "--mode",
+            "lockstep",
+        ])
+        .args(["--seed", &args.seed.to_string(), "--realism", &args.realism])
+        .args(["--model", &format!("{:?}", args.model).to_lowercase()])
+        .args([
+            "--half-seconds",
+            &half.to_string(),
+            "--seconds",
+            &(2.0 * half + 2.5).to_string(),
+        ])
+        .arg("--json")
+        .arg(&summary_file)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .context("running stp sim");
+    for mut ai in ais {
+        let _ = ai.kill();
+        let _ = ai.wait();
+    }
+    if !status?.success() {
+        anyhow::bail!("stp sim failed");
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let text = std::fs::read_to_string(&summary_file)
+        .with_context(|| format!("{}", summary_file.display()))?;
+    let _ = std::fs::remove_file(&summary_file);
+    let s: serde_json::Value = serde_json::from_str(&text)?;
+    Ok(serde_json::json!({
+        "yellow": {"score": s["score"]["yellow"], "kicks": s["kicks"]["yellow"], "config": args.yellow.display().to_string()},
+        "blue": {"score": s["score"]["blue"], "kicks": s["kicks"]["blue"], "config": args.blue.display().to_string()},
+        "goals": s["goals"],
+        "balls_out": s["balls_out"],
+        "kicks": s["kicks"]["yellow"].as_u64().unwrap_or(0) + s["kicks"]["blue"].as_u64().unwrap_or(0),
+        "robot_collisions": s["robot_collisions"],
+        "minutes": args.minutes,
+        "seed": args.seed,
+        "model": format!("{:?}", args.model).to_lowercase(),
+        "realism": args.realism,
+        "url": args.url,
+        "sim_seconds": s["sim_seconds"],
+        "wall_seconds": wall,
+        "frames": s["frames"],
+        "lockstep_timeouts": s["lockstep_timeouts"],
+        "commands_rejected": s["commands_rejected"],
+        "version": env!("CARGO_PKG_VERSION"),
+    }))
+}
+
+/// A team config's plays folder (resolved) and move skill.
+fn read_team(path: &Path) -> Result<(PathBuf, String)> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+    let file: TeamFile =
+        ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", path.display()))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    Ok((dir.join(&file.plays), file.move_skill))
+}
+
 /// Plays one match and returns its report; `progress` shows a bar on a terminal.
 pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
     if !(args.minutes > 0.0 && args.minutes <= 60.0) {
@@ -107,6 +203,8 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
         wait_for: vec![],
         seconds: None,
         no_referee: false,
+        half_seconds: None,
+        json: None,
     };
     let mut config = crate::sim_cmd::load_config(&sim_args)?;
     let half = args.minutes * 30.0;

@@ -35,6 +35,7 @@ fn match_args(table: Option<Table>) -> mlua::Result<MatchArgs> {
         model: ModelArg::Wheels,
         realism: "realistic".into(),
         json: None,
+        url: "memq://".into(),
     };
     let Some(t) = table else {
         return Ok(args);

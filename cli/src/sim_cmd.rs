@@ -49,6 +49,12 @@ pub struct SimArgs {
     /// Turn the automatic referee off (the ball is always in play).
     #[arg(long)]
     pub no_referee: bool,
+    /// Length of a half, simulated seconds (overrides the config).
+    #[arg(long)]
+    pub half_seconds: Option<f64>,
+    /// Write the run's summary here as JSON when it stops.
+    #[arg(long)]
+    pub json: Option<std::path::PathBuf>,
 }
 
 pub fn load_config(args: &SimArgs) -> Result<SimConfig> {
@@ -77,6 +83,13 @@ pub fn load_config(args: &SimArgs) -> Result<SimConfig> {
     }
     if args.no_referee {
         config.referee.enabled = false;
+    }
+    if let Some(half) = args.half_seconds {
+        if !(half > 0.0 && half.is_finite()) {
+            anyhow::bail!("--half-seconds must be positive, is {half}");
+        }
+        config.referee.half_duration_s = half;
+        config.referee.half_time_s = 2.0;
     }
     Ok(config)
 }
@@ -116,5 +129,36 @@ pub fn run(args: &SimArgs) -> Result<()> {
         stats.controls_applied,
         stats.controls_rejected
     );
+    if let Some(path) = &args.json {
+        let score = referee.score;
+        let mut sim = node.into_simulator();
+        let goals: Vec<serde_json::Value> = sim
+            .take_events()
+            .into_iter()
+            .filter_map(|(t, e)| match e {
+                sim::referee::GameEvent::Goal { scored_by } => {
+                    Some(serde_json::json!({"time_s": t, "team": scored_by.name()}))
+                }
+                _ => None,
+            })
+            .collect();
+        let summary = serde_json::json!({
+            "sim_seconds": sim.time(),
+            "frames": stats.frames,
+            "score": {"yellow": score[0], "blue": score[1]},
+            "kicks": {"yellow": sim.world.kicks_by_team[0], "blue": sim.world.kicks_by_team[1]},
+            "balls_out": stats.balls_out,
+            "goals": goals,
+            "robot_collisions": sim.world.collisions,
+            "lockstep_timeouts": stats.lockstep_timeouts,
+            "commands_applied": stats.commands_applied,
+            "commands_lost": stats.commands_lost,
+            "commands_rejected": stats.commands_rejected,
+            "controls_applied": stats.controls_applied,
+            "controls_rejected": stats.controls_rejected,
+        });
+        std::fs::write(path, serde_json::to_string_pretty(&summary)?)
+            .with_context(|| format!("{}", path.display()))?;
+    }
     Ok(())
 }

@@ -117,3 +117,47 @@ fn stp_run_plays_matches_from_lua_and_writes_their_reports() {
         "{err}"
     );
 }
+
+#[test]
+fn the_same_match_as_separate_processes_over_udpm_plays_the_same_game() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let embedded = report("5", dir.path());
+    let url = format!(
+        "udpm://239.255.76.67:{}?ttl=0",
+        36000 + (std::process::id() % 4000) as u16
+    );
+    let path = dir.path().join("udpm.json");
+    let out = stp()
+        .args([
+            "match",
+            "--minutes",
+            "0.5",
+            "--seed",
+            "5",
+            "--url",
+            &url,
+            "--json",
+        ])
+        .arg(&path)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let nodes: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("report")).expect("json");
+    assert_eq!(nodes["lockstep_timeouts"], 0);
+    for key in ["frames", "kicks", "balls_out", "robot_collisions"] {
+        assert_eq!(
+            nodes[key], embedded[key],
+            "{key} differs between memq and udpm"
+        );
+    }
+    assert_eq!(nodes["goals"], embedded["goals"]);
+    for team in ["yellow", "blue"] {
+        assert_eq!(nodes[team]["score"], embedded[team]["score"]);
+        assert_eq!(nodes[team]["kicks"], embedded[team]["kicks"]);
+    }
+}
