@@ -12,6 +12,44 @@ fn stp() -> Command {
     Command::new(env!("CARGO_BIN_EXE_stp"))
 }
 
+/// `stp sim` on `url` in lockstep with the yellow team, no referee, for `seconds`.
+fn sim_for_yellow(url: &str, seconds: &str) -> std::process::Child {
+    stp()
+        .args([
+            "sim",
+            "--url",
+            url,
+            "--wait-for",
+            "yellow",
+            "--seconds",
+            seconds,
+            "--no-referee",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("stp sim starts")
+}
+
+/// Dispatches until nothing arrives for `quiet` seconds; the last vision frame seen.
+fn last_frame_when_quiet(
+    lcm: &Lcm,
+    vision: &lcm_rs::Subscription<lcm_rs::Received<VisionFrame>>,
+    quiet: u64,
+) -> Option<VisionFrame> {
+    let mut last = None;
+    while lcm
+        .handle_timeout(Duration::from_secs(quiet))
+        .expect("handle")
+        == lcm_rs::HandleOutcome::Handled
+    {
+        while let Some(frame) = vision.try_recv() {
+            last = Some(frame.message);
+        }
+    }
+    last
+}
+
 fn udpm_url() -> String {
     let port = 24000 + (std::process::id() % 4000) as u16;
     format!("udpm://239.255.76.67:{port}?ttl=0")
@@ -179,21 +217,7 @@ fn stp_ai_and_stp_skill_drive_a_robot_of_stp_sim_over_udpm() {
         .stderr(Stdio::null())
         .spawn()
         .expect("stp ai starts");
-    let sim = stp()
-        .args([
-            "sim",
-            "--url",
-            &url,
-            "--wait-for",
-            "yellow",
-            "--seconds",
-            "5",
-            "--no-referee",
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("stp sim starts");
+    let sim = sim_for_yellow(&url, "5");
     // Wait until the team answers frames, then ask robot 1 to move.
     let mut answering = false;
     for _ in 0..100 {
@@ -213,17 +237,7 @@ fn stp_ai_and_stp_skill_drive_a_robot_of_stp_sim_over_udpm() {
         .status()
         .expect("stp skill runs");
     assert!(status.success());
-    let mut last = None;
-    loop {
-        match lcm.handle_timeout(Duration::from_secs(3)).expect("handle") {
-            lcm_rs::HandleOutcome::TimedOut => break,
-            lcm_rs::HandleOutcome::Handled => {}
-        }
-        while let Some(frame) = vision.try_recv() {
-            last = Some(frame.message);
-        }
-        let _ = telemetry.drain();
-    }
+    let last = last_frame_when_quiet(&lcm, &vision, 3);
     let out = sim.wait_with_output().expect("stp sim ends");
     let _ = ai.kill();
     let _ = ai.wait();
@@ -271,31 +285,8 @@ fn stp_ai_plays_the_lua_formation_on_stp_sim() {
         .stderr(Stdio::null())
         .spawn()
         .expect("stp ai starts");
-    let sim = stp()
-        .args([
-            "sim",
-            "--url",
-            &url,
-            "--wait-for",
-            "yellow",
-            "--seconds",
-            "6",
-            "--no-referee",
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("stp sim starts");
-    let mut last = None;
-    loop {
-        match lcm.handle_timeout(Duration::from_secs(4)).expect("handle") {
-            lcm_rs::HandleOutcome::TimedOut => break,
-            lcm_rs::HandleOutcome::Handled => {}
-        }
-        while let Some(frame) = vision.try_recv() {
-            last = Some(frame.message);
-        }
-    }
+    let sim = sim_for_yellow(&url, "6");
+    let last = last_frame_when_quiet(&lcm, &vision, 4);
     let out = sim.wait_with_output().expect("stp sim ends");
     let _ = ai.kill();
     let _ = ai.wait();
