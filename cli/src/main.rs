@@ -8,6 +8,7 @@ mod script;
 mod selfcheck;
 mod sim_cmd;
 mod spy;
+mod trials;
 
 use clap::{Parser, Subcommand};
 

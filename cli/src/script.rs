@@ -83,6 +83,47 @@ pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
         })?,
     )?;
     stp.set(
+        "move_trials",
+        lua.create_function(|lua, settings: Table| {
+            let model = match settings
+                .get::<Option<String>>("model")?
+                .as_deref()
+                .unwrap_or("wheels")
+            {
+                "ideal" => sim::ModelKind::Ideal,
+                "wheels" => sim::ModelKind::Wheels,
+                other => {
+                    return Err(mlua::Error::runtime(format!(
+                        "model {other:?} (ideal or wheels)"
+                    )))
+                }
+            };
+            let mut extra = Vec::new();
+            if let Some(params) = settings.get::<Option<Table>>("params")? {
+                for pair in params.pairs::<String, Value>() {
+                    let (k, v) = pair?;
+                    let value = engine::playbook::lua_to_ron(&v).map_err(mlua::Error::runtime)?;
+                    extra.push((k, value));
+                }
+            }
+            let trial = crate::trials::TrialSettings {
+                skill: settings
+                    .get::<Option<String>>("skill")?
+                    .unwrap_or_else(|| "pd_move".into()),
+                model,
+                realism: settings
+                    .get::<Option<String>>("realism")?
+                    .unwrap_or_else(|| "none".into()),
+                count: settings.get::<Option<usize>>("count")?.unwrap_or(20),
+                seed: settings.get::<Option<u64>>("seed")?.unwrap_or(1),
+                limit_s: settings.get::<Option<f64>>("limit_s")?.unwrap_or(8.0),
+                extra,
+            };
+            let summary = crate::trials::run_trials(&trial).map_err(mlua::Error::runtime)?;
+            lua.to_value(&summary)
+        })?,
+    )?;
+    stp.set(
         "write_json",
         lua.create_function(|lua, (path, value): (String, Value)| {
             let json: serde_json::Value = lua.from_value(value)?;

@@ -161,3 +161,44 @@ fn the_same_match_as_separate_processes_over_udpm_plays_the_same_game() {
         assert_eq!(nodes[team]["kicks"], embedded[team]["kicks"]);
     }
 }
+
+#[test]
+fn move_trials_from_lua_measure_every_move() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let script = dir.path().join("trials.lua");
+    let out = dir.path().join("trials.json");
+    std::fs::write(
+        &script,
+        format!(
+            "local r = stp.move_trials{{ skill = 'pd_move', model = 'ideal', count = 4, seed = 2 }}\n\
+             local t = stp.move_trials{{ skill = 'trajectory_move', model = 'ideal', count = 4, seed = 2 }}\n\
+             stp.write_json('{}', {{ pd = r, trajectory = t }})\n",
+            out.display()
+        ),
+    )
+    .expect("write");
+    let run = stp().arg("run").arg(&script).output().expect("runs");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).expect("json")).expect("json");
+    for skill in ["pd", "trajectory"] {
+        let moves = v[skill]["moves"].as_array().expect("moves");
+        assert_eq!(moves.len(), 4);
+        assert_eq!(v[skill]["failures"], 0, "{skill}: {}", v[skill]);
+        for m in moves {
+            let (time, bound) = (
+                m["time_s"].as_f64().expect("reached"),
+                m["bound_s"].as_f64().expect("bound"),
+            );
+            assert!(
+                time > 0.9 * bound,
+                "{skill} beat the time-optimal bound: {m}"
+            );
+            assert!(m["final_offset_m"].as_f64().expect("offset") < 0.02);
+        }
+    }
+}

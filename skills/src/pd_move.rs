@@ -47,6 +47,30 @@ impl PdGains {
     }
 }
 
+/// `pd_move`'s parameters: the common move parameters and, optionally, other gains than
+/// `configs/pd.ron` (for tuning).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PdMoveParams {
+    pub target: engine::geometry::Pose,
+    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    pub max_speed: Option<f64>,
+    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    pub gains: Option<PdGains>,
+}
+
+impl PdMoveParams {
+    fn split(self) -> (MoveParams, PdGains) {
+        (
+            MoveParams {
+                target: self.target,
+                max_speed: self.max_speed,
+            },
+            self.gains.unwrap_or_else(PdGains::builtin),
+        )
+    }
+}
+
 pub struct PdMove {
     params: MoveParams,
     gains: PdGains,
@@ -63,8 +87,9 @@ impl PdMove {
     }
 
     pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        let params = parse_params("pd_move", params)?;
-        Ok(Box::new(PdMove::new(params, PdGains::builtin())))
+        let p: PdMoveParams = parse_params("pd_move", params)?;
+        let (target, gains) = p.split();
+        Ok(Box::new(PdMove::new(target, gains)))
     }
 }
 
@@ -90,7 +115,10 @@ impl Skill for PdMove {
     }
 
     fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
-        self.params = parse_params("pd_move", params)?;
+        let p: PdMoveParams = parse_params("pd_move", params)?;
+        let (target, gains) = p.split();
+        self.params = target;
+        self.gains = gains;
         Ok(())
     }
 
