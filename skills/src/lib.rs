@@ -1,6 +1,7 @@
 //! Skill plugins: `pd_move` (the paper's baseline), `trajectory_move` (time-optimal), `stop`,
-//! `halt`, `kick`. `register` adds them to a registry by name.
+//! `halt`, `kick`, `get_ball`, `intercept`. `register` adds them to a registry by name.
 
+pub mod ball_skills;
 pub mod basic;
 pub mod kick;
 pub mod pd_move;
@@ -15,4 +16,6 @@ pub fn register(registry: &mut SkillRegistry) {
     registry.register("stop", basic::Stop::factory);
     registry.register("halt", basic::Halt::factory);
     registry.register("kick", kick::Kick::factory);
+    registry.register("get_ball", ball_skills::GetBall::factory);
+    registry.register("intercept", ball_skills::Intercept::factory);
 }

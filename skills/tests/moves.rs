@@ -162,7 +162,7 @@ fn the_registry_names_unknown_skills_and_bad_parameters() {
     assert!(
         error
             .to_string()
-            .contains("known: halt, kick, pd_move, stop, trajectory_move"),
+            .contains("known: get_ball, halt, intercept, kick, pd_move, stop, trajectory_move"),
         "{error}"
     );
     let bad: ron::Value = ron::from_str("(target: (x: 1.0, y: 2.0))").expect("ron");

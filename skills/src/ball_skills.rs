@@ -1,0 +1,183 @@
+//! `get_ball` (behind the ball facing a point, dribbler on, until the ball sits on the front) and
+//! `intercept` (to the first point of the ball's path the robot can reach before the ball,
+//! facing the ball).
+
+use engine::geometry::{wrap_angle, Pose, Vec2};
+use engine::skill::{
+    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
+};
+use engine::trajectory::time_to_reach;
+use serde::{Deserialize, Serialize};
+
+use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
+
+/// Centre of the robot to the ball's centre when it touches the front, m.
+const FRONT_TO_BALL: f64 = 0.073 + 0.0215;
+
+fn mover() -> TrajectoryMove {
+    TrajectoryMove::new(
+        MoveParams {
+            target: Pose::default(),
+            max_speed: None,
+        },
+        TrajectoryLimits::default(),
+    )
+}
+
+fn steer(
+    mover: &mut TrajectoryMove,
+    ctx: &SkillContext<'_>,
+    at: Vec2,
+    theta: f64,
+    max_speed: Option<f64>,
+) -> SkillOutput {
+    let params = MoveParams {
+        target: Pose {
+            x: at.x,
+            y: at.y,
+            theta,
+        },
+        max_speed,
+    };
+    let _ = mover.set_params(&params.to_value());
+    mover.tick(ctx)
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GetBallParams {
+    /// The point to face with the ball on the front (e.g. their goal), field frame.
+    pub facing: (f64, f64),
+}
+
+pub struct GetBall {
+    params: GetBallParams,
+    mover: TrajectoryMove,
+    /// Frames in a row the ball has sat on the front.
+    holding_for: u32,
+}
+
+/// The ball on the front this many frames in a row counts as held (estimates wobble by
+/// millimetres; contact lasts).
+const HELD_FRAMES: u32 = 10;
+
+impl GetBall {
+    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+        Ok(Box::new(GetBall {
+            params: parse_params("get_ball", params)?,
+            mover: mover(),
+            holding_for: 0,
+        }))
+    }
+}
+
+impl Skill for GetBall {
+    fn name(&self) -> &'static str {
+        "get_ball"
+    }
+    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
+        self.params = parse_params("get_ball", params)?;
+        Ok(())
+    }
+    fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
+        let Some(ball) = ctx.world.ball else {
+            return SkillOutput::drive([0.0; 3], SkillStatus::Failed("no ball in sight".into()));
+        };
+        let facing = Vec2::new(self.params.facing.0, self.params.facing.1) - ball.position;
+        let direction = if facing.norm() > 1e-6 {
+            facing.normalize()
+        } else {
+            Vec2::new(1.0, 0.0)
+        };
+        let heading = direction.y.atan2(direction.x);
+        let position = ctx.robot.pose.position();
+        let relative = ball.position - position;
+        let local_ahead = relative.dot(&Vec2::new(
+            ctx.robot.pose.theta.cos(),
+            ctx.robot.pose.theta.sin(),
+        ));
+        let on_front = relative.norm() < FRONT_TO_BALL + 0.003
+            && local_ahead > FRONT_TO_BALL - 0.01
+            && (ball.velocity - ctx.robot.velocity).norm() < 0.2;
+        self.holding_for = if on_front { self.holding_for + 1 } else { 0 };
+        let held = self.holding_for >= HELD_FRAMES;
+        let aligned = wrap_angle(heading - ctx.robot.pose.theta).abs() < 0.1;
+        // Behind the ball, then slowly onto it.
+        let close =
+            (position - (ball.position - direction * FRONT_TO_BALL)).norm() < 0.12 && aligned;
+        let at = if close {
+            ball.position - direction * (FRONT_TO_BALL - 0.005)
+        } else {
+            ball.position - direction * (FRONT_TO_BALL + 0.1)
+        };
+        let mut out = steer(&mut self.mover, ctx, at, heading, close.then_some(0.5));
+        out.dribbler = if close || on_front { 1.0 } else { 0.0 };
+        out.status = if held && aligned {
+            SkillStatus::Succeeded
+        } else {
+            SkillStatus::Running
+        };
+        out
+    }
+}
+
+pub struct Intercept {
+    mover: TrajectoryMove,
+}
+
+impl Intercept {
+    pub fn factory(_params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+        Ok(Box::new(Intercept { mover: mover() }))
+    }
+}
+
+/// The ball's speed falls by about this much per second while it rolls, m/s^2 (a conservative
+/// middle between sliding and rolling).
+const BALL_DECELERATION: f64 = 0.5;
+
+impl Skill for Intercept {
+    fn name(&self) -> &'static str {
+        "intercept"
+    }
+    fn set_params(&mut self, _params: &ron::Value) -> Result<(), SkillError> {
+        Ok(())
+    }
+    fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
+        let Some(ball) = ctx.world.ball else {
+            return SkillOutput::drive([0.0; 3], SkillStatus::Failed("no ball in sight".into()));
+        };
+        let position = ctx.robot.pose.position();
+        let speed = ball.velocity.norm();
+        // The first point along the ball's path (sampled every 50 ms for 3 s) the robot gets to
+        // before the ball does; the ball's resting point otherwise.
+        let mut target = ball.position;
+        if speed > 0.05 {
+            let direction = ball.velocity / speed;
+            let stop_time = speed / BALL_DECELERATION;
+            for k in 1..=60 {
+                let t = (k as f64 * 0.05).min(stop_time);
+                let travelled = speed * t - 0.5 * BALL_DECELERATION * t * t;
+                let point = ball.position + direction * travelled;
+                target = point;
+                let robot_time = time_to_reach(position, ctx.robot.velocity, point, 3.0, 3.0);
+                if robot_time <= t || t >= stop_time {
+                    break;
+                }
+            }
+        }
+        let facing = ball.position - target;
+        let theta = if facing.norm() > 1e-3 {
+            facing.y.atan2(facing.x)
+        } else {
+            ctx.robot.pose.theta
+        };
+        let mut out = steer(&mut self.mover, ctx, target, theta, None);
+        let touching = (ball.position - position).norm() < FRONT_TO_BALL + 0.03;
+        out.status = if touching || (speed < 0.05 && (target - position).norm() < 0.1) {
+            SkillStatus::Succeeded
+        } else {
+            SkillStatus::Running
+        };
+        out
+    }
+}
