@@ -191,3 +191,75 @@ fn the_goalie_stops_a_straight_shot() {
     }
     assert_eq!(stopped, 3, "the goalie let shots in");
 }
+
+#[test]
+fn in_halt_every_robot_stands_still() {
+    let mut config = game_config();
+    config.referee.half_duration_s = 8.0;
+    config.referee.half_time_s = 3.0;
+    let mut sim = Simulator::new(config);
+    let mut halted = 0;
+    play(&mut sim, 10.5, |sim, age| {
+        // A second and a half to brake from full speed (about 3.4 m/s^2 on the wheeled robot).
+        if sim.referee.command == sim::referee::HALT && age > 1.5 {
+            halted += 1;
+            for r in &sim.world.robots {
+                assert!(
+                    r.velocity.norm() < 0.05,
+                    "{:?} {} moving at {:?} in HALT",
+                    r.team,
+                    r.id,
+                    r.velocity
+                );
+            }
+        }
+    });
+    assert!(halted > 50, "HALT was not reached ({halted} periods)");
+}
+
+const DEFENDERS_ONLY: &str = r#"
+return {
+  name = "defenders",
+  applicable = function(world) return true end,
+  roles = function(world)
+    return { { role = "defender", params = { offset = -0.3 } }, { role = "defender", params = { offset = 0.3 } } }
+  end,
+}
+"#;
+
+#[test]
+fn defenders_stand_between_the_ball_and_our_goal() {
+    let mut config = game_config();
+    config.referee.enabled = false;
+    config.robots.yellow = 2;
+    config.robots.blue = 0;
+    let mut sim = Simulator::new(config);
+    let mut team = team_with(TeamColor::Yellow, Some(DEFENDERS_ONLY));
+    for ball in [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(-1.0, 2.0),
+        Vec2::new(-2.0, -1.5),
+    ] {
+        sim.place_ball(ball, Vec2::zeros());
+        let end = sim.time() + 4.0;
+        while sim.time() < end {
+            let frame = sim.vision_frame();
+            let out = team.on_vision(&frame);
+            sim.receive_commands(SimTeam::Yellow, &out.commands);
+            sim.advance();
+        }
+        // Yellow defends x = -4.5: both defenders near the line goal-ball, 1.4 m out, 0.6 m apart.
+        let goal = Vec2::new(-4.5, 0.0);
+        let towards = (ball - goal).normalize();
+        let robots: Vec<_> = sim.world.robots.iter().map(|r| r.position).collect();
+        for p in &robots {
+            let along = (p - goal).dot(&towards);
+            let across = ((p - goal) - towards * along).norm();
+            assert!(
+                (along - 1.4).abs() < 0.05 && (across - 0.3).abs() < 0.05,
+                "ball {ball:?}: defender at {p:?}"
+            );
+        }
+        assert!((robots[0] - robots[1]).norm() > 0.55);
+    }
+}
