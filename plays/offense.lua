@@ -1,5 +1,6 @@
--- The ball in play: one attacker on the ball, the goalie, two defenders, and two robots waiting
--- for a pass ahead of the ball, on the side away from it.
+-- The ball in play: one attacker on the ball (it shoots, or passes when the shot is blocked), the
+-- goalie, two defenders, a supporter open for a pass ahead of the ball, and one more robot
+-- waiting further back on the other side.
 return {
   name = "offense",
   priority = 10,
@@ -15,7 +16,7 @@ return {
       { role = "attacker" },
       { role = "defender", params = { offset = -0.3 } },
       { role = "defender", params = { offset = 0.3 } },
-      { role = "waiter", params = { at = { x = ahead, y = away, theta = facing } } },
+      { role = "supporter" },
       { role = "waiter", params = { at = { x = ahead - side * 1.0, y = -away * 0.5, theta = facing } } },
     }
   end,

@@ -74,11 +74,25 @@ impl Role for Defender {
     }
 }
 
-pub struct Attacker;
+/// What the attacker does with the ball.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Choice {
+    Shoot,
+    Pass(u32),
+}
+
+pub struct Attacker {
+    /// Shot or pass (to whom), kept once the robot is at the ball, so noise does not make it
+    /// change its mind every frame.
+    committed: Option<Choice>,
+}
+
+/// Closer than this to the ball, the attacker keeps its choice of target, m.
+const COMMIT_DISTANCE: f64 = 0.35;
 
 impl Attacker {
     pub fn factory(_params: &ron::Value) -> Result<Box<dyn Role>, RoleError> {
-        Ok(Box::new(Attacker))
+        Ok(Box::new(Attacker { committed: None }))
     }
 
     /// Where to shoot: the side of their goal farther from their nearest robot.
@@ -113,11 +127,152 @@ impl Role for Attacker {
         world.ball.map(|b| b.position)
     }
     fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
+        let near = ctx
+            .world
+            .ball
+            .is_some_and(|b| (b.position - ctx.robot.pose.position()).norm() < COMMIT_DISTANCE);
+        if !near {
+            self.committed = None;
+        }
         let aim = Attacker::aim(ctx.world);
-        let text = format!("(target: ({}, {}), speed: 5.5)", aim.x, aim.y);
+        let choice = self.committed.unwrap_or_else(|| match ctx.world.ball {
+            // The shot is blocked and a team-mate is open ahead: pass to it.
+            Some(ball) if lane_blocked(ctx.world, ball.position, aim) => {
+                match open_team_mate(ctx.world, ctx.robot.id, ball.position) {
+                    Some(mate) => Choice::Pass(mate),
+                    None => Choice::Shoot,
+                }
+            }
+            _ => Choice::Shoot,
+        });
+        if near {
+            self.committed = Some(choice);
+        }
+        let mate = match choice {
+            Choice::Pass(id) => ctx.world.our_robot(id).map(|r| r.pose.position()),
+            Choice::Shoot => None,
+        };
+        let (target, speed) = match (mate, ctx.world.ball) {
+            (Some(mate), Some(ball)) => {
+                let distance = (mate - ball.position).norm();
+                (mate, (1.5 + 0.6 * distance).clamp(2.0, 4.0))
+            }
+            _ => (aim, 5.5),
+        };
+        let text = format!("(target: ({}, {}), speed: {speed})", target.x, target.y);
         RoleDecision {
             skill: "kick".into(),
             params: ron::from_str(&text).unwrap_or(ron::Value::Unit),
+        }
+    }
+}
+
+/// An opponent within this of the ball's line blocks it, m.
+const LANE_WIDTH: f64 = 0.15;
+
+/// Whether an opponent stands on the line from `from` to `to` (between them).
+pub fn lane_blocked(world: &World, from: Vec2, to: Vec2) -> bool {
+    let line = to - from;
+    let length = line.norm();
+    if length < 1e-6 {
+        return false;
+    }
+    let direction = line / length;
+    world.theirs.iter().any(|r| {
+        let rel = r.pose.position() - from;
+        let along = rel.dot(&direction);
+        along > 0.1 && along < length - 0.05 && (rel - direction * along).norm() < LANE_WIDTH
+    })
+}
+
+/// A team-mate (not `me`, not the goalie) ahead of the ball towards their goal, 1-4 m away, with
+/// a free line from the ball: the nearest such.
+fn open_team_mate(world: &World, me: u32, ball: Vec2) -> Option<u32> {
+    let forward = -world.our_side;
+    world
+        .ours
+        .iter()
+        .filter(|r| r.id != me && r.id != world.game.our_goalie)
+        .filter(|r| {
+            let p = r.pose.position();
+            let distance = (p - ball).norm();
+            (p.x - ball.x) * forward > 0.3
+                && (1.0..=4.0).contains(&distance)
+                && !lane_blocked(world, ball, p)
+        })
+        .min_by(|a, b| {
+            let da = (a.pose.position() - ball).norm();
+            let db = (b.pose.position() - ball).norm();
+            da.total_cmp(&db)
+        })
+        .map(|r| r.id)
+}
+
+/// `supporter`: open for a pass ahead of the ball on the other side of the field; when a pass
+/// comes its way, it goes to meet the ball.
+pub struct Supporter {
+    /// +1 or -1: the side of the field it waits on, opposite the ball, with hysteresis so a ball
+    /// near the middle does not make it run back and forth.
+    side: f64,
+}
+
+/// The ball must be this far over the middle for the supporter to change sides, m.
+const SIDE_HYSTERESIS: f64 = 0.4;
+
+impl Supporter {
+    pub fn factory(_params: &ron::Value) -> Result<Box<dyn Role>, RoleError> {
+        Ok(Box::new(Supporter { side: 1.0 }))
+    }
+
+    fn spot(&self, world: &World) -> Pose {
+        let ball = world.ball.map(|b| b.position).unwrap_or(Vec2::zeros());
+        let forward = -world.our_side;
+        let limit = world.field.half_length() - world.field.penalty_area_depth - 0.4;
+        let x = (ball.x + forward * 1.8).clamp(-limit, limit);
+        let y = self.side * 1.2;
+        let facing = ball - Vec2::new(x, y);
+        Pose {
+            x,
+            y,
+            theta: facing.y.atan2(facing.x),
+        }
+    }
+}
+
+impl Role for Supporter {
+    fn name(&self) -> &'static str {
+        "supporter"
+    }
+    fn set_params(&mut self, _params: &ron::Value) -> Result<(), RoleError> {
+        Ok(())
+    }
+    fn position(&self, world: &World) -> Option<Vec2> {
+        Some(self.spot(world).position())
+    }
+    fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
+        if let Some(ball) = ctx.world.ball {
+            if ball.position.y * self.side > SIDE_HYSTERESIS {
+                self.side = -self.side;
+            }
+            let to_me = ctx.robot.pose.position() - ball.position;
+            let speed = ball.velocity.norm();
+            if speed > 0.5
+                && to_me.norm() > 0.2
+                && ball.velocity.dot(&to_me) / (speed * to_me.norm()) > 0.9
+            {
+                return RoleDecision {
+                    skill: "intercept".into(),
+                    params: ron::Value::Unit,
+                };
+            }
+        }
+        RoleDecision {
+            skill: ctx.move_skill.to_string(),
+            params: MoveParams {
+                target: self.spot(ctx.world),
+                max_speed: None,
+            }
+            .to_value(),
         }
     }
 }

@@ -1,4 +1,4 @@
-//! Role plugins: `goalie`, `defender`, `attacker`, `waiter`. `register` adds them to a registry by name.
+//! Role plugins: `goalie`, `defender`, `attacker`, `supporter`, `waiter`. `register` adds them to a registry by name.
 
 pub mod field_player;
 pub mod goalie;
@@ -12,4 +12,5 @@ pub fn register(registry: &mut RoleRegistry) {
     registry.register("goalie", goalie::Goalie::factory);
     registry.register("defender", field_player::Defender::factory);
     registry.register("attacker", field_player::Attacker::factory);
+    registry.register("supporter", field_player::Supporter::factory);
 }

@@ -263,3 +263,78 @@ fn defenders_stand_between_the_ball_and_our_goal() {
         assert!((robots[0] - robots[1]).norm() > 0.55);
     }
 }
+
+const PASS_PLAY: &str = r#"
+return {
+  name = "pass",
+  applicable = function(world) return true end,
+  roles = function(world) return { { role = "attacker" }, { role = "supporter" } } end,
+}
+"#;
+
+#[test]
+fn a_blocked_attacker_passes_to_the_open_supporter() {
+    let mut config = game_config();
+    config.referee.enabled = false;
+    config.robots.yellow = 3;
+    config.robots.blue = 3;
+    let mut sim = Simulator::new(config);
+    // Blue (idle) walls off the line from the ball to their goal at +4.5.
+    let wall = [(2.2, -0.25), (2.2, 0.0), (2.2, 0.25)];
+    let mut teleports: Vec<msgs::stp::RobotTeleport> = wall
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, y))| msgs::stp::RobotTeleport {
+            team: 1,
+            id: i as i32,
+            present: true,
+            pose: msgs::stp::Pose2d {
+                x,
+                y,
+                theta: std::f64::consts::PI,
+            },
+            velocity: Default::default(),
+        })
+        .collect();
+    // Yellow: 0 is the goalie (out of the way at home), 1 and 2 play.
+    for (id, x, y) in [(0, -4.2, 0.0), (1, 0.2, 0.0), (2, 2.6, 1.2)] {
+        teleports.push(msgs::stp::RobotTeleport {
+            team: 0,
+            id,
+            present: true,
+            pose: msgs::stp::Pose2d { x, y, theta: 0.0 },
+            velocity: Default::default(),
+        });
+    }
+    sim.apply_control(&msgs::stp::SimControl {
+        num_teleports: teleports.len() as i32,
+        teleports,
+        ..Default::default()
+    })
+    .expect("teleports");
+    sim.place_ball(Vec2::new(0.8, 0.0), Vec2::zeros());
+    let mut team = team_with(TeamColor::Yellow, Some(PASS_PLAY));
+    let mut reached_mate = false;
+    let end = sim.time() + 6.0;
+    while sim.time() < end && !reached_mate {
+        let frame = sim.vision_frame();
+        let out = team.on_vision(&frame);
+        sim.receive_commands(SimTeam::Yellow, &out.commands);
+        sim.advance();
+        let ball = sim.world.ball.position;
+        // Some yellow robot other than the kicker's start took the ball beyond the wall's side.
+        reached_mate = sim.world.robots.iter().any(|r| {
+            r.team == SimTeam::Yellow
+                && r.id != 0
+                && ball.x > 1.3
+                && ball.y > 0.6
+                && (r.position - ball).norm() < 0.13
+        });
+    }
+    assert!(
+        reached_mate,
+        "no pass reached the supporter: ball at {:?}",
+        sim.world.ball.position
+    );
+    assert!(sim.world.kicks_by_team[0] >= 1);
+}

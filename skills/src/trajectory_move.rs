@@ -46,6 +46,15 @@ const TRACKING_GAIN: f64 = 4.0;
 /// Straying farther than this from the plan starts a new one, m.
 const REPLAN_DISTANCE: f64 = 0.1;
 
+/// A target this far from the planned one starts a new plan, m and rad.
+const REPLAN_TARGET_M: f64 = 0.02;
+const REPLAN_TARGET_RAD: f64 = 0.05;
+
+fn moved_target(planned: Pose, wanted: Pose) -> bool {
+    (planned.position() - wanted.position()).norm() > REPLAN_TARGET_M
+        || wrap_angle(planned.theta - wanted.theta).abs() > REPLAN_TARGET_RAD
+}
+
 /// A plan in progress.
 struct Plan {
     start_time: f64,
@@ -105,7 +114,7 @@ impl Skill for TrajectoryMove {
             None => true,
             Some(plan) => {
                 let (expected, _) = plan.moves.at(now - plan.start_time);
-                plan.target != target || (expected - position).norm() > REPLAN_DISTANCE
+                moved_target(plan.target, target) || (expected - position).norm() > REPLAN_DISTANCE
             }
         };
         if stale {
@@ -133,7 +142,11 @@ impl Skill for TrajectoryMove {
             return SkillOutput::drive([0.0; 3], SkillStatus::Running);
         };
         let t = now - plan.start_time;
+        // A target that moved less than the replanning threshold (noise in a ball estimate, say)
+        // shifts the plan instead of restarting it.
+        let shift = goal - plan.target.position();
         let (here, _) = plan.moves.at(t);
+        let here = here + shift;
         let (_, ahead) = plan.moves.at(t + LOOKAHEAD_S);
         let mut v = ahead + (here - position) * TRACKING_GAIN;
         if v.norm() > speed {
@@ -141,7 +154,8 @@ impl Skill for TrajectoryMove {
         }
         let (turned, _) = plan.turn.at(t);
         let (_, omega_ahead) = plan.turn.at(t + LOOKAHEAD_S);
-        let heading_error = wrap_angle(plan.start_heading + turned - pose.theta);
+        let turn_shift = wrap_angle(target.theta - plan.target.theta);
+        let heading_error = wrap_angle(plan.start_heading + turned + turn_shift - pose.theta);
         let omega = (omega_ahead + heading_error * TRACKING_GAIN)
             .clamp(-l.max_angular_speed, l.max_angular_speed);
         let local = to_robot_frame(v, pose.theta);
