@@ -103,7 +103,7 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
     let mut ais = Vec::new();
     for (color, path) in [("yellow", &args.yellow), ("blue", &args.blue)] {
         let (plays, move_skill) = read_team(path)?;
-        let child = std::process::Command::new(&exe)
+        let mut child = std::process::Command::new(&exe)
             .args([
                 "ai",
                 "--team",
@@ -115,9 +115,30 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
                 "--plays",
             ])
             .arg(&plays)
-            .stderr(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
             .spawn()
             .context("starting stp ai")?;
+        // `stp ai` prints its start line once it has subscribed: only then may the simulator
+        // send its first frame, or that frame is lost and the game starts with a timeout.
+        let Some(stderr) = child.stderr.take() else {
+            anyhow::bail!("stp ai: no error stream");
+        };
+        let mut lines = std::io::BufRead::lines(std::io::BufReader::new(stderr));
+        let mut said = Vec::new();
+        loop {
+            match lines.next() {
+                Some(Ok(line)) if line.starts_with("stp ai:") && line.contains(" team on ") => {
+                    break
+                }
+                Some(Ok(line)) => said.push(line),
+                _ => {
+                    let _ = child.kill();
+                    anyhow::bail!("stp ai ({color}) did not start: {}", said.join(" / "));
+                }
+            }
+        }
+        // Keep reading, so its warnings never block it on a full pipe.
+        std::thread::spawn(move || for _ in lines {});
         ais.push(child);
     }
     let half = args.minutes * 30.0;
