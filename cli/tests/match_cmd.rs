@@ -9,11 +9,13 @@ fn stp() -> Command {
     c
 }
 
-fn report(seed: &str, dir: &std::path::Path) -> serde_json::Value {
-    let path = dir.join(format!("report-{seed}.json"));
+/// The report of a half-minute match with `seed` (and `extra` arguments), without the wall time.
+fn report_with(seed: &str, dir: &std::path::Path, name: &str, extra: &[&str]) -> serde_json::Value {
+    let path = dir.join(format!("{name}-{seed}.json"));
     let out = stp()
         .args(["match", "--minutes", "0.5", "--seed", seed, "--json"])
         .arg(&path)
+        .args(extra)
         .output()
         .expect("runs");
     assert!(
@@ -28,6 +30,10 @@ fn report(seed: &str, dir: &std::path::Path) -> serde_json::Value {
         .expect("object")
         .remove("wall_seconds");
     value
+}
+
+fn report(seed: &str, dir: &std::path::Path) -> serde_json::Value {
+    report_with(seed, dir, "report", &[])
 }
 
 #[test]
@@ -126,28 +132,7 @@ fn the_same_match_as_separate_processes_over_udpm_plays_the_same_game() {
         "udpm://239.255.76.67:{}?ttl=0",
         36000 + (std::process::id() % 4000) as u16
     );
-    let path = dir.path().join("udpm.json");
-    let out = stp()
-        .args([
-            "match",
-            "--minutes",
-            "0.5",
-            "--seed",
-            "5",
-            "--url",
-            &url,
-            "--json",
-        ])
-        .arg(&path)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let nodes: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&path).expect("report")).expect("json");
+    let nodes = report_with("5", dir.path(), "udpm", &["--url", &url]);
     assert_eq!(nodes["lockstep_timeouts"], 0);
     for key in ["frames", "kicks", "balls_out", "robot_collisions"] {
         assert_eq!(
