@@ -214,10 +214,16 @@ fn predict(
     let mut heading = r.theta.x;
     let mut angular = r.theta.v;
     let horizon = (now - r.seen_at).clamp(0.0, 0.5);
-    let mine: Vec<&SentCommand> = commands
-        .map(|c| c.iter().filter(|c| c.id == r.id).collect())
-        .unwrap_or_default();
-    if mine.is_empty() || horizon <= 0.0 {
+    // The command to this robot in force at `t`, looked up without collecting the robot's
+    // commands first (this runs for every robot of every frame).
+    let sent = commands.unwrap_or_default();
+    let in_force = |t: f64| {
+        sent.iter()
+            .rev()
+            .find(|c| c.id == r.id && c.time <= t + 1e-9)
+    };
+    let any_mine = sent.iter().any(|c| c.id == r.id);
+    if !any_mine || horizon <= 0.0 {
         position += velocity * horizon;
         heading += angular * horizon;
     } else {
@@ -227,7 +233,7 @@ fn predict(
         let a = config.robot_max_acceleration;
         while t < now - 1e-9 {
             let dt = step.min(now - t);
-            if let Some(c) = mine.iter().rev().find(|c| c.time <= t + 1e-9) {
+            if let Some(c) = in_force(t) {
                 let wanted = to_field_frame(Vec2::new(c.velocity[0], c.velocity[1]), heading);
                 let change = wanted - velocity;
                 let limit = a * dt;

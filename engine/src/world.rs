@@ -210,14 +210,14 @@ impl WorldModel {
             self.last_capture = Some(capture);
         }
         let now = frame.send_time.max(capture);
-        let sent: Vec<SentCommand> = self.sent.iter().copied().collect();
+        let sent: &[SentCommand] = self.sent.make_contiguous();
         let our_positive = (self.color == TeamColor::Blue) == self.blue_on_positive_half;
         World {
             time: now,
             frame_number: frame.frame_number,
             color: self.color,
             our_side: if our_positive { 1.0 } else { -1.0 },
-            ours: self.ours.estimates(now, Some(&sent), &self.config),
+            ours: self.ours.estimates(now, Some(sent), &self.config),
             theirs: self.theirs.estimates(now, None, &self.config),
             ball: self
                 .ball
