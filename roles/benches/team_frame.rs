@@ -1,11 +1,10 @@
 //! One AI frame of a six-robot team (tracker, Lua play selection, role assignment, roles and
 //! skills) on frames of a real game.
 
+#[path = "../tests/support/mod.rs"]
+mod support;
+
 use criterion::{criterion_group, criterion_main, Criterion};
-use engine::playbook::Playbook;
-use engine::role::RoleRegistry;
-use engine::skill::SkillRegistry;
-use engine::team::{Team, TeamConfig};
 use engine::world::TeamColor;
 use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
 
@@ -14,16 +13,7 @@ fn bench(c: &mut Criterion) {
     config.model = ModelKind::Wheels;
     config.realism = config.realism_source.load("realistic").expect("profile");
     let mut sim = Simulator::new(config);
-    let make_team = |color| {
-        let mut skills = SkillRegistry::default();
-        skills::register(&mut skills);
-        let mut roles = RoleRegistry::default();
-        roles::register(&mut roles);
-        let mut team = Team::new(TeamConfig::new(color), skills, roles).expect("team");
-        let plays = concat!(env!("CARGO_MANIFEST_DIR"), "/../plays");
-        team.set_playbook(Playbook::load_dir(std::path::Path::new(plays)).expect("plays"));
-        team
-    };
+    let make_team = |color| support::team_with(color, None);
     let mut yellow = make_team(TeamColor::Yellow);
     let mut blue = make_team(TeamColor::Blue);
     // Record 20 s of a game (kickoff and play), then time yellow's frames on them.

@@ -1,32 +1,15 @@
 //! Scenario checks in a refereed six-against-six game on the simulated field: STOP is obeyed,
 //! kickoff positions are legal, and the goalie stops a straight shot.
 
-use engine::playbook::Playbook;
-use engine::role::RoleRegistry;
-use engine::skill::SkillRegistry;
-use engine::team::{Team, TeamConfig};
+mod support;
+
+use engine::team::Team;
 use engine::world::TeamColor;
 use sim::geometry::Vec2;
 use sim::referee::{NORMAL_START, PREPARE_KICKOFF_BLUE, PREPARE_KICKOFF_YELLOW, STOP};
 use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
 
-/// A team with the shipped playbook, or with `play` (Lua source) alone.
-fn team_with(color: TeamColor, play: Option<&str>) -> Team {
-    let mut skills = SkillRegistry::default();
-    skills::register(&mut skills);
-    let mut roles = RoleRegistry::default();
-    roles::register(&mut roles);
-    let mut team = Team::new(TeamConfig::new(color), skills, roles).expect("team");
-    let playbook = match play {
-        Some(source) => Playbook::from_sources(&[("test.lua".into(), source.to_string())]),
-        None => Playbook::load_dir(std::path::Path::new(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../plays"
-        ))),
-    };
-    team.set_playbook(playbook.expect("plays"));
-    team
-}
+use support::team_with;
 
 fn team(color: TeamColor) -> Team {
     team_with(color, None)
