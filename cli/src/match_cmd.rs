@@ -2,10 +2,12 @@
 //! memq://, in lockstep (the teams stepped on the simulator's thread), and a report.
 
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use engine::arrivals::ArrivalSummary;
 use engine::node::TeamNode;
 use engine::playbook::Playbook;
 use engine::team::{Team, TeamConfig};
@@ -59,8 +61,17 @@ fn team_node(path: &Path, color: TeamColor, lcm: &lcm_rs::Lcm) -> Result<TeamNod
     Ok(TeamNode::new(team, lcm.clone())?)
 }
 
-/// A team node stepped on the simulator's thread.
-struct Embedded(TeamNode, &'static str);
+/// A team node stepped on the simulator's thread. The node owns its peers and drops them when
+/// the run ends, so the team's time-to-position figures are handed out on drop.
+struct Embedded(TeamNode, &'static str, Arc<Mutex<Option<ArrivalSummary>>>);
+
+impl Drop for Embedded {
+    fn drop(&mut self) {
+        if let Ok(mut cell) = self.2.lock() {
+            *cell = Some(self.0.team().arrivals());
+        }
+    }
+}
 
 impl sim::Peer for Embedded {
     fn pump(&mut self) -> Result<(), String> {
@@ -77,24 +88,50 @@ pub fn run(args: &MatchArgs) -> Result<()> {
     } else {
         play_as_nodes(args)?
     };
-    let score = |team: &str| report[team]["score"].as_i64().unwrap_or(0);
-    println!(
-        "{:.1} simulated minutes in {:.1} s: yellow {} : {} blue ({} balls out, {} kicks, {} frames, {} lockstep timeouts)",
-        report["sim_seconds"].as_f64().unwrap_or(0.0) / 60.0,
-        report["wall_seconds"].as_f64().unwrap_or(0.0),
-        score("yellow"),
-        score("blue"),
-        report["balls_out"],
-        report["kicks"],
-        report["frames"],
-        report["lockstep_timeouts"]
-    );
+    print!("{}", summary_table(&report));
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&report)?;
         std::fs::write(path, text).with_context(|| format!("{}", path.display()))?;
         println!("report: {}", path.display());
     }
     Ok(())
+}
+
+/// The report as a few lines for the terminal: one row per team, then the match's figures.
+pub fn summary_table(report: &serde_json::Value) -> String {
+    let cell = |v: &serde_json::Value| match v {
+        serde_json::Value::Null => "-".to_string(),
+        serde_json::Value::Number(n) if n.is_f64() => format!("{:.2}", n.as_f64().unwrap_or(0.0)),
+        other => other.to_string(),
+    };
+    let mut out = format!(
+        "{:<8}{:>7}{:>7}{:>8}{:>7}{:>12}{:>16}{:>12}\n",
+        "team", "score", "shots", "passes", "kicks", "possession", "to position s", "STOP fast"
+    );
+    for team in ["yellow", "blue"] {
+        let t = &report[team];
+        out += &format!(
+            "{:<8}{:>7}{:>7}{:>8}{:>7}{:>12}{:>16}{:>12}\n",
+            team,
+            cell(&t["score"]),
+            cell(&t["shots"]),
+            cell(&t["passes"]),
+            cell(&t["kicks"]),
+            cell(&t["possession_share"]),
+            cell(&t["time_to_position"]["mean_time_to_position_s"]),
+            cell(&t["stop_speed_violation_robot_frames"]),
+        );
+    }
+    out += &format!(
+        "{:.1} simulated minutes in {:.1} s wall; {} balls out, {} robot collisions, {} frames, {} lockstep timeouts\n",
+        report["sim_seconds"].as_f64().unwrap_or(0.0) / 60.0,
+        report["wall_seconds"].as_f64().unwrap_or(0.0),
+        report["balls_out"],
+        report["robot_collisions"],
+        report["frames"],
+        report["lockstep_timeouts"]
+    );
+    out
 }
 
 /// The same match as separate processes on `args.url`: `stp sim` and one `stp ai` per team.
@@ -180,8 +217,8 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
     let _ = std::fs::remove_file(&summary_file);
     let s: serde_json::Value = serde_json::from_str(&text)?;
     Ok(serde_json::json!({
-        "yellow": {"score": s["score"]["yellow"], "kicks": s["kicks"]["yellow"], "config": args.yellow.display().to_string()},
-        "blue": {"score": s["score"]["blue"], "kicks": s["kicks"]["blue"], "config": args.blue.display().to_string()},
+        "yellow": {"score": s["score"]["yellow"], "kicks": s["kicks"]["yellow"], "shots": s["shots"]["yellow"], "passes": s["passes"]["yellow"], "config": args.yellow.display().to_string()},
+        "blue": {"score": s["score"]["blue"], "kicks": s["kicks"]["blue"], "shots": s["shots"]["blue"], "passes": s["passes"]["blue"], "config": args.blue.display().to_string()},
         "goals": s["goals"],
         "balls_out": s["balls_out"],
         "kicks": s["kicks"]["yellow"].as_u64().unwrap_or(0) + s["kicks"]["blue"].as_u64().unwrap_or(0),
@@ -240,8 +277,13 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
         max_frames: None,
     };
     let mut node = SimNode::new(Simulator::new(config), lcm, options)?;
-    node.add_peer(Box::new(Embedded(yellow, "yellow team")));
-    node.add_peer(Box::new(Embedded(blue, "blue team")));
+    let arrivals = [Arc::new(Mutex::new(None)), Arc::new(Mutex::new(None))];
+    node.add_peer(Box::new(Embedded(
+        yellow,
+        "yellow team",
+        arrivals[0].clone(),
+    )));
+    node.add_peer(Box::new(Embedded(blue, "blue team", arrivals[1].clone())));
     let total = 2.0 * half + 2.0;
     let bar = if progress {
         indicatif::ProgressBar::new(total.ceil() as u64)
@@ -272,7 +314,7 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
         } else {
             stop_since = None;
         }
-        if let Some(team) = sim.world.last_touch {
+        if let Some(team) = sim.world.events.last_team() {
             possession[team.index()] += 1;
         }
         if sim.stats().frames % 100 == 0 {
@@ -298,10 +340,15 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
         .collect();
     let score = sim.referee.score;
     let touched = (possession[0] + possession[1]).max(1) as f64;
+    let events = &sim.world.events;
     let team_report = |i: usize, config: &Path| {
+        let arrivals = arrivals[i].lock().ok().and_then(|a| a.clone());
         serde_json::json!({
             "score": score[i],
-            "kicks": sim.world.kicks_by_team[i],
+            "kicks": events.kicks_by_team[i],
+            "shots": events.shots_by_team[i],
+            "passes": events.passes_by_team[i],
+            "time_to_position": arrivals,
             "possession_share": possession[i] as f64 / touched,
             "stop_speed_violation_robot_frames": stop_violations[i],
             "config": config.display().to_string(),

@@ -1,6 +1,7 @@
 //! The STP runtime: world model, skills, roles and plays, their registries, role assignment and
 //! the control loop of one team.
 
+pub mod arrivals;
 pub mod assign;
 pub mod geometry;
 pub mod node;

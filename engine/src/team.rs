@@ -12,6 +12,7 @@ use msgs::stp::{
 use serde::{Deserialize, Serialize};
 use tracing::warn;
 
+use crate::arrivals::{ArrivalSummary, Arrivals};
 use crate::assign::{assign, AssignConfig, RoleSlot};
 use crate::geometry::Pose;
 use crate::playbook::{Playbook, RoleList};
@@ -144,7 +145,11 @@ pub struct Team {
     /// The roles last taken from the playbook, and its last error (logged once).
     applied: Option<(String, RoleList)>,
     last_play_error: Option<String>,
+    arrivals: Arrivals,
 }
+
+/// `referee_state.command` HALT: robots stand still, nothing to time.
+const HALT_COMMAND: i8 = 0;
 
 fn status_code(status: &SkillStatus) -> i8 {
     match status {
@@ -174,6 +179,7 @@ impl Team {
             playbook: None,
             applied: None,
             last_play_error: None,
+            arrivals: Arrivals::default(),
         })
     }
 
@@ -219,6 +225,11 @@ impl Team {
     /// The last playbook error, while it persists.
     pub fn play_error(&self) -> Option<&str> {
         self.last_play_error.as_deref()
+    }
+
+    /// Times from a new move target to being there, over the team's life so far.
+    pub fn arrivals(&self) -> ArrivalSummary {
+        self.arrivals.summary()
     }
 
     pub fn color(&self) -> TeamColor {
@@ -421,6 +432,14 @@ impl Team {
                 chip: out.chip,
                 dribbler: out.dribbler.clamp(0.0, 1.0) as f32,
             });
+            if world.game.command != HALT_COMMAND {
+                self.arrivals.observe(
+                    world.time,
+                    robot.id,
+                    robot.pose.position(),
+                    slot.target.map(|t| t.position()),
+                );
+            }
             let target = slot.target.unwrap_or_default();
             robots.push(RobotTelemetry {
                 id: robot.id as i32,

@@ -319,5 +319,5 @@ fn a_blocked_attacker_passes_to_the_open_supporter() {
         "no pass reached the supporter: ball at {:?}",
         sim.world.ball.position
     );
-    assert!(sim.world.kicks_by_team[0] >= 1);
+    assert!(sim.world.events.kicks_by_team[0] >= 1);
 }

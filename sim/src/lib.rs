@@ -2,6 +2,7 @@
 //! referee, served over LCM (`node`) or driven in-process (`Simulator`).
 
 pub mod ball;
+pub mod ball_events;
 pub mod config;
 pub mod contacts;
 pub mod control;

@@ -223,7 +223,11 @@ impl Referee {
         }
         let radius = world.ball_config.radius;
         if !field.in_playing_area(ball.position, -radius) {
-            let free_kick_for = world.last_touch.map(Team::other).unwrap_or(Team::Yellow);
+            let free_kick_for = world
+                .events
+                .last_team()
+                .map(Team::other)
+                .unwrap_or(Team::Yellow);
             let spot = self.restart_spot(world, ball.position, free_kick_for);
             self.restart(Restart::FreeKick(free_kick_for), spot, time);
             return Some(GameEvent::BallOut { free_kick_for });

@@ -348,6 +348,6 @@ impl Simulator {
         if velocity != Vec2::zeros() {
             self.world.ball.hit(velocity, &config);
         }
-        self.world.last_touch = None;
+        self.world.events.reset_touch();
     }
 }

@@ -1,6 +1,7 @@
 //! The physical world: robots and ball, moved one physics step at a time.
 
 use crate::ball::Ball;
+use crate::ball_events::BallEvents;
 use crate::config::{BallConfig, RobotConfig, Team};
 use crate::contacts::{ball_robot_impulse, ball_walls, resolve_robots};
 use crate::geometry::{rotate, Field, RobotShape, Vec2};
@@ -24,11 +25,11 @@ pub struct World {
     pub ball: Ball,
     /// Index into `robots` of the robot whose dribbler holds the ball, and where on its front.
     pub held: Option<(usize, f64)>,
-    /// The team that touched the ball last.
-    pub last_touch: Option<Team>,
+    /// Touches, kicks, shots and passes.
+    pub events: BallEvents,
     pub kicks: u64,
-    /// Kicks per team (`Team::index`).
-    pub kicks_by_team: [u64; 2],
+    /// Which half blue defends (set by `line_up`), for telling shots from other kicks.
+    pub blue_on_positive_half: bool,
     /// Robot-robot contacts closing faster than `contacts::COLLISION_SPEED`.
     pub collisions: u64,
 }
@@ -45,9 +46,9 @@ impl World {
             robots: Vec::new(),
             ball: Ball::at_rest(Vec2::zeros(), &config.ball),
             held: None,
-            last_touch: None,
+            events: BallEvents::default(),
             kicks: 0,
-            kicks_by_team: [0; 2],
+            blue_on_positive_half,
             collisions: 0,
         };
         for (team, count) in [
@@ -65,6 +66,7 @@ impl World {
     /// Puts every robot at rest in its kickoff formation in its own half and the ball at the
     /// centre.
     pub fn line_up(&mut self, blue_on_positive_half: bool) {
+        self.blue_on_positive_half = blue_on_positive_half;
         let half_length = self.field.half_length;
         let half_width = self.field.half_width;
         let model = self.model.clone();
@@ -217,7 +219,7 @@ impl World {
         self.ball.velocity = ball_velocity;
         // The dribbler's spin pulls the ball towards the middle of the front.
         self.held = Some((index, local_y * (1.0 - (5.0 * dt).min(1.0))));
-        self.last_touch = Some(robot.team);
+        self.events.touched(robot.team, robot.id);
         true
     }
 
@@ -238,8 +240,21 @@ impl World {
         self.ball.vz = up;
         robot.kicker_ready_at = time + kicker.recharge_s;
         self.kicks += 1;
-        self.kicks_by_team[robot.team.index()] += 1;
-        self.last_touch = Some(robot.team);
+        let defends_positive = (robot.team == Team::Blue) == self.blue_on_positive_half;
+        let attacked_x = if defends_positive {
+            -self.field.half_length
+        } else {
+            self.field.half_length
+        };
+        let (team, id, from) = (robot.team, robot.id, self.ball.position);
+        self.events.kicked(
+            team,
+            id,
+            from,
+            v,
+            attacked_x,
+            self.field.config.goal_width / 2.0,
+        );
     }
 
     fn ball_against_robot(&mut self, index: usize, time: f64, command_timeout: f64) {
@@ -270,7 +285,7 @@ impl World {
             let spin = Vec2::new(-robot.angular * offset.y, robot.angular * offset.x);
             let contact_velocity = robot.velocity + spin;
             let mass = self.robot_config.mass;
-            let team = robot.team;
+            let (team, id) = (robot.team, robot.id);
             ball_robot_impulse(
                 &mut self.ball,
                 &mut self.robots[index],
@@ -280,7 +295,7 @@ impl World {
                 mass,
                 &self.ball_config,
             );
-            self.last_touch = Some(team);
+            self.events.touched(team, id);
         }
         if at_front && command.dribbler > 0.0 && self.held.is_none() {
             let robot = &self.robots[index];
@@ -290,7 +305,7 @@ impl World {
             let grip = self.robot_config.dribbler.max_grip_acceleration * command.dribbler.min(1.0);
             if needed <= grip * 0.05 {
                 self.held = Some((index, contact.local_point.y));
-                self.last_touch = Some(robot.team);
+                self.events.touched(robot.team, robot.id);
             }
         }
     }

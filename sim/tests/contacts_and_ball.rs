@@ -106,7 +106,7 @@ fn a_ball_shot_among_resting_robots_only_loses_energy() {
             "step {step}: energy rose from {energy} to {now}"
         );
         energy = now;
-        touched_robot |= sim.world.last_touch.is_some();
+        touched_robot |= sim.world.events.last_team().is_some();
         for team in Team::BOTH {
             for id in 0..6 {
                 sim.set_command(team, id, Command::default());
@@ -187,7 +187,7 @@ fn the_kicker_fires_on_the_front_at_the_commanded_speed_capped_by_the_rules() {
             "asked {asked}: ball at {v:?}"
         );
         assert!(v.y.abs() < 1e-9);
-        assert_eq!(sim.world.last_touch, Some(Team::Yellow));
+        assert_eq!(sim.world.events.last_team(), Some(Team::Yellow));
     }
     // Behind the robot nothing fires.
     let mut sim = simulator(ModelKind::Ideal, 1, 0);

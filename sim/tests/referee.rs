@@ -100,7 +100,7 @@ fn a_ball_touched_out_by_yellow_is_a_free_kick_for_blue_placed_inside() {
         },
     );
     run_until_command(&mut sim, STOP, 3.0);
-    assert_eq!(sim.world.last_touch, Some(Team::Yellow));
+    assert_eq!(sim.world.events.last_team(), Some(Team::Yellow));
     assert!(sim.take_events().iter().any(|(_, e)| *e
         == GameEvent::BallOut {
             free_kick_for: Team::Blue

@@ -12,9 +12,9 @@ use serde::{Deserialize, Serialize};
 use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
 
 /// Centre of the robot to the ball's centre when it touches the front, m.
-const FRONT_TO_BALL: f64 = 0.073 + 0.0215;
+pub(crate) const FRONT_TO_BALL: f64 = 0.073 + 0.0215;
 
-fn mover() -> TrajectoryMove {
+pub(crate) fn mover() -> TrajectoryMove {
     TrajectoryMove::new(
         MoveParams {
             target: Pose::default(),
@@ -62,12 +62,16 @@ pub struct GetBall {
 const HELD_FRAMES: u32 = 10;
 
 impl GetBall {
-    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        Ok(Box::new(GetBall {
-            params: parse_params("get_ball", params)?,
+    pub fn new(params: GetBallParams) -> GetBall {
+        GetBall {
+            params,
             mover: mover(),
             holding_for: 0,
-        }))
+        }
+    }
+
+    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+        Ok(Box::new(GetBall::new(parse_params("get_ball", params)?)))
     }
 }
 

@@ -1,8 +1,9 @@
 //! Skill plugins: `pd_move` (the paper's baseline), `trajectory_move` (time-optimal), `stop`,
-//! `halt`, `kick`, `get_ball`, `intercept`. `register` adds them to a registry by name.
+//! `halt`, `kick`, `get_ball`, `dribble`, `intercept`. `register` adds them to a registry by name.
 
 pub mod ball_skills;
 pub mod basic;
+pub mod dribble;
 pub mod kick;
 pub mod pd_move;
 pub mod trajectory_move;
@@ -17,5 +18,6 @@ pub fn register(registry: &mut SkillRegistry) {
     registry.register("halt", basic::Halt::factory);
     registry.register("kick", kick::Kick::factory);
     registry.register("get_ball", ball_skills::GetBall::factory);
+    registry.register("dribble", dribble::Dribble::factory);
     registry.register("intercept", ball_skills::Intercept::factory);
 }

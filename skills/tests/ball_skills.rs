@@ -73,3 +73,35 @@ fn intercept_meets_a_rolling_ball() {
         assert!(met, "{model:?}: the ball rolled past");
     }
 }
+
+#[test]
+fn dribble_carries_the_ball_to_the_spot_and_lets_go() {
+    for model in [ModelKind::Ideal, ModelKind::Wheels] {
+        let start = Pose {
+            x: -1.0,
+            y: -1.0,
+            theta: 0.5,
+        };
+        let mut sim = support::field(model, "none", start);
+        sim.place_ball(Vec2::new(0.0, 0.0), Vec2::zeros());
+        let spot = Vec2::new(1.5, 1.0);
+        let params: ron::Value = ron::from_str("(to: (1.5, 1.0))").expect("ron");
+        let mut done = false;
+        support::drive(&mut sim, "dribble", &params, 12.0, |_, status| {
+            done = *status == SkillStatus::Succeeded;
+            done
+        });
+        assert!(done, "{model:?}: never finished placing");
+        let off = (sim.world.ball.position - spot).norm();
+        assert!(off < 0.08, "{model:?}: the ball lies {off} m from the spot");
+        assert!(
+            sim.world.held.is_none(),
+            "{model:?}: still holding the ball"
+        );
+        let clear = (sim.world.ball.position - sim.world.robots[0].position).norm();
+        assert!(
+            clear > 0.15,
+            "{model:?}: the robot stays on the ball ({clear} m)"
+        );
+    }
+}

@@ -1,0 +1,144 @@
+//! `dribble`: take the ball with the dribbler (`get_ball` facing the destination), carry it there
+//! at a speed and acceleration the grip holds, let go and back off. Ball placement uses it.
+
+use engine::geometry::{Pose, Vec2};
+use engine::skill::{
+    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::ball_skills::{GetBall, GetBallParams, FRONT_TO_BALL};
+use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DribbleParams {
+    /// Where the ball should end up, field frame.
+    pub to: (f64, f64),
+    /// Carrying speed, m/s.
+    #[serde(default = "default_speed")]
+    pub max_speed: f64,
+}
+
+fn default_speed() -> f64 {
+    1.0
+}
+
+/// The ball this close to the destination is there, m.
+const PLACED: f64 = 0.05;
+/// The ball this far off the front (beyond touching) is lost, m.
+const LOST: f64 = 0.04;
+/// Backing off after letting go, to this distance from the ball, m.
+const CLEARANCE: f64 = 0.2;
+/// Carrying acceleration: well inside the dribbler's grip, m/s^2.
+const CARRY_ACCELERATION: f64 = 1.5;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    Taking,
+    /// Carrying with the heading fixed when the ball was taken.
+    Carrying(f64),
+    Leaving,
+}
+
+pub struct Dribble {
+    params: DribbleParams,
+    take: GetBall,
+    carry: TrajectoryMove,
+    phase: Phase,
+}
+
+impl Dribble {
+    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+        let params: DribbleParams = parse_params("dribble", params)?;
+        let limits = TrajectoryLimits {
+            max_speed: params.max_speed,
+            max_acceleration: CARRY_ACCELERATION,
+            ..TrajectoryLimits::default()
+        };
+        let carry = TrajectoryMove::new(
+            MoveParams {
+                target: Pose::default(),
+                max_speed: None,
+            },
+            limits,
+        );
+        Ok(Box::new(Dribble {
+            take: GetBall::new(GetBallParams { facing: params.to }),
+            params,
+            carry,
+            phase: Phase::Taking,
+        }))
+    }
+}
+
+impl Skill for Dribble {
+    fn name(&self) -> &'static str {
+        "dribble"
+    }
+
+    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
+        let params: DribbleParams = parse_params("dribble", params)?;
+        if params.to != self.params.to {
+            self.take = GetBall::new(GetBallParams { facing: params.to });
+            self.phase = Phase::Taking;
+        }
+        self.params = params;
+        Ok(())
+    }
+
+    fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
+        let Some(ball) = ctx.world.ball else {
+            return SkillOutput::drive([0.0; 3], SkillStatus::Failed("no ball in sight".into()));
+        };
+        let to = Vec2::new(self.params.to.0, self.params.to.1);
+        let position = ctx.robot.pose.position();
+        let gap = (ball.position - position).norm() - FRONT_TO_BALL;
+        let placed = (ball.position - to).norm() < PLACED;
+        if placed && self.phase != Phase::Leaving && ball.velocity.norm() < 0.2 {
+            self.phase = Phase::Leaving;
+        }
+        match self.phase {
+            Phase::Taking => {
+                let out = self.take.tick(ctx);
+                if out.status == SkillStatus::Succeeded {
+                    let heading = ctx.robot.pose.theta;
+                    self.phase = Phase::Carrying(heading);
+                }
+                SkillOutput {
+                    status: SkillStatus::Running,
+                    ..out
+                }
+            }
+            Phase::Carrying(heading) => {
+                if gap > LOST {
+                    self.phase = Phase::Taking;
+                    return self.take.tick(ctx);
+                }
+                // The robot's centre where the ball on its front is at the destination.
+                let forward = Vec2::new(heading.cos(), heading.sin());
+                let at = to - forward * FRONT_TO_BALL;
+                let params = MoveParams {
+                    target: Pose {
+                        x: at.x,
+                        y: at.y,
+                        theta: heading,
+                    },
+                    max_speed: None,
+                };
+                let _ = self.carry.set_params(&params.to_value());
+                let mut out = self.carry.tick(ctx);
+                out.dribbler = 1.0;
+                out.status = SkillStatus::Running;
+                out
+            }
+            Phase::Leaving => {
+                if gap > CLEARANCE {
+                    return SkillOutput::drive([0.0; 3], SkillStatus::Succeeded);
+                }
+                // Straight back (commands are in the robot frame), dribbler off.
+                SkillOutput::drive([-0.4, 0.0, 0.0], SkillStatus::Running)
+            }
+        }
+    }
+}
