@@ -1,5 +1,5 @@
--- STOP, ball placement and the opponents' restarts: a formation in our half, moved with the
--- `stop` skill (at most 1.5 m/s, 0.5 m from the ball), the goalie in goal.
+-- STOP and their ball placement: a formation in our half, moved with the `stop` skill (at most
+-- 1.5 m/s, 0.5 m from the ball), the goalie in goal. The restarts have plays of their own.
 local spots = {
   { x = 3.0, y = 1.0 }, { x = 3.0, y = -1.0 }, { x = 1.8, y = 0.0 },
   { x = 1.2, y = 1.8 }, { x = 1.2, y = -1.8 },
@@ -10,9 +10,7 @@ return {
   priority = 50,
   applicable = function(world)
     local s = world.game.state
-    return s == "stop" or s == "ball_placement_ours" or s == "ball_placement_theirs"
-      or s == "kickoff_theirs" or s == "free_kick_theirs" or s == "penalty_theirs"
-      or s == "penalty_ours"
+    return s == "stop" or s == "ball_placement_theirs"
   end,
   roles = function(world)
     local side = world.our_side

@@ -230,6 +230,8 @@ impl Playbook {
 
     fn select_inner(&mut self, world: &World) -> Result<(String, RoleList), PlayError> {
         let table = world_table(&self.lua, world).map_err(lua_error)?;
+        // The current play goes on while it applies and is not done, unless a play of higher
+        // priority applies (priorities preempt: a restart interrupts whatever runs).
         let keep = match self.current {
             Some(i) => {
                 let play = &self.plays[i];
@@ -238,16 +240,26 @@ impl Playbook {
             }
             None => false,
         };
-        if !keep {
-            let mut best: Option<usize> = None;
-            for (i, play) in self.plays.iter().enumerate() {
-                if self.call_bool(play, "applicable", &table)?
-                    && best.is_none_or(|b| play.priority > self.plays[b].priority)
-                {
-                    best = Some(i);
-                }
+        let floor = match (keep, self.current) {
+            (true, Some(i)) => Some(self.plays[i].priority),
+            _ => None,
+        };
+        let mut best: Option<usize> = None;
+        for (i, play) in self.plays.iter().enumerate() {
+            if Some(i) == self.current && keep {
+                continue;
             }
+            let better = best.map_or(floor.is_none_or(|f| play.priority > f), |b| {
+                play.priority > self.plays[b].priority
+            });
+            if better && self.call_bool(play, "applicable", &table)? {
+                best = Some(i);
+            }
+        }
+        if best.is_some() {
             self.current = best;
+        } else if !keep {
+            self.current = None;
         }
         let Some(i) = self.current else {
             return Err(PlayError::NoneApplicable);
@@ -352,7 +364,8 @@ fn robot_table(lua: &Lua, r: &crate::tracker::Estimate) -> mlua::Result<Table> {
 /// The world as a Lua table: `time`, `color`, `our_side`, `ours`, `theirs` (lists of robots with
 /// `id x y theta vx vy omega visible`), `ball` (`x y vx vy`, or nil), `game` (`state` from our
 /// side, `command` as sent, `our_score`, `their_score`, `our_goalie`, `designated = {x, y}`,
-/// `time_left`).
+/// `time_left`), `field` (`length width goal_width penalty_area_depth penalty_area_width
+/// center_circle_radius`, m).
 pub fn world_table(lua: &Lua, world: &World) -> mlua::Result<Table> {
     let t = lua.create_table()?;
     t.set("time", world.time)?;
@@ -392,5 +405,14 @@ pub fn world_table(lua: &Lua, world: &World) -> mlua::Result<Table> {
     game.set("designated", designated)?;
     game.set("time_left", g.stage_time_left)?;
     t.set("game", game)?;
+    let f = &world.field;
+    let field = lua.create_table()?;
+    field.set("length", f.length)?;
+    field.set("width", f.width)?;
+    field.set("goal_width", f.goal_width)?;
+    field.set("penalty_area_depth", f.penalty_area_depth)?;
+    field.set("penalty_area_width", f.penalty_area_width)?;
+    field.set("center_circle_radius", f.center_circle_radius)?;
+    t.set("field", field)?;
     Ok(t)
 }

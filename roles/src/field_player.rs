@@ -79,6 +79,8 @@ impl Role for Defender {
 enum Choice {
     Shoot,
     Pass(u32),
+    /// A pass over an opponent standing in the lane.
+    Chip(u32),
 }
 
 pub struct Attacker {
@@ -138,8 +140,9 @@ impl Role for Attacker {
         let choice = self.committed.unwrap_or_else(|| match ctx.world.ball {
             // The shot is blocked and a team-mate is open ahead: pass to it.
             Some(ball) if lane_blocked(ctx.world, ball.position, aim) => {
-                match open_team_mate(ctx.world, ctx.robot.id, ball.position) {
-                    Some(mate) => Choice::Pass(mate),
+                match team_mate_ahead(ctx.world, ctx.robot.id, ball.position) {
+                    Some((mate, Lane::Free)) => Choice::Pass(mate),
+                    Some((mate, Lane::ChipOver)) => Choice::Chip(mate),
                     None => Choice::Shoot,
                 }
             }
@@ -148,18 +151,26 @@ impl Role for Attacker {
         if near {
             self.committed = Some(choice);
         }
-        let mate = match choice {
-            Choice::Pass(id) => ctx.world.our_robot(id).map(|r| r.pose.position()),
-            Choice::Shoot => None,
+        let (mate, chip) = match choice {
+            Choice::Pass(id) => (ctx.world.our_robot(id).map(|r| r.pose.position()), false),
+            Choice::Chip(id) => (ctx.world.our_robot(id).map(|r| r.pose.position()), true),
+            Choice::Shoot => (None, false),
         };
         let (target, speed) = match (mate, ctx.world.ball) {
+            (Some(mate), Some(ball)) if chip => {
+                let distance = (mate - ball.position).norm();
+                (mate, chip_speed(distance))
+            }
             (Some(mate), Some(ball)) => {
                 let distance = (mate - ball.position).norm();
                 (mate, (1.5 + 0.6 * distance).clamp(2.0, 4.0))
             }
             _ => (aim, 5.5),
         };
-        let text = format!("(target: ({}, {}), speed: {speed})", target.x, target.y);
+        let text = format!(
+            "(target: ({}, {}), speed: {speed}, chip: {chip})",
+            target.x, target.y
+        );
         RoleDecision {
             skill: "kick".into(),
             params: ron::from_str(&text).unwrap_or(ron::Value::Unit),
@@ -169,43 +180,88 @@ impl Role for Attacker {
 
 /// An opponent within this of the ball's line blocks it, m.
 const LANE_WIDTH: f64 = 0.15;
+/// The kicker's chip angle (the simulator's and a typical robot's), rad.
+const CHIP_ANGLE: f64 = std::f64::consts::FRAC_PI_4;
+const GRAVITY: f64 = 9.81;
+/// A chip pass lands this share of the way to the receiver and rolls the rest.
+const CHIP_CARRY: f64 = 0.6;
 
-/// Whether an opponent stands on the line from `from` to `to` (between them).
-pub fn lane_blocked(world: &World, from: Vec2, to: Vec2) -> bool {
+/// Kick speed for a chip whose first bounce is `CHIP_CARRY` of `distance` away, m/s.
+fn chip_speed(distance: f64) -> f64 {
+    (CHIP_CARRY * distance * GRAVITY / (2.0 * CHIP_ANGLE).sin())
+        .sqrt()
+        .clamp(1.0, 6.0)
+}
+
+/// How far along the line from `from` to `to` each opponent on it stands, m.
+fn blockers_along(world: &World, from: Vec2, to: Vec2) -> impl Iterator<Item = f64> + '_ {
     let line = to - from;
     let length = line.norm();
-    if length < 1e-6 {
-        return false;
-    }
-    let direction = line / length;
-    world.theirs.iter().any(|r| {
+    let direction = if length > 1e-6 {
+        line / length
+    } else {
+        Vec2::zeros()
+    };
+    world.theirs.iter().filter_map(move |r| {
         let rel = r.pose.position() - from;
         let along = rel.dot(&direction);
-        along > 0.1 && along < length - 0.05 && (rel - direction * along).norm() < LANE_WIDTH
+        let on_line = length > 1e-6
+            && along > 0.1
+            && along < length - 0.05
+            && (rel - direction * along).norm() < LANE_WIDTH;
+        on_line.then_some(along)
     })
 }
 
-/// A team-mate (not `me`, not the goalie) ahead of the ball towards their goal, 1-4 m away, with
-/// a free line from the ball: the nearest such.
-fn open_team_mate(world: &World, me: u32, ball: Vec2) -> Option<u32> {
+/// Whether an opponent stands on the line from `from` to `to` (between them).
+pub fn lane_blocked(world: &World, from: Vec2, to: Vec2) -> bool {
+    blockers_along(world, from, to).next().is_some()
+}
+
+/// How a pass gets to a team-mate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Lane {
+    Free,
+    /// Every opponent in the lane stands where a chip is above robot height (from 0.4 m to
+    /// just short of the first bounce).
+    ChipOver,
+}
+
+fn lane_to(world: &World, ball: Vec2, mate: Vec2) -> Option<Lane> {
+    let distance = (mate - ball).norm();
+    let mut blockers = blockers_along(world, ball, mate).peekable();
+    if blockers.peek().is_none() {
+        return Some(Lane::Free);
+    }
+    let mut over = blockers.all(|along| along > 0.4 && along < 0.9 * CHIP_CARRY * distance);
+    over &= distance >= 1.5;
+    over.then_some(Lane::ChipOver)
+}
+
+/// A team-mate (not `me`, not the goalie) ahead of the ball towards their goal, 1-4 m away, that
+/// a pass or a chip reaches: the nearest with a free lane, else the nearest to chip to.
+fn team_mate_ahead(world: &World, me: u32, ball: Vec2) -> Option<(u32, Lane)> {
     let forward = -world.our_side;
-    world
-        .ours
-        .iter()
-        .filter(|r| r.id != me && r.id != world.game.our_goalie)
-        .filter(|r| {
-            let p = r.pose.position();
-            let distance = (p - ball).norm();
-            (p.x - ball.x) * forward > 0.3
-                && (1.0..=4.0).contains(&distance)
-                && !lane_blocked(world, ball, p)
-        })
-        .min_by(|a, b| {
-            let da = (a.pose.position() - ball).norm();
-            let db = (b.pose.position() - ball).norm();
-            da.total_cmp(&db)
-        })
-        .map(|r| r.id)
+    let mut best: Option<(f64, u32, Lane)> = None;
+    for r in &world.ours {
+        if r.id == me || r.id == world.game.our_goalie {
+            continue;
+        }
+        let p = r.pose.position();
+        let distance = (p - ball).norm();
+        if (p.x - ball.x) * forward <= 0.3 || !(1.0..=4.0).contains(&distance) {
+            continue;
+        }
+        let Some(lane) = lane_to(world, ball, p) else {
+            continue;
+        };
+        // A free lane beats any chip; then the nearer.
+        let key = distance + if lane == Lane::Free { 0.0 } else { 100.0 };
+        if best.is_none_or(|(k, _, _)| key < k) {
+            best = Some((key, r.id, lane));
+        }
+    }
+    best.map(|(_, id, lane)| (id, lane))
 }
 
 /// `supporter`: open for a pass ahead of the ball on the other side of the field; when a pass

@@ -1,5 +1,6 @@
-//! Role plugins: `goalie`, `defender`, `attacker`, `supporter`, `waiter`. `register` adds them to a registry by name.
+//! Role plugins: `goalie`, `defender`, `attacker`, `supporter`, `waiter`, `ball_placer`. `register` adds them to a registry by name.
 
+pub mod ball_placer;
 pub mod field_player;
 pub mod goalie;
 pub mod waiter;
@@ -13,4 +14,5 @@ pub fn register(registry: &mut RoleRegistry) {
     registry.register("defender", field_player::Defender::factory);
     registry.register("attacker", field_player::Attacker::factory);
     registry.register("supporter", field_player::Supporter::factory);
+    registry.register("ball_placer", ball_placer::BallPlacer::factory);
 }

@@ -58,9 +58,11 @@ fn in_stop_every_robot_keeps_to_1_5_m_s_and_away_from_the_ball() {
         if age < 0.02 {
             stops += 1;
         }
-        // Half a second to brake from full speed, two to clear the ball's circle.
+        // A second to brake (the wheeled robot at 3 m/s brakes at about 2.5-3.4 m/s^2, and the
+        // game controller allows a grace period too; the match report uses the same second),
+        // two to clear the ball's circle.
         for r in &sim.world.robots {
-            if age > 0.5 {
+            if age > 1.0 {
                 let speed = r.velocity.norm();
                 assert!(
                     speed <= 1.55,
@@ -320,4 +322,74 @@ fn a_blocked_attacker_passes_to_the_open_supporter() {
         sim.world.ball.position
     );
     assert!(sim.world.events.kicks_by_team[0] >= 1);
+}
+
+const CHIP_PLAY: &str = r#"
+return {
+  name = "chip",
+  applicable = function(world) return true end,
+  roles = function(world)
+    return {
+      { role = "attacker" },
+      { role = "waiter", params = { at = { x = 2.8, y = 1.0, theta = math.pi } } },
+    }
+  end,
+}
+"#;
+
+#[test]
+fn an_attacker_chips_over_an_opponent_in_the_passing_lane() {
+    let mut config = game_config();
+    config.referee.enabled = false;
+    config.robots.yellow = 3;
+    config.robots.blue = 4;
+    let mut sim = Simulator::new(config);
+    // Blue walls off their goal and stands in the lane to the receiver at (2.8, 1.0).
+    let blue = [(2.2, -0.25), (2.2, 0.0), (2.2, 0.25), (1.7, 0.45)];
+    let yellow = [(0, -4.2, 0.0), (1, 0.2, 0.0), (2, 2.8, 1.0)];
+    let mut teleports: Vec<msgs::stp::RobotTeleport> = Vec::new();
+    for (team, id, x, y) in blue
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, y))| (1, i as i32, x, y))
+        .chain(yellow.iter().map(|&(id, x, y)| (0, id, x, y)))
+    {
+        teleports.push(msgs::stp::RobotTeleport {
+            team,
+            id,
+            present: true,
+            pose: msgs::stp::Pose2d { x, y, theta: 0.0 },
+            velocity: Default::default(),
+        });
+    }
+    sim.apply_control(&msgs::stp::SimControl {
+        num_teleports: teleports.len() as i32,
+        teleports,
+        ..Default::default()
+    })
+    .expect("teleports");
+    sim.place_ball(Vec2::new(0.8, 0.0), Vec2::zeros());
+    let mut team = team_with(TeamColor::Yellow, Some(CHIP_PLAY));
+    let (mut airborne, mut received, mut blue_touched) = (false, false, false);
+    let end = sim.time() + 6.0;
+    while sim.time() < end && !received {
+        let out = team.on_vision(&sim.vision_frame());
+        sim.receive_commands(SimTeam::Yellow, &out.commands);
+        sim.advance();
+        airborne |= sim.world.ball.z > 0.15;
+        blue_touched |= sim.world.events.last_team() == Some(SimTeam::Blue);
+        let receiver = sim
+            .world
+            .robots
+            .iter()
+            .find(|r| r.team == SimTeam::Yellow && r.id == 2);
+        received = receiver.is_some_and(|r| (r.position - sim.world.ball.position).norm() < 0.3);
+    }
+    assert!(airborne, "no chip: the ball never left the ground");
+    assert!(!blue_touched, "the opponent in the lane got the ball");
+    assert!(
+        received,
+        "the chip did not reach the receiver: ball at {:?}",
+        sim.world.ball.position
+    );
 }

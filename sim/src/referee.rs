@@ -23,8 +23,12 @@ pub mod command {
     pub const FORCE_START: i8 = 3;
     pub const PREPARE_KICKOFF_YELLOW: i8 = 4;
     pub const PREPARE_KICKOFF_BLUE: i8 = 5;
+    pub const PREPARE_PENALTY_YELLOW: i8 = 6;
+    pub const PREPARE_PENALTY_BLUE: i8 = 7;
     pub const DIRECT_FREE_YELLOW: i8 = 8;
     pub const DIRECT_FREE_BLUE: i8 = 9;
+    pub const BALL_PLACEMENT_YELLOW: i8 = 12;
+    pub const BALL_PLACEMENT_BLUE: i8 = 13;
     pub const STAGE_FIRST_HALF: i8 = 1;
     pub const STAGE_HALF_TIME: i8 = 2;
     pub const STAGE_SECOND_HALF: i8 = 3;

@@ -160,9 +160,9 @@ fn the_registry_names_unknown_skills_and_bad_parameters() {
         .err()
         .expect("unknown");
     assert!(
-        error
-            .to_string()
-            .contains("known: get_ball, halt, intercept, kick, pd_move, stop, trajectory_move"),
+        error.to_string().contains(
+            "known: dribble, get_ball, halt, intercept, kick, pd_move, stop, trajectory_move"
+        ),
         "{error}"
     );
     let bad: ron::Value = ron::from_str("(target: (x: 1.0, y: 2.0))").expect("ron");
