@@ -46,19 +46,27 @@ pub struct AiArgs {
     /// Reload a play file when it changes.
     #[arg(long)]
     pub watch: bool,
+    /// gp_move's policy file (a `POLICY` announcement replaces it while running).
+    #[arg(long, default_value = skills::policy_store::DEFAULT_POLICY)]
+    pub policy: std::path::PathBuf,
 }
 
-/// Every skill the program knows.
+/// Every skill the program knows (`gp_move` with the default policy file).
 pub fn registry() -> SkillRegistry {
+    registry_with(&skills::policy_store::PolicyStore::default())
+}
+
+/// Every skill, `gp_move` reading its policies through `store`.
+pub fn registry_with(store: &skills::policy_store::PolicyStore) -> SkillRegistry {
     let mut registry = SkillRegistry::default();
-    skills::register(&mut registry);
+    skills::register_with(&mut registry, store.clone());
     registry
 }
 
-/// Every role the program knows.
-pub fn role_registry() -> engine::role::RoleRegistry {
+/// Every role, `policy_trainer` reading policies through `store`.
+pub fn role_registry_with(store: &skills::policy_store::PolicyStore) -> engine::role::RoleRegistry {
     let mut registry = engine::role::RoleRegistry::default();
-    roles::register(&mut registry);
+    roles::register_with(&mut registry, store.clone());
     registry
 }
 
@@ -76,7 +84,8 @@ pub fn run_ai(args: &AiArgs) -> Result<()> {
             .to_value(),
         )
         .context("--move-skill")?;
-    let mut team = Team::new(config, registry(), role_registry())?;
+    let store = skills::policy_store::PolicyStore::new(Some(args.policy.clone()));
+    let mut team = Team::new(config, registry_with(&store), role_registry_with(&store))?;
     if let Some(dir) = &args.plays {
         let playbook = engine::playbook::Playbook::load_dir(dir)?;
         eprintln!("stp ai: plays {}", playbook.play_names().join(", "));
@@ -84,6 +93,7 @@ pub fn run_ai(args: &AiArgs) -> Result<()> {
     }
     let lcm = lcm_rs::Lcm::new(&args.url)?;
     let mut node = TeamNode::new(team, lcm).context("starting the team")?;
+    node.set_policy_listener(Box::new(move |m| store.announce(m)));
     eprintln!(
         "stp ai: {} team on {} (skills: {})",
         TeamColor::from(args.team).name(),

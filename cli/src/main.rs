@@ -1,14 +1,17 @@
 //! `stp`: the command-line front of the STP game AI.
 
 mod ai;
+mod collect;
+mod compare_cmd;
 mod describe;
 mod log_show;
 mod match_cmd;
 mod script;
+mod script_train;
 mod selfcheck;
 mod sim_cmd;
 mod spy;
-mod trials;
+mod train_cmd;
 
 use clap::{Parser, Subcommand};
 
@@ -49,6 +52,10 @@ enum Command {
     Match(match_cmd::MatchArgs),
     /// Run an experiment script (Lua; see scripts/README.md).
     Run(script::RunArgs),
+    /// Learn the gp_move policy with REPS on the simulated field (configs/train.ron).
+    Train(train_cmd::TrainArgs),
+    /// Compare the move skills on held-out moves, then pd_move against gp_move in matches.
+    Compare(compare_cmd::CompareArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -77,6 +84,8 @@ fn main() {
         Command::Skill(args) => ai::run_skill(args),
         Command::Match(args) => match_cmd::run(args),
         Command::Run(args) => script::run(args),
+        Command::Train(args) => train_cmd::run(args),
+        Command::Compare(args) => compare_cmd::run(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

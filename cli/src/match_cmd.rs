@@ -16,7 +16,7 @@ use serde::Deserialize;
 use sim::referee::GameEvent;
 use sim::{NodeOptions, SimNode, Simulator, WaitFor};
 
-use crate::ai::{registry, role_registry};
+use crate::ai::{registry_with, role_registry_with};
 use crate::sim_cmd::{ModeArg, ModelArg, SimArgs};
 
 #[derive(Debug, Args)]
@@ -50,15 +50,29 @@ pub struct MatchArgs {
 struct TeamFile {
     plays: String,
     move_skill: String,
+    /// gp_move's policy file, relative to the team file (default: `policies/move.ron` in the
+    /// working directory).
+    #[serde(default)]
+    policy: Option<String>,
+}
+
+/// A team config file, its paths resolved against the file's folder.
+pub struct TeamSetup {
+    pub plays: PathBuf,
+    pub move_skill: String,
+    pub policy: Option<PathBuf>,
 }
 
 fn team_node(path: &Path, color: TeamColor, lcm: &lcm_rs::Lcm) -> Result<TeamNode> {
-    let (plays, move_skill) = read_team(path)?;
+    let setup = read_team(path)?;
     let mut config = TeamConfig::new(color);
-    config.move_skill = move_skill;
-    let mut team = Team::new(config, registry(), role_registry())?;
-    team.set_playbook(Playbook::load_dir(&plays)?);
-    Ok(TeamNode::new(team, lcm.clone())?)
+    config.move_skill = setup.move_skill;
+    let store = skills::policy_store::PolicyStore::new(setup.policy);
+    let mut team = Team::new(config, registry_with(&store), role_registry_with(&store))?;
+    team.set_playbook(Playbook::load_dir(&setup.plays)?);
+    let mut node = TeamNode::new(team, lcm.clone())?;
+    node.set_policy_listener(Box::new(move |m| store.announce(m)));
+    Ok(node)
 }
 
 /// A team node stepped on the simulator's thread. The node owns its peers and drops them when
@@ -139,8 +153,9 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
     let exe = std::env::current_exe().context("finding the stp program")?;
     let mut ais = Vec::new();
     for (color, path) in [("yellow", &args.yellow), ("blue", &args.blue)] {
-        let (plays, move_skill) = read_team(path)?;
-        let mut child = std::process::Command::new(&exe)
+        let setup = read_team(path)?;
+        let mut command = std::process::Command::new(&exe);
+        command
             .args([
                 "ai",
                 "--team",
@@ -148,10 +163,14 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
                 "--url",
                 &args.url,
                 "--move-skill",
-                &move_skill,
+                &setup.move_skill,
                 "--plays",
             ])
-            .arg(&plays)
+            .arg(&setup.plays);
+        if let Some(policy) = &setup.policy {
+            command.arg("--policy").arg(policy);
+        }
+        let mut child = command
             .stderr(std::process::Stdio::piped())
             .spawn()
             .context("starting stp ai")?;
@@ -237,13 +256,17 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
     }))
 }
 
-/// A team config's plays folder (resolved) and move skill.
-fn read_team(path: &Path) -> Result<(PathBuf, String)> {
+/// A team config's plays folder and policy (resolved) and move skill.
+pub fn read_team(path: &Path) -> Result<TeamSetup> {
     let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
     let file: TeamFile =
         ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", path.display()))?;
     let dir = path.parent().unwrap_or(Path::new("."));
-    Ok((dir.join(&file.plays), file.move_skill))
+    Ok(TeamSetup {
+        plays: dir.join(&file.plays),
+        move_skill: file.move_skill,
+        policy: file.policy.map(|p| dir.join(p)),
+    })
 }
 
 /// Plays one match and returns its report; `progress` shows a bar on a terminal.

@@ -4,7 +4,8 @@
 //! - `stp.match{ yellow=, blue=, minutes=, seed=, model=, realism= }`: plays a match (the fields
 //!   are optional, with `stp match`'s defaults) and returns its report as a table;
 //! - `stp.write_json(path, value)`: writes a table as JSON;
-//! - `stp.read_json(path)`: reads JSON into a table.
+//! - `stp.read_json(path)`: reads JSON into a table;
+//! - the training functions of `script_train`.
 //!
 //! Errors in the script, or from a call, stop it with the file and line.
 
@@ -106,20 +107,21 @@ pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
                     extra.push((k, value));
                 }
             }
-            let trial = crate::trials::TrialSettings {
-                skill: settings
+            let mut trial = train::trials::TrialSettings::new(
+                &settings
                     .get::<Option<String>>("skill")?
                     .unwrap_or_else(|| "pd_move".into()),
                 model,
-                realism: settings
+                &settings
                     .get::<Option<String>>("realism")?
                     .unwrap_or_else(|| "none".into()),
-                count: settings.get::<Option<usize>>("count")?.unwrap_or(20),
-                seed: settings.get::<Option<u64>>("seed")?.unwrap_or(1),
-                limit_s: settings.get::<Option<f64>>("limit_s")?.unwrap_or(8.0),
-                extra,
-            };
-            let summary = crate::trials::run_trials(&trial).map_err(mlua::Error::runtime)?;
+                settings.get::<Option<usize>>("count")?.unwrap_or(20),
+                settings.get::<Option<u64>>("seed")?.unwrap_or(1),
+            );
+            trial.limit_s = settings.get::<Option<f64>>("limit_s")?.unwrap_or(8.0);
+            trial.extra = extra;
+            let summary = train::trials::run_trials(&trial, &crate::ai::registry())
+                .map_err(|e| mlua::Error::runtime(e.to_string()))?;
             lua.to_value(&summary)
         })?,
     )?;
@@ -141,6 +143,7 @@ pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
             lua.to_value(&json)
         })?,
     )?;
+    crate::script_train::install(&lua, &stp)?;
     lua.globals().set("stp", stp)?;
     Ok(lua)
 }

@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use lcm_rs::{Lcm, LcmError, Received, Subscription};
 use msgs::channels;
-use msgs::stp::{RefereeState, SkillRequest, VisionFrame};
+use msgs::stp::{PolicyAnnouncement, RefereeState, SkillRequest, VisionFrame};
 use tracing::warn;
 
 use crate::team::Team;
@@ -32,7 +32,13 @@ pub struct TeamNode {
     frames: u64,
     /// Reload changed play files this often (wall clock: editing happens outside the game).
     watch: Option<(std::time::Duration, std::time::Instant)>,
+    policies: Subscription<Received<PolicyAnnouncement>>,
+    /// Told about every `POLICY` announcement (e.g. `gp_move`'s policy store).
+    on_policy: Option<PolicyListener>,
 }
+
+/// What a team does with a `POLICY` announcement; an error is logged.
+pub type PolicyListener = Box<dyn FnMut(&PolicyAnnouncement) -> Result<(), String> + Send>;
 
 impl TeamNode {
     pub fn new(team: Team, lcm: Lcm) -> Result<TeamNode, NodeError> {
@@ -42,6 +48,7 @@ impl TeamNode {
         referee.set_queue_capacity(0);
         let requests = lcm.subscribe_message::<SkillRequest>(channels::SKILL_REQUEST)?;
         requests.set_queue_capacity(0);
+        let policies = lcm.subscribe_message::<PolicyAnnouncement>(channels::POLICY)?;
         let (commands_channel, telemetry_channel) = match team.color() {
             TeamColor::Yellow => (channels::COMMANDS_YELLOW, channels::TELEMETRY_YELLOW),
             TeamColor::Blue => (channels::COMMANDS_BLUE, channels::TELEMETRY_BLUE),
@@ -56,7 +63,14 @@ impl TeamNode {
             telemetry_channel,
             frames: 0,
             watch: None,
+            policies,
+            on_policy: None,
         })
+    }
+
+    /// Calls `listener` with every `POLICY` announcement.
+    pub fn set_policy_listener(&mut self, listener: PolicyListener) {
+        self.on_policy = Some(listener);
     }
 
     /// Reloads changed play files every `period` while running.
@@ -93,6 +107,13 @@ impl TeamNode {
         for referee in self.referee.drain() {
             self.team.on_referee(&referee.message);
         }
+        for announcement in self.policies.drain() {
+            if let Some(listener) = self.on_policy.as_mut() {
+                if let Err(e) = listener(&announcement.message) {
+                    warn!("POLICY: {e}");
+                }
+            }
+        }
         for request in self.requests.drain() {
             if let Err(e) = self.team.on_skill_request(&request.message) {
                 warn!("{e}");
@@ -107,6 +128,9 @@ impl TeamNode {
                 .publish_message(self.telemetry_channel, &out.telemetry)?;
             answered += 1;
             self.frames += 1;
+            for batch in self.team.take_samples() {
+                self.lcm.publish_message(channels::SAMPLES, &batch)?;
+            }
         }
         Ok(answered)
     }

@@ -60,6 +60,8 @@ pub struct Playbook {
     instructions: Arc<AtomicU64>,
     limit: u64,
     errors: u64,
+    /// `world.vars`: strings from the team's config.
+    vars: std::collections::BTreeMap<String, String>,
 }
 
 fn lua_error(e: mlua::Error) -> PlayError {
@@ -100,6 +102,7 @@ impl Playbook {
             instructions,
             limit: DEFAULT_INSTRUCTION_LIMIT,
             errors: 0,
+            vars: Default::default(),
         };
         book.install_hook().map_err(lua_error)?;
         for (path, source) in sources {
@@ -107,6 +110,11 @@ impl Playbook {
             book.plays.push(play);
         }
         Ok(book)
+    }
+
+    /// What plays read as `world.vars` (a table of strings).
+    pub fn set_vars(&mut self, vars: std::collections::BTreeMap<String, String>) {
+        self.vars = vars;
     }
 
     /// Sets the instructions one frame may run.
@@ -230,6 +238,11 @@ impl Playbook {
 
     fn select_inner(&mut self, world: &World) -> Result<(String, RoleList), PlayError> {
         let table = world_table(&self.lua, world).map_err(lua_error)?;
+        let vars = self.lua.create_table().map_err(lua_error)?;
+        for (k, v) in &self.vars {
+            vars.set(k.as_str(), v.as_str()).map_err(lua_error)?;
+        }
+        table.set("vars", vars).map_err(lua_error)?;
         // The current play goes on while it applies and is not done, unless a play of higher
         // priority applies (priorities preempt: a restart interrupts whatever runs).
         let keep = match self.current {
@@ -296,7 +309,7 @@ pub fn lua_to_ron(value: &LuaValue) -> Result<ron::Value, String> {
     Ok(match value {
         LuaValue::Nil => ron::Value::Unit,
         LuaValue::Boolean(b) => ron::Value::Bool(*b),
-        LuaValue::Integer(i) => ron::Value::Number(ron::value::Number::new(*i as f64)),
+        LuaValue::Integer(i) => ron::Value::Number(ron::value::Number::new(*i)),
         LuaValue::Number(n) => ron::Value::Number(ron::value::Number::new(*n)),
         LuaValue::String(s) => {
             ron::Value::String(s.to_str().map_err(|e| e.to_string())?.to_string())

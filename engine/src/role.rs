@@ -47,6 +47,11 @@ pub trait Role: Send {
     fn is_goalie(&self) -> bool {
         false
     }
+    /// Learning samples the role has collected since last asked (the policy trainer's); the
+    /// team node publishes them on `SAMPLES`.
+    fn take_samples(&mut self) -> Option<msgs::stp::LearningSamples> {
+        None
+    }
 }
 
 /// Typed parameters from a RON value, the error naming the role.
@@ -60,7 +65,9 @@ pub fn parse_role_params<T: serde::de::DeserializeOwned>(
     })
 }
 
-pub type RoleFactory = fn(&ron::Value) -> Result<Box<dyn Role>, RoleError>;
+/// Makes a role from its parameters; a closure, so a plugin can share state between its roles.
+pub type RoleFactory =
+    std::sync::Arc<dyn Fn(&ron::Value) -> Result<Box<dyn Role>, RoleError> + Send + Sync>;
 
 #[derive(Default, Clone)]
 pub struct RoleRegistry {
@@ -68,8 +75,12 @@ pub struct RoleRegistry {
 }
 
 impl RoleRegistry {
-    pub fn register(&mut self, name: &'static str, factory: RoleFactory) {
-        self.factories.insert(name, factory);
+    pub fn register(
+        &mut self,
+        name: &'static str,
+        factory: impl Fn(&ron::Value) -> Result<Box<dyn Role>, RoleError> + Send + Sync + 'static,
+    ) {
+        self.factories.insert(name, std::sync::Arc::new(factory));
     }
 
     pub fn names(&self) -> Vec<&'static str> {

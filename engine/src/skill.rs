@@ -114,7 +114,10 @@ where
     })
 }
 
-pub type SkillFactory = fn(&ron::Value) -> Result<Box<dyn Skill>, SkillError>;
+/// Makes a skill from its parameters. A closure, so a plugin can share state between its
+/// skills (e.g. `gp_move`'s loaded policies).
+pub type SkillFactory =
+    std::sync::Arc<dyn Fn(&ron::Value) -> Result<Box<dyn Skill>, SkillError> + Send + Sync>;
 
 /// Skills by name.
 #[derive(Default, Clone)]
@@ -123,8 +126,12 @@ pub struct SkillRegistry {
 }
 
 impl SkillRegistry {
-    pub fn register(&mut self, name: &'static str, factory: SkillFactory) {
-        self.factories.insert(name, factory);
+    pub fn register(
+        &mut self,
+        name: &'static str,
+        factory: impl Fn(&ron::Value) -> Result<Box<dyn Skill>, SkillError> + Send + Sync + 'static,
+    ) {
+        self.factories.insert(name, std::sync::Arc::new(factory));
     }
 
     pub fn names(&self) -> Vec<&'static str> {

@@ -32,6 +32,9 @@ pub struct TeamConfig {
     /// The move skill every role moves with.
     pub move_skill: String,
     pub field: crate::world::FieldConfig,
+    /// Strings the plays read as `world.vars` (e.g. `mode = "train"` for the training play).
+    #[serde(default)]
+    pub vars: BTreeMap<String, String>,
 }
 
 impl TeamConfig {
@@ -43,6 +46,7 @@ impl TeamConfig {
             idle_skill: "halt".into(),
             move_skill: "pd_move".into(),
             field: crate::world::FieldConfig::division_b(),
+            vars: BTreeMap::new(),
         }
     }
 }
@@ -184,7 +188,8 @@ impl Team {
     }
 
     /// Lets the Lua playbook choose the play every frame.
-    pub fn set_playbook(&mut self, playbook: Playbook) {
+    pub fn set_playbook(&mut self, mut playbook: Playbook) {
+        playbook.set_vars(self.config.vars.clone());
         self.playbook = Some(playbook);
         self.applied = None;
     }
@@ -225,6 +230,14 @@ impl Team {
     /// The last playbook error, while it persists.
     pub fn play_error(&self) -> Option<&str> {
         self.last_play_error.as_deref()
+    }
+
+    /// The learning samples the roles have collected since the last call.
+    pub fn take_samples(&mut self) -> Vec<msgs::stp::LearningSamples> {
+        self.roles
+            .iter_mut()
+            .filter_map(|r| r.role.take_samples())
+            .collect()
     }
 
     /// Times from a new move target to being there, over the team's life so far.

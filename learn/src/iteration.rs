@@ -63,6 +63,10 @@ pub enum SupportMethod {
     HighestWeight,
     /// Drawn without replacement with probability proportional to weight (seeded).
     WeightedSample,
+    /// A uniform random subset of the samples with a positive weight (seeded); their weights
+    /// still set each point's noise. Covers the states visited, where the other two crowd the
+    /// support where the reward is high (near the target) and leave the rest to the prior.
+    Spread,
 }
 
 /// The GP of one action.
@@ -71,7 +75,8 @@ pub enum SupportMethod {
 pub struct ActionConfig {
     pub kernel: Kernel,
     pub lambda: LambdaRule,
-    /// Set the bandwidths to this multiple of the median distance (on the support set).
+    /// Set the bandwidths to this multiple of the median distance (over all the samples'
+    /// states, not only the support, which may crowd in one region).
     pub median_bandwidths: Option<f64>,
     /// Let the marginal likelihood also choose the kernel scale, inside these bounds.
     pub scale_bounds: Option<(f64, f64)>,
@@ -96,6 +101,14 @@ pub struct IterationConfig {
     pub linear: Option<LinearPrior>,
     pub support_points: usize,
     pub support_method: SupportMethod,
+    /// Learn the difference to this controller (residual learning); None: the actions.
+    #[serde(default)]
+    pub base: Option<crate::policy::LinearBase>,
+    /// Add the zero state with a zero correction as a support point of full weight: at the
+    /// target and at rest the learned part must not move the robot (it keeps noisy data near
+    /// the target from leaving a bias there that the robot would settle off by).
+    #[serde(default)]
+    pub anchor_at_zero: bool,
 }
 
 /// Seconds spent in each part.
@@ -154,6 +167,10 @@ pub fn choose_support(
                 .collect();
             keyed.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
             keyed.into_iter().take(max).map(|(_, i)| i).collect()
+        }
+        SupportMethod::Spread => {
+            let picked = random_subset(positive.len(), max, rng);
+            picked.into_iter().map(|k| positive[k]).collect()
         }
     };
     chosen.sort_unstable();
@@ -262,15 +279,40 @@ pub fn reps_iteration(
             detail: "no sample has a positive weight".into(),
         });
     }
-    let x = rows(&samples.states, &support);
-    let weights: Vec<f64> = support
+    let anchored = config.anchor_at_zero;
+    let x = Mat::from_fn(support.len() + anchored as usize, ds, |i, j| {
+        support.get(i).map_or(0.0, |&k| samples.states[(k, j)])
+    });
+    let mut weights: Vec<f64> = support
         .iter()
         .map(|&i| solution.relative_weights[i])
+        .collect();
+    if anchored {
+        weights.push(1.0);
+    }
+    // The base controller's action at each support point (subtracted from the targets).
+    let base_actions: Vec<Vec<f64>> = support
+        .iter()
+        .map(|&i| {
+            let mut out = vec![0.0; da];
+            if let Some(base) = &config.base {
+                let state: Vec<f64> = (0..ds).map(|j| samples.states[(i, j)]).collect();
+                base.action(&state, &mut out);
+            }
+            out
+        })
         .collect();
     let mut gps = Vec::with_capacity(da);
     let mut lambdas = Vec::with_capacity(da);
     for (a, action) in config.actions.iter().enumerate() {
-        let targets: Vec<f64> = support.iter().map(|&i| samples.actions[(i, a)]).collect();
+        let mut targets: Vec<f64> = support
+            .iter()
+            .zip(&base_actions)
+            .map(|(&i, b)| samples.actions[(i, a)] - b[a])
+            .collect();
+        if anchored {
+            targets.push(0.0);
+        }
         let data = GpData {
             inputs: x.as_ref(),
             targets: &targets,
@@ -278,7 +320,7 @@ pub fn reps_iteration(
         };
         let mut kernel = action.kernel.clone();
         if let Some(factor) = action.median_bandwidths {
-            kernel.set_median_bandwidths(x.as_ref(), factor);
+            kernel.set_median_bandwidths(samples.states.as_ref(), factor);
         }
         let lambda = choose(
             &action.lambda,
@@ -298,10 +340,12 @@ pub fn reps_iteration(
         action_names: config.action_names.clone(),
         action_limits: config.action_limits.clone(),
         gps,
+        base: config.base.clone(),
         support: SupportRecord {
             method: match config.support_method {
                 SupportMethod::HighestWeight => "highest_weight",
                 SupportMethod::WeightedSample => "weighted_sample",
+                SupportMethod::Spread => "spread",
             }
             .to_string(),
             max_points: config.support_points,

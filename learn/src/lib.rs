@@ -20,7 +20,9 @@ pub use reps::{RepsConfig, RepsProblem, RepsSolution};
 pub mod policy;
 pub mod policy_file;
 
-pub use policy::{MultiGpPolicy, PolicyEvaluator, PolicyMetadata, SupportRecord};
+pub use policy::{
+    LinearBase, MultiGpPolicy, PolicyEvaluator, PolicyMetadata, SharedEvaluator, SupportRecord,
+};
 pub mod hyper;
 pub mod iteration;
 

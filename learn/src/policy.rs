@@ -1,6 +1,9 @@
 //! The multi-GP policy of section 3.3 (fig. 6): one weighted GP per action dimension, each with
 //! its own kernel and exploration level, all reading the whole state; actions clamped to limits.
 
+use std::borrow::Borrow;
+use std::sync::Arc;
+
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
@@ -31,6 +34,64 @@ pub struct PolicyMetadata {
     pub created_by: String,
 }
 
+/// A fixed controller the GPs correct (residual learning): a linear law on the state,
+/// `a = gains * s`, with the first two actions clamped as a vector to `max_speed` and the
+/// third to `max_angular` (the PD baseline is one).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearBase {
+    /// One row per action, one entry per state dimension.
+    pub gains: Vec<Vec<f64>>,
+    pub max_speed: f64,
+    pub max_angular: f64,
+    /// The learned correction fades out towards the target: it is multiplied by
+    /// `1 - exp(-(s0^2 + s1^2) / (2 r^2))` (s0, s1: the target's offset), so the last
+    /// centimetres belong to the base controller alone. 0: no fading.
+    #[serde(default)]
+    pub fade_radius: f64,
+}
+
+impl LinearBase {
+    /// The factor of the learned correction at `state`.
+    pub fn correction_gain(&self, state: &[f64]) -> f64 {
+        if self.fade_radius <= 0.0 || state.len() < 2 {
+            return 1.0;
+        }
+        let d2 = state[0] * state[0] + state[1] * state[1];
+        1.0 - (-d2 / (2.0 * self.fade_radius * self.fade_radius)).exp()
+    }
+
+    pub fn action(&self, state: &[f64], out: &mut [f64]) {
+        for (a, row) in self.gains.iter().enumerate().take(out.len()) {
+            out[a] = row.iter().zip(state).map(|(g, s)| g * s).sum();
+        }
+        if out.len() >= 2 {
+            let speed = out[0].hypot(out[1]);
+            if speed > self.max_speed && speed > 0.0 {
+                out[0] *= self.max_speed / speed;
+                out[1] *= self.max_speed / speed;
+            }
+        }
+        if out.len() >= 3 {
+            out[2] = out[2].clamp(-self.max_angular, self.max_angular);
+        }
+    }
+
+    fn check(&self, states: usize, actions: usize) -> Result<(), String> {
+        if self.gains.len() != actions || self.gains.iter().any(|r| r.len() != states) {
+            return Err(format!(
+                "base controller: gains must be {actions} rows of {states}"
+            ));
+        }
+        let finite = self.gains.iter().flatten().all(|g| g.is_finite());
+        let limits_ok = self.max_speed > 0.0 && self.max_angular > 0.0 && self.fade_radius >= 0.0;
+        if !finite || !limits_ok {
+            return Err("base controller: gains must be finite and the limits positive".into());
+        }
+        Ok(())
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MultiGpPolicy {
@@ -40,6 +101,9 @@ pub struct MultiGpPolicy {
     pub action_limits: Vec<(f64, f64)>,
     /// One GP per action, in the order of `action_names`.
     pub gps: Vec<WeightedGp>,
+    /// When given, the GPs model the difference to this controller, whose action is added.
+    #[serde(default)]
+    pub base: Option<LinearBase>,
     pub support: SupportRecord,
     pub metadata: PolicyMetadata,
 }
@@ -66,39 +130,84 @@ impl MultiGpPolicy {
                 ));
             }
         }
+        if let Some(base) = &self.base {
+            base.check(self.state_names.len(), actions)?;
+        }
         Ok(())
     }
 
     /// An evaluator with its buffers, so that each evaluation allocates nothing.
-    pub fn evaluator(&self) -> PolicyEvaluator<'_> {
-        PolicyEvaluator {
-            policy: self,
-            scratch: self.gps.iter().map(WeightedGp::scratch).collect(),
-            factors: self.gps.iter().map(CompactFactor::new).collect(),
-        }
+    pub fn evaluator(&self) -> PolicyEvaluator<&MultiGpPolicy> {
+        PolicyEvaluator::new(self)
     }
 }
 
-/// Evaluates a policy without allocating.
-pub struct PolicyEvaluator<'a> {
-    policy: &'a MultiGpPolicy,
+/// Policies with more actions than this have no base controller added beyond it.
+const MAX_ACTIONS: usize = 8;
+
+/// Evaluates a policy (borrowed, or shared as `Arc<MultiGpPolicy>`) without allocating. The
+/// single-precision factors behind the deviation are built on the first call that needs them,
+/// so an evaluator used for the mean alone is cheap to create.
+pub struct PolicyEvaluator<P: Borrow<MultiGpPolicy>> {
+    policy: P,
     scratch: Vec<GpScratch>,
     factors: Vec<CompactFactor>,
 }
 
-impl PolicyEvaluator<'_> {
-    /// The mean action (eq. 2), clamped to the limits.
+/// An evaluator that owns a share of its policy (a skill keeps one per robot).
+pub type SharedEvaluator = PolicyEvaluator<Arc<MultiGpPolicy>>;
+
+impl<P: Borrow<MultiGpPolicy>> PolicyEvaluator<P> {
+    pub fn new(policy: P) -> PolicyEvaluator<P> {
+        let scratch = policy
+            .borrow()
+            .gps
+            .iter()
+            .map(WeightedGp::scratch)
+            .collect();
+        PolicyEvaluator {
+            policy,
+            scratch,
+            factors: Vec::new(),
+        }
+    }
+
+    pub fn policy(&self) -> &MultiGpPolicy {
+        self.policy.borrow()
+    }
+
+    /// The base controller's action (zero without one) and the factor of the correction.
+    fn base(&self, state: &[f64]) -> ([f64; MAX_ACTIONS], f64) {
+        let mut out = [0.0; MAX_ACTIONS];
+        let policy = self.policy.borrow();
+        let mut gain = 1.0;
+        if let Some(base) = &policy.base {
+            let n = policy.gps.len().min(MAX_ACTIONS);
+            base.action(state, &mut out[..n]);
+            gain = base.correction_gain(state);
+        }
+        (out, gain)
+    }
+
+    /// The mean action (eq. 2, plus the base controller), clamped to the limits.
     pub fn mean(&mut self, state: &[f64], action: &mut [f64]) {
-        for (a, gp) in self.policy.gps.iter().enumerate() {
-            let (low, high) = self.policy.action_limits[a];
-            action[a] = gp.mean(state, &mut self.scratch[a]).clamp(low, high);
+        let (base, gain) = self.base(state);
+        let policy = self.policy.borrow();
+        for (a, gp) in policy.gps.iter().enumerate() {
+            let (low, high) = policy.action_limits[a];
+            let b = base.get(a).copied().unwrap_or(0.0);
+            action[a] = (b + gain * gp.mean(state, &mut self.scratch[a])).clamp(low, high);
         }
     }
 
     /// The mean and predictive variance of action `a` (the variance through the compact
     /// factor).
     fn moments(&mut self, a: usize, state: &[f64]) -> (f64, f64) {
-        let gp = &self.policy.gps[a];
+        let policy = self.policy.borrow();
+        if self.factors.is_empty() {
+            self.factors = policy.gps.iter().map(CompactFactor::new).collect();
+        }
+        let gp = &policy.gps[a];
         let m = gp.mean(state, &mut self.scratch[a]);
         let explained = self.factors[a].explained(&self.scratch[a].k);
         (m, (gp.kernel.scale + gp.lambda - explained).max(gp.lambda))
@@ -106,21 +215,28 @@ impl PolicyEvaluator<'_> {
 
     /// The mean (clamped) and the predictive standard deviation of every action.
     pub fn mean_and_std(&mut self, state: &[f64], mean: &mut [f64], std: &mut [f64]) {
-        for a in 0..self.policy.gps.len() {
-            let (low, high) = self.policy.action_limits[a];
+        let (base, gain) = self.base(state);
+        for a in 0..self.policy.borrow().gps.len() {
+            let (low, high) = self.policy.borrow().action_limits[a];
             let (m, v) = self.moments(a, state);
-            mean[a] = m.clamp(low, high);
-            std[a] = v.sqrt();
+            mean[a] = (base.get(a).copied().unwrap_or(0.0) + gain * m).clamp(low, high);
+            std[a] = gain * v.sqrt();
         }
     }
 
     /// An exploring action: the mean plus Gaussian noise of the predictive deviation, clamped.
     pub fn sample<R: Rng>(&mut self, state: &[f64], rng: &mut R, action: &mut [f64]) {
-        for (a, out) in action.iter_mut().enumerate().take(self.policy.gps.len()) {
-            let (low, high) = self.policy.action_limits[a];
+        let (base, gain) = self.base(state);
+        for (a, out) in action
+            .iter_mut()
+            .enumerate()
+            .take(self.policy.borrow().gps.len())
+        {
+            let (low, high) = self.policy.borrow().action_limits[a];
             let (m, v) = self.moments(a, state);
             let z: f64 = StandardNormal.sample(rng);
-            *out = (m + v.sqrt() * z).clamp(low, high);
+            *out =
+                (base.get(a).copied().unwrap_or(0.0) + gain * (m + v.sqrt() * z)).clamp(low, high);
         }
     }
 }

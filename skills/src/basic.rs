@@ -1,5 +1,6 @@
-//! `halt` (stand still) and `stop` (the STOP rules: at most 1.5 m/s and 0.5 m from the ball,
-//! moving to a target pushed out of that circle).
+//! `halt` (stand still), `velocity` (a given robot-frame command, e.g. a role's own controller)
+//! and `stop` (the STOP rules: at most 1.5 m/s and 0.5 m from the ball, moving to a target
+//! pushed out of that circle).
 
 use engine::geometry::{Pose, Vec2};
 use engine::skill::{
@@ -25,6 +26,42 @@ impl Skill for Halt {
     }
     fn tick(&mut self, _ctx: &SkillContext<'_>) -> SkillOutput {
         SkillOutput::drive([0.0; 3], SkillStatus::Running)
+    }
+}
+
+/// `velocity`'s parameters: the command, robot frame.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VelocityParams {
+    pub vx: f64,
+    pub vy: f64,
+    pub omega: f64,
+}
+
+pub struct Velocity {
+    command: [f64; 3],
+}
+
+impl Velocity {
+    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+        let p: VelocityParams = parse_params("velocity", params)?;
+        Ok(Box::new(Velocity {
+            command: [p.vx, p.vy, p.omega],
+        }))
+    }
+}
+
+impl Skill for Velocity {
+    fn name(&self) -> &'static str {
+        "velocity"
+    }
+    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
+        let p: VelocityParams = parse_params("velocity", params)?;
+        self.command = [p.vx, p.vy, p.omega];
+        Ok(())
+    }
+    fn tick(&mut self, _ctx: &SkillContext<'_>) -> SkillOutput {
+        SkillOutput::drive(self.command, SkillStatus::Running)
     }
 }
 

@@ -93,6 +93,24 @@ impl PdMove {
     }
 }
 
+/// The PD law on a state of eq. 1 (`dx dy dtheta vx vy omega`, robot frame), the speed clamped
+/// as a vector and the turn rate clamped; no acceleration limit (the robot's firmware ramps).
+/// The trainer's default controller and the base of residual policies.
+pub fn pd_law(gains: &PdGains, state: &[f64; 6]) -> [f64; 3] {
+    let mut a = [
+        gains.kp_xy * state[0] - gains.kd_xy * state[3],
+        gains.kp_xy * state[1] - gains.kd_xy * state[4],
+        gains.kp_theta * state[2] - gains.kd_theta * state[5],
+    ];
+    let speed = a[0].hypot(a[1]);
+    if speed > gains.max_speed {
+        a[0] *= gains.max_speed / speed;
+        a[1] *= gains.max_speed / speed;
+    }
+    a[2] = a[2].clamp(-gains.max_angular_speed, gains.max_angular_speed);
+    a
+}
+
 /// Moves `from` towards `to` by at most `limit` (as a vector over the first two entries).
 pub fn limit_change(from: [f64; 3], to: [f64; 3], linear: f64, angular: f64) -> [f64; 3] {
     let (dx, dy) = (to[0] - from[0], to[1] - from[1]);

@@ -161,7 +161,7 @@ fn the_registry_names_unknown_skills_and_bad_parameters() {
         .expect("unknown");
     assert!(
         error.to_string().contains(
-            "known: dribble, get_ball, halt, intercept, kick, pd_move, stop, trajectory_move"
+            "known: dribble, get_ball, gp_move, halt, intercept, kick, pd_move, stop, trajectory_move, velocity"
         ),
         "{error}"
     );

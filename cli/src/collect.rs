@@ -1,0 +1,232 @@
+//! The LCM path of training: a simulated field (lockstep over `memq://` or any URL) with one
+//! team whose robots run `plays/train.lua` (the `policy_trainer` role). Samples come back on
+//! `SAMPLES`; a new policy goes to the team as a `POLICY` announcement, which its `gp_move` /
+//! `policy_trainer` store reloads after checking the file's checksum. The field persists
+//! between collections, as a real training session would.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+
+use anyhow::{Context, Result};
+use engine::node::TeamNode;
+use engine::playbook::Playbook;
+use engine::skill::SkillRegistry;
+use engine::team::{Team, TeamConfig};
+use engine::world::TeamColor;
+use faer::Mat;
+use lcm_rs::{Lcm, Received, Subscription};
+use learn::Samples;
+use msgs::stp::{LearningSamples, PolicyAnnouncement};
+use sim::{ModelKind, NodeOptions, SimNode, Simulator, WaitFor};
+use skills::policy_store::PolicyStore;
+
+/// How a training field is set up.
+#[derive(Debug, Clone)]
+pub struct FieldSettings {
+    pub url: String,
+    pub robots: u32,
+    pub model: ModelKind,
+    pub realism: String,
+    pub seed: u64,
+    pub plays: PathBuf,
+    /// The policy the trainers explore with (until an announcement names another).
+    pub policy: Option<PathBuf>,
+    /// Strings handed to the play as `world.vars` besides `mode = "train"`.
+    pub vars: Vec<(String, String)>,
+}
+
+/// What one collection brought.
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct CollectStats {
+    pub samples: usize,
+    pub batches: usize,
+    /// Batches refused (a non-finite entry or a wrong shape): never learned from.
+    pub dropped_batches: usize,
+    pub dropped_samples: usize,
+    pub sim_seconds: f64,
+    pub mean_reward: f64,
+}
+
+struct Embedded(TeamNode);
+
+impl sim::Peer for Embedded {
+    fn pump(&mut self) -> Result<(), String> {
+        self.0.pump().map(|_| ()).map_err(|e| e.to_string())
+    }
+    fn name(&self) -> String {
+        "training team".into()
+    }
+}
+
+pub struct TrainingField {
+    lcm: Lcm,
+    node: SimNode,
+    samples: Subscription<Received<LearningSamples>>,
+    dropped_batches: usize,
+    dropped_samples: usize,
+}
+
+/// Checks one batch: the shape it claims and finite numbers everywhere.
+pub fn batch_is_usable(b: &LearningSamples) -> bool {
+    let n = b.num_samples as usize;
+    let shape = b.state_dim == 6
+        && b.action_dim == 3
+        && b.states.len() == n
+        && b.actions.len() == n
+        && b.rewards.len() == n
+        && b.next_states.len() == n
+        && b.states.iter().chain(&b.next_states).all(|r| r.len() == 6)
+        && b.actions.iter().all(|r| r.len() == 3);
+    let finite = b
+        .states
+        .iter()
+        .chain(&b.next_states)
+        .chain(&b.actions)
+        .flatten()
+        .chain(&b.rewards)
+        .all(|v| v.is_finite());
+    shape && finite
+}
+
+impl TrainingField {
+    pub fn new(settings: &FieldSettings) -> Result<TrainingField> {
+        let mut config = sim::SimConfig::builtin()?;
+        config.model = settings.model;
+        config.realism = config.realism_source.load(&settings.realism)?;
+        config.seed = settings.seed;
+        config.robots.yellow = settings.robots;
+        config.robots.blue = 0;
+        config.referee.enabled = false;
+        let lcm = Lcm::new(&settings.url)?;
+        let store = PolicyStore::new(settings.policy.clone());
+        let mut skills = SkillRegistry::default();
+        skills::register_with(&mut skills, store.clone());
+        let mut roles = engine::role::RoleRegistry::default();
+        roles::register_with(&mut roles, store.clone());
+        let mut team_config = TeamConfig::new(TeamColor::Yellow);
+        team_config.vars.insert("mode".into(), "train".into());
+        team_config
+            .vars
+            .insert("seed".into(), settings.seed.to_string());
+        for (k, v) in &settings.vars {
+            team_config.vars.insert(k.clone(), v.clone());
+        }
+        let mut team = Team::new(team_config, skills, roles)?;
+        team.set_playbook(Playbook::load_dir(&settings.plays)?);
+        let mut team_node = TeamNode::new(team, lcm.clone())?;
+        let listener_store = store.clone();
+        team_node.set_policy_listener(Box::new(move |m| listener_store.announce(m)));
+        let samples = lcm.subscribe_message::<LearningSamples>(msgs::channels::SAMPLES)?;
+        samples.set_queue_capacity(0);
+        let options = NodeOptions {
+            wait_for: WaitFor::Teams(vec![sim::Team::Yellow]),
+            max_sim_time: None,
+            max_frames: None,
+        };
+        let mut node = SimNode::new(Simulator::new(config), lcm.clone(), options)?;
+        node.add_peer(Box::new(Embedded(team_node)));
+        Ok(TrainingField {
+            lcm,
+            node,
+            samples,
+            dropped_batches: 0,
+            dropped_samples: 0,
+        })
+    }
+
+    /// Runs the field until at least `count` usable samples have arrived (at most
+    /// `max_sim_seconds`).
+    pub fn collect(
+        &mut self,
+        count: usize,
+        max_sim_seconds: f64,
+    ) -> Result<(Samples, CollectStats)> {
+        let stop = self.node.stop_flag();
+        stop.store(false, Ordering::Relaxed);
+        let started = self.node.simulator().time();
+        let mut batches: Vec<LearningSamples> = Vec::new();
+        let mut have = 0usize;
+        let (mut dropped_batches, mut dropped_samples) = (0usize, 0usize);
+        let samples = &self.samples;
+        self.node.run_with(|sim| {
+            for b in samples.drain() {
+                let batch = b.message;
+                if batch_is_usable(&batch) {
+                    have += batch.num_samples as usize;
+                    batches.push(batch);
+                } else {
+                    dropped_batches += 1;
+                    dropped_samples += batch.num_samples.max(0) as usize;
+                }
+            }
+            if have >= count || sim.time() - started >= max_sim_seconds {
+                stop.store(true, Ordering::Relaxed);
+            }
+        })?;
+        self.dropped_batches += dropped_batches;
+        self.dropped_samples += dropped_samples;
+        let n = have;
+        let mut out = Samples {
+            states: Mat::zeros(n, 6),
+            actions: Mat::zeros(n, 3),
+            rewards: Vec::with_capacity(n),
+            next_states: Mat::zeros(n, 6),
+        };
+        let mut row = 0;
+        for b in &batches {
+            for i in 0..b.num_samples as usize {
+                for j in 0..6 {
+                    out.states[(row, j)] = b.states[i][j];
+                    out.next_states[(row, j)] = b.next_states[i][j];
+                }
+                for j in 0..3 {
+                    out.actions[(row, j)] = b.actions[i][j];
+                }
+                out.rewards.push(b.rewards[i]);
+                row += 1;
+            }
+        }
+        let stats = CollectStats {
+            samples: n,
+            batches: batches.len(),
+            dropped_batches,
+            dropped_samples,
+            sim_seconds: self.node.simulator().time() - started,
+            mean_reward: out.rewards.iter().sum::<f64>() / n.max(1) as f64,
+        };
+        if n == 0 {
+            anyhow::bail!(
+                "no samples arrived on SAMPLES in {:.0} simulated s (does the play give the robots policy_trainer?)",
+                stats.sim_seconds
+            );
+        }
+        Ok((out, stats))
+    }
+
+    /// Announces the policy file at `path` on `POLICY` and lets the team take it in.
+    pub fn announce(&mut self, path: &Path, version: i64) -> Result<()> {
+        let policy = learn::policy_file::load(path, &learn::policy_file::Expected::default())
+            .with_context(|| format!("announcing {}", path.display()))?;
+        let checksum = learn::policy_file::checksum(&policy)?;
+        self.lcm.publish_message(
+            msgs::channels::POLICY,
+            &PolicyAnnouncement {
+                version,
+                skill: "gp_move".into(),
+                path: path.display().to_string(),
+                checksum,
+            },
+        )?;
+        // The team reads it at its next pump: one frame.
+        let stop = self.node.stop_flag();
+        stop.store(false, Ordering::Relaxed);
+        let mut frames = 0;
+        self.node.run_with(|_| {
+            frames += 1;
+            if frames >= 1 {
+                stop.store(true, Ordering::Relaxed);
+            }
+        })?;
+        Ok(())
+    }
+}

@@ -1,0 +1,148 @@
+//! `stp train`: the training loop of `train::run` from a RON config, with a progress bar, the
+//! per-iteration log (CSV and JSON) and the best policy written as a policy file.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use train::run::{train, IterationLog};
+use train::TrainConfig;
+
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Training settings (RON).
+    #[arg(long, default_value = "configs/train.ron")]
+    pub config: PathBuf,
+    /// Where the best policy goes.
+    #[arg(long, default_value = "policies/move.ron")]
+    pub out: PathBuf,
+    /// The per-iteration log; `.csv` and `.json` beside each other (default: next to --out).
+    #[arg(long)]
+    pub log: Option<PathBuf>,
+    /// Override the config's iterations.
+    #[arg(long)]
+    pub iterations: Option<u32>,
+    /// Override the config's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+pub fn csv_header() -> &'static str {
+    "iteration,samples,rollouts,batch_mean_reward,eval_return,eval_mean_offset_m,eval_offset_ci95_m,eval_median_offset_m,eval_median_time_s,eval_failures,lambda_vx,lambda_vy,lambda_omega,eta,kl,reps_converged,seconds"
+}
+
+pub fn csv_line(l: &IterationLog) -> String {
+    let lambda = |i: usize| l.lambda.get(i).copied().unwrap_or(f64::NAN);
+    format!(
+        "{},{},{},{:.6},{:.4},{:.5},{:.5},{:.5},{},{},{:.3e},{:.3e},{:.3e},{:.4},{:.4},{},{:.2}",
+        l.iteration,
+        l.samples,
+        l.rollouts,
+        l.batch_mean_reward,
+        l.eval_return,
+        l.eval_mean_offset_m,
+        l.eval_offset_ci95_m,
+        l.eval_median_offset_m,
+        l.eval_median_time_s
+            .map_or(String::new(), |t| format!("{t:.2}")),
+        l.eval_failures,
+        lambda(0),
+        lambda(1),
+        lambda(2),
+        l.eta,
+        l.kl,
+        l.reps_converged,
+        l.seconds
+    )
+}
+
+pub fn run(args: &TrainArgs) -> Result<()> {
+    let mut config = TrainConfig::load(&args.config)?;
+    if let Some(n) = args.iterations {
+        config.iterations = n;
+    }
+    if let Some(s) = args.seed {
+        config.seed = s;
+    }
+    let created_by = format!(
+        "stp train --config {} --out {} (iterations {}, seed {})",
+        args.config.display(),
+        args.out.display(),
+        config.iterations,
+        config.seed
+    );
+    let bar = indicatif::ProgressBar::new(config.iterations as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} iteration {pos}/{len} {elapsed} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let started = std::time::Instant::now();
+    let outcome = train(&config, &created_by, |line| {
+        bar.inc(1);
+        bar.set_message(format!(
+            "return {:.1}, offset {:.3} m, time {}",
+            line.eval_return,
+            line.eval_mean_offset_m,
+            line.eval_median_time_s
+                .map_or("-".to_string(), |t| format!("{t:.2} s"))
+        ));
+        bar.println(csv_line(line));
+    })?;
+    bar.finish_and_clear();
+    let pd = &outcome.pd_reference;
+    println!(
+        "pd_move on the evaluation rollouts: return {:.4}, offset {:.5} m (+- {:.5}), median offset {:.5} m, median time {}",
+        pd.mean_return,
+        pd.mean_offset_m,
+        pd.offset_ci95_m,
+        pd.median_offset_m,
+        pd.median_time_s.map_or("-".to_string(), |t| format!("{t:.2} s"))
+    );
+    if let Some(dir) = args.out.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
+        }
+    }
+    let mut best = outcome.best;
+    best.metadata.created_by = created_by;
+    learn::policy_file::save(&best, &args.out)?;
+    let log = args
+        .log
+        .clone()
+        .unwrap_or_else(|| args.out.with_extension("log"));
+    let mut csv = String::from(csv_header());
+    csv.push('\n');
+    for line in &outcome.log {
+        csv += &csv_line(line);
+        csv.push('\n');
+    }
+    let csv_path = log.with_extension("csv");
+    std::fs::write(&csv_path, csv).with_context(|| format!("{}", csv_path.display()))?;
+    let json_path = log.with_extension("json");
+    let pd = &outcome.pd_reference;
+    let json = serde_json::json!({
+        "config": config,
+        "iterations": outcome.log,
+        "best_iteration": outcome.best_iteration,
+        "pd_move_reference": {
+            "eval_return": pd.mean_return,
+            "eval_mean_offset_m": pd.mean_offset_m,
+            "eval_offset_ci95_m": pd.offset_ci95_m,
+            "eval_median_offset_m": pd.median_offset_m,
+            "eval_median_time_s": pd.median_time_s,
+            "eval_failures": pd.failures,
+        },
+    });
+    std::fs::write(&json_path, serde_json::to_string_pretty(&json)?)
+        .with_context(|| format!("{}", json_path.display()))?;
+    println!(
+        "{} iterations in {:.0} s; best: iteration {} -> {}; log {} and {}",
+        outcome.log.len(),
+        started.elapsed().as_secs_f64(),
+        outcome.best_iteration,
+        args.out.display(),
+        csv_path.display(),
+        json_path.display()
+    );
+    Ok(())
+}

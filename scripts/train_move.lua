@@ -1,0 +1,37 @@
+-- Training gp_move over LCM (the paper's section 5.2 loop): a simulated field in lockstep whose
+-- team runs plays/train.lua (policy_trainer on every robot); each iteration collects samples on
+-- SAMPLES, runs REPS, writes the policy file, announces it on POLICY (the team reloads it and
+-- explores with it), and evaluates it on rollouts independent of the training data.
+--
+--   stp run scripts/train_move.lua [ITERATIONS] [SAMPLES] [OUT.ron]
+--
+-- `stp train` is the same learning on the in-process fast path (no LCM), for long runs.
+local iterations = tonumber(stp.args[1] or "4")
+local per_iteration = tonumber(stp.args[2] or "2000")
+local out = stp.args[3] or "target/train-move.ron"
+local log_path = out:gsub("%.ron$", "") .. "-log.json"
+
+local field = stp.training_field{ robots = 3, model = "wheels", realism = "realistic", seed = 1 }
+local pd = stp.evaluate{ rollouts = 50 }
+print(string.format("pd_move: return %.2f, mean offset %.4f m, median time %s s",
+  pd.mean_return, pd.mean_offset_m, tostring(pd.median_time_s)))
+
+local log = {}
+for k = 0, iterations - 1 do
+  local samples, stats = field:collect(per_iteration)
+  local policy, report = stp.reps(samples, { iteration = k })
+  policy:save(out)
+  field:announce(out, k + 1)
+  local e = stp.evaluate{ policy = out, rollouts = 50 }
+  log[#log + 1] = {
+    iteration = k, samples = stats.samples, dropped_batches = stats.dropped_batches,
+    batch_mean_reward = stats.mean_reward, eta = report.eta, kl = report.kl,
+    lambda = report.lambda, eval_return = e.mean_return, eval_mean_offset_m = e.mean_offset_m,
+    eval_median_time_s = e.median_time_s, eval_failures = e.failures,
+  }
+  print(string.format("iteration %d: %d samples (%d batches dropped), mean reward %.3f, eta %.3f, KL %.3f, eval return %.2f, offset %.4f m",
+    k, stats.samples, stats.dropped_batches, stats.mean_reward, report.eta, report.kl,
+    e.mean_return, e.mean_offset_m))
+end
+stp.write_json(log_path, { pd_move = pd, iterations = log })
+print("policy: " .. out .. ", log: " .. log_path)

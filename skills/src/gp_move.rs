@@ -1,0 +1,182 @@
+//! `gp_move`: the learned move. The state of eq. 1 (the target in the robot frame, the robot's
+//! velocity in its own frame) goes into the multi-GP policy and its mean is the command (eq. 2);
+//! with `explore` the command is drawn around the mean with the GP's predictive deviation
+//! (seeded). Without a usable policy file it drives with `pd_move` and says why once.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use engine::geometry::{Pose, Vec2};
+use engine::skill::{
+    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
+};
+use learn::presets::robot_frame_state;
+use learn::{MultiGpPolicy, SharedEvaluator};
+use rand::SeedableRng;
+use rand_pcg::Pcg64Mcg;
+use serde::{Deserialize, Serialize};
+use tracing::warn;
+
+use crate::pd_move::{PdGains, PdMove};
+use crate::policy_store::PolicyStore;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GpMoveParams {
+    pub target: Pose,
+    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    pub max_speed: Option<f64>,
+    /// The policy file; the store's default (`policies/move.ron`) when not given.
+    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    pub policy: Option<String>,
+    /// Draw the command around the mean (training); the mean alone otherwise.
+    #[serde(default)]
+    pub explore: bool,
+    /// Seed of the exploration noise.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// Settled: the same tolerances as `pd_move`'s (2 cm, 2 degrees, 0.1 m/s).
+const POSITION_TOLERANCE: f64 = 0.02;
+const ANGLE_TOLERANCE: f64 = 0.035;
+const SETTLE_SPEED: f64 = 0.1;
+
+pub struct GpMove {
+    params: GpMoveParams,
+    store: PolicyStore,
+    evaluator: Option<(u64, SharedEvaluator)>,
+    fallback: PdMove,
+    /// The reason for the fallback, once logged.
+    fallback_reason: Option<String>,
+    rng: Pcg64Mcg,
+}
+
+impl GpMove {
+    pub fn new(params: GpMoveParams, store: PolicyStore) -> GpMove {
+        let fallback = PdMove::new(move_params(&params), PdGains::builtin());
+        GpMove {
+            rng: Pcg64Mcg::seed_from_u64(params.seed),
+            params,
+            store,
+            evaluator: None,
+            fallback,
+            fallback_reason: None,
+        }
+    }
+
+    /// A factory for the registry: every skill it makes shares `store`.
+    pub fn factory(
+        store: PolicyStore,
+    ) -> impl Fn(&ron::Value) -> Result<Box<dyn Skill>, SkillError> + Send + Sync + 'static {
+        move |params| {
+            let p: GpMoveParams = parse_params("gp_move", params)?;
+            Ok(Box::new(GpMove::new(p, store.clone())))
+        }
+    }
+
+    /// The current policy, (re)built when the store holds a newer one; None: fall back.
+    fn policy(&mut self) -> Option<&mut SharedEvaluator> {
+        let path = self.params.policy.as_ref().map(PathBuf::from);
+        let (loaded, generation) = self.store.get(path.as_deref());
+        match loaded {
+            Ok(policy) => {
+                let stale = self
+                    .evaluator
+                    .as_ref()
+                    .is_none_or(|(g, _)| *g != generation);
+                if stale {
+                    self.evaluator = Some((generation, SharedEvaluator::new(policy)));
+                    self.fallback_reason = None;
+                }
+            }
+            Err(e) => {
+                if self.fallback_reason.as_deref() != Some(e.as_str()) {
+                    warn!("gp_move: {e}; driving with pd_move");
+                    self.fallback_reason = Some(e);
+                }
+                self.evaluator = None;
+            }
+        }
+        self.evaluator.as_mut().map(|(_, e)| e)
+    }
+
+    /// The loaded policy, if any (for tools that show what runs).
+    pub fn loaded(&self) -> Option<Arc<MultiGpPolicy>> {
+        self.store
+            .get(self.params.policy.as_deref().map(std::path::Path::new))
+            .0
+            .ok()
+    }
+}
+
+fn move_params(p: &GpMoveParams) -> MoveParams {
+    MoveParams {
+        target: p.target,
+        max_speed: p.max_speed,
+    }
+}
+
+impl Skill for GpMove {
+    fn name(&self) -> &'static str {
+        "gp_move"
+    }
+
+    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
+        let p: GpMoveParams = parse_params("gp_move", params)?;
+        if p.seed != self.params.seed {
+            self.rng = Pcg64Mcg::seed_from_u64(p.seed);
+        }
+        if p.policy != self.params.policy {
+            self.evaluator = None;
+        }
+        self.fallback.set_params(&move_params(&p).to_value())?;
+        self.params = p;
+        Ok(())
+    }
+
+    fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
+        let pose = ctx.robot.pose;
+        let target = self.params.target;
+        let state = robot_frame_state(
+            [pose.x, pose.y, pose.theta],
+            [
+                ctx.robot.velocity.x,
+                ctx.robot.velocity.y,
+                ctx.robot.angular,
+            ],
+            [target.x, target.y, target.theta],
+        );
+        let explore = self.params.explore;
+        let max_speed = self.params.max_speed;
+        let mut action = [0.0; 3];
+        let mut rng = self.rng.clone();
+        let Some(evaluator) = self.policy() else {
+            return self.fallback.tick(ctx);
+        };
+        if explore {
+            evaluator.sample(&state, &mut rng, &mut action);
+        } else {
+            evaluator.mean(&state, &mut action);
+        }
+        self.rng = rng;
+        if let Some(limit) = max_speed {
+            let speed = action[0].hypot(action[1]);
+            if speed > limit && speed > 0.0 {
+                action[0] *= limit / speed;
+                action[1] *= limit / speed;
+            }
+        }
+        let settled = Vec2::new(state[0], state[1]).norm() < POSITION_TOLERANCE
+            && state[2].abs() < ANGLE_TOLERANCE
+            && ctx.robot.velocity.norm() < SETTLE_SPEED;
+        SkillOutput::drive(
+            action,
+            if settled {
+                SkillStatus::Succeeded
+            } else {
+                SkillStatus::Running
+            },
+        )
+    }
+}

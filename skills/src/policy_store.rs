@@ -1,0 +1,163 @@
+//! The learned move policies a process has loaded, shared by every `gp_move` skill: a file is
+//! read once (not per robot or per skill), reloaded when a new version is announced on
+//! `POLICY`, and a file that cannot be used is remembered with its error so that the skills
+//! fall back to `pd_move` without reading it again every frame.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use learn::policy_file::{self, Expected};
+use learn::presets::{ACTION_NAMES, STATE_NAMES};
+use learn::MultiGpPolicy;
+use msgs::stp::PolicyAnnouncement;
+use tracing::{info, warn};
+
+/// Where `gp_move` looks when its parameters name no file.
+pub const DEFAULT_POLICY: &str = "policies/move.ron";
+
+#[derive(Debug, Clone)]
+struct Entry {
+    loaded: Result<Arc<MultiGpPolicy>, String>,
+    /// Bumped on every (re)load, so skills notice a new policy.
+    generation: u64,
+}
+
+#[derive(Debug, Default)]
+struct Inner {
+    default_path: Option<PathBuf>,
+    entries: HashMap<PathBuf, Entry>,
+    next_generation: u64,
+}
+
+/// Cheap to clone; every clone sees the same policies.
+#[derive(Debug, Clone, Default)]
+pub struct PolicyStore {
+    inner: Arc<Mutex<Inner>>,
+}
+
+/// A loaded policy and its generation, or why there is none.
+pub type Lookup = (Result<Arc<MultiGpPolicy>, String>, u64);
+
+fn read(path: &Path) -> Result<Arc<MultiGpPolicy>, String> {
+    let expected = Expected {
+        state_names: Some(&STATE_NAMES),
+        action_names: Some(&ACTION_NAMES),
+    };
+    policy_file::load(path, &expected)
+        .map(Arc::new)
+        .map_err(|e| e.to_string())
+}
+
+impl PolicyStore {
+    /// A store whose default file is `default_path` (`DEFAULT_POLICY` when None).
+    pub fn new(default_path: Option<PathBuf>) -> PolicyStore {
+        let store = PolicyStore::default();
+        if let Ok(mut inner) = store.inner.lock() {
+            inner.default_path = default_path;
+        }
+        store
+    }
+
+    pub fn default_path(&self) -> PathBuf {
+        self.inner
+            .lock()
+            .ok()
+            .and_then(|i| i.default_path.clone())
+            .unwrap_or_else(|| PathBuf::from(DEFAULT_POLICY))
+    }
+
+    /// The policy of `path` (the default file when None), loaded on first use.
+    pub fn get(&self, path: Option<&Path>) -> Lookup {
+        let path = path.map_or_else(|| self.default_path(), Path::to_path_buf);
+        let Ok(mut inner) = self.inner.lock() else {
+            return (Err("policy store poisoned".into()), 0);
+        };
+        if let Some(e) = inner.entries.get(&path) {
+            return (e.loaded.clone(), e.generation);
+        }
+        let loaded = read(&path);
+        if let Err(e) = &loaded {
+            warn!("gp_move: {e}; falling back to pd_move");
+        }
+        inner.next_generation += 1;
+        let generation = inner.next_generation;
+        inner.entries.insert(
+            path,
+            Entry {
+                loaded: loaded.clone(),
+                generation,
+            },
+        );
+        (loaded, generation)
+    }
+
+    /// Puts a policy held in memory under `path` (a trainer evaluating its latest policy
+    /// without writing a file); skills naming that path use it from their next frame.
+    pub fn insert(&self, path: &Path, policy: Arc<MultiGpPolicy>) {
+        if let Ok(mut inner) = self.inner.lock() {
+            inner.next_generation += 1;
+            let generation = inner.next_generation;
+            inner.entries.insert(
+                path.to_path_buf(),
+                Entry {
+                    loaded: Ok(policy),
+                    generation,
+                },
+            );
+        }
+    }
+
+    /// Reads `path` again (after a new file was written there). A file that fails now keeps
+    /// the last good policy in use and reports why.
+    pub fn reload(&self, path: &Path) -> Result<(), String> {
+        let loaded = read(path);
+        let Ok(mut inner) = self.inner.lock() else {
+            return Err("policy store poisoned".into());
+        };
+        let keep_old = matches!(
+            (&loaded, inner.entries.get(path)),
+            (Err(_), Some(Entry { loaded: Ok(_), .. }))
+        );
+        if keep_old {
+            return loaded.map(|_| ());
+        }
+        inner.next_generation += 1;
+        let generation = inner.next_generation;
+        let result = loaded.as_ref().map(|_| ()).map_err(Clone::clone);
+        inner
+            .entries
+            .insert(path.to_path_buf(), Entry { loaded, generation });
+        result
+    }
+
+    /// A `POLICY` announcement: reloads the file it names when it is for `gp_move`, after
+    /// checking that the file on disk is the one announced (its checksum), and makes it the
+    /// default, so every `gp_move` (and trainer) that names no file drives with it from now.
+    pub fn announce(&self, message: &PolicyAnnouncement) -> Result<(), String> {
+        if message.skill != "gp_move" {
+            return Ok(());
+        }
+        let path = PathBuf::from(&message.path);
+        let on_disk = read(&path)?;
+        let checksum = policy_file::checksum(&on_disk).map_err(|e| e.to_string())?;
+        if checksum != message.checksum {
+            return Err(format!(
+                "POLICY version {}: {} has checksum {checksum}, the announcement says {}",
+                message.version,
+                path.display(),
+                message.checksum
+            ));
+        }
+        self.reload(&path)?;
+        if let Ok(mut inner) = self.inner.lock() {
+            inner.default_path = Some(path.clone());
+        }
+        info!(
+            "gp_move: policy version {} from {}",
+            message.version,
+            path.display()
+        );
+        Ok(())
+    }
+}

@@ -1,0 +1,198 @@
+//! `gp_move`: drives with a policy file, takes a new one when announced, and falls back to
+//! `pd_move` (saying why) when the file is missing, damaged or made for another state layout.
+
+mod support;
+
+use engine::geometry::{Pose, Vec2};
+use engine::skill::{SkillContext, SkillRegistry};
+use engine::tracker::Estimate;
+use engine::world::{TeamColor, World, WorldModel};
+use faer::Mat;
+use learn::presets::{state_kernel, ACTION_NAMES, STATE_NAMES};
+use learn::{GpData, LinearBase, MultiGpPolicy, PolicyMetadata, SupportRecord, WeightedGp};
+use msgs::stp::PolicyAnnouncement;
+use sim::ModelKind;
+use skills::pd_move::PdGains;
+use skills::policy_store::PolicyStore;
+
+/// A policy of the PD law as its base and GPs fitted to a correction of `push` m/s on vx.
+fn policy(push: f64) -> MultiGpPolicy {
+    let g = PdGains::builtin();
+    let n = 40;
+    let inputs = Mat::from_fn(n, 6, |i, j| ((i * 7 + j * 3) % 11) as f64 / 5.0 - 1.0);
+    let weights = vec![1.0; n];
+    let gps = (0..3)
+        .map(|a| {
+            let targets = vec![if a == 0 { push } else { 0.0 }; n];
+            let data = GpData {
+                inputs: inputs.as_ref(),
+                targets: &targets,
+                weights: &weights,
+            };
+            WeightedGp::fit(&state_kernel(Some(1.0)), data, 0.1, None).expect("fit")
+        })
+        .collect();
+    MultiGpPolicy {
+        state_names: STATE_NAMES.iter().map(|s| s.to_string()).collect(),
+        action_names: ACTION_NAMES.iter().map(|s| s.to_string()).collect(),
+        action_limits: vec![(-3.0, 3.0), (-3.0, 3.0), (-10.0, 10.0)],
+        gps,
+        base: Some(LinearBase {
+            gains: vec![
+                vec![g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0, 0.0],
+                vec![0.0, g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0],
+                vec![0.0, 0.0, g.kp_theta, 0.0, 0.0, -g.kd_theta],
+            ],
+            max_speed: g.max_speed,
+            max_angular: g.max_angular_speed,
+            fade_radius: 0.1,
+        }),
+        support: SupportRecord {
+            method: "test".into(),
+            max_points: n,
+            from_samples: n,
+            chosen: n,
+        },
+        metadata: PolicyMetadata {
+            iteration: 0,
+            seed: 0,
+            samples: n,
+            mean_reward: 0.0,
+            created_by: "gp_move test".into(),
+        },
+    }
+}
+
+fn registry(store: &PolicyStore) -> SkillRegistry {
+    let mut r = SkillRegistry::default();
+    skills::register_with(&mut r, store.clone());
+    r
+}
+
+/// One command from `gp_move` at rest 1 m behind the target.
+fn first_command(store: &PolicyStore, extra: &str) -> [f64; 3] {
+    let params: ron::Value =
+        ron::from_str(&format!("(target: (x: 1.0, y: 0.0, theta: 0.0){extra})")).expect("ron");
+    let mut skill = registry(store).create("gp_move", &params).expect("skill");
+    let world: World = WorldModel::new(
+        TeamColor::Yellow,
+        Default::default(),
+        field::FieldConfig::division_b(),
+    )
+    .on_vision(&msgs::stp::VisionFrame::default());
+    let robot = Estimate {
+        id: 0,
+        pose: Pose::default(),
+        velocity: Vec2::zeros(),
+        angular: 0.0,
+        visible: true,
+    };
+    skill
+        .tick(&SkillContext {
+            world: &world,
+            robot: &robot,
+            dt: 0.01,
+        })
+        .velocity
+}
+
+#[test]
+fn a_policy_file_drives_and_a_missing_one_falls_back_to_pd() {
+    let dir = tempfile::tempdir().expect("dir");
+    let path = dir.path().join("move.ron");
+    let store = PolicyStore::new(Some(path.clone()));
+    // No file yet: pd_move, whose first command from rest is one step of its acceleration.
+    let fallback = first_command(&store, "");
+    let pd = PdGains::builtin();
+    assert!(
+        (fallback[0] - pd.max_acceleration * 0.01).abs() < 1e-9,
+        "{fallback:?}"
+    );
+    // The store remembers the failure; a new file is taken when announced.
+    let checksum = learn::policy_file::save(&policy(0.5), &path).expect("save");
+    store
+        .announce(&PolicyAnnouncement {
+            version: 1,
+            skill: "gp_move".into(),
+            path: path.display().to_string(),
+            checksum,
+        })
+        .expect("announce");
+    // The policy: the PD law (kp 3 on 1 m, clamped to the speed limit) plus its correction.
+    let learned = first_command(&store, "");
+    let expected = (pd.kp_xy * 1.0).min(pd.max_speed) + 0.5;
+    assert!(
+        (learned[0] - expected).abs() < 0.1,
+        "{learned:?}, expected vx {expected}"
+    );
+}
+
+#[test]
+fn an_announcement_whose_file_differs_is_refused() {
+    let dir = tempfile::tempdir().expect("dir");
+    let path = dir.path().join("move.ron");
+    learn::policy_file::save(&policy(0.0), &path).expect("save");
+    let store = PolicyStore::new(Some(path.clone()));
+    let error = store
+        .announce(&PolicyAnnouncement {
+            version: 2,
+            skill: "gp_move".into(),
+            path: path.display().to_string(),
+            checksum: "0000".into(),
+        })
+        .expect_err("stale checksum");
+    assert!(
+        error.contains("checksum") && error.contains("move.ron"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_policy_for_another_state_layout_or_a_damaged_file_is_refused() {
+    let dir = tempfile::tempdir().expect("dir");
+    let other = dir.path().join("other.ron");
+    let mut p = policy(0.0);
+    p.state_names[3] = "speed".into();
+    learn::policy_file::save(&p, &other).expect("save");
+    let store = PolicyStore::default();
+    let (loaded, _) = store.get(Some(&other));
+    let error = loaded.expect_err("other layout");
+    assert!(error.contains("other.ron"), "{error}");
+    let damaged = dir.path().join("damaged.ron");
+    let text = std::fs::read_to_string(&other).expect("read");
+    std::fs::write(&damaged, &text[..text.len() / 2]).expect("write");
+    assert!(store.get(Some(&damaged)).0.is_err());
+    // The skill still drives (with pd_move).
+    let command = first_command(
+        &store,
+        &format!(", policy: {:?}", damaged.display().to_string()),
+    );
+    assert!(
+        (command[0] - PdGains::builtin().max_acceleration * 0.01).abs() < 1e-9,
+        "{command:?}"
+    );
+}
+
+#[test]
+fn gp_move_with_a_pd_based_policy_settles_on_the_target() {
+    let dir = tempfile::tempdir().expect("dir");
+    let path = dir.path().join("move.ron");
+    learn::policy_file::save(&policy(0.0), &path).expect("save");
+    for model in [ModelKind::Ideal, ModelKind::Wheels] {
+        let mut sim = support::field(model, "none", Pose::default());
+        let params: ron::Value = ron::from_str(&format!(
+            "(target: (x: 1.5, y: -0.8, theta: 1.0), policy: {:?})",
+            path.display().to_string()
+        ))
+        .expect("ron");
+        let mut settled = false;
+        support::drive(&mut sim, "gp_move", &params, 6.0, |sim, _| {
+            let r = &sim.world.robots[0];
+            settled = (r.position - Vec2::new(1.5, -0.8)).norm() < 0.02
+                && (r.heading - 1.0).abs() < 0.035
+                && r.velocity.norm() < 0.05;
+            settled
+        });
+        assert!(settled, "{model:?}: did not settle on the target");
+    }
+}

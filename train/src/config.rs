@@ -1,0 +1,233 @@
+//! The settings of a training run (`configs/train.ron`).
+
+use std::path::Path;
+
+use learn::presets::MoveReward;
+use serde::{Deserialize, Serialize};
+use sim::ModelKind;
+
+use crate::sampler::SamplingSettings;
+use crate::TrainError;
+
+/// How the policy of each iteration is learned.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LearnerSettings {
+    /// Squashing (eq. 18) of the position dimensions, m; none: the plain squared exponential.
+    pub squash: Option<f64>,
+    /// Fit the linear part (eqs. 19-20) first.
+    pub linear: bool,
+    pub support_points: usize,
+    pub support_method: learn::SupportMethod,
+    /// What the GPs learn: the actions (`none`), or the correction to the PD baseline
+    /// (`pd`, residual learning; the policy file carries the PD law).
+    pub base: BaseChoice,
+    /// A support point at the zero state with a zero correction (see `IterationConfig`).
+    pub anchor_at_zero: bool,
+    /// With the PD base: the correction fades out within about this distance of the target,
+    /// m (`LinearBase::fade_radius`; 0: no fading).
+    pub fade_radius: f64,
+    /// The KL bound of REPS.
+    pub epsilon: f64,
+    pub value_centres: usize,
+    /// Bounds of lambda (chosen by the marginal likelihood).
+    pub lambda_bounds: (f64, f64),
+    /// GP bandwidths as this multiple of the median distance.
+    pub bandwidth_factor: f64,
+}
+
+impl Default for LearnerSettings {
+    fn default() -> Self {
+        LearnerSettings {
+            squash: Some(1.0),
+            linear: true,
+            support_points: 500,
+            support_method: learn::SupportMethod::Spread,
+            base: BaseChoice::Pd,
+            anchor_at_zero: true,
+            fade_radius: 0.1,
+            epsilon: 0.5,
+            value_centres: 150,
+            lambda_bounds: (1e-4, 1.0),
+            bandwidth_factor: 1.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BaseChoice {
+    None,
+    Pd,
+}
+
+/// The PD law of `configs/pd.ron` as a policy's base controller.
+pub fn pd_base(fade_radius: f64) -> learn::LinearBase {
+    let g = skills::pd_move::PdGains::builtin();
+    learn::LinearBase {
+        gains: vec![
+            vec![g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0, 0.0],
+            vec![0.0, g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0],
+            vec![0.0, 0.0, g.kp_theta, 0.0, 0.0, -g.kd_theta],
+        ],
+        max_speed: g.max_speed,
+        max_angular: g.max_angular_speed,
+        fade_radius,
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplorationSchedule {
+    pub start: f64,
+    pub decay: f64,
+    pub min: f64,
+}
+
+impl ExplorationSchedule {
+    pub fn at(&self, iteration: u32) -> f64 {
+        (self.start * self.decay.powi(iteration.saturating_sub(1) as i32)).max(self.min)
+    }
+}
+
+/// Section 5.3's evaluation: rollouts independent of the training data, the mean policy.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvaluationSettings {
+    pub rollouts: usize,
+    pub seconds: f64,
+    pub seed: u64,
+}
+
+impl Default for EvaluationSettings {
+    fn default() -> Self {
+        EvaluationSettings {
+            rollouts: 100,
+            seconds: 5.0,
+            seed: 1_000_003,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainConfig {
+    pub seed: u64,
+    pub model: ModelKind,
+    pub realism: String,
+    pub iterations: u32,
+    pub samples_per_iteration: usize,
+    /// REPS learns from the last this many batches (1: only the newest).
+    pub keep_batches: usize,
+    pub sampling: SamplingSettings,
+    /// Noise around the PD law in the first iteration (vx, vy, omega).
+    pub initial_noise: [f64; 3],
+    /// From the second iteration the exploration is the GP's predictive deviation times
+    /// `max(start * decay^(iteration - 1), min)`: the deviation alone stays as high as the
+    /// noise in the data it was fitted to (the paper's lambda that would not go to zero).
+    pub exploration: ExplorationSchedule,
+    pub reward: MoveReward,
+    pub learner: LearnerSettings,
+    pub evaluation: EvaluationSettings,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        TrainConfig {
+            seed: 1,
+            model: ModelKind::Wheels,
+            realism: "realistic".into(),
+            iterations: 10,
+            samples_per_iteration: 3000,
+            keep_batches: 1,
+            sampling: SamplingSettings::default(),
+            initial_noise: [0.4, 0.4, 1.0],
+            exploration: ExplorationSchedule {
+                start: 0.5,
+                decay: 0.8,
+                min: 0.05,
+            },
+            reward: MoveReward::default(),
+            learner: LearnerSettings::default(),
+            evaluation: EvaluationSettings::default(),
+        }
+    }
+}
+
+impl TrainConfig {
+    /// Reads a RON file; errors name the file, line and column.
+    pub fn load(path: &Path) -> Result<TrainConfig, TrainError> {
+        let text = std::fs::read_to_string(path).map_err(|e| TrainError::Config {
+            path: path.display().to_string(),
+            detail: e.to_string(),
+        })?;
+        let config: TrainConfig = ron::from_str(&text).map_err(|e| TrainError::Config {
+            path: path.display().to_string(),
+            detail: e.to_string(),
+        })?;
+        config.check().map_err(|detail| TrainError::Config {
+            path: path.display().to_string(),
+            detail,
+        })?;
+        Ok(config)
+    }
+
+    pub fn check(&self) -> Result<(), String> {
+        let s = &self.sampling;
+        if !(s.sample_period_s > 0.0 && s.sample_period_s <= 1.0) {
+            return Err(format!(
+                "sampling.sample_period_s must lie in (0, 1], is {}",
+                s.sample_period_s
+            ));
+        }
+        if !(0.0..=1.0).contains(&s.reset_probability) {
+            return Err(format!(
+                "sampling.reset_probability must lie in [0, 1], is {}",
+                s.reset_probability
+            ));
+        }
+        if !(s.target_distance.0 >= 0.0 && s.target_distance.0 < s.target_distance.1) {
+            return Err("sampling.target_distance must be (min, max) with 0 <= min < max".into());
+        }
+        if self.samples_per_iteration < 50 || self.samples_per_iteration > 20_000 {
+            return Err(format!(
+                "samples_per_iteration must lie in [50, 20000], is {}",
+                self.samples_per_iteration
+            ));
+        }
+        if self.keep_batches == 0 {
+            return Err("keep_batches must be at least 1".into());
+        }
+        if self
+            .initial_noise
+            .iter()
+            .any(|n| !(n.is_finite() && *n >= 0.0))
+        {
+            return Err("initial_noise must be three deviations >= 0".into());
+        }
+        let x = &self.exploration;
+        if !(x.start >= 0.0 && x.decay > 0.0 && x.decay <= 1.0 && x.min >= 0.0) {
+            return Err("exploration needs start >= 0, 0 < decay <= 1, min >= 0".into());
+        }
+        let l = &self.learner;
+        if l.support_points == 0 || l.value_centres == 0 {
+            return Err("learner.support_points and learner.value_centres must be positive".into());
+        }
+        if l.epsilon.is_nan() || l.epsilon <= 0.0 {
+            return Err(format!(
+                "learner.epsilon must be positive, is {}",
+                l.epsilon
+            ));
+        }
+        if !(l.lambda_bounds.0 > 0.0 && l.lambda_bounds.0 < l.lambda_bounds.1) {
+            return Err("learner.lambda_bounds must be (min, max) with 0 < min < max".into());
+        }
+        if self.evaluation.rollouts == 0
+            || self.evaluation.seconds.is_nan()
+            || self.evaluation.seconds <= 0.0
+        {
+            return Err("evaluation needs rollouts > 0 and seconds > 0".into());
+        }
+        Ok(())
+    }
+}

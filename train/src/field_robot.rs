@@ -1,0 +1,123 @@
+//! One robot alone on the simulated field, seen through the tracker as a team sees it: the
+//! harness of sampling, evaluation and move trials. Commands are robot-frame velocities sent
+//! every control period.
+
+use engine::geometry::Pose;
+use engine::tracker::{Estimate, TrackerConfig};
+use engine::world::{TeamColor, World, WorldModel};
+use msgs::stp::{RobotCommand, RobotTeleport, SimControl, TeamCommands, Twist2d};
+use sim::{ModelKind, Simulator, Team};
+
+use crate::TrainError;
+
+pub struct FieldRobot {
+    pub sim: Simulator,
+    model: WorldModel,
+    /// The world of the last `observe`.
+    world: Option<World>,
+    frame_number: i64,
+}
+
+impl FieldRobot {
+    /// A field with one yellow robot (id 0), no referee, the model and realism profile named.
+    pub fn new(model: ModelKind, realism: &str, seed: u64) -> Result<FieldRobot, TrainError> {
+        let mut config = sim::SimConfig::builtin().map_err(|e| TrainError::Sim(e.to_string()))?;
+        config.model = model;
+        config.robots.yellow = 1;
+        config.robots.blue = 0;
+        config.referee.enabled = false;
+        config.realism = config
+            .realism_source
+            .load(realism)
+            .map_err(|e| TrainError::Sim(e.to_string()))?;
+        config.seed = seed;
+        let field = config.field.clone();
+        Ok(FieldRobot {
+            sim: Simulator::new(config),
+            model: WorldModel::new(TeamColor::Yellow, TrackerConfig::default(), field),
+            world: None,
+            frame_number: 0,
+        })
+    }
+
+    pub fn control_period(&self) -> f64 {
+        self.sim.config().control_period_s
+    }
+
+    /// Puts the robot at `pose` at rest (the tracker starts again too).
+    pub fn teleport(&mut self, pose: Pose) -> Result<(), TrainError> {
+        let control = SimControl {
+            num_teleports: 1,
+            teleports: vec![RobotTeleport {
+                team: 0,
+                id: 0,
+                present: true,
+                pose: msgs::stp::Pose2d {
+                    x: pose.x,
+                    y: pose.y,
+                    theta: pose.theta,
+                },
+                velocity: Twist2d::default(),
+            }],
+            ..SimControl::default()
+        };
+        self.sim
+            .apply_control(&control)
+            .map_err(|e| TrainError::Sim(e.to_string()))?;
+        let field = self.sim.config().field.clone();
+        self.model = WorldModel::new(TeamColor::Yellow, TrackerConfig::default(), field);
+        self.world = None;
+        Ok(())
+    }
+
+    /// Takes this frame's vision: the robot as the tracker sees it now (None until vision has
+    /// shown it). Call once per frame, before `step`.
+    pub fn observe(&mut self) -> Option<Estimate> {
+        let frame = self.sim.vision_frame();
+        self.frame_number = frame.frame_number;
+        let world = self.model.on_vision(&frame);
+        let robot = world.our_robot(0).copied();
+        self.world = Some(world);
+        robot
+    }
+
+    /// The world of the last `observe` (for skills that want a `SkillContext`).
+    pub fn world(&self) -> Option<&World> {
+        self.world.as_ref()
+    }
+
+    /// Sends `command` (robot frame) for this frame and advances one control period.
+    pub fn step(&mut self, command: [f64; 3]) {
+        let commands = TeamCommands {
+            frame_number: self.frame_number,
+            team: 0,
+            num_commands: 1,
+            commands: vec![RobotCommand {
+                id: 0,
+                velocity: Twist2d {
+                    vx: command[0],
+                    vy: command[1],
+                    omega: command[2],
+                },
+                ..RobotCommand::default()
+            }],
+        };
+        self.sim.receive_commands(Team::Yellow, &commands);
+        self.model.record_command(self.sim.time(), 0, command);
+        self.sim.advance();
+    }
+
+    /// The simulator's truth: position, heading.
+    pub fn truth(&self) -> Pose {
+        let r = &self.sim.world.robots[0];
+        Pose {
+            x: r.position.x,
+            y: r.position.y,
+            theta: r.heading,
+        }
+    }
+
+    pub fn truth_speed(&self) -> f64 {
+        self.sim.world.robots[0].velocity.norm()
+    }
+}

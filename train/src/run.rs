@@ -1,0 +1,240 @@
+//! The training loop: sample with the current policy (the noisy PD law first), run one REPS
+//! iteration on the newest batches, evaluate the new policy's mean on rollouts independent of
+//! the training data, log, repeat. The best policy by evaluation return is kept.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+use engine::skill::SkillRegistry;
+use faer::Mat;
+use learn::hyper::LambdaRule;
+use learn::iteration::IterationConfig;
+use learn::presets::{robot_move, state_kernel};
+use learn::{reps_iteration, MultiGpPolicy, Samples, SharedEvaluator};
+use rand::SeedableRng;
+use rand_pcg::Pcg64Mcg;
+use serde::Serialize;
+use skills::pd_move::PdGains;
+use skills::policy_store::PolicyStore;
+
+use crate::config::{pd_base, BaseChoice, TrainConfig};
+use crate::field_robot::FieldRobot;
+use crate::sampler::{collect, Behaviour};
+use crate::trials::{run_trials, TrialSettings, TrialSummary};
+use crate::TrainError;
+
+/// One line of the per-iteration log.
+#[derive(Debug, Clone, Serialize)]
+pub struct IterationLog {
+    pub iteration: u32,
+    /// Samples REPS learned from (all kept batches).
+    pub samples: usize,
+    pub rollouts: usize,
+    pub border_returns: usize,
+    pub dropped_non_finite: usize,
+    /// Mean reward per sample of the newest batch (with exploration).
+    pub batch_mean_reward: f64,
+    /// Mean return of the evaluation rollouts (mean policy, no exploration).
+    pub eval_return: f64,
+    pub eval_mean_offset_m: f64,
+    pub eval_offset_ci95_m: f64,
+    pub eval_median_offset_m: f64,
+    pub eval_median_time_s: Option<f64>,
+    pub eval_failures: usize,
+    /// Lambda of each action's GP.
+    pub lambda: Vec<f64>,
+    pub eta: f64,
+    pub kl: f64,
+    pub reps_converged: bool,
+    pub seconds: f64,
+}
+
+pub struct TrainOutcome {
+    /// `pd_move` on the same evaluation rollouts.
+    pub pd_reference: TrialSummary,
+    pub best: MultiGpPolicy,
+    pub best_iteration: u32,
+    pub log: Vec<IterationLog>,
+}
+
+/// The learner's settings as one iteration's configuration.
+pub fn iteration_config(config: &TrainConfig) -> IterationConfig {
+    let l = &config.learner;
+    let mut c = robot_move(l.support_points);
+    for action in &mut c.actions {
+        action.kernel = state_kernel(l.squash);
+        action.lambda = LambdaRule::MarginalLikelihood {
+            min: l.lambda_bounds.0,
+            max: l.lambda_bounds.1,
+        };
+        action.median_bandwidths = Some(l.bandwidth_factor);
+    }
+    c.value_kernel = state_kernel(l.squash);
+    c.value_centres = l.value_centres;
+    c.reps.epsilon = l.epsilon;
+    c.support_method = l.support_method;
+    c.base = match l.base {
+        BaseChoice::None => None,
+        BaseChoice::Pd => Some(pd_base(l.fade_radius)),
+    };
+    c.anchor_at_zero = l.anchor_at_zero;
+    if !l.linear {
+        c.linear = None;
+    }
+    c
+}
+
+fn concat(batches: &[Samples]) -> Samples {
+    let n: usize = batches.iter().map(Samples::len).sum();
+    let (ds, da) = (6, 3);
+    let mut states = Mat::zeros(n, ds);
+    let mut actions = Mat::zeros(n, da);
+    let mut next_states = Mat::zeros(n, ds);
+    let mut rewards = Vec::with_capacity(n);
+    let mut row = 0;
+    for b in batches {
+        for i in 0..b.len() {
+            for j in 0..ds {
+                states[(row, j)] = b.states[(i, j)];
+                next_states[(row, j)] = b.next_states[(i, j)];
+            }
+            for j in 0..da {
+                actions[(row, j)] = b.actions[(i, j)];
+            }
+            rewards.push(b.rewards[i]);
+            row += 1;
+        }
+    }
+    Samples {
+        states,
+        actions,
+        rewards,
+        next_states,
+    }
+}
+
+/// Evaluates `policy`'s mean (or, with None, `pd_move`) on the configuration's evaluation set.
+pub fn evaluate(
+    config: &TrainConfig,
+    policy: Option<Arc<MultiGpPolicy>>,
+) -> Result<TrialSummary, TrainError> {
+    let store = PolicyStore::default();
+    let mut registry = SkillRegistry::default();
+    skills::register_with(&mut registry, store.clone());
+    let e = &config.evaluation;
+    let skill = if policy.is_some() {
+        "gp_move"
+    } else {
+        "pd_move"
+    };
+    let mut settings = TrialSettings::new(skill, config.model, &config.realism, e.rollouts, e.seed);
+    settings.limit_s = e.seconds;
+    settings.full_length = true;
+    settings.reward = config.reward;
+    settings.sample_period_s = config.sampling.sample_period_s;
+    if let Some(policy) = policy {
+        let path = Path::new("<training>");
+        store.insert(path, policy);
+        settings.extra = vec![(
+            "policy".into(),
+            ron::Value::String(path.display().to_string()),
+        )];
+    }
+    run_trials(&settings, &registry)
+}
+
+/// Runs the whole training; `on_iteration` sees every log line as it is made.
+pub fn train(
+    config: &TrainConfig,
+    created_by: &str,
+    mut on_iteration: impl FnMut(&IterationLog),
+) -> Result<TrainOutcome, TrainError> {
+    config.check().map_err(|detail| TrainError::Config {
+        path: "training config".into(),
+        detail,
+    })?;
+    let iteration_config = iteration_config(config);
+    let pd_reference = evaluate(config, None)?;
+    let mut rng = Pcg64Mcg::seed_from_u64(config.seed);
+    let mut field = FieldRobot::new(config.model, &config.realism, config.seed)?;
+    let mut batches: Vec<Samples> = Vec::new();
+    let mut current: Option<Arc<MultiGpPolicy>> = None;
+    let mut best: Option<(f64, u32, MultiGpPolicy)> = None;
+    let mut log = Vec::new();
+    for iteration in 0..config.iterations {
+        let started = Instant::now();
+        let mut evaluator = current.clone().map(SharedEvaluator::new);
+        let mut behaviour = match evaluator.as_mut() {
+            Some(e) => Behaviour::Policy {
+                evaluator: e,
+                noise_scale: config.exploration.at(iteration),
+            },
+            None => Behaviour::NoisyPd {
+                gains: PdGains::builtin(),
+                noise: config.initial_noise,
+            },
+        };
+        let (batch, stats) = collect(
+            &mut field,
+            &mut behaviour,
+            &config.sampling,
+            &config.reward,
+            config.samples_per_iteration,
+            &mut rng,
+        )?;
+        batches.push(batch);
+        if batches.len() > config.keep_batches {
+            batches.remove(0);
+        }
+        let samples = concat(&batches);
+        let mut out = reps_iteration(
+            &samples,
+            &iteration_config,
+            iteration,
+            config.seed,
+            created_by,
+        )?;
+        out.policy.metadata.mean_reward = stats.mean_reward;
+        let policy = Arc::new(out.policy);
+        let evaluation = evaluate(config, Some(policy.clone()))?;
+        let line = IterationLog {
+            iteration,
+            samples: samples.len(),
+            rollouts: stats.rollouts,
+            border_returns: stats.border_returns,
+            dropped_non_finite: stats.dropped_non_finite,
+            batch_mean_reward: stats.mean_reward,
+            eval_return: evaluation.mean_return,
+            eval_mean_offset_m: evaluation.mean_offset_m,
+            eval_offset_ci95_m: evaluation.offset_ci95_m,
+            eval_median_offset_m: evaluation.median_offset_m,
+            eval_median_time_s: evaluation.median_time_s,
+            eval_failures: evaluation.failures,
+            lambda: out.lambdas.clone(),
+            eta: out.reps.eta,
+            kl: out.reps.kl,
+            reps_converged: out.reps.converged,
+            seconds: started.elapsed().as_secs_f64(),
+        };
+        on_iteration(&line);
+        if best
+            .as_ref()
+            .is_none_or(|(r, _, _)| evaluation.mean_return > *r)
+        {
+            best = Some((evaluation.mean_return, iteration, (*policy).clone()));
+        }
+        log.push(line);
+        current = Some(policy);
+    }
+    let (_, best_iteration, best) = best.ok_or_else(|| TrainError::Config {
+        path: "training config".into(),
+        detail: "iterations must be at least 1".into(),
+    })?;
+    Ok(TrainOutcome {
+        pd_reference,
+        best,
+        best_iteration,
+        log,
+    })
+}

@@ -1,0 +1,266 @@
+//! Move trials: a skill drives one robot from rest to each of a seeded set of start/target
+//! pairs on the simulated field (through the tracker, as a team would), and what each move took
+//! is measured on the simulator's truth: the time to reach the target (within 2 cm and 2
+//! degrees, and staying 0.5 s), the time-optimal bound for the same move, the final offset,
+//! the overshoot, and the return (the move reward summed every sample period over the run).
+
+use engine::geometry::{wrap_angle, Pose, Vec2};
+use engine::skill::{MoveParams, SkillContext, SkillRegistry};
+use engine::trajectory::time_to_reach;
+use learn::presets::{robot_frame_state, MoveReward};
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+use serde::Serialize;
+use sim::ModelKind;
+
+use crate::field_robot::FieldRobot;
+use crate::TrainError;
+
+#[derive(Debug, Clone)]
+pub struct TrialSettings {
+    pub skill: String,
+    pub model: ModelKind,
+    pub realism: String,
+    pub count: usize,
+    /// Draws the start/target pairs (the same seed, the same moves for every skill).
+    pub seed: u64,
+    pub limit_s: f64,
+    /// Run every move for the whole `limit_s` (for the return and the settled offset) instead
+    /// of ending it once the target is reached.
+    pub full_length: bool,
+    /// Extra skill parameters merged beside `target` (e.g. `gains` for pd_move).
+    pub extra: Vec<(String, ron::Value)>,
+    pub reward: MoveReward,
+    pub sample_period_s: f64,
+}
+
+impl TrialSettings {
+    pub fn new(skill: &str, model: ModelKind, realism: &str, count: usize, seed: u64) -> Self {
+        TrialSettings {
+            skill: skill.into(),
+            model,
+            realism: realism.into(),
+            count,
+            seed,
+            limit_s: 8.0,
+            full_length: false,
+            extra: Vec::new(),
+            reward: MoveReward::default(),
+            sample_period_s: 0.04,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct MoveResult {
+    pub start: (f64, f64, f64),
+    pub target: (f64, f64, f64),
+    pub distance_m: f64,
+    /// `None`: not reached within the limit.
+    pub time_s: Option<f64>,
+    /// Time-optimal at 3 m/s and 3 m/s^2 (the robot's firmware limits), rest to rest.
+    pub bound_s: f64,
+    pub final_offset_m: f64,
+    pub final_angle_rad: f64,
+    pub overshoot_m: f64,
+    pub return_: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct TrialSummary {
+    pub skill: String,
+    pub moves: Vec<MoveResult>,
+    pub failures: usize,
+    pub median_time_s: Option<f64>,
+    pub p95_time_s: Option<f64>,
+    pub median_time_ratio_to_bound: Option<f64>,
+    pub median_offset_m: f64,
+    pub mean_offset_m: f64,
+    /// Half width of the 95 % confidence interval of the mean offset (normal approximation).
+    pub offset_ci95_m: f64,
+    pub median_overshoot_m: f64,
+    pub mean_return: f64,
+}
+
+pub fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    Some(v[v.len() / 2])
+}
+
+fn percentile(mut v: Vec<f64>, p: f64) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let i = ((v.len() as f64 - 1.0) * p).round() as usize;
+    Some(v[i.min(v.len() - 1)])
+}
+
+/// Mean and the half width of its 95 % confidence interval.
+pub fn mean_ci95(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    if v.is_empty() {
+        return (0.0, 0.0);
+    }
+    let mean = v.iter().sum::<f64>() / n;
+    if v.len() < 2 {
+        return (mean, 0.0);
+    }
+    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, 1.96 * (var / n).sqrt())
+}
+
+/// The skill parameters for a target: `target` plus the extra entries.
+fn params(target: Pose, extra: &[(String, ron::Value)]) -> Result<ron::Value, TrainError> {
+    let base = MoveParams {
+        target,
+        max_speed: None,
+    }
+    .to_value();
+    let ron::Value::Map(mut map) = base else {
+        return Err(TrainError::Sampling("move parameters are not a map".into()));
+    };
+    for (k, v) in extra {
+        map.insert(ron::Value::String(k.clone()), v.clone());
+    }
+    Ok(ron::Value::Map(map))
+}
+
+/// `count` start/target pairs anywhere on the field (inside 1 m of the touch lines), seeded.
+pub fn move_set(count: usize, seed: u64) -> Vec<(Pose, Pose)> {
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.random::<f64>();
+    (0..count)
+        .map(|_| {
+            let start = Pose {
+                x: u(-3.5, 3.5),
+                y: u(-2.3, 2.3),
+                theta: u(-3.1, 3.1),
+            };
+            let target = Pose {
+                x: u(-3.5, 3.5),
+                y: u(-2.3, 2.3),
+                theta: u(-3.1, 3.1),
+            };
+            (start, target)
+        })
+        .collect()
+}
+
+pub fn run_trials(
+    settings: &TrialSettings,
+    registry: &SkillRegistry,
+) -> Result<TrialSummary, TrainError> {
+    let mut moves = Vec::with_capacity(settings.count);
+    for (k, (start, target)) in move_set(settings.count, settings.seed)
+        .into_iter()
+        .enumerate()
+    {
+        let mut field = FieldRobot::new(
+            settings.model,
+            &settings.realism,
+            settings.seed.wrapping_add(k as u64),
+        )?;
+        field.teleport(start)?;
+        moves.push(one_move(&mut field, settings, registry, start, target)?);
+    }
+    Ok(summarise(&settings.skill, moves))
+}
+
+fn one_move(
+    field: &mut FieldRobot,
+    settings: &TrialSettings,
+    registry: &SkillRegistry,
+    start: Pose,
+    target: Pose,
+) -> Result<MoveResult, TrainError> {
+    let mut skill = registry
+        .create(&settings.skill, &params(target, &settings.extra)?)
+        .map_err(|e| TrainError::Skill(e.to_string()))?;
+    let dt = field.control_period();
+    let every = (settings.sample_period_s / dt).round().max(1.0) as u64;
+    let goal = Vec2::new(target.x, target.y);
+    let from = Vec2::new(start.x, start.y);
+    let direction = (goal - from).try_normalize(1e-9).unwrap_or(Vec2::x());
+    let (mut inside_since, mut reached, mut overshoot) = (None::<f64>, None, 0.0f64);
+    let mut total = 0.0;
+    let t0 = field.sim.time();
+    let mut frame = 0u64;
+    while field.sim.time() - t0 < settings.limit_s {
+        let robot = field.observe();
+        let mut command = [0.0; 3];
+        if let (Some(robot), Some(world)) = (robot, field.world()) {
+            let out = skill.tick(&SkillContext {
+                world,
+                robot: &robot,
+                dt,
+            });
+            command = out.velocity;
+        }
+        field.step(command);
+        frame += 1;
+        let truth = field.truth();
+        let offset = Vec2::new(truth.x, truth.y) - goal;
+        overshoot = overshoot.max(offset.dot(&direction));
+        if frame % every == 0 {
+            let r = &field.sim.world.robots[0];
+            let state = robot_frame_state(
+                [truth.x, truth.y, truth.theta],
+                [r.velocity.x, r.velocity.y, r.angular],
+                [target.x, target.y, target.theta],
+            );
+            total += settings.reward.reward(&state, &command);
+        }
+        let angle = wrap_angle(truth.theta - target.theta).abs();
+        let t = field.sim.time() - t0;
+        if offset.norm() < 0.02 && angle < 2f64.to_radians() {
+            let since = *inside_since.get_or_insert(t);
+            if reached.is_none() && t - since >= 0.5 {
+                reached = Some(since);
+                if !settings.full_length {
+                    break;
+                }
+            }
+        } else {
+            inside_since = None;
+        }
+    }
+    let truth = field.truth();
+    Ok(MoveResult {
+        start: (start.x, start.y, start.theta),
+        target: (target.x, target.y, target.theta),
+        distance_m: (goal - from).norm(),
+        time_s: reached,
+        bound_s: time_to_reach(from, Vec2::zeros(), goal, 3.0, 3.0),
+        final_offset_m: (Vec2::new(truth.x, truth.y) - goal).norm(),
+        final_angle_rad: wrap_angle(truth.theta - target.theta).abs(),
+        overshoot_m: overshoot.max(0.0),
+        return_: total,
+    })
+}
+
+pub fn summarise(skill: &str, moves: Vec<MoveResult>) -> TrialSummary {
+    let times: Vec<f64> = moves.iter().filter_map(|m| m.time_s).collect();
+    let ratios: Vec<f64> = moves
+        .iter()
+        .filter_map(|m| m.time_s.map(|t| t / m.bound_s.max(1e-6)))
+        .collect();
+    let offsets: Vec<f64> = moves.iter().map(|m| m.final_offset_m).collect();
+    let (mean_offset, ci) = mean_ci95(&offsets);
+    TrialSummary {
+        skill: skill.to_string(),
+        failures: moves.len() - times.len(),
+        median_time_s: median(times.clone()),
+        p95_time_s: percentile(times, 0.95),
+        median_time_ratio_to_bound: median(ratios),
+        median_offset_m: median(offsets).unwrap_or(0.0),
+        mean_offset_m: mean_offset,
+        offset_ci95_m: ci,
+        median_overshoot_m: median(moves.iter().map(|m| m.overshoot_m).collect()).unwrap_or(0.0),
+        mean_return: moves.iter().map(|m| m.return_).sum::<f64>() / moves.len().max(1) as f64,
+        moves,
+    }
+}
