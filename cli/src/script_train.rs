@@ -4,17 +4,27 @@
 //!   reset_probability=, exploration= }`: a simulated field over LCM whose team trains;
 //!   `field:collect(n [, max_sim_s])` returns samples and a stats table,
 //!   `field:announce(path, version)` sends a new policy file to the team on `POLICY`;
-//! - `stp.reps(samples, { config=, iteration=, seed= })`: one REPS iteration, returns a policy
-//!   (`policy.eta`, `.kl`, `.lambda`, `policy:save(path)`);
+//! - `stp.reps(samples, { config=, iteration=, seed= })`: one REPS iteration; returns a policy
+//!   (`policy:save(path)`) and a report (`eta`, `kl`, `converged`, `lambda`, `weights`). Every
+//!   function taking `config=` also takes overrides: `model realism seed iterations rollouts
+//!   seconds samples keep_batches squash (false or a width) linear base ("none" or "pd")`;
 //! - `stp.evaluate{ policy=, config=, model=, realism=, rollouts=, seconds=, seed= }`: the
 //!   evaluation of section 5.3 (no `policy`: `pd_move`), a table;
 //! - `stp.train{ config=, out=, iterations=, seed= }`: the whole fast-path training
-//!   (`stp train`), the per-iteration log as a list of tables.
+//!   (`stp train`), the per-iteration log as a list of tables;
+//! - `stp.sample{ policy=, count=, config=, model=, realism=, seed=, exploration= }`: samples
+//!   from the in-process field (no policy: the noisy PD law), with stats;
+//! - `stp.plot{ kind = "lines" | "bars", path=, title=, x_label=, y_label=, series= }`:
+//!   a figure as `path.png` and `path.svg` (series: `{ name=, x={...}, y={...}, err={...} }`;
+//!   bars: `{ name=, y=, err= }`);
+//! - `stp.plot_policy{ policy=, samples=, weights=, action=, path=, title= }`: the policy's
+//!   mean action over (dx, vx), the other state entries zero, with the samples as circles
+//!   sized by weight (the paper's figs. 7-8).
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use mlua::{Lua, LuaSerdeExt, Table, UserData, UserDataMethods};
+use mlua::{Lua, LuaSerdeExt, Table, UserData, UserDataMethods, Value};
 use train::TrainConfig;
 
 use crate::collect::{FieldSettings, TrainingField};
@@ -53,6 +63,28 @@ fn train_config(t: &Table) -> mlua::Result<TrainConfig> {
     }
     if let Some(s) = t.get::<Option<f64>>("seconds")? {
         c.evaluation.seconds = s;
+    }
+    if let Some(n) = t.get::<Option<usize>>("samples")? {
+        c.samples_per_iteration = n;
+    }
+    if let Some(n) = t.get::<Option<usize>>("keep_batches")? {
+        c.keep_batches = n;
+    }
+    // The learner: squash = false (plain squared exponential) or a width in m; linear; base.
+    match t.get::<Value>("squash")? {
+        Value::Boolean(false) => c.learner.squash = None,
+        Value::Number(w) => c.learner.squash = Some(w),
+        Value::Integer(w) => c.learner.squash = Some(w as f64),
+        _ => {}
+    }
+    if let Some(l) = t.get::<Option<bool>>("linear")? {
+        c.learner.linear = l;
+    }
+    match t.get::<Option<String>>("base")?.as_deref() {
+        None => {}
+        Some("none") => c.learner.base = train::config::BaseChoice::None,
+        Some("pd") => c.learner.base = train::config::BaseChoice::Pd,
+        Some(other) => return Err(runtime(format!("base {other:?} (none or pd)"))),
     }
     c.check().map_err(|e| runtime(format!("{path}: {e}")))?;
     Ok(c)
@@ -153,6 +185,7 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
             report.set("kl", out.reps.kl)?;
             report.set("converged", out.reps.converged)?;
             report.set("lambda", out.lambdas.clone())?;
+            report.set("weights", out.reps.relative_weights.clone())?;
             Ok((LuaPolicy(out.policy), report))
         })?,
     )?;
@@ -188,6 +221,136 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                     .map_err(runtime)?;
             }
             lua.to_value(&outcome.log)
+        })?,
+    )?;
+    stp.set(
+        "sample",
+        lua.create_function(|lua, t: Option<Table>| {
+            let t = t.unwrap_or(lua.create_table()?);
+            let config = train_config(&t)?;
+            let count: usize = t
+                .get::<Option<usize>>("count")?
+                .unwrap_or(config.samples_per_iteration);
+            let mut field =
+                train::field_robot::FieldRobot::new(config.model, &config.realism, config.seed)
+                    .map_err(runtime)?;
+            let mut rng = <rand_pcg::Pcg64Mcg as rand::SeedableRng>::seed_from_u64(config.seed);
+            let policy = t.get::<Option<mlua::AnyUserData>>("policy")?;
+            let shared = match &policy {
+                Some(p) => Some(Arc::new(p.borrow::<LuaPolicy>()?.0.clone())),
+                None => None,
+            };
+            let mut evaluator = shared.map(learn::SharedEvaluator::new);
+            let mut behaviour = match evaluator.as_mut() {
+                Some(e) => train::sampler::Behaviour::Policy {
+                    evaluator: e,
+                    noise_scale: t.get::<Option<f64>>("exploration")?.unwrap_or(1.0),
+                },
+                None => train::sampler::Behaviour::NoisyPd {
+                    gains: skills::pd_move::PdGains::builtin(),
+                    noise: config.initial_noise,
+                },
+            };
+            let (samples, stats) = train::sampler::collect(
+                &mut field,
+                &mut behaviour,
+                &config.sampling,
+                &config.reward,
+                count,
+                &mut rng,
+            )
+            .map_err(runtime)?;
+            Ok((LuaSamples(samples), lua.to_value(&stats)?))
+        })?,
+    )?;
+    stp.set(
+        "plot",
+        lua.create_function(|_, t: Table| {
+            let kind: String = t
+                .get::<Option<String>>("kind")?
+                .unwrap_or_else(|| "lines".into());
+            let path: String = t.get("path")?;
+            let title: String = t.get::<Option<String>>("title")?.unwrap_or_default();
+            let x_label: String = t.get::<Option<String>>("x_label")?.unwrap_or_default();
+            let y_label: String = t.get::<Option<String>>("y_label")?.unwrap_or_default();
+            let series: Table = t.get("series")?;
+            let stem = PathBuf::from(&path);
+            let result = if kind == "bars" {
+                let mut bars = Vec::new();
+                for entry in series.sequence_values::<Table>() {
+                    let e = entry?;
+                    bars.push((
+                        e.get::<String>("name")?,
+                        e.get::<f64>("y")?,
+                        e.get::<Option<f64>>("err")?.unwrap_or(0.0),
+                    ));
+                }
+                crate::plots::bars(&stem, &title, &y_label, &bars)
+            } else {
+                let mut lines = Vec::new();
+                for entry in series.sequence_values::<Table>() {
+                    let e = entry?;
+                    let x: Vec<f64> = e.get("x")?;
+                    let y: Vec<f64> = e.get("y")?;
+                    if x.len() != y.len() {
+                        return Err(runtime(format!(
+                            "{path}: a series has {} x and {} y",
+                            x.len(),
+                            y.len()
+                        )));
+                    }
+                    lines.push(crate::plots::Series {
+                        name: e.get::<Option<String>>("name")?.unwrap_or_default(),
+                        x,
+                        y,
+                        err: e.get("err")?,
+                    });
+                }
+                crate::plots::lines(&stem, &title, &x_label, &y_label, &lines)
+            };
+            result.map_err(|e| runtime(format!("{path}: {e:#}")))
+        })?,
+    )?;
+    stp.set(
+        "plot_policy",
+        lua.create_function(|_, t: Table| {
+            let path: String = t.get("path")?;
+            let title: String = t.get::<Option<String>>("title")?.unwrap_or_default();
+            let action: usize = t.get::<Option<usize>>("action")?.unwrap_or(1).clamp(1, 3) - 1;
+            let policy = t.get::<mlua::AnyUserData>("policy")?;
+            let policy = policy.borrow::<LuaPolicy>()?;
+            let mut evaluator = policy.0.evaluator();
+            let xs: Vec<f64> = (0..=40).map(|i| -2.0 + 0.1 * i as f64).collect();
+            let vs: Vec<f64> = (0..=40).map(|i| -3.0 + 0.15 * i as f64).collect();
+            let mut z = vec![vec![0.0; vs.len()]; xs.len()];
+            let mut a = [0.0; 3];
+            for (i, &x) in xs.iter().enumerate() {
+                for (j, &v) in vs.iter().enumerate() {
+                    evaluator.mean(&[x, 0.0, 0.0, v, 0.0, 0.0], &mut a);
+                    z[i][j] = a[action];
+                }
+            }
+            let mut points = Vec::new();
+            if let Some(samples) = t.get::<Option<mlua::AnyUserData>>("samples")? {
+                let samples = samples.borrow::<LuaSamples>()?;
+                let weights: Vec<f64> = t.get::<Option<Vec<f64>>>("weights")?.unwrap_or_default();
+                for i in 0..samples.0.len() {
+                    let (x, v) = (samples.0.states[(i, 0)], samples.0.states[(i, 3)]);
+                    // Only samples near the plane drawn (other entries small).
+                    let off = samples.0.states[(i, 1)].abs() + samples.0.states[(i, 4)].abs();
+                    if off < 0.3 && (-2.0..=2.0).contains(&x) && (-3.0..=3.0).contains(&v) {
+                        points.push((x, v, weights.get(i).copied().unwrap_or(1.0)));
+                    }
+                }
+            }
+            crate::plots::surface(
+                &PathBuf::from(&path),
+                &title,
+                ("dx (m)", "vx (m/s)"),
+                (&xs, &vs, &z),
+                &points,
+            )
+            .map_err(|e| runtime(format!("{path}: {e:#}")))
         })?,
     )?;
     Ok(())

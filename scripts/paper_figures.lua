@@ -1,0 +1,87 @@
+-- The paper's experiments (section 5) on the `ideal` model, as PNG and SVG figures plus the
+-- data behind them (JSON):
+--   fig10: mean evaluation reward over iterations for the squared-exponential and the squashed
+--          kernel, each with and without the linear part (mean over the seeds);
+--   fig11: final offset per configuration with 95 % intervals (over seeds and rollouts);
+--   fig12: lambda over iterations;
+--   fig7 / fig8: the policy's vx over (dx, vx) with the samples as circles sized by weight,
+--          squashed kernel without and with the linear part.
+-- As in the paper the GPs model the actions themselves (base = "none"), only lambda is chosen
+-- by the marginal likelihood, and the first batch comes from the noisy PD law.
+--
+--   stp run scripts/paper_figures.lua [SEEDS] [ITERATIONS] [OUT_DIR]
+local seeds = tonumber(stp.args[1] or "6")
+local iterations = tonumber(stp.args[2] or "8")
+local out = stp.args[3] or "target/figures"
+
+local configs = {
+  { name = "exp-quad", squash = false, linear = false },
+  { name = "exp-quad + linear", squash = false, linear = true },
+  { name = "squashed", squash = 1.0, linear = false },
+  { name = "squashed + linear", squash = 1.0, linear = true },
+}
+
+local function mean(t)
+  local s = 0
+  for _, v in ipairs(t) do s = s + v end
+  return s / math.max(#t, 1)
+end
+
+local function ci95(t)
+  local m, n = mean(t), #t
+  if n < 2 then return 0 end
+  local s = 0
+  for _, v in ipairs(t) do s = s + (v - m) ^ 2 end
+  return 1.96 * math.sqrt(s / (n - 1) / n)
+end
+
+local data = { seeds = seeds, iterations = iterations, configs = {} }
+local reward_series, lambda_series, offset_bars = {}, {}, {}
+for _, c in ipairs(configs) do
+  local rewards, lambdas, offsets = {}, {}, {}
+  for k = 1, iterations do rewards[k], lambdas[k] = {}, {} end
+  for seed = 1, seeds do
+    local log = stp.train{
+      model = "ideal", realism = "none", base = "none", seed = seed,
+      iterations = iterations, squash = c.squash, linear = c.linear,
+      samples = 1500, keep_batches = 2, rollouts = 50,
+    }
+    for k, line in ipairs(log) do
+      rewards[k][#rewards[k] + 1] = line.eval_return
+      lambdas[k][#lambdas[k] + 1] = line.lambda[1]
+    end
+    offsets[#offsets + 1] = log[#log].eval_mean_offset_m
+    print(string.format("%s, seed %d: return %.2f -> %.2f, final offset %.4f m",
+      c.name, seed, log[1].eval_return, log[#log].eval_return, log[#log].eval_mean_offset_m))
+  end
+  local xs, ys, es, ls = {}, {}, {}, {}
+  for k = 1, iterations do
+    xs[k], ys[k], es[k], ls[k] = k - 1, mean(rewards[k]), ci95(rewards[k]), mean(lambdas[k])
+  end
+  reward_series[#reward_series + 1] = { name = c.name, x = xs, y = ys, err = es }
+  lambda_series[#lambda_series + 1] = { name = c.name, x = xs, y = ls }
+  offset_bars[#offset_bars + 1] = { name = c.name, y = mean(offsets), err = ci95(offsets) }
+  data.configs[#data.configs + 1] = {
+    name = c.name, mean_return = ys, return_ci95 = es, mean_lambda_vx = ls,
+    final_offsets_m = offsets,
+  }
+end
+
+stp.plot{ path = out .. "/fig10_reward", title = "Evaluation reward over iterations (ideal model)",
+  x_label = "iteration", y_label = "mean return of 50 rollouts", series = reward_series }
+stp.plot{ kind = "bars", path = out .. "/fig11_final_offset", title = "Final offset (95 % interval over seeds)",
+  y_label = "final offset (m)", series = offset_bars }
+stp.plot{ path = out .. "/fig12_lambda", title = "lambda of the vx policy over iterations",
+  x_label = "iteration", y_label = "lambda", series = lambda_series }
+
+-- Figs. 7-8: one REPS iteration on a batch from the noisy PD law.
+local samples = stp.sample{ model = "ideal", realism = "none", seed = 1, count = 1500 }
+for i, linear in ipairs({ false, true }) do
+  local policy, report = stp.reps(samples, { model = "ideal", base = "none", squash = 1.0, linear = linear })
+  stp.plot_policy{ policy = policy, samples = samples, weights = report.weights, action = 1,
+    path = out .. "/fig" .. (6 + i) .. "_policy_surface",
+    title = "vx over (dx, vx), squashed kernel" .. (linear and " + linear part" or "") }
+end
+
+stp.write_json(out .. "/paper_figures.json", data)
+print("figures and data in " .. out)
