@@ -1,4 +1,5 @@
-# make demo  - the main job (for now: a self-check of every message type over memq:// and udpm://)
+# make demo  - the main job: wire self-check, the simulator, a match, and the learned move
+#              (policies/move.ron) compared with pd_move and the time-optimal move
 # make test  - what CI runs: setup, the whole test suite, fmt and clippy
 # make bench - criterion benchmarks
 # make setup - system packages and the Python LCM client used by the interop tests
@@ -33,6 +34,8 @@ demo: setup
 	cargo run --quiet --release -p stp-cli -- selfcheck
 	cargo run --quiet --release -p stp-cli -- sim --url memq:// --realism realistic --seconds 2
 	cargo run --quiet --release -p stp-cli -- match --minutes 1 --seed 1 --json target/demo-match.json
+	cargo run --quiet --release -p stp-cli -- compare --moves 60 --matches 1 --minutes 2 --json target/demo-compare.json
+	@echo "demo: match report target/demo-match.json, move comparison target/demo-compare.json"
 
 bench: setup
 	cargo bench --workspace

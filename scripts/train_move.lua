@@ -3,16 +3,17 @@
 -- SAMPLES, runs REPS, writes the policy file, announces it on POLICY (the team reloads it and
 -- explores with it), and evaluates it on rollouts independent of the training data.
 --
---   stp run scripts/train_move.lua [ITERATIONS] [SAMPLES] [OUT.ron]
+--   stp run scripts/train_move.lua [ITERATIONS] [SAMPLES] [OUT.ron] [EVAL_ROLLOUTS]
 --
 -- `stp train` is the same learning on the in-process fast path (no LCM), for long runs.
 local iterations = tonumber(stp.args[1] or "4")
 local per_iteration = tonumber(stp.args[2] or "2000")
 local out = stp.args[3] or "target/train-move.ron"
+local rollouts = tonumber(stp.args[4] or "50")
 local log_path = out:gsub("%.ron$", "") .. "-log.json"
 
 local field = stp.training_field{ robots = 3, model = "wheels", realism = "realistic", seed = 1 }
-local pd = stp.evaluate{ rollouts = 50 }
+local pd = stp.evaluate{ rollouts = rollouts }
 print(string.format("pd_move: return %.2f, mean offset %.4f m, median time %s s",
   pd.mean_return, pd.mean_offset_m, tostring(pd.median_time_s)))
 
@@ -22,7 +23,7 @@ for k = 0, iterations - 1 do
   local policy, report = stp.reps(samples, { iteration = k })
   policy:save(out)
   field:announce(out, k + 1)
-  local e = stp.evaluate{ policy = out, rollouts = 50 }
+  local e = stp.evaluate{ policy = out, rollouts = rollouts }
   log[#log + 1] = {
     iteration = k, samples = stats.samples, dropped_batches = stats.dropped_batches,
     batch_mean_reward = stats.mean_reward, eta = report.eta, kl = report.kl,

@@ -85,6 +85,10 @@ pub fn run_ai(args: &AiArgs) -> Result<()> {
         )
         .context("--move-skill")?;
     let store = skills::policy_store::PolicyStore::new(Some(args.policy.clone()));
+    if config.move_skill == "gp_move" {
+        // A failure is logged and gp_move drives with pd_move.
+        let _ = store.preload();
+    }
     let mut team = Team::new(config, registry_with(&store), role_registry_with(&store))?;
     if let Some(dir) = &args.plays {
         let playbook = engine::playbook::Playbook::load_dir(dir)?;

@@ -230,3 +230,66 @@ impl TrainingField {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn batch(n: usize) -> LearningSamples {
+        LearningSamples {
+            policy_version: 0,
+            source: "test".into(),
+            dt: 0.1,
+            state_dim: 6,
+            action_dim: 3,
+            num_samples: n as i32,
+            states: vec![vec![0.1; 6]; n],
+            actions: vec![vec![0.2; 3]; n],
+            rewards: vec![-1.0; n],
+            next_states: vec![vec![0.1; 6]; n],
+            rollout_id: vec![1; n],
+            rollout_start: vec![false; n],
+        }
+    }
+
+    #[test]
+    fn batches_with_non_finite_numbers_or_a_wrong_shape_are_refused() {
+        assert!(batch_is_usable(&batch(4)));
+        let mut nan = batch(4);
+        nan.next_states[2][3] = f64::NAN;
+        assert!(!batch_is_usable(&nan));
+        let mut inf = batch(4);
+        inf.rewards[0] = f64::INFINITY;
+        assert!(!batch_is_usable(&inf));
+        let mut short = batch(4);
+        short.actions[1].pop();
+        assert!(!batch_is_usable(&short));
+    }
+
+    #[test]
+    fn a_nan_batch_on_samples_is_dropped_and_counted_never_learned_from() {
+        let settings = FieldSettings {
+            url: "memq://".into(),
+            robots: 1,
+            model: ModelKind::Ideal,
+            realism: "none".into(),
+            seed: 3,
+            plays: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../plays")),
+            policy: None,
+            vars: vec![],
+        };
+        let mut field = TrainingField::new(&settings).expect("field");
+        let mut bad = batch(50);
+        bad.states[0][0] = f64::NAN;
+        field
+            .lcm
+            .publish_message(msgs::channels::SAMPLES, &bad)
+            .expect("publish");
+        let (samples, stats) = field.collect(300, 120.0).expect("collect");
+        assert_eq!(stats.dropped_batches, 1);
+        assert_eq!(stats.dropped_samples, 50);
+        assert!(samples.len() >= 300);
+        let finite = (0..samples.len()).all(|i| (0..6).all(|j| samples.states[(i, j)].is_finite()));
+        assert!(finite);
+    }
+}

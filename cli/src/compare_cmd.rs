@@ -207,7 +207,7 @@ pub fn table(report: &serde_json::Value) -> String {
             };
             out += &format!(
                 "{:<6}{:<22}{:<22}{:>18}{:>18}\n",
-                m["seed"],
+                m["seed"].to_string(),
                 name("yellow"),
                 name("blue"),
                 cell(&m["yellow"]["mean_time_to_position_s"], 2),

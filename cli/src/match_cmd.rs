@@ -68,6 +68,10 @@ fn team_node(path: &Path, color: TeamColor, lcm: &lcm_rs::Lcm) -> Result<TeamNod
     let mut config = TeamConfig::new(color);
     config.move_skill = setup.move_skill;
     let store = skills::policy_store::PolicyStore::new(setup.policy);
+    if config.move_skill == "gp_move" {
+        // Parsed before the game, not in its first frame; a failure is logged (pd_move drives).
+        let _ = store.preload();
+    }
     let mut team = Team::new(config, registry_with(&store), role_registry_with(&store))?;
     team.set_playbook(Playbook::load_dir(&setup.plays)?);
     let mut node = TeamNode::new(team, lcm.clone())?;

@@ -12,6 +12,8 @@
 //!   evaluation of section 5.3 (no `policy`: `pd_move`), a table;
 //! - `stp.train{ config=, out=, iterations=, seed= }`: the whole fast-path training
 //!   (`stp train`), the per-iteration log as a list of tables;
+//! - `stp.compare{ moves=, seed=, policy=, skills={...}, matches=, minutes= }`: what
+//!   `stp compare` does, the report as a table;
 //! - `stp.sample{ policy=, count=, config=, model=, realism=, seed=, exploration= }`: samples
 //!   from the in-process field (no policy: the noisy PD law), with stats;
 //! - `stp.plot{ kind = "lines" | "bars", path=, title=, x_label=, y_label=, series= }`:
@@ -221,6 +223,33 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                     .map_err(runtime)?;
             }
             lua.to_value(&outcome.log)
+        })?,
+    )?;
+    stp.set(
+        "compare",
+        lua.create_function(|lua, t: Option<Table>| {
+            let t = t.unwrap_or(lua.create_table()?);
+            let mut args = crate::compare_cmd::CompareArgs {
+                moves: t.get::<Option<usize>>("moves")?.unwrap_or(200),
+                seed: t.get::<Option<u64>>("seed")?.unwrap_or(7),
+                policy: t.get::<Option<String>>("policy")?.map_or_else(
+                    || PathBuf::from(skills::policy_store::DEFAULT_POLICY),
+                    PathBuf::from,
+                ),
+                skills: vec!["pd_move".into(), "trajectory_move".into(), "gp_move".into()],
+                matches: t.get::<Option<u64>>("matches")?.unwrap_or(2),
+                minutes: t.get::<Option<f64>>("minutes")?.unwrap_or(4.0),
+                pd_team: "configs/team_default.ron".into(),
+                gp_team: "configs/team_gp.ron".into(),
+                json: None,
+            };
+            if let Some(list) = t.get::<Option<Vec<String>>>("skills")? {
+                args.skills = list;
+            }
+            let report =
+                crate::compare_cmd::compare(&args).map_err(|e| runtime(format!("{e:#}")))?;
+            print!("{}", crate::compare_cmd::table(&report));
+            lua.to_value(&report)
         })?,
     )?;
     stp.set(

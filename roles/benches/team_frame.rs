@@ -9,6 +9,14 @@ use engine::world::TeamColor;
 use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
 
 fn bench(c: &mut Criterion) {
+    for skill in ["pd_move", "gp_move"] {
+        bench_with(c, skill);
+    }
+}
+
+/// The frames of a game with both teams on pd_move; then yellow's frames timed with every role
+/// moving by `move_skill`.
+fn bench_with(c: &mut Criterion, move_skill: &str) {
     let mut config = SimConfig::builtin().expect("config");
     config.model = ModelKind::Wheels;
     config.realism = config.realism_source.load("realistic").expect("profile");
@@ -32,9 +40,11 @@ fn bench(c: &mut Criterion) {
         frames.push(frame);
         referees.push(referee);
     }
+    let make_team = |color| support::team_moving_with(color, None, move_skill);
     let mut team = make_team(TeamColor::Yellow);
     let mut k = 0;
-    c.bench_function("team_frame_six_robots", |b| {
+    let name = format!("team_frame_six_robots_{move_skill}");
+    c.bench_function(&name, |b| {
         b.iter(|| {
             let i = k % frames.len();
             k += 1;
@@ -56,7 +66,7 @@ fn bench(c: &mut Criterion) {
     }
     times.sort_by(f64::total_cmp);
     println!(
-        "team_frame_six_robots over {} game frames: median {:.1} us, 99th percentile {:.1} us, max {:.1} us",
+        "{name} over {} game frames: median {:.1} us, 99th percentile {:.1} us, max {:.1} us",
         times.len(),
         times[times.len() / 2],
         times[times.len() * 99 / 100],

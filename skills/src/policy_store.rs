@@ -59,6 +59,12 @@ impl PolicyStore {
         store
     }
 
+    /// Loads the default file now (a 500-point policy takes ~0.15 s to parse), so that the
+    /// first frame that uses `gp_move` does not pay for it. The result is kept either way.
+    pub fn preload(&self) -> Result<(), String> {
+        self.get(None).0.map(|_| ())
+    }
+
     pub fn default_path(&self) -> PathBuf {
         self.inner
             .lock()

@@ -1,0 +1,172 @@
+//! Training over LCM: `scripts/train_move.lua` collects samples from a team whose robots run the
+//! `policy_trainer` role (SAMPLES), learns a policy with REPS, announces it (POLICY) and the
+//! team explores with it in the next iteration; `stp train` writes a policy and its log; a bad
+//! training config is one line naming the file and the field.
+
+use std::process::Command;
+
+fn stp() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_stp"));
+    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+    c
+}
+
+#[test]
+fn the_lcm_training_loop_collects_learns_and_announces() {
+    let dir = tempfile::tempdir().expect("dir");
+    let policy = dir.path().join("move.ron");
+    let out = stp()
+        .args(["run", "scripts/train_move.lua", "2", "400"])
+        .arg(&policy)
+        .arg("5")
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let log_path = dir.path().join("move-log.json");
+    let log: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&log_path).expect("log")).expect("json");
+    let iterations = log["iterations"].as_array().expect("iterations");
+    assert_eq!(iterations.len(), 2);
+    for it in iterations {
+        assert!(it["samples"].as_u64().unwrap_or(0) >= 400, "{it}");
+        assert_eq!(it["dropped_batches"].as_u64(), Some(0), "{it}");
+        assert!(
+            it["kl"].as_f64().is_some_and(|kl| (kl - 0.5).abs() < 0.05),
+            "{it}"
+        );
+    }
+    // The policy file is whole and for this state layout.
+    let text = std::fs::read_to_string(&policy).expect("policy");
+    assert!(text.contains("stp-gp-policy") && text.contains("\"dx\""));
+}
+
+#[test]
+fn stp_train_writes_a_policy_and_its_log() {
+    let dir = tempfile::tempdir().expect("dir");
+    let config = dir.path().join("train.ron");
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/train.ron"))
+            .expect("config")
+            .replace("samples_per_iteration: 2000", "samples_per_iteration: 300")
+            .replace("rollouts: 100", "rollouts: 5");
+    std::fs::write(&config, text).expect("write");
+    let policy = dir.path().join("p.ron");
+    let out = stp()
+        .args(["train", "--iterations", "2", "--config"])
+        .arg(&config)
+        .arg("--out")
+        .arg(&policy)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(policy.with_extension("csv")).expect("csv");
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(csv.starts_with("iteration,samples"));
+    assert!(policy.exists());
+}
+
+#[test]
+fn a_bad_training_config_names_the_file_and_the_field() {
+    let dir = tempfile::tempdir().expect("dir");
+    let config = dir.path().join("bad.ron");
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/train.ron"))
+            .expect("config")
+            .replace("keep_batches:", "keep_batchez:");
+    std::fs::write(&config, text).expect("write");
+    let out = stp()
+        .args(["train", "--config"])
+        .arg(&config)
+        .output()
+        .expect("runs");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.ron") && err.contains("keep_batchez"),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
+
+#[test]
+fn stp_compare_reports_every_profile_and_skill_on_the_shipped_policy() {
+    let dir = tempfile::tempdir().expect("dir");
+    let json = dir.path().join("compare.json");
+    let out = stp()
+        .args(["compare", "--moves", "4", "--matches", "0", "--json"])
+        .arg(&json)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("report")).expect("json");
+    let results = report["results"].as_array().expect("results");
+    assert_eq!(results.len(), 6);
+    for r in results {
+        for key in [
+            "median_time_s",
+            "p95_time_s",
+            "median_time_ratio_to_bound",
+            "median_offset_m",
+            "median_overshoot_m",
+            "failures",
+        ] {
+            assert!(r.get(key).is_some(), "{key} missing in {r}");
+        }
+    }
+    let gp = results
+        .iter()
+        .find(|r| r["skill"] == "gp_move" && r["profile"] == "wheels_realistic")
+        .expect("gp_move");
+    assert!(
+        gp["median_offset_m"].as_f64().is_some_and(|m| m < 0.02),
+        "{gp}"
+    );
+}
+
+#[test]
+fn a_team_on_gp_move_plays_a_match() {
+    let dir = tempfile::tempdir().expect("dir");
+    let json = dir.path().join("m.json");
+    let out = stp()
+        .args([
+            "match",
+            "--yellow",
+            "configs/team_gp.ron",
+            "--minutes",
+            "0.5",
+            "--json",
+        ])
+        .arg(&json)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // No fallback warning: the shipped policy was used.
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("falling back"), "{err}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("report")).expect("json");
+    assert!(
+        report["yellow"]["time_to_position"]["moves_completed"]
+            .as_u64()
+            .unwrap_or(0)
+            > 10
+    );
+}
