@@ -226,6 +226,18 @@ impl<P: Borrow<MultiGpPolicy>> PolicyEvaluator<P> {
 
     /// An exploring action: the mean plus Gaussian noise of the predictive deviation, clamped.
     pub fn sample<R: Rng>(&mut self, state: &[f64], rng: &mut R, action: &mut [f64]) {
+        self.sample_scaled(state, rng, 1.0, action);
+    }
+
+    /// As `sample` with the deviation times `scale` (a decaying exploration): the clamped mean
+    /// plus the scaled noise, clamped again.
+    pub fn sample_scaled<R: Rng>(
+        &mut self,
+        state: &[f64],
+        rng: &mut R,
+        scale: f64,
+        action: &mut [f64],
+    ) {
         let (base, gain) = self.base(state);
         for (a, out) in action
             .iter_mut()
@@ -235,8 +247,8 @@ impl<P: Borrow<MultiGpPolicy>> PolicyEvaluator<P> {
             let (low, high) = self.policy.borrow().action_limits[a];
             let (m, v) = self.moments(a, state);
             let z: f64 = StandardNormal.sample(rng);
-            *out =
-                (base.get(a).copied().unwrap_or(0.0) + gain * (m + v.sqrt() * z)).clamp(low, high);
+            let mean = (base.get(a).copied().unwrap_or(0.0) + gain * m).clamp(low, high);
+            *out = (mean + scale * (gain * v.sqrt()) * z).clamp(low, high);
         }
     }
 }

@@ -12,15 +12,15 @@ use engine::geometry::{Pose, Vec2};
 use engine::role::{parse_role_params, Role, RoleContext, RoleDecision, RoleError};
 use engine::skill::MoveParams;
 use engine::world::World;
-use learn::presets::{random_target, robot_frame_state, MoveReward};
-use learn::SharedEvaluator;
+use learn::presets::{random_target, MoveReward};
 use msgs::stp::LearningSamples;
 use rand::SeedableRng;
-use rand_distr::{Distribution, Normal, StandardNormal};
+use rand_distr::{Distribution, Normal};
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
+use skills::gp_move::move_state;
 use skills::pd_move::{pd_law, PdGains};
-use skills::policy_store::PolicyStore;
+use skills::policy_store::{CurrentPolicy, PolicyStore};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -87,8 +87,7 @@ struct Pending {
 
 pub struct PolicyTrainer {
     params: PolicyTrainerParams,
-    store: PolicyStore,
-    evaluator: Option<(u64, SharedEvaluator)>,
+    policy: CurrentPolicy,
     rng: Option<Pcg64Mcg>,
     target: Option<Pose>,
     rollout: i32,
@@ -117,9 +116,11 @@ impl PolicyTrainer {
             };
             check(&params)?;
             Ok(Box::new(PolicyTrainer {
+                policy: CurrentPolicy::new(
+                    store.clone(),
+                    params.policy.as_ref().map(PathBuf::from),
+                ),
                 params,
-                store: store.clone(),
-                evaluator: None,
                 rng: None,
                 target: None,
                 rollout: 0,
@@ -136,44 +137,22 @@ impl PolicyTrainer {
     }
 
     /// The exploring action at `state`: the policy's, or the noisy PD law without one.
-    fn act(&mut self, state: &[f64; 6]) -> ([f64; 3], i64) {
-        let path = self.params.policy.as_ref().map(PathBuf::from);
-        let (loaded, generation) = self.store.get(path.as_deref());
+    fn act(&mut self, state: &[f64; 6]) -> [f64; 3] {
         let rng = self.rng.get_or_insert_with(|| Pcg64Mcg::seed_from_u64(0));
-        match loaded {
-            Ok(policy) => {
-                let stale = self
-                    .evaluator
-                    .as_ref()
-                    .is_none_or(|(g, _)| *g != generation);
-                if stale {
-                    self.evaluator = Some((generation, SharedEvaluator::new(policy)));
-                }
-                let Some((_, evaluator)) = self.evaluator.as_mut() else {
-                    return ([0.0; 3], 0);
-                };
-                let (mut mean, mut std) = ([0.0; 3], [0.0; 3]);
-                evaluator.mean_and_std(state, &mut mean, &mut std);
-                let limits = &evaluator.policy().action_limits;
-                for i in 0..3 {
-                    let z: f64 = StandardNormal.sample(rng);
-                    mean[i] = (mean[i] + self.params.exploration * std[i] * z)
-                        .clamp(limits[i].0, limits[i].1);
-                }
-                let version = evaluator.policy().metadata.iteration as i64 + 1;
-                (mean, version)
-            }
+        let mut a = [0.0; 3];
+        match self.policy.get() {
+            Ok(evaluator) => evaluator.sample_scaled(state, rng, self.params.exploration, &mut a),
             Err(_) => {
-                let mut a = pd_law(&self.gains, state);
+                a = pd_law(&self.gains, state);
                 let noise = self.params.initial_noise;
                 for (value, std) in a.iter_mut().zip([noise.0, noise.1, noise.2]) {
                     if let Ok(n) = Normal::new(0.0, std) {
                         *value += n.sample(rng);
                     }
                 }
-                (a, 0)
             }
         }
+        a
     }
 
     fn record(&mut self, p: Pending, next_state: [f64; 6], source: String, version: i64) {
@@ -222,12 +201,7 @@ fn check(p: &PolicyTrainerParams) -> Result<(), RoleError> {
 }
 
 fn state_of(ctx: &RoleContext<'_>, target: Pose) -> [f64; 6] {
-    let r = ctx.robot;
-    robot_frame_state(
-        [r.pose.x, r.pose.y, r.pose.theta],
-        [r.velocity.x, r.velocity.y, r.angular],
-        [target.x, target.y, target.theta],
-    )
+    move_state(ctx.robot, target)
 }
 
 impl Role for PolicyTrainer {
@@ -238,9 +212,7 @@ impl Role for PolicyTrainer {
     fn set_params(&mut self, params: &ron::Value) -> Result<(), RoleError> {
         let p: PolicyTrainerParams = parse_role_params("policy_trainer", params)?;
         check(&p)?;
-        if p.policy != self.params.policy {
-            self.evaluator = None;
-        }
+        self.policy.set_path(p.policy.as_ref().map(PathBuf::from));
         self.params = p;
         Ok(())
     }
@@ -284,10 +256,7 @@ impl Role for PolicyTrainer {
         let now = ctx.world.time;
         if now + 1e-9 >= self.next_sample_at {
             self.next_sample_at = now + self.params.sample_period_s;
-            let version = self
-                .evaluator
-                .as_ref()
-                .map_or(0, |(_, e)| e.policy().metadata.iteration as i64 + 1);
+            let version = self.policy.version();
             if let Some(pending) = self.pending.take() {
                 let next_state = state_of(ctx, pending.target);
                 let source = format!("{}/{}", ctx.world.color.name(), ctx.robot.id);
@@ -315,7 +284,7 @@ impl Role for PolicyTrainer {
                 }
             };
             let state = state_of(ctx, target);
-            let (action, _) = self.act(&state);
+            let action = self.act(&state);
             self.action = action;
             self.pending = Some(Pending {
                 state,

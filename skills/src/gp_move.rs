@@ -4,21 +4,20 @@
 //! (seeded). Without a usable policy file it drives with `pd_move` and says why once.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
 use engine::geometry::{Pose, Vec2};
 use engine::skill::{
     parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
 };
 use learn::presets::robot_frame_state;
-use learn::{MultiGpPolicy, SharedEvaluator};
+use learn::SharedEvaluator;
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 use tracing::warn;
 
 use crate::pd_move::{PdGains, PdMove};
-use crate::policy_store::PolicyStore;
+use crate::policy_store::{CurrentPolicy, PolicyStore};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -44,8 +43,7 @@ const SETTLE_SPEED: f64 = 0.1;
 
 pub struct GpMove {
     params: GpMoveParams,
-    store: PolicyStore,
-    evaluator: Option<(u64, SharedEvaluator)>,
+    policy: CurrentPolicy,
     fallback: PdMove,
     /// The reason for the fallback, once logged.
     fallback_reason: Option<String>,
@@ -57,9 +55,8 @@ impl GpMove {
         let fallback = PdMove::new(move_params(&params), PdGains::builtin());
         GpMove {
             rng: Pcg64Mcg::seed_from_u64(params.seed),
+            policy: CurrentPolicy::new(store, params.policy.as_ref().map(PathBuf::from)),
             params,
-            store,
-            evaluator: None,
             fallback,
             fallback_reason: None,
         }
@@ -75,39 +72,33 @@ impl GpMove {
         }
     }
 
-    /// The current policy, (re)built when the store holds a newer one; None: fall back.
+    /// The current policy, (re)built when the store holds a newer one; None: fall back (the
+    /// reason logged once).
     fn policy(&mut self) -> Option<&mut SharedEvaluator> {
-        let path = self.params.policy.as_ref().map(PathBuf::from);
-        let (loaded, generation) = self.store.get(path.as_deref());
-        match loaded {
-            Ok(policy) => {
-                let stale = self
-                    .evaluator
-                    .as_ref()
-                    .is_none_or(|(g, _)| *g != generation);
-                if stale {
-                    self.evaluator = Some((generation, SharedEvaluator::new(policy)));
-                    self.fallback_reason = None;
-                }
+        match self.policy.get() {
+            Ok(e) => {
+                self.fallback_reason = None;
+                Some(e)
             }
             Err(e) => {
                 if self.fallback_reason.as_deref() != Some(e.as_str()) {
                     warn!("gp_move: {e}; driving with pd_move");
                     self.fallback_reason = Some(e);
                 }
-                self.evaluator = None;
+                None
             }
         }
-        self.evaluator.as_mut().map(|(_, e)| e)
     }
+}
 
-    /// The loaded policy, if any (for tools that show what runs).
-    pub fn loaded(&self) -> Option<Arc<MultiGpPolicy>> {
-        self.store
-            .get(self.params.policy.as_deref().map(std::path::Path::new))
-            .0
-            .ok()
-    }
+/// The state of eq. 1 for a tracked robot going to `target` (what `gp_move`, the trainer and
+/// the sampler feed the policy).
+pub fn move_state(robot: &engine::tracker::Estimate, target: Pose) -> [f64; 6] {
+    robot_frame_state(
+        [robot.pose.x, robot.pose.y, robot.pose.theta],
+        [robot.velocity.x, robot.velocity.y, robot.angular],
+        [target.x, target.y, target.theta],
+    )
 }
 
 fn move_params(p: &GpMoveParams) -> MoveParams {
@@ -127,9 +118,7 @@ impl Skill for GpMove {
         if p.seed != self.params.seed {
             self.rng = Pcg64Mcg::seed_from_u64(p.seed);
         }
-        if p.policy != self.params.policy {
-            self.evaluator = None;
-        }
+        self.policy.set_path(p.policy.as_ref().map(PathBuf::from));
         self.fallback.set_params(&move_params(&p).to_value())?;
         self.params = p;
         Ok(())

@@ -167,3 +167,54 @@ impl PolicyStore {
         Ok(())
     }
 }
+
+/// One user's view of a store's policy: an evaluator of its own (buffers, no sharing), rebuilt
+/// when the store holds a newer version of the file.
+pub struct CurrentPolicy {
+    store: PolicyStore,
+    /// None: the store's default file.
+    path: Option<PathBuf>,
+    evaluator: Option<(u64, learn::SharedEvaluator)>,
+}
+
+impl CurrentPolicy {
+    pub fn new(store: PolicyStore, path: Option<PathBuf>) -> CurrentPolicy {
+        CurrentPolicy {
+            store,
+            path,
+            evaluator: None,
+        }
+    }
+
+    /// Another file (None: the default).
+    pub fn set_path(&mut self, path: Option<PathBuf>) {
+        if path != self.path {
+            self.path = path;
+            self.evaluator = None;
+        }
+    }
+
+    /// The evaluator of the newest policy, or why there is none.
+    pub fn get(&mut self) -> Result<&mut learn::SharedEvaluator, String> {
+        let (loaded, generation) = self.store.get(self.path.as_deref());
+        let policy = loaded?;
+        let stale = self
+            .evaluator
+            .as_ref()
+            .is_none_or(|(g, _)| *g != generation);
+        if stale {
+            self.evaluator = Some((generation, learn::SharedEvaluator::new(policy)));
+        }
+        match self.evaluator.as_mut() {
+            Some((_, e)) => Ok(e),
+            None => Err("no policy".into()),
+        }
+    }
+
+    /// The version the samples of this policy are marked with: its iteration + 1, 0 for none.
+    pub fn version(&self) -> i64 {
+        self.evaluator
+            .as_ref()
+            .map_or(0, |(_, e)| e.policy().metadata.iteration as i64 + 1)
+    }
+}

@@ -5,7 +5,7 @@
 
 use engine::geometry::{Pose, Vec2};
 use faer::Mat;
-use learn::presets::{robot_frame_state, MoveReward};
+use learn::presets::MoveReward;
 use learn::{Samples, SharedEvaluator};
 use rand::{Rng, RngExt};
 use rand_distr::{Distribution, Normal};
@@ -69,14 +69,9 @@ impl Behaviour<'_> {
                 evaluator,
                 noise_scale,
             } => {
-                let (mut mean, mut std) = ([0.0; 3], [0.0; 3]);
-                evaluator.mean_and_std(state, &mut mean, &mut std);
-                let limits = &evaluator.policy().action_limits;
-                for i in 0..3 {
-                    let z: f64 = rand_distr::StandardNormal.sample(rng);
-                    mean[i] = (mean[i] + *noise_scale * std[i] * z).clamp(limits[i].0, limits[i].1);
-                }
-                mean
+                let mut a = [0.0; 3];
+                evaluator.sample_scaled(state, rng, *noise_scale, &mut a);
+                a
             }
         }
     }
@@ -106,13 +101,7 @@ pub fn random_target<R: Rng>(
     Pose { x, y, theta }
 }
 
-fn state_of(robot: &engine::tracker::Estimate, target: Pose) -> [f64; 6] {
-    robot_frame_state(
-        [robot.pose.x, robot.pose.y, robot.pose.theta],
-        [robot.velocity.x, robot.velocity.y, robot.angular],
-        [target.x, target.y, target.theta],
-    )
-}
+use skills::gp_move::move_state as state_of;
 
 /// Drives back to the centre with the PD law (not recorded).
 fn return_to_centre(field: &mut FieldRobot, gains: &PdGains) {
