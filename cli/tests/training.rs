@@ -170,3 +170,47 @@ fn a_team_on_gp_move_plays_a_match() {
             > 10
     );
 }
+
+#[test]
+fn figures_come_out_as_png_and_svg_and_a_bad_series_is_an_error() {
+    let dir = tempfile::tempdir().expect("dir");
+    let script = dir.path().join("plot.lua");
+    let stem = dir.path().join("fig");
+    std::fs::write(
+        &script,
+        format!(
+            r#"stp.plot{{ path = {stem:?}, title = "t", x_label = "x", y_label = "y",
+  series = {{ {{ name = "a", x = {{0, 1, 2}}, y = {{1, 2, 1.5}}, err = {{0.1, 0.2, 0.1}} }} }} }}
+stp.plot{{ kind = "bars", path = {bars:?}, y_label = "m", series = {{ {{ name = "a", y = 1, err = 0.2 }} }} }}"#,
+            stem = stem.display().to_string(),
+            bars = dir.path().join("bars").display().to_string()
+        ),
+    )
+    .expect("script");
+    let out = stp().arg("run").arg(&script).output().expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for name in ["fig.png", "fig.svg", "bars.png", "bars.svg"] {
+        let len = std::fs::metadata(dir.path().join(name)).expect(name).len();
+        assert!(len > 1000, "{name}: {len} bytes");
+    }
+    let bad = dir.path().join("bad.lua");
+    std::fs::write(
+        &bad,
+        format!(
+            "stp.plot{{ path = {:?}, series = {{ {{ x = {{1, 2}}, y = {{1}} }} }} }}",
+            dir.path().join("b").display().to_string()
+        ),
+    )
+    .expect("script");
+    let out = stp().arg("run").arg(&bad).output().expect("runs");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.lua:1") && err.contains("2 x and 1 y"),
+        "{err}"
+    );
+}
