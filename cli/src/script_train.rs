@@ -99,6 +99,18 @@ impl UserData for LuaSamples {
         methods.add_method("mean_reward", |_, this, ()| {
             Ok(this.0.rewards.iter().sum::<f64>() / this.0.len().max(1) as f64)
         });
+        // Sample i (1-based): state, action, reward, next state.
+        methods.add_method("row", |_, this, i: usize| {
+            let s = &this.0;
+            if i == 0 || i > s.len() {
+                return Err(runtime(format!("row {i} of {} samples", s.len())));
+            }
+            let k = i - 1;
+            let state: Vec<f64> = (0..6).map(|j| s.states[(k, j)]).collect();
+            let action: Vec<f64> = (0..3).map(|j| s.actions[(k, j)]).collect();
+            let next: Vec<f64> = (0..6).map(|j| s.next_states[(k, j)]).collect();
+            Ok((state, action, s.rewards[k], next))
+        });
     }
 }
 
@@ -186,6 +198,11 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
             report.set("eta", out.reps.eta)?;
             report.set("kl", out.reps.kl)?;
             report.set("converged", out.reps.converged)?;
+            report.set("newton_iterations", out.reps.iterations)?;
+            report.set("constraint_violation", out.reps.constraint_violation)?;
+            report.set("dual", out.reps.dual)?;
+            let alpha_norm = out.reps.alpha.iter().map(|a| a * a).sum::<f64>().sqrt();
+            report.set("alpha_norm", alpha_norm)?;
             report.set("lambda", out.lambdas.clone())?;
             report.set("weights", out.reps.relative_weights.clone())?;
             Ok((LuaPolicy(out.policy), report))
