@@ -98,7 +98,12 @@ impl TrainingField {
         config.robots.blue = 0;
         config.referee.enabled = false;
         let lcm = Lcm::new(&settings.url)?;
-        let store = PolicyStore::new(settings.policy.clone());
+        // Without a policy given the trainers start from the noisy PD law, not from whatever
+        // policies/move.ron holds.
+        let store = match &settings.policy {
+            Some(path) => PolicyStore::new(Some(path.clone())),
+            None => PolicyStore::awaiting_announcement(),
+        };
         let mut skills = SkillRegistry::default();
         skills::register_with(&mut skills, store.clone());
         let mut roles = engine::role::RoleRegistry::default();
@@ -220,13 +225,8 @@ impl TrainingField {
         // The team reads it at its next pump: one frame.
         let stop = self.node.stop_flag();
         stop.store(false, Ordering::Relaxed);
-        let mut frames = 0;
-        self.node.run_with(|_| {
-            frames += 1;
-            if frames >= 1 {
-                stop.store(true, Ordering::Relaxed);
-            }
-        })?;
+        self.node
+            .run_with(|_| stop.store(true, Ordering::Relaxed))?;
         Ok(())
     }
 }

@@ -14,7 +14,6 @@ use learn::SharedEvaluator;
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
-use tracing::warn;
 
 use crate::pd_move::{PdGains, PdMove};
 use crate::policy_store::{CurrentPolicy, PolicyStore};
@@ -45,8 +44,6 @@ pub struct GpMove {
     params: GpMoveParams,
     policy: CurrentPolicy,
     fallback: PdMove,
-    /// The reason for the fallback, once logged.
-    fallback_reason: Option<String>,
     rng: Pcg64Mcg,
 }
 
@@ -58,7 +55,6 @@ impl GpMove {
             policy: CurrentPolicy::new(store, params.policy.as_ref().map(PathBuf::from)),
             params,
             fallback,
-            fallback_reason: None,
         }
     }
 
@@ -72,22 +68,10 @@ impl GpMove {
         }
     }
 
-    /// The current policy, (re)built when the store holds a newer one; None: fall back (the
-    /// reason logged once).
+    /// The current policy, (re)built when the store holds a newer one; None: fall back. The
+    /// store logs why, once per file (not once per skill: roles make new skills often).
     fn policy(&mut self) -> Option<&mut SharedEvaluator> {
-        match self.policy.get() {
-            Ok(e) => {
-                self.fallback_reason = None;
-                Some(e)
-            }
-            Err(e) => {
-                if self.fallback_reason.as_deref() != Some(e.as_str()) {
-                    warn!("gp_move: {e}; driving with pd_move");
-                    self.fallback_reason = Some(e);
-                }
-                None
-            }
-        }
+        self.policy.get().ok()
     }
 }
 

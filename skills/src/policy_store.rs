@@ -26,6 +26,8 @@ struct Entry {
 #[derive(Debug, Default)]
 struct Inner {
     default_path: Option<PathBuf>,
+    /// No default file until one is announced (a trainer starting from scratch).
+    awaiting_announcement: bool,
     entries: HashMap<PathBuf, Entry>,
     next_generation: u64,
 }
@@ -65,19 +67,28 @@ impl PolicyStore {
         self.get(None).0.map(|_| ())
     }
 
-    pub fn default_path(&self) -> PathBuf {
-        self.inner
-            .lock()
-            .ok()
-            .and_then(|i| i.default_path.clone())
-            .unwrap_or_else(|| PathBuf::from(DEFAULT_POLICY))
+    /// A store with no default file: until a `POLICY` announcement names one, `get(None)`
+    /// reports that there is none (silently: a trainer then explores with the PD law).
+    pub fn awaiting_announcement() -> PolicyStore {
+        let store = PolicyStore::default();
+        if let Ok(mut inner) = store.inner.lock() {
+            inner.awaiting_announcement = true;
+        }
+        store
     }
 
     /// The policy of `path` (the default file when None), loaded on first use.
     pub fn get(&self, path: Option<&Path>) -> Lookup {
-        let path = path.map_or_else(|| self.default_path(), Path::to_path_buf);
         let Ok(mut inner) = self.inner.lock() else {
             return (Err("policy store poisoned".into()), 0);
+        };
+        let path = match (path, &inner.default_path) {
+            (Some(p), _) => p.to_path_buf(),
+            (None, Some(p)) => p.clone(),
+            (None, None) if inner.awaiting_announcement => {
+                return (Err("no policy announced yet".into()), 0);
+            }
+            (None, None) => PathBuf::from(DEFAULT_POLICY),
         };
         if let Some(e) = inner.entries.get(&path) {
             return (e.loaded.clone(), e.generation);

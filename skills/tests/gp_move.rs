@@ -196,3 +196,22 @@ fn gp_move_with_a_pd_based_policy_settles_on_the_target() {
         assert!(settled, "{model:?}: did not settle on the target");
     }
 }
+
+#[test]
+fn a_store_awaiting_an_announcement_has_no_policy_until_one_comes() {
+    let dir = tempfile::tempdir().expect("dir");
+    let path = dir.path().join("first.ron");
+    let store = PolicyStore::awaiting_announcement();
+    let error = store.get(None).0.expect_err("nothing yet");
+    assert!(error.contains("no policy announced"), "{error}");
+    let checksum = learn::policy_file::save(&policy(0.0), &path).expect("save");
+    store
+        .announce(&PolicyAnnouncement {
+            version: 1,
+            skill: "gp_move".into(),
+            path: path.display().to_string(),
+            checksum,
+        })
+        .expect("announce");
+    assert!(store.get(None).0.is_ok());
+}
