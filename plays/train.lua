@@ -14,6 +14,7 @@ return {
         params = {
           seed = seed * 100 + r.id,
           reset_probability = tonumber(world.vars.reset_probability or "0.02"),
+          sample_period_s = tonumber(world.vars.sample_period_s or "0.04"),
           exploration = tonumber(world.vars.exploration or "1.0"),
         },
       }

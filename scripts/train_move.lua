@@ -12,7 +12,10 @@ local out = stp.args[3] or "target/train-move.ron"
 local rollouts = tonumber(stp.args[4] or "50")
 local log_path = out:gsub("%.ron$", "") .. "-log.json"
 
-local field = stp.training_field{ robots = 3, model = "wheels", realism = "realistic", seed = 1 }
+-- The sampling of configs/train.ron: a sample every 0.1 s, a new rollout with 5 % per sample,
+-- the policy's deviation halved for exploration.
+local field = stp.training_field{ robots = 3, model = "wheels", realism = "realistic", seed = 1,
+  sample_period_s = 0.1, reset_probability = 0.05, exploration = 0.5 }
 local pd = stp.evaluate{ rollouts = rollouts }
 print(string.format("pd_move: return %.2f, mean offset %.4f m, median time %s s",
   pd.mean_return, pd.mean_offset_m, tostring(pd.median_time_s)))

@@ -1,7 +1,7 @@
 //! The training part of the script API (`scripts/README.md`):
 //!
 //! - `stp.training_field{ robots=, model=, realism=, seed=, plays=, policy=, url=,
-//!   reset_probability=, exploration= }`: a simulated field over LCM whose team trains;
+//!   reset_probability=, sample_period_s=, exploration= }`: a simulated field over LCM whose team trains;
 //!   `field:collect(n [, max_sim_s])` returns samples and a stats table,
 //!   `field:announce(path, version)` sends a new policy file to the team on `POLICY`;
 //! - `stp.reps(samples, { config=, iteration=, seed= })`: one REPS iteration; returns a policy
@@ -153,7 +153,7 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                 None => return Err(runtime("stp.training_field needs a table")),
             };
             let mut vars = Vec::new();
-            for key in ["reset_probability", "exploration"] {
+            for key in ["reset_probability", "sample_period_s", "exploration"] {
                 if let Some(v) = t.get::<Option<f64>>(key)? {
                     vars.push((key.to_string(), v.to_string()));
                 }

@@ -141,7 +141,7 @@ impl Default for MoveReward {
             angle: 0.2,
             effort: 0.001,
             eps: 0.01,
-            outside: 0.0,
+            outside: 0.3,
         }
     }
 }
