@@ -39,6 +39,28 @@ impl Default for TrajectoryLimits {
     }
 }
 
+/// `trajectory_move`'s parameters: the common move parameters and, optionally, other limits
+/// than the robot's (for tuning and for measuring what a plan within them achieves).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectoryMoveParams {
+    pub target: Pose,
+    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    pub max_speed: Option<f64>,
+    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    pub limits: Option<TrajectoryLimits>,
+}
+
+fn split(p: TrajectoryMoveParams) -> (MoveParams, Option<TrajectoryLimits>) {
+    (
+        MoveParams {
+            target: p.target,
+            max_speed: p.max_speed,
+        },
+        p.limits,
+    )
+}
+
 /// How far ahead on the plan the command looks, s (the robot's response time).
 const LOOKAHEAD_S: f64 = 0.04;
 /// The pull towards the plan's position, (m/s) per m and (rad/s) per rad.
@@ -81,10 +103,10 @@ impl TrajectoryMove {
     }
 
     pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        let params = parse_params("trajectory_move", params)?;
+        let (params, limits) = split(parse_params("trajectory_move", params)?);
         Ok(Box::new(TrajectoryMove::new(
             params,
-            TrajectoryLimits::default(),
+            limits.unwrap_or_default(),
         )))
     }
 }
@@ -95,7 +117,13 @@ impl Skill for TrajectoryMove {
     }
 
     fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
-        self.params = parse_params("trajectory_move", params)?;
+        // Limits not given keep the ones the skill was made with (dribble carries slowly).
+        let (params, limits) = split(parse_params("trajectory_move", params)?);
+        if let Some(limits) = limits.filter(|l| *l != self.limits) {
+            self.limits = limits;
+            self.plan = None;
+        }
+        self.params = params;
         Ok(())
     }
 

@@ -175,3 +175,31 @@ fn the_registry_names_unknown_skills_and_bad_parameters() {
         "{error}"
     );
 }
+
+#[test]
+fn trajectory_move_keeps_to_limits_given_in_its_parameters() {
+    let start = Pose::default();
+    let target = Pose {
+        x: 3.0,
+        y: 0.0,
+        theta: 0.0,
+    };
+    let mut sim = support::field(ModelKind::Ideal, "none", start);
+    let params: ron::Value = ron::from_str(
+        "(target: (x: 3.0, y: 0.0, theta: 0.0), limits: (max_speed: 1.0, max_acceleration: 2.0, \
+         max_angular_speed: 8.0, max_angular_acceleration: 40.0, position_tolerance: 0.02, \
+         angle_tolerance: 0.035, settle_speed: 0.1))",
+    )
+    .expect("ron");
+    let mut peak = 0.0f64;
+    support::drive(&mut sim, "trajectory_move", &params, 6.0, |sim, _| {
+        peak = peak.max(sim.world.robots[0].velocity.norm());
+        false
+    });
+    let offset = (sim.world.robots[0].position - Vec2::new(target.x, target.y)).norm();
+    assert!(offset < 0.02, "did not arrive: {offset} m off");
+    assert!(
+        peak < 1.1 && peak > 0.9,
+        "peak speed {peak} m/s with a 1 m/s limit"
+    );
+}
