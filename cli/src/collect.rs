@@ -210,9 +210,9 @@ impl TrainingField {
 
     /// Announces the policy file at `path` on `POLICY` and lets the team take it in.
     pub fn announce(&mut self, path: &Path, version: i64) -> Result<()> {
-        let policy = learn::policy_file::load(path, &learn::policy_file::Expected::default())
-            .with_context(|| format!("announcing {}", path.display()))?;
-        let checksum = learn::policy_file::checksum(&policy)?;
+        let (_, checksum) =
+            learn::policy_file::load_with_checksum(path, &learn::policy_file::Expected::default())
+                .with_context(|| format!("announcing {}", path.display()))?;
         self.lcm.publish_message(
             msgs::channels::POLICY,
             &PolicyAnnouncement {

@@ -86,12 +86,21 @@ pub struct Expected<'a> {
 
 /// Reads and checks a policy file.
 pub fn load(path: &Path, expected: &Expected<'_>) -> Result<MultiGpPolicy, PolicyFileError> {
+    load_with_checksum(path, expected).map(|(policy, _)| policy)
+}
+
+/// Reads and checks a policy file; also returns its (verified) checksum, e.g. to compare with
+/// an announcement without serialising the policy again.
+pub fn load_with_checksum(
+    path: &Path,
+    expected: &Expected<'_>,
+) -> Result<(MultiGpPolicy, String), PolicyFileError> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| PolicyFileError::Io {
         path: name.clone(),
         source,
     })?;
-    parse(&text, &name, expected)
+    parse_with_checksum(&text, &name, expected)
 }
 
 /// Checks a policy file's text; `name` is used in errors.
@@ -100,6 +109,15 @@ pub fn parse(
     name: &str,
     expected: &Expected<'_>,
 ) -> Result<MultiGpPolicy, PolicyFileError> {
+    parse_with_checksum(text, name, expected).map(|(policy, _)| policy)
+}
+
+/// `parse`, also returning the verified checksum.
+pub fn parse_with_checksum(
+    text: &str,
+    name: &str,
+    expected: &Expected<'_>,
+) -> Result<(MultiGpPolicy, String), PolicyFileError> {
     // Only the header, other fields ignored: when the whole file does not parse, a file of
     // another format or version should say so rather than complain about some field.
     #[derive(Deserialize)]
@@ -171,5 +189,5 @@ pub fn parse(
             path: name.to_string(),
             detail,
         })?;
-    Ok(policy)
+    Ok((policy, sum))
 }

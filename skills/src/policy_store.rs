@@ -41,14 +41,19 @@ pub struct PolicyStore {
 /// A loaded policy and its generation, or why there is none.
 pub type Lookup = (Result<Arc<MultiGpPolicy>, String>, u64);
 
-fn read(path: &Path) -> Result<Arc<MultiGpPolicy>, String> {
+/// Reads a policy file for this state layout, with its checksum.
+fn read_with_checksum(path: &Path) -> Result<(Arc<MultiGpPolicy>, String), String> {
     let expected = Expected {
         state_names: Some(&STATE_NAMES),
         action_names: Some(&ACTION_NAMES),
     };
-    policy_file::load(path, &expected)
-        .map(Arc::new)
+    policy_file::load_with_checksum(path, &expected)
+        .map(|(policy, sum)| (Arc::new(policy), sum))
         .map_err(|e| e.to_string())
+}
+
+fn read(path: &Path) -> Result<Arc<MultiGpPolicy>, String> {
+    read_with_checksum(path).map(|(policy, _)| policy)
 }
 
 impl PolicyStore {
@@ -97,32 +102,25 @@ impl PolicyStore {
         if let Err(e) = &loaded {
             warn!("gp_move: {e}; falling back to pd_move");
         }
-        inner.next_generation += 1;
-        let generation = inner.next_generation;
-        inner.entries.insert(
-            path,
-            Entry {
-                loaded: loaded.clone(),
-                generation,
-            },
-        );
-        (loaded, generation)
+        Self::install(&mut inner, &path, loaded.clone());
+        (loaded, inner.next_generation)
     }
 
     /// Puts a policy held in memory under `path` (a trainer evaluating its latest policy
     /// without writing a file); skills naming that path use it from their next frame.
     pub fn insert(&self, path: &Path, policy: Arc<MultiGpPolicy>) {
         if let Ok(mut inner) = self.inner.lock() {
-            inner.next_generation += 1;
-            let generation = inner.next_generation;
-            inner.entries.insert(
-                path.to_path_buf(),
-                Entry {
-                    loaded: Ok(policy),
-                    generation,
-                },
-            );
+            Self::install(&mut inner, path, Ok(policy));
         }
+    }
+
+    /// Records what loading `path` gave, under a new generation.
+    fn install(inner: &mut Inner, path: &Path, loaded: Result<Arc<MultiGpPolicy>, String>) {
+        inner.next_generation += 1;
+        let generation = inner.next_generation;
+        inner
+            .entries
+            .insert(path.to_path_buf(), Entry { loaded, generation });
     }
 
     /// Reads `path` again (after a new file was written there). A file that fails now keeps
@@ -139,12 +137,8 @@ impl PolicyStore {
         if keep_old {
             return loaded.map(|_| ());
         }
-        inner.next_generation += 1;
-        let generation = inner.next_generation;
         let result = loaded.as_ref().map(|_| ()).map_err(Clone::clone);
-        inner
-            .entries
-            .insert(path.to_path_buf(), Entry { loaded, generation });
+        Self::install(&mut inner, path, loaded);
         result
     }
 
@@ -156,8 +150,8 @@ impl PolicyStore {
             return Ok(());
         }
         let path = PathBuf::from(&message.path);
-        let on_disk = read(&path)?;
-        let checksum = policy_file::checksum(&on_disk).map_err(|e| e.to_string())?;
+        // One read: the file's checksum is verified while it loads.
+        let (on_disk, checksum) = read_with_checksum(&path)?;
         if checksum != message.checksum {
             return Err(format!(
                 "POLICY version {}: {} has checksum {checksum}, the announcement says {}",
@@ -166,8 +160,8 @@ impl PolicyStore {
                 message.checksum
             ));
         }
-        self.reload(&path)?;
         if let Ok(mut inner) = self.inner.lock() {
+            Self::install(&mut inner, &path, Ok(on_disk));
             inner.default_path = Some(path.clone());
         }
         info!(
