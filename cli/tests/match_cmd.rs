@@ -1,13 +1,9 @@
 //! `stp match`: a short embedded game runs from kickoff to full time, with the same report for
 //! the same seed; a broken play or team config fails with one clear line.
 
-use std::process::Command;
+mod support;
 
-fn stp() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_stp"));
-    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
-    c
-}
+use support::stp_in_repo as stp;
 
 /// The report of a half-minute match with `seed` (and `extra` arguments), without the wall time.
 fn report_with(seed: &str, dir: &std::path::Path, name: &str, extra: &[&str]) -> serde_json::Value {

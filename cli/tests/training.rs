@@ -3,33 +3,35 @@
 //! team explores with it in the next iteration; `stp train` writes a policy and its log; a bad
 //! training config is one line naming the file and the field.
 
-use std::process::Command;
+mod support;
 
-fn stp() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_stp"));
-    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
-    c
+use support::{read_json, stp_in_repo as stp, succeeds};
+
+/// `configs/train.ron` with text replacements, written into `dir` as `name`.
+fn train_config(dir: &std::path::Path, name: &str, edits: &[(&str, &str)]) -> std::path::PathBuf {
+    let mut text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/train.ron"))
+            .expect("config");
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from} not in configs/train.ron");
+        text = text.replace(from, to);
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("write");
+    path
 }
 
 #[test]
 fn the_lcm_training_loop_collects_learns_and_announces() {
     let dir = tempfile::tempdir().expect("dir");
     let policy = dir.path().join("move.ron");
-    let out = stp()
-        .args(["run", "scripts/train_move.lua", "2", "400"])
-        .arg(&policy)
-        .arg("5")
-        .output()
-        .expect("runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeeds(
+        stp()
+            .args(["run", "scripts/train_move.lua", "2", "400"])
+            .arg(&policy)
+            .arg("5"),
     );
-    let log_path = dir.path().join("move-log.json");
-    let log: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&log_path).expect("log")).expect("json");
+    let log = read_json(&dir.path().join("move-log.json"));
     let iterations = log["iterations"].as_array().expect("iterations");
     assert_eq!(iterations.len(), 2);
     for it in iterations {
@@ -48,25 +50,21 @@ fn the_lcm_training_loop_collects_learns_and_announces() {
 #[test]
 fn stp_train_writes_a_policy_and_its_log() {
     let dir = tempfile::tempdir().expect("dir");
-    let config = dir.path().join("train.ron");
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/train.ron"))
-            .expect("config")
-            .replace("samples_per_iteration: 2000", "samples_per_iteration: 300")
-            .replace("rollouts: 100", "rollouts: 5");
-    std::fs::write(&config, text).expect("write");
+    let config = train_config(
+        dir.path(),
+        "train.ron",
+        &[
+            ("samples_per_iteration: 2000", "samples_per_iteration: 300"),
+            ("rollouts: 100", "rollouts: 5"),
+        ],
+    );
     let policy = dir.path().join("p.ron");
-    let out = stp()
-        .args(["train", "--iterations", "2", "--config"])
-        .arg(&config)
-        .arg("--out")
-        .arg(&policy)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeeds(
+        stp()
+            .args(["train", "--iterations", "2", "--config"])
+            .arg(&config)
+            .arg("--out")
+            .arg(&policy),
     );
     let csv = std::fs::read_to_string(policy.with_extension("csv")).expect("csv");
     assert_eq!(csv.lines().count(), 3, "{csv}");
@@ -77,12 +75,7 @@ fn stp_train_writes_a_policy_and_its_log() {
 #[test]
 fn a_bad_training_config_names_the_file_and_the_field() {
     let dir = tempfile::tempdir().expect("dir");
-    let config = dir.path().join("bad.ron");
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/train.ron"))
-            .expect("config")
-            .replace("keep_batches:", "keep_batchez:");
-    std::fs::write(&config, text).expect("write");
+    let config = train_config(dir.path(), "bad.ron", &[("keep_batches:", "keep_batchez:")]);
     let out = stp()
         .args(["train", "--config"])
         .arg(&config)
@@ -101,18 +94,12 @@ fn a_bad_training_config_names_the_file_and_the_field() {
 fn stp_compare_reports_every_profile_and_skill_on_the_shipped_policy() {
     let dir = tempfile::tempdir().expect("dir");
     let json = dir.path().join("compare.json");
-    let out = stp()
-        .args(["compare", "--moves", "4", "--matches", "0", "--json"])
-        .arg(&json)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeeds(
+        stp()
+            .args(["compare", "--moves", "4", "--matches", "0", "--json"])
+            .arg(&json),
     );
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).expect("report")).expect("json");
+    let report = read_json(&json);
     let results = report["results"].as_array().expect("results");
     assert_eq!(results.len(), 6);
     for r in results {
@@ -141,28 +128,22 @@ fn stp_compare_reports_every_profile_and_skill_on_the_shipped_policy() {
 fn a_team_on_gp_move_plays_a_match() {
     let dir = tempfile::tempdir().expect("dir");
     let json = dir.path().join("m.json");
-    let out = stp()
-        .args([
-            "match",
-            "--yellow",
-            "configs/team_gp.ron",
-            "--minutes",
-            "0.5",
-            "--json",
-        ])
-        .arg(&json)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeeds(
+        stp()
+            .args([
+                "match",
+                "--yellow",
+                "configs/team_gp.ron",
+                "--minutes",
+                "0.5",
+                "--json",
+            ])
+            .arg(&json),
     );
     // No fallback warning: the shipped policy was used.
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("falling back"), "{err}");
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).expect("report")).expect("json");
+    let report = read_json(&json);
     assert!(
         report["yellow"]["time_to_position"]["moves_completed"]
             .as_u64()
@@ -187,12 +168,7 @@ stp.plot{{ kind = "bars", path = {bars:?}, y_label = "m", series = {{ {{ name = 
         ),
     )
     .expect("script");
-    let out = stp().arg("run").arg(&script).output().expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeds(stp().arg("run").arg(&script));
     for name in ["fig.png", "fig.svg", "bars.png", "bars.svg"] {
         let len = std::fs::metadata(dir.path().join(name)).expect(name).len();
         assert!(len > 1000, "{name}: {len} bytes");

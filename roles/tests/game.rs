@@ -38,6 +38,26 @@ fn play(sim: &mut Simulator, seconds: f64, mut check: impl FnMut(&Simulator, f64
     }
 }
 
+/// Puts robots `(team, id, x, y, theta)` (team 0 yellow, 1 blue) at rest where given.
+fn teleport(sim: &mut Simulator, robots: &[(i8, i32, f64, f64, f64)]) {
+    let teleports: Vec<msgs::stp::RobotTeleport> = robots
+        .iter()
+        .map(|&(team, id, x, y, theta)| msgs::stp::RobotTeleport {
+            team,
+            id,
+            present: true,
+            pose: msgs::stp::Pose2d { x, y, theta },
+            velocity: Default::default(),
+        })
+        .collect();
+    sim.apply_control(&msgs::stp::SimControl {
+        num_teleports: teleports.len() as i32,
+        teleports,
+        ..Default::default()
+    })
+    .expect("teleports");
+}
+
 fn game_config() -> SimConfig {
     let mut config = SimConfig::builtin().expect("config");
     config.model = ModelKind::Wheels;
@@ -264,39 +284,20 @@ fn a_blocked_attacker_passes_to_the_open_supporter() {
     config.robots.yellow = 3;
     config.robots.blue = 3;
     let mut sim = Simulator::new(config);
-    // Blue (idle) walls off the line from the ball to their goal at +4.5.
-    let wall = [(2.2, -0.25), (2.2, 0.0), (2.2, 0.25)];
-    let mut teleports: Vec<msgs::stp::RobotTeleport> = wall
-        .iter()
-        .enumerate()
-        .map(|(i, &(x, y))| msgs::stp::RobotTeleport {
-            team: 1,
-            id: i as i32,
-            present: true,
-            pose: msgs::stp::Pose2d {
-                x,
-                y,
-                theta: std::f64::consts::PI,
-            },
-            velocity: Default::default(),
-        })
-        .collect();
-    // Yellow: 0 is the goalie (out of the way at home), 1 and 2 play.
-    for (id, x, y) in [(0, -4.2, 0.0), (1, 0.2, 0.0), (2, 2.6, 1.2)] {
-        teleports.push(msgs::stp::RobotTeleport {
-            team: 0,
-            id,
-            present: true,
-            pose: msgs::stp::Pose2d { x, y, theta: 0.0 },
-            velocity: Default::default(),
-        });
-    }
-    sim.apply_control(&msgs::stp::SimControl {
-        num_teleports: teleports.len() as i32,
-        teleports,
-        ..Default::default()
-    })
-    .expect("teleports");
+    // Blue (idle) walls off the line from the ball to their goal at +4.5 (facing it); yellow 0
+    // is the goalie (out of the way at home), 1 and 2 play.
+    let pi = std::f64::consts::PI;
+    teleport(
+        &mut sim,
+        &[
+            (1, 0, 2.2, -0.25, pi),
+            (1, 1, 2.2, 0.0, pi),
+            (1, 2, 2.2, 0.25, pi),
+            (0, 0, -4.2, 0.0, 0.0),
+            (0, 1, 0.2, 0.0, 0.0),
+            (0, 2, 2.6, 1.2, 0.0),
+        ],
+    );
     sim.place_ball(Vec2::new(0.8, 0.0), Vec2::zeros());
     let mut team = team_with(TeamColor::Yellow, Some(PASS_PLAY));
     let mut reached_mate = false;
@@ -345,29 +346,18 @@ fn an_attacker_chips_over_an_opponent_in_the_passing_lane() {
     config.robots.blue = 4;
     let mut sim = Simulator::new(config);
     // Blue walls off their goal and stands in the lane to the receiver at (2.8, 1.0).
-    let blue = [(2.2, -0.25), (2.2, 0.0), (2.2, 0.25), (1.7, 0.45)];
-    let yellow = [(0, -4.2, 0.0), (1, 0.2, 0.0), (2, 2.8, 1.0)];
-    let mut teleports: Vec<msgs::stp::RobotTeleport> = Vec::new();
-    for (team, id, x, y) in blue
-        .iter()
-        .enumerate()
-        .map(|(i, &(x, y))| (1, i as i32, x, y))
-        .chain(yellow.iter().map(|&(id, x, y)| (0, id, x, y)))
-    {
-        teleports.push(msgs::stp::RobotTeleport {
-            team,
-            id,
-            present: true,
-            pose: msgs::stp::Pose2d { x, y, theta: 0.0 },
-            velocity: Default::default(),
-        });
-    }
-    sim.apply_control(&msgs::stp::SimControl {
-        num_teleports: teleports.len() as i32,
-        teleports,
-        ..Default::default()
-    })
-    .expect("teleports");
+    teleport(
+        &mut sim,
+        &[
+            (1, 0, 2.2, -0.25, 0.0),
+            (1, 1, 2.2, 0.0, 0.0),
+            (1, 2, 2.2, 0.25, 0.0),
+            (1, 3, 1.7, 0.45, 0.0),
+            (0, 0, -4.2, 0.0, 0.0),
+            (0, 1, 0.2, 0.0, 0.0),
+            (0, 2, 2.8, 1.0, 0.0),
+        ],
+    );
     sim.place_ball(Vec2::new(0.8, 0.0), Vec2::zeros());
     let mut team = team_with(TeamColor::Yellow, Some(CHIP_PLAY));
     let (mut airborne, mut received, mut blue_touched) = (false, false, false);

@@ -1,4 +1,5 @@
-//! Helpers shared by the CLI's end-to-end tests.
+//! Helpers shared by the CLI's end-to-end tests (each test file uses some of them).
+#![allow(dead_code)]
 
 /// The JSON objects a `--json` command printed, one per line.
 pub fn json_lines(stdout: Vec<u8>) -> Vec<serde_json::Value> {
@@ -7,4 +8,29 @@ pub fn json_lines(stdout: Vec<u8>) -> Vec<serde_json::Value> {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
         .collect()
+}
+
+/// `stp` run from the repository root (where `configs/`, `plays/` and `scripts/` are).
+pub fn stp_in_repo() -> std::process::Command {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_stp"));
+    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+    c
+}
+
+/// Runs `command`, failing the test with its error output unless it succeeds.
+pub fn succeeds(command: &mut std::process::Command) -> std::process::Output {
+    let out = command.output().expect("runs");
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// A JSON file the command wrote.
+pub fn read_json(path: &std::path::Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
