@@ -63,6 +63,20 @@ pub fn registry_with(store: &skills::policy_store::PolicyStore) -> SkillRegistry
     registry
 }
 
+/// The policy store of a team: `policy` is gp_move's default file, parsed now when the team
+/// moves with gp_move (before the game, not in its first frame; a failure is logged and
+/// gp_move drives with pd_move).
+pub fn team_policy_store(
+    move_skill: &str,
+    policy: Option<std::path::PathBuf>,
+) -> skills::policy_store::PolicyStore {
+    let store = skills::policy_store::PolicyStore::new(policy);
+    if move_skill == "gp_move" {
+        let _ = store.preload();
+    }
+    store
+}
+
 /// Every role, `policy_trainer` reading policies through `store`.
 pub fn role_registry_with(store: &skills::policy_store::PolicyStore) -> engine::role::RoleRegistry {
     let mut registry = engine::role::RoleRegistry::default();
@@ -84,11 +98,7 @@ pub fn run_ai(args: &AiArgs) -> Result<()> {
             .to_value(),
         )
         .context("--move-skill")?;
-    let store = skills::policy_store::PolicyStore::new(Some(args.policy.clone()));
-    if config.move_skill == "gp_move" {
-        // A failure is logged and gp_move drives with pd_move.
-        let _ = store.preload();
-    }
+    let store = team_policy_store(&config.move_skill, Some(args.policy.clone()));
     let mut team = Team::new(config, registry_with(&store), role_registry_with(&store))?;
     if let Some(dir) = &args.plays {
         let playbook = engine::playbook::Playbook::load_dir(dir)?;

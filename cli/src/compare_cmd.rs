@@ -74,16 +74,6 @@ pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
             settings.limit_s = 8.0;
             let mut s = run_trials(&settings, &registry).with_context(|| skill.to_string())?;
             let overshoots: Vec<f64> = s.moves.iter().map(|m| m.overshoot_m).collect();
-            let p95_ratio = {
-                let mut r: Vec<f64> = s
-                    .moves
-                    .iter()
-                    .filter_map(|m| m.time_s.map(|t| t / m.bound_s.max(1e-6)))
-                    .collect();
-                r.sort_by(f64::total_cmp);
-                r.get(((r.len() as f64 - 1.0) * 0.95).round() as usize)
-                    .copied()
-            };
             let bound = train::trials::median(s.moves.iter().map(|m| m.bound_s).collect());
             s.moves.clear();
             results.push(json!({
@@ -94,7 +84,7 @@ pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
                 "p95_time_s": s.p95_time_s,
                 "median_bound_s": bound,
                 "median_time_ratio_to_bound": s.median_time_ratio_to_bound,
-                "p95_time_ratio_to_bound": p95_ratio,
+                "p95_time_ratio_to_bound": s.p95_time_ratio_to_bound,
                 "median_offset_m": s.median_offset_m,
                 "mean_offset_m": s.mean_offset_m,
                 "offset_ci95_m": s.offset_ci95_m,

@@ -16,7 +16,7 @@ use serde::Deserialize;
 use sim::referee::GameEvent;
 use sim::{NodeOptions, SimNode, Simulator, WaitFor};
 
-use crate::ai::{registry_with, role_registry_with};
+use crate::ai::{registry_with, role_registry_with, team_policy_store};
 use crate::sim_cmd::{ModeArg, ModelArg, SimArgs};
 
 #[derive(Debug, Args)]
@@ -67,11 +67,7 @@ fn team_node(path: &Path, color: TeamColor, lcm: &lcm_rs::Lcm) -> Result<TeamNod
     let setup = read_team(path)?;
     let mut config = TeamConfig::new(color);
     config.move_skill = setup.move_skill;
-    let store = skills::policy_store::PolicyStore::new(setup.policy);
-    if config.move_skill == "gp_move" {
-        // Parsed before the game, not in its first frame; a failure is logged (pd_move drives).
-        let _ = store.preload();
-    }
+    let store = team_policy_store(&config.move_skill, setup.policy);
     let mut team = Team::new(config, registry_with(&store), role_registry_with(&store))?;
     team.set_playbook(Playbook::load_dir(&setup.plays)?);
     let mut node = TeamNode::new(team, lcm.clone())?;

@@ -74,6 +74,7 @@ pub struct TrialSummary {
     pub median_time_s: Option<f64>,
     pub p95_time_s: Option<f64>,
     pub median_time_ratio_to_bound: Option<f64>,
+    pub p95_time_ratio_to_bound: Option<f64>,
     pub median_offset_m: f64,
     pub mean_offset_m: f64,
     /// Half width of the 95 % confidence interval of the mean offset (normal approximation).
@@ -255,7 +256,8 @@ pub fn summarise(skill: &str, moves: Vec<MoveResult>) -> TrialSummary {
         failures: moves.len() - times.len(),
         median_time_s: median(times.clone()),
         p95_time_s: percentile(times, 0.95),
-        median_time_ratio_to_bound: median(ratios),
+        median_time_ratio_to_bound: median(ratios.clone()),
+        p95_time_ratio_to_bound: percentile(ratios, 0.95),
         median_offset_m: median(offsets).unwrap_or(0.0),
         mean_offset_m: mean_offset,
         offset_ci95_m: ci,
