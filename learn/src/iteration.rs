@@ -103,7 +103,7 @@ pub struct IterationConfig {
     pub support_method: SupportMethod,
     /// Learn the difference to this controller (residual learning); None: the actions.
     #[serde(default)]
-    pub base: Option<crate::policy::LinearBase>,
+    pub base: Option<crate::base::BaseController>,
     /// Add the zero state with a zero correction as a support point of full weight: at the
     /// target and at rest the learned part must not move the robot (it keeps noisy data near
     /// the target from leaving a bias there that the robot would settle off by).

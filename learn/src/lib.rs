@@ -2,6 +2,7 @@
 //! horizon REPS and the weighted multi-GP policy, with its policy file. Pure computation: no
 //! LCM, no engine.
 
+pub mod base;
 pub mod fastmath;
 pub mod kernel;
 
@@ -20,9 +21,8 @@ pub use reps::{RepsConfig, RepsProblem, RepsSolution};
 pub mod policy;
 pub mod policy_file;
 
-pub use policy::{
-    LinearBase, MultiGpPolicy, PolicyEvaluator, PolicyMetadata, SharedEvaluator, SupportRecord,
-};
+pub use base::{BaseController, BrakingBase, LinearBase};
+pub use policy::{MultiGpPolicy, PolicyEvaluator, PolicyMetadata, SharedEvaluator, SupportRecord};
 pub mod hyper;
 pub mod iteration;
 

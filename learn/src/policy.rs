@@ -8,6 +8,7 @@ use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
+use crate::base::BaseController;
 use crate::gp::{CompactFactor, GpScratch, WeightedGp};
 
 /// How the support points were chosen from the weighted samples.
@@ -34,64 +35,6 @@ pub struct PolicyMetadata {
     pub created_by: String,
 }
 
-/// A fixed controller the GPs correct (residual learning): a linear law on the state,
-/// `a = gains * s`, with the first two actions clamped as a vector to `max_speed` and the
-/// third to `max_angular` (the PD baseline is one).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LinearBase {
-    /// One row per action, one entry per state dimension.
-    pub gains: Vec<Vec<f64>>,
-    pub max_speed: f64,
-    pub max_angular: f64,
-    /// The learned correction fades out towards the target: it is multiplied by
-    /// `1 - exp(-(s0^2 + s1^2) / (2 r^2))` (s0, s1: the target's offset), so the last
-    /// centimetres belong to the base controller alone. 0: no fading.
-    #[serde(default)]
-    pub fade_radius: f64,
-}
-
-impl LinearBase {
-    /// The factor of the learned correction at `state`.
-    pub fn correction_gain(&self, state: &[f64]) -> f64 {
-        if self.fade_radius <= 0.0 || state.len() < 2 {
-            return 1.0;
-        }
-        let d2 = state[0] * state[0] + state[1] * state[1];
-        1.0 - (-d2 / (2.0 * self.fade_radius * self.fade_radius)).exp()
-    }
-
-    pub fn action(&self, state: &[f64], out: &mut [f64]) {
-        for (a, row) in self.gains.iter().enumerate().take(out.len()) {
-            out[a] = row.iter().zip(state).map(|(g, s)| g * s).sum();
-        }
-        if out.len() >= 2 {
-            let speed = out[0].hypot(out[1]);
-            if speed > self.max_speed && speed > 0.0 {
-                out[0] *= self.max_speed / speed;
-                out[1] *= self.max_speed / speed;
-            }
-        }
-        if out.len() >= 3 {
-            out[2] = out[2].clamp(-self.max_angular, self.max_angular);
-        }
-    }
-
-    fn check(&self, states: usize, actions: usize) -> Result<(), String> {
-        if self.gains.len() != actions || self.gains.iter().any(|r| r.len() != states) {
-            return Err(format!(
-                "base controller: gains must be {actions} rows of {states}"
-            ));
-        }
-        let finite = self.gains.iter().flatten().all(|g| g.is_finite());
-        let limits_ok = self.max_speed > 0.0 && self.max_angular > 0.0 && self.fade_radius >= 0.0;
-        if !finite || !limits_ok {
-            return Err("base controller: gains must be finite and the limits positive".into());
-        }
-        Ok(())
-    }
-}
-
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MultiGpPolicy {
@@ -103,7 +46,7 @@ pub struct MultiGpPolicy {
     pub gps: Vec<WeightedGp>,
     /// When given, the GPs model the difference to this controller, whose action is added.
     #[serde(default)]
-    pub base: Option<LinearBase>,
+    pub base: Option<BaseController>,
     pub support: SupportRecord,
     pub metadata: PolicyMetadata,
 }
