@@ -72,6 +72,24 @@ fn train_config(t: &Table) -> mlua::Result<TrainConfig> {
     if let Some(n) = t.get::<Option<usize>>("keep_batches")? {
         c.keep_batches = n;
     }
+    if let Some(p) = t.get::<Option<f64>>("sample_period")? {
+        c.sampling.sample_period_s = p;
+    }
+    match t.get::<Option<String>>("first_batch")?.as_deref() {
+        None => {}
+        Some("prior") => c.first_batch = train::config::FirstBatch::Prior,
+        Some("pd") => c.first_batch = train::config::FirstBatch::Pd,
+        Some(other) => return Err(runtime(format!("first_batch {other:?} (prior or pd)"))),
+    }
+    if let Some(noise) = t.get::<Option<Vec<f64>>>("initial_noise")? {
+        match noise[..] {
+            [x, y, w] => c.initial_noise = [x, y, w],
+            _ => return Err(runtime("initial_noise: three deviations (vx, vy, omega)")),
+        }
+    }
+    if let Some(e) = t.get::<Option<f64>>("epsilon")? {
+        c.learner.epsilon = e;
+    }
     // The learner: squash = false (plain squared exponential) or a width in m; linear; base.
     match t.get::<Value>("squash")? {
         Value::Boolean(false) => c.learner.squash = None,
@@ -86,7 +104,8 @@ fn train_config(t: &Table) -> mlua::Result<TrainConfig> {
         None => {}
         Some("none") => c.learner.base = train::config::BaseChoice::None,
         Some("pd") => c.learner.base = train::config::BaseChoice::Pd,
-        Some(other) => return Err(runtime(format!("base {other:?} (none or pd)"))),
+        Some("braking") => c.learner.base = train::config::BaseChoice::Braking,
+        Some(other) => return Err(runtime(format!("base {other:?} (none, pd or braking)"))),
     }
     c.check().map_err(|e| runtime(format!("{path}: {e}")))?;
     Ok(c)

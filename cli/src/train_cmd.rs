@@ -89,15 +89,10 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         bar.println(csv_line(line));
     })?;
     bar.finish_and_clear();
-    let pd = &outcome.pd_reference;
-    println!(
-        "pd_move on the evaluation rollouts: return {:.4}, offset {:.5} m (+- {:.5}), median offset {:.5} m, median time {}",
-        pd.mean_return,
-        pd.mean_offset_m,
-        pd.offset_ci95_m,
-        pd.median_offset_m,
-        pd.median_time_s.map_or("-".to_string(), |t| format!("{t:.2} s"))
-    );
+    println!("{}", reference_line("pd_move", &outcome.pd_reference));
+    if let Some(base) = &outcome.base_reference {
+        println!("{}", reference_line("the base law alone", base));
+    }
     if let Some(dir) = args.out.parent() {
         if !dir.as_os_str().is_empty() {
             std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
@@ -119,19 +114,12 @@ pub fn run(args: &TrainArgs) -> Result<()> {
     let csv_path = log.with_extension("csv");
     std::fs::write(&csv_path, csv).with_context(|| format!("{}", csv_path.display()))?;
     let json_path = log.with_extension("json");
-    let pd = &outcome.pd_reference;
     let json = serde_json::json!({
         "config": config,
         "iterations": outcome.log,
         "best_iteration": outcome.best_iteration,
-        "pd_move_reference": {
-            "eval_return": pd.mean_return,
-            "eval_mean_offset_m": pd.mean_offset_m,
-            "eval_offset_ci95_m": pd.offset_ci95_m,
-            "eval_median_offset_m": pd.median_offset_m,
-            "eval_median_time_s": pd.median_time_s,
-            "eval_failures": pd.failures,
-        },
+        "pd_move_reference": reference_json(&outcome.pd_reference),
+        "base_law_reference": outcome.base_reference.as_ref().map(reference_json),
     });
     std::fs::write(&json_path, serde_json::to_string_pretty(&json)?)
         .with_context(|| format!("{}", json_path.display()))?;
@@ -145,4 +133,28 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         json_path.display()
     );
     Ok(())
+}
+
+/// One reference controller's evaluation, for the terminal.
+fn reference_line(name: &str, r: &train::trials::TrialSummary) -> String {
+    format!(
+        "{name} on the evaluation rollouts: return {:.4}, offset {:.5} m (+- {:.5}), median offset {:.5} m, median time {}",
+        r.mean_return,
+        r.mean_offset_m,
+        r.offset_ci95_m,
+        r.median_offset_m,
+        r.median_time_s.map_or("-".to_string(), |t| format!("{t:.2} s"))
+    )
+}
+
+/// One reference controller's evaluation, for the JSON log (the keys of the iteration lines).
+fn reference_json(r: &train::trials::TrialSummary) -> serde_json::Value {
+    serde_json::json!({
+        "eval_return": r.mean_return,
+        "eval_mean_offset_m": r.mean_offset_m,
+        "eval_offset_ci95_m": r.offset_ci95_m,
+        "eval_median_offset_m": r.median_offset_m,
+        "eval_median_time_s": r.median_time_s,
+        "eval_failures": r.failures,
+    })
 }

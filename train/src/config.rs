@@ -19,12 +19,16 @@ pub struct LearnerSettings {
     pub linear: bool,
     pub support_points: usize,
     pub support_method: learn::SupportMethod,
-    /// What the GPs learn: the actions (`none`), or the correction to the PD baseline
-    /// (`pd`, residual learning; the policy file carries the PD law).
+    /// What the GPs learn: the actions (`none`), or the correction to a base controller
+    /// (residual learning; the policy file carries the base law): the PD baseline (`pd`) or the
+    /// braking law (`braking`, with `braking`'s limits).
     pub base: BaseChoice,
+    /// The braking base law's limits (used with `base: braking`).
+    #[serde(default)]
+    pub braking: BrakingSettings,
     /// A support point at the zero state with a zero correction (see `IterationConfig`).
     pub anchor_at_zero: bool,
-    /// With the PD base: the correction fades out within about this distance of the target,
+    /// With a base: the correction fades out within about this distance of the target,
     /// m (`LinearBase::fade_radius`; 0: no fading).
     pub fade_radius: f64,
     /// The KL bound of REPS.
@@ -34,6 +38,11 @@ pub struct LearnerSettings {
     pub lambda_bounds: (f64, f64),
     /// GP bandwidths as this multiple of the median distance.
     pub bandwidth_factor: f64,
+    /// Let the marginal likelihood also choose each GP's scale (signal variance) inside these
+    /// bounds; none: the kernel's scale of 1. A residual policy needs it: with a scale of 1
+    /// (m/s)^2 the GP takes the first batch's exploration noise for a correction.
+    #[serde(default)]
+    pub scale_bounds: Option<(f64, f64)>,
 }
 
 impl Default for LearnerSettings {
@@ -44,14 +53,28 @@ impl Default for LearnerSettings {
             support_points: 500,
             support_method: learn::SupportMethod::Spread,
             base: BaseChoice::Pd,
+            braking: BrakingSettings::default(),
             anchor_at_zero: true,
             fade_radius: 0.1,
             epsilon: 0.5,
             value_centres: 150,
             lambda_bounds: (1e-4, 1.0),
             bandwidth_factor: 1.0,
+            scale_bounds: None,
         }
     }
+}
+
+/// The first iteration's behaviour.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FirstBatch {
+    /// The policy's prior: the base law, or (learning the actions) standing still, plus the
+    /// noise; the paper's start from a policy that knows nothing.
+    #[default]
+    Prior,
+    /// The PD baseline plus the noise (a demonstration to start from).
+    Pd,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -59,12 +82,40 @@ impl Default for LearnerSettings {
 pub enum BaseChoice {
     None,
     Pd,
+    Braking,
+}
+
+/// The limits of the braking base law (`learn::BrakingBase`). The defaults are what the
+/// wheeled robot follows without overshooting (`scripts/tune_trajectory.lua`: planned with
+/// 2 m/s^2 it stays on the plan, with its 3 m/s^2 it does not).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BrakingSettings {
+    pub acceleration: f64,
+    pub gain: f64,
+    pub max_speed: f64,
+    pub angular_acceleration: f64,
+    pub angular_gain: f64,
+    pub max_angular: f64,
+}
+
+impl Default for BrakingSettings {
+    fn default() -> Self {
+        BrakingSettings {
+            acceleration: 2.0,
+            gain: 8.0,
+            max_speed: 3.0,
+            angular_acceleration: 20.0,
+            angular_gain: 8.0,
+            max_angular: 8.0,
+        }
+    }
 }
 
 /// The PD law of `configs/pd.ron` as a policy's base controller.
-pub fn pd_base(fade_radius: f64) -> learn::LinearBase {
+pub fn pd_base(fade_radius: f64) -> learn::BaseController {
     let g = skills::pd_move::PdGains::builtin();
-    learn::LinearBase {
+    learn::BaseController::Linear(learn::LinearBase {
         gains: vec![
             vec![g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0, 0.0],
             vec![0.0, g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0],
@@ -73,6 +124,26 @@ pub fn pd_base(fade_radius: f64) -> learn::LinearBase {
         max_speed: g.max_speed,
         max_angular: g.max_angular_speed,
         fade_radius,
+    })
+}
+
+/// The base controller the learner's settings name (None: the GPs learn the actions).
+pub fn base_controller(l: &LearnerSettings) -> Option<learn::BaseController> {
+    match l.base {
+        BaseChoice::None => None,
+        BaseChoice::Pd => Some(pd_base(l.fade_radius)),
+        BaseChoice::Braking => {
+            let b = &l.braking;
+            Some(learn::BaseController::Braking(learn::BrakingBase {
+                acceleration: b.acceleration,
+                gain: b.gain,
+                max_speed: b.max_speed,
+                angular_acceleration: b.angular_acceleration,
+                angular_gain: b.angular_gain,
+                max_angular: b.max_angular,
+                fade_radius: l.fade_radius,
+            }))
+        }
     }
 }
 
@@ -120,7 +191,10 @@ pub struct TrainConfig {
     /// REPS learns from the last this many batches (1: only the newest).
     pub keep_batches: usize,
     pub sampling: SamplingSettings,
-    /// Noise around the PD law in the first iteration (vx, vy, omega).
+    /// What drives the robot in the first iteration, with `initial_noise` added.
+    #[serde(default)]
+    pub first_batch: FirstBatch,
+    /// Noise of the first iteration's actions (vx, vy, omega).
     pub initial_noise: [f64; 3],
     /// From the second iteration the exploration is the GP's predictive deviation times
     /// `max(start * decay^(iteration - 1), min)`: the deviation alone stays as high as the
@@ -141,6 +215,7 @@ impl Default for TrainConfig {
             samples_per_iteration: 3000,
             keep_batches: 1,
             sampling: SamplingSettings::default(),
+            first_batch: FirstBatch::Prior,
             initial_noise: [0.4, 0.4, 1.0],
             exploration: ExplorationSchedule {
                 start: 0.5,
@@ -218,6 +293,17 @@ impl TrainConfig {
                 "learner.epsilon must be positive, is {}",
                 l.epsilon
             ));
+        }
+        if !(l.fade_radius.is_finite() && l.fade_radius >= 0.0) {
+            return Err("learner.fade_radius must be >= 0".into());
+        }
+        if let Some((low, high)) = l.scale_bounds {
+            if !(low > 0.0 && low < high && high.is_finite()) {
+                return Err("learner.scale_bounds must be (min, max) with 0 < min < max".into());
+            }
+        }
+        if let Some(base) = base_controller(l) {
+            base.check(6, 3).map_err(|e| format!("learner: {e}"))?;
         }
         if !(l.lambda_bounds.0 > 0.0 && l.lambda_bounds.0 < l.lambda_bounds.1) {
             return Err("learner.lambda_bounds must be (min, max) with 0 < min < max".into());

@@ -18,7 +18,7 @@ use serde::Serialize;
 use skills::pd_move::PdGains;
 use skills::policy_store::PolicyStore;
 
-use crate::config::{pd_base, BaseChoice, TrainConfig};
+use crate::config::{base_controller, FirstBatch, TrainConfig};
 use crate::field_robot::FieldRobot;
 use crate::sampler::{collect, Behaviour};
 use crate::trials::{run_trials, TrialSettings, TrialSummary};
@@ -53,6 +53,8 @@ pub struct IterationLog {
 pub struct TrainOutcome {
     /// `pd_move` on the same evaluation rollouts.
     pub pd_reference: TrialSummary,
+    /// The base controller alone (residual learning only) on the same rollouts.
+    pub base_reference: Option<TrialSummary>,
     pub best: MultiGpPolicy,
     pub best_iteration: u32,
     pub log: Vec<IterationLog>,
@@ -69,15 +71,13 @@ pub fn iteration_config(config: &TrainConfig) -> IterationConfig {
             max: l.lambda_bounds.1,
         };
         action.median_bandwidths = Some(l.bandwidth_factor);
+        action.scale_bounds = l.scale_bounds;
     }
     c.value_kernel = state_kernel(l.squash);
     c.value_centres = l.value_centres;
     c.reps.epsilon = l.epsilon;
     c.support_method = l.support_method;
-    c.base = match l.base {
-        BaseChoice::None => None,
-        BaseChoice::Pd => Some(pd_base(l.fade_radius)),
-    };
+    c.base = base_controller(l);
     c.anchor_at_zero = l.anchor_at_zero;
     if !l.linear {
         c.linear = None;
@@ -112,6 +112,49 @@ fn concat(batches: &[Samples]) -> Samples {
         rewards,
         next_states,
     }
+}
+
+/// A policy that is its base controller alone: every GP is fitted to a zero correction (one
+/// support point at the zero state), so its mean is the base law exactly. The reference a
+/// residual policy's learning is measured against.
+pub fn base_only_policy(
+    config: &IterationConfig,
+    base: learn::BaseController,
+) -> Result<MultiGpPolicy, TrainError> {
+    let ds = config.state_names.len();
+    let inputs = Mat::<f64>::zeros(1, ds);
+    let gps = config
+        .actions
+        .iter()
+        .map(|action| {
+            let data = learn::GpData {
+                inputs: inputs.as_ref(),
+                targets: &[0.0],
+                weights: &[1.0],
+            };
+            learn::WeightedGp::fit(&action.kernel, data, 1.0, None)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(MultiGpPolicy {
+        state_names: config.state_names.clone(),
+        action_names: config.action_names.clone(),
+        action_limits: config.action_limits.clone(),
+        gps,
+        base: Some(base),
+        support: learn::SupportRecord {
+            method: "none (base law alone)".into(),
+            max_points: 0,
+            from_samples: 0,
+            chosen: 1,
+        },
+        metadata: learn::PolicyMetadata {
+            iteration: 0,
+            seed: 0,
+            samples: 0,
+            mean_reward: 0.0,
+            created_by: "the base controller alone".into(),
+        },
+    })
 }
 
 /// Evaluates `policy`'s mean (or, with None, `pd_move`) on the configuration's evaluation set.
@@ -156,6 +199,13 @@ pub fn train(
     })?;
     let iteration_config = iteration_config(config);
     let pd_reference = evaluate(config, None)?;
+    let base_reference = match &iteration_config.base {
+        Some(base) => {
+            let policy = base_only_policy(&iteration_config, base.clone())?;
+            Some(evaluate(config, Some(Arc::new(policy)))?)
+        }
+        None => None,
+    };
     let mut rng = Pcg64Mcg::seed_from_u64(config.seed);
     let mut field = FieldRobot::new(config.model, &config.realism, config.seed)?;
     let mut batches: Vec<Samples> = Vec::new();
@@ -170,9 +220,15 @@ pub fn train(
                 evaluator: e,
                 noise_scale: config.exploration.at(iteration),
             },
-            None => Behaviour::NoisyPd {
-                gains: PdGains::builtin(),
-                noise: config.initial_noise,
+            None => match config.first_batch {
+                FirstBatch::Prior => Behaviour::NoisyPrior {
+                    base: iteration_config.base.clone(),
+                    noise: config.initial_noise,
+                },
+                FirstBatch::Pd => Behaviour::NoisyPd {
+                    gains: PdGains::builtin(),
+                    noise: config.initial_noise,
+                },
             },
         };
         let (batch, stats) = collect(
@@ -233,6 +289,7 @@ pub fn train(
     })?;
     Ok(TrainOutcome {
         pd_reference,
+        base_reference,
         best,
         best_iteration,
         log,

@@ -43,6 +43,12 @@ impl Default for SamplingSettings {
 pub enum Behaviour<'a> {
     /// The PD baseline's law plus Gaussian noise of these deviations (the first iteration).
     NoisyPd { gains: PdGains, noise: [f64; 3] },
+    /// The policy's prior plus Gaussian noise (the first iteration): its base law, or no
+    /// motion at all when the GPs learn the actions from scratch.
+    NoisyPrior {
+        base: Option<learn::BaseController>,
+        noise: [f64; 3],
+    },
     /// The learned policy with its own exploration: the mean plus the GP's predictive
     /// deviation times `noise_scale`.
     Policy {
@@ -57,13 +63,15 @@ impl Behaviour<'_> {
     fn act<R: Rng>(&mut self, state: &[f64; 6], rng: &mut R) -> [f64; 3] {
         match self {
             Behaviour::NoisyPd { gains, noise } => {
-                let mut a = pd_action(gains, state);
-                for (value, std) in a.iter_mut().zip(noise.iter()) {
-                    if let Ok(n) = Normal::new(0.0, *std) {
-                        *value += n.sample(rng);
-                    }
+                let a = pd_action(gains, state);
+                add_noise(a, noise, rng)
+            }
+            Behaviour::NoisyPrior { base, noise } => {
+                let mut a = [0.0; 3];
+                if let Some(base) = base {
+                    base.action(state, &mut a);
                 }
-                a
+                add_noise(a, noise, rng)
             }
             Behaviour::Policy {
                 evaluator,
@@ -75,6 +83,16 @@ impl Behaviour<'_> {
             }
         }
     }
+}
+
+/// `a` plus Gaussian noise of deviations `noise`.
+fn add_noise<R: Rng>(mut a: [f64; 3], noise: &[f64; 3], rng: &mut R) -> [f64; 3] {
+    for (value, std) in a.iter_mut().zip(noise.iter()) {
+        if let Ok(n) = Normal::new(0.0, *std) {
+            *value += n.sample(rng);
+        }
+    }
+    a
 }
 
 /// What happened while sampling.
