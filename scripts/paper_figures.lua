@@ -6,8 +6,10 @@
 --   fig12: lambda over iterations;
 --   fig7 / fig8: the policy's vx over (dx, vx) with the samples as circles sized by weight,
 --          squashed kernel without and with the linear part.
--- As in the paper the GPs model the actions themselves (base = "none"), only lambda is chosen
--- by the marginal likelihood, and the first batch comes from the noisy PD law.
+-- As in the paper the GPs model the actions themselves (base = "none") and only lambda is chosen
+-- by the marginal likelihood. The first batch comes from the policy's prior, which knows
+-- nothing: zero mean, deviations 1 m/s and 2 rad/s (a start from the noisy PD law leaves REPS
+-- only the GP's fitting error to lose: the return then stays flat or falls).
 --
 --   stp run scripts/paper_figures.lua [SEEDS] [ITERATIONS] [OUT_DIR]
 local seeds = tonumber(stp.args[1] or "6")
@@ -45,6 +47,7 @@ for _, c in ipairs(configs) do
       model = "ideal", realism = "none", base = "none", seed = seed,
       iterations = iterations, squash = c.squash, linear = c.linear,
       samples = 1500, keep_batches = 2, rollouts = 50,
+      first_batch = "prior", initial_noise = { 1.0, 1.0, 2.0 },
     }
     for k, line in ipairs(log) do
       rewards[k][#rewards[k] + 1] = line.eval_return

@@ -4,14 +4,17 @@
 -- one-step progress. Weights that follow the action's quality are what a policy update needs;
 -- weights that follow the state (reward, distance) only reweight where the data came from.
 --
---   stp run scripts/reps_weights.lua [MODEL] [SEED] [SAMPLES]
+--   stp run scripts/reps_weights.lua [MODEL] [SEED] [SAMPLES] [SAMPLE PERIOD s]
 local model = stp.args[1] or "ideal"
 local seed = tonumber(stp.args[2] or "3")
 local count = tonumber(stp.args[3] or "2000")
+local period = tonumber(stp.args[4] or "0.1")
 local realism = model == "ideal" and "none" or "realistic"
 
-local samples = stp.sample{ model = model, realism = realism, seed = seed, count = count }
-local _, report = stp.reps(samples, { model = model, realism = realism, base = "none" })
+local samples = stp.sample{ model = model, realism = realism, seed = seed, count = count,
+  sample_period = period }
+local _, report = stp.reps(samples, { model = model, realism = realism, base = "none",
+  sample_period = period })
 
 -- The PD law of configs/pd.ron (what the noise was added to).
 local kp, kd, vmax = 3.0, 0.3, 2.2
