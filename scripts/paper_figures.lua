@@ -7,7 +7,8 @@
 --   fig7 / fig8: the policy's vx over (dx, vx) with the samples as circles sized by weight,
 --          squashed kernel without and with the linear part.
 -- As in the paper the GPs model the actions themselves (base = "none") and only lambda is chosen
--- by the marginal likelihood. The first batch comes from the policy's prior, which knows
+-- by the marginal likelihood (scale_bounds = false: the kernel scale stays fixed). The first
+-- batch comes from the policy's prior, which knows
 -- nothing: zero mean, deviations 1 m/s and 2 rad/s (a start from the noisy PD law leaves REPS
 -- only the GP's fitting error to lose: the return then stays flat or falls).
 --
@@ -47,7 +48,7 @@ for _, c in ipairs(configs) do
       model = "ideal", realism = "none", base = "none", seed = seed,
       iterations = iterations, squash = c.squash, linear = c.linear,
       samples = 1500, keep_batches = 2, rollouts = 50,
-      first_batch = "prior", initial_noise = { 1.0, 1.0, 2.0 },
+      first_batch = "prior", initial_noise = { 1.0, 1.0, 2.0 }, scale_bounds = false,
     }
     for k, line in ipairs(log) do
       rewards[k][#rewards[k] + 1] = line.eval_return
@@ -80,7 +81,8 @@ stp.plot{ path = out .. "/fig12_lambda", title = "lambda of the vx policy over i
 -- Figs. 7-8: one REPS iteration on a batch from the noisy PD law.
 local samples = stp.sample{ model = "ideal", realism = "none", seed = 1, count = 1500 }
 for i, linear in ipairs({ false, true }) do
-  local policy, report = stp.reps(samples, { model = "ideal", base = "none", squash = 1.0, linear = linear })
+  local policy, report = stp.reps(samples, { model = "ideal", base = "none", squash = 1.0, linear = linear,
+    scale_bounds = false })
   stp.plot_policy{ policy = policy, samples = samples, weights = report.weights, action = 1,
     path = out .. "/fig" .. (6 + i) .. "_policy_surface",
     title = "vx over (dx, vx), squashed kernel" .. (linear and " + linear part" or "") }

@@ -7,7 +7,9 @@
 //! - `stp.reps(samples, { config=, iteration=, seed= })`: one REPS iteration; returns a policy
 //!   (`policy:save(path)`) and a report (`eta`, `kl`, `converged`, `lambda`, `weights`). Every
 //!   function taking `config=` also takes overrides: `model realism seed iterations rollouts
-//!   seconds samples keep_batches squash (false or a width) linear base ("none" or "pd")`;
+//!   seconds samples keep_batches sample_period epsilon squash (false or a width) linear
+//!   scale_bounds (false or { min, max }) base ("none", "pd" or "braking") first_batch ("prior"
+//!   or "pd") initial_noise ({ vx, vy, omega })`;
 //! - `stp.evaluate{ policy=, config=, model=, realism=, rollouts=, seconds=, seed= }`: the
 //!   evaluation of section 5.3 (no `policy`: `pd_move`), a table;
 //! - `stp.train{ config=, out=, iterations=, seed= }`: the whole fast-path training
@@ -96,6 +98,13 @@ fn train_config(t: &Table) -> mlua::Result<TrainConfig> {
         Value::Number(w) => c.learner.squash = Some(w),
         Value::Integer(w) => c.learner.squash = Some(w as f64),
         _ => {}
+    }
+    // scale_bounds = false (the kernel's fixed scale, as in the paper) or { min, max }.
+    match t.get::<Value>("scale_bounds")? {
+        Value::Boolean(false) => c.learner.scale_bounds = None,
+        Value::Table(b) => c.learner.scale_bounds = Some((b.get(1)?, b.get(2)?)),
+        Value::Nil => {}
+        _ => return Err(runtime("scale_bounds: false or { min, max }")),
     }
     if let Some(l) = t.get::<Option<bool>>("linear")? {
         c.learner.linear = l;
@@ -311,8 +320,8 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                     evaluator: e,
                     noise_scale: t.get::<Option<f64>>("exploration")?.unwrap_or(1.0),
                 },
-                None => train::sampler::Behaviour::NoisyPd {
-                    gains: skills::pd_move::PdGains::builtin(),
+                None => train::sampler::Behaviour::Noisy {
+                    base: Some(train::config::pd_base(0.0)),
                     noise: config.initial_noise,
                 },
             };

@@ -15,10 +15,9 @@ use learn::{reps_iteration, MultiGpPolicy, Samples, SharedEvaluator};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 use serde::Serialize;
-use skills::pd_move::PdGains;
 use skills::policy_store::PolicyStore;
 
-use crate::config::{base_controller, FirstBatch, TrainConfig};
+use crate::config::{base_controller, pd_base, FirstBatch, TrainConfig};
 use crate::field_robot::FieldRobot;
 use crate::sampler::{collect, Behaviour};
 use crate::trials::{run_trials, TrialSettings, TrialSummary};
@@ -221,12 +220,12 @@ pub fn train(
                 noise_scale: config.exploration.at(iteration),
             },
             None => match config.first_batch {
-                FirstBatch::Prior => Behaviour::NoisyPrior {
+                FirstBatch::Prior => Behaviour::Noisy {
                     base: iteration_config.base.clone(),
                     noise: config.initial_noise,
                 },
-                FirstBatch::Pd => Behaviour::NoisyPd {
-                    gains: PdGains::builtin(),
+                FirstBatch::Pd => Behaviour::Noisy {
+                    base: Some(pd_base(0.0)),
                     noise: config.initial_noise,
                 },
             },

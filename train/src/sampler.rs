@@ -41,11 +41,10 @@ impl Default for SamplingSettings {
 
 /// What picks the action while sampling.
 pub enum Behaviour<'a> {
-    /// The PD baseline's law plus Gaussian noise of these deviations (the first iteration).
-    NoisyPd { gains: PdGains, noise: [f64; 3] },
-    /// The policy's prior plus Gaussian noise (the first iteration): its base law, or no
-    /// motion at all when the GPs learn the actions from scratch.
-    NoisyPrior {
+    /// A fixed law plus Gaussian noise of these deviations (the first iteration): the policy's
+    /// base law or the PD baseline (`crate::config::pd_base`), or, with None, no motion at all
+    /// (the prior of GPs that learn the actions from scratch).
+    Noisy {
         base: Option<learn::BaseController>,
         noise: [f64; 3],
     },
@@ -62,11 +61,7 @@ pub use skills::pd_move::pd_law as pd_action;
 impl Behaviour<'_> {
     fn act<R: Rng>(&mut self, state: &[f64; 6], rng: &mut R) -> [f64; 3] {
         match self {
-            Behaviour::NoisyPd { gains, noise } => {
-                let a = pd_action(gains, state);
-                add_noise(a, noise, rng)
-            }
-            Behaviour::NoisyPrior { base, noise } => {
+            Behaviour::Noisy { base, noise } => {
                 let mut a = [0.0; 3];
                 if let Some(base) = base {
                     base.action(state, &mut a);
