@@ -96,9 +96,9 @@ impl LinearBase {
 /// ends (`gain`) make the law smooth at the target, where the square root is infinitely steep.
 /// Unlike a PD law it keeps full speed until the braking point instead of slowing down
 /// exponentially over the last half metre.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct BrakingBase {
+pub struct BrakingLaw {
     /// The deceleration the law plans to stop with, m/s^2.
     pub acceleration: f64,
     /// (m/s) per m near the target.
@@ -109,6 +109,13 @@ pub struct BrakingBase {
     /// (rad/s) per rad near the target heading.
     pub angular_gain: f64,
     pub max_angular: f64,
+}
+
+/// The braking law as a base controller.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BrakingBase {
+    pub law: BrakingLaw,
     /// As `LinearBase::fade_radius`.
     #[serde(default)]
     pub fade_radius: f64,
@@ -119,7 +126,7 @@ fn stopping_speed(x: f64, acceleration: f64, gain: f64, limit: f64) -> f64 {
     (2.0 * acceleration * x).sqrt().min(gain * x).min(limit)
 }
 
-impl BrakingBase {
+impl BrakingLaw {
     pub fn action(&self, state: &[f64], out: &mut [f64]) {
         if out.len() >= 2 && state.len() >= 2 {
             let d = state[0].hypot(state[1]);
@@ -144,13 +151,8 @@ impl BrakingBase {
         }
     }
 
-    fn check(&self, states: usize, actions: usize) -> Result<(), String> {
-        if states < 3 || actions < 3 {
-            return Err(format!(
-                "braking base controller: needs the (dx, dy, dtheta, ..) state and the \
-                 (vx, vy, omega) action, not {states} states and {actions} actions"
-            ));
-        }
+    /// Whether every acceleration, gain and limit is positive and finite.
+    pub fn check(&self) -> Result<(), String> {
         let values = [
             self.acceleration,
             self.gain,
@@ -159,13 +161,28 @@ impl BrakingBase {
             self.angular_gain,
             self.max_angular,
         ];
-        if !values.iter().all(|v| v.is_finite() && *v > 0.0)
-            || self.fade_radius.is_nan()
-            || self.fade_radius < 0.0
-        {
-            return Err(
-                "braking base controller: accelerations, gains and limits must be positive".into(),
-            );
+        if !values.iter().all(|v| v.is_finite() && *v > 0.0) {
+            return Err("braking law: accelerations, gains and limits must be positive".into());
+        }
+        Ok(())
+    }
+}
+
+impl BrakingBase {
+    pub fn action(&self, state: &[f64], out: &mut [f64]) {
+        self.law.action(state, out);
+    }
+
+    fn check(&self, states: usize, actions: usize) -> Result<(), String> {
+        if states < 3 || actions < 3 {
+            return Err(format!(
+                "braking base controller: needs the (dx, dy, dtheta, ..) state and the \
+                 (vx, vy, omega) action, not {states} states and {actions} actions"
+            ));
+        }
+        self.law.check()?;
+        if self.fade_radius.is_nan() || self.fade_radius < 0.0 {
+            return Err("braking base controller: the fade radius must be >= 0".into());
         }
         Ok(())
     }
@@ -177,12 +194,14 @@ mod tests {
 
     fn braking() -> BrakingBase {
         BrakingBase {
-            acceleration: 2.0,
-            gain: 8.0,
-            max_speed: 2.2,
-            angular_acceleration: 20.0,
-            angular_gain: 6.0,
-            max_angular: 6.0,
+            law: BrakingLaw {
+                acceleration: 2.0,
+                gain: 8.0,
+                max_speed: 2.2,
+                angular_acceleration: 20.0,
+                angular_gain: 6.0,
+                max_angular: 6.0,
+            },
             fade_radius: 0.1,
         }
     }
@@ -212,7 +231,7 @@ mod tests {
         assert!(b.correction_gain(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]) > 0.99);
         assert!(b.check(6, 3).is_ok());
         let mut bad = braking();
-        bad.acceleration = f64::NAN;
+        bad.law.acceleration = f64::NAN;
         assert!(BaseController::Braking(bad).check(6, 3).is_err());
         assert!(b.check(2, 2).is_err());
     }

@@ -21,7 +21,7 @@ pub use reps::{RepsConfig, RepsProblem, RepsSolution};
 pub mod policy;
 pub mod policy_file;
 
-pub use base::{BaseController, BrakingBase, LinearBase};
+pub use base::{BaseController, BrakingBase, BrakingLaw, LinearBase};
 pub use policy::{MultiGpPolicy, PolicyEvaluator, PolicyMetadata, SharedEvaluator, SupportRecord};
 pub mod hyper;
 pub mod iteration;

@@ -24,8 +24,8 @@ pub struct LearnerSettings {
     /// braking law (`braking`, with `braking`'s limits).
     pub base: BaseChoice,
     /// The braking base law's limits (used with `base: braking`).
-    #[serde(default)]
-    pub braking: BrakingSettings,
+    #[serde(default = "wheels_braking")]
+    pub braking: learn::BrakingLaw,
     /// A support point at the zero state with a zero correction (see `IterationConfig`).
     pub anchor_at_zero: bool,
     /// With a base: the correction fades out within about this distance of the target,
@@ -53,7 +53,7 @@ impl Default for LearnerSettings {
             support_points: 500,
             support_method: learn::SupportMethod::Spread,
             base: BaseChoice::Pd,
-            braking: BrakingSettings::default(),
+            braking: wheels_braking(),
             anchor_at_zero: true,
             fade_radius: 0.1,
             epsilon: 0.5,
@@ -85,30 +85,17 @@ pub enum BaseChoice {
     Braking,
 }
 
-/// The limits of the braking base law (`learn::BrakingBase`). The defaults are what the
-/// wheeled robot follows without overshooting (`scripts/tune_trajectory.lua`: planned with
-/// 2 m/s^2 it stays on the plan, with its 3 m/s^2 it does not).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BrakingSettings {
-    pub acceleration: f64,
-    pub gain: f64,
-    pub max_speed: f64,
-    pub angular_acceleration: f64,
-    pub angular_gain: f64,
-    pub max_angular: f64,
-}
-
-impl Default for BrakingSettings {
-    fn default() -> Self {
-        BrakingSettings {
-            acceleration: 2.0,
-            gain: 8.0,
-            max_speed: 3.0,
-            angular_acceleration: 20.0,
-            angular_gain: 8.0,
-            max_angular: 8.0,
-        }
+/// The braking base law's default limits: what the wheeled robot follows without
+/// overshooting (`scripts/tune_trajectory.lua`: planned with 2 m/s^2 it stays on the plan, with
+/// its 3 m/s^2 it does not).
+pub fn wheels_braking() -> learn::BrakingLaw {
+    learn::BrakingLaw {
+        acceleration: 2.0,
+        gain: 8.0,
+        max_speed: 3.0,
+        angular_acceleration: 20.0,
+        angular_gain: 8.0,
+        max_angular: 8.0,
     }
 }
 
@@ -132,18 +119,10 @@ pub fn base_controller(l: &LearnerSettings) -> Option<learn::BaseController> {
     match l.base {
         BaseChoice::None => None,
         BaseChoice::Pd => Some(pd_base(l.fade_radius)),
-        BaseChoice::Braking => {
-            let b = &l.braking;
-            Some(learn::BaseController::Braking(learn::BrakingBase {
-                acceleration: b.acceleration,
-                gain: b.gain,
-                max_speed: b.max_speed,
-                angular_acceleration: b.angular_acceleration,
-                angular_gain: b.angular_gain,
-                max_angular: b.max_angular,
-                fade_radius: l.fade_radius,
-            }))
-        }
+        BaseChoice::Braking => Some(learn::BaseController::Braking(learn::BrakingBase {
+            law: l.braking,
+            fade_radius: l.fade_radius,
+        })),
     }
 }
 
