@@ -71,6 +71,19 @@ fn registry(store: &PolicyStore) -> SkillRegistry {
     r
 }
 
+/// Writes `policy` to `path` and announces it to `store` as the trainer would on `POLICY`.
+fn save_and_announce(store: &PolicyStore, policy: &MultiGpPolicy, path: &std::path::Path) {
+    let checksum = learn::policy_file::save(policy, path).expect("save");
+    store
+        .announce(&PolicyAnnouncement {
+            version: 1,
+            skill: "gp_move".into(),
+            path: path.display().to_string(),
+            checksum,
+        })
+        .expect("announce");
+}
+
 /// One command from `gp_move` at rest 1 m behind the target.
 fn first_command(store: &PolicyStore, extra: &str) -> [f64; 3] {
     let params: ron::Value =
@@ -111,15 +124,7 @@ fn a_policy_file_drives_and_a_missing_one_falls_back_to_pd() {
         "{fallback:?}"
     );
     // The store remembers the failure; a new file is taken when announced.
-    let checksum = learn::policy_file::save(&policy(0.5), &path).expect("save");
-    store
-        .announce(&PolicyAnnouncement {
-            version: 1,
-            skill: "gp_move".into(),
-            path: path.display().to_string(),
-            checksum,
-        })
-        .expect("announce");
+    save_and_announce(&store, &policy(0.5), &path);
     // The policy: the PD law (kp 3 on 1 m, clamped to the speed limit) plus its correction.
     let learned = first_command(&store, "");
     let expected = (pd.kp_xy * 1.0).min(pd.max_speed) + 0.5;
@@ -206,14 +211,6 @@ fn a_store_awaiting_an_announcement_has_no_policy_until_one_comes() {
     let store = PolicyStore::awaiting_announcement();
     let error = store.get(None).0.expect_err("nothing yet");
     assert!(error.contains("no policy announced"), "{error}");
-    let checksum = learn::policy_file::save(&policy(0.0), &path).expect("save");
-    store
-        .announce(&PolicyAnnouncement {
-            version: 1,
-            skill: "gp_move".into(),
-            path: path.display().to_string(),
-            checksum,
-        })
-        .expect("announce");
+    save_and_announce(&store, &policy(0.0), &path);
     assert!(store.get(None).0.is_ok());
 }
