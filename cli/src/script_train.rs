@@ -261,8 +261,8 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
         lua.create_function(|lua, t: Option<Table>| {
             let t = t.unwrap_or(lua.create_table()?);
             let config = train_config(&t)?;
-            let outcome =
-                train::run::train(&config, "stp.train (a script)", |_| {}).map_err(runtime)?;
+            let outcome = train::run::train(&config, "stp.train (a script)", |_| {}, |_| {})
+                .map_err(runtime)?;
             if let Some(out) = t.get::<Option<String>>("out")? {
                 learn::policy_file::save(&outcome.best, std::path::Path::new(&out))
                     .map_err(runtime)?;

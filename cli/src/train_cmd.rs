@@ -77,19 +77,38 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let started = std::time::Instant::now();
-    let outcome = train(&config, &created_by, |line| {
-        bar.inc(1);
-        bar.set_message(format!(
-            "return {:.1}, offset {:.3} m, time {}",
-            line.eval_return,
-            line.eval_mean_offset_m,
-            line.eval_median_time_s
-                .map_or("-".to_string(), |t| format!("{t:.2} s"))
-        ));
-        bar.println(csv_line(line));
-    })?;
+    let search_line = |l: &train::law_search::LawSearchLog| {
+        format!(
+            "law search {}: candidates' mean return {:.3} (best {:.3}); law acceleration {:.3} m/s^2, gain {:.2} 1/s, angular acceleration {:.1} rad/s^2",
+            l.iteration,
+            l.mean_candidate_return,
+            l.best_candidate_return,
+            l.acceleration,
+            l.gain,
+            l.angular_acceleration
+        )
+    };
+    let outcome = train(
+        &config,
+        &created_by,
+        |l| bar.println(search_line(l)),
+        |line| {
+            bar.inc(1);
+            bar.set_message(format!(
+                "return {:.1}, offset {:.3} m, time {}",
+                line.eval_return,
+                line.eval_mean_offset_m,
+                line.eval_median_time_s
+                    .map_or("-".to_string(), |t| format!("{t:.2} s"))
+            ));
+            bar.println(csv_line(line));
+        },
+    )?;
     bar.finish_and_clear();
     println!("{}", reference_line("pd_move", &outcome.pd_reference));
+    if let Some((_, start)) = &outcome.law_search {
+        println!("{}", reference_line("the starting braking law", start));
+    }
     if let Some(base) = &outcome.base_reference {
         println!("{}", reference_line("the base law alone", base));
     }
@@ -120,6 +139,10 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         "best_iteration": outcome.best_iteration,
         "pd_move_reference": reference_json(&outcome.pd_reference),
         "base_law_reference": outcome.base_reference.as_ref().map(reference_json),
+        "law_search": outcome.law_search.as_ref().map(|(log, start)| serde_json::json!({
+            "iterations": log,
+            "starting_law_reference": reference_json(start),
+        })),
     });
     std::fs::write(&json_path, serde_json::to_string_pretty(&json)?)
         .with_context(|| format!("{}", json_path.display()))?;

@@ -56,6 +56,9 @@ fn stp_train_writes_a_policy_and_its_log() {
         &[
             ("samples_per_iteration: 2000", "samples_per_iteration: 300"),
             ("rollouts: 100", "rollouts: 5"),
+            ("iterations: 15,", "iterations: 2,"),
+            ("candidates: 16,", "candidates: 4,"),
+            ("moves: 10,", "moves: 2,"),
         ],
     );
     let policy = dir.path().join("p.ron");
@@ -70,6 +73,19 @@ fn stp_train_writes_a_policy_and_its_log() {
     assert_eq!(csv.lines().count(), 3, "{csv}");
     assert!(csv.starts_with("iteration,samples"));
     assert!(policy.exists());
+    // The braking law's search ran first and is logged with the law it started from.
+    let log = read_json(&policy.with_extension("json"));
+    let search = &log["law_search"];
+    assert_eq!(
+        search["iterations"].as_array().map(Vec::len),
+        Some(2),
+        "{search}"
+    );
+    assert!(
+        search["starting_law_reference"]["eval_return"].is_f64(),
+        "{search}"
+    );
+    assert!(log["base_law_reference"]["eval_return"].is_f64(), "{log}");
 }
 
 #[test]

@@ -181,6 +181,10 @@ pub struct TrainConfig {
     pub exploration: ExplorationSchedule,
     pub reward: MoveReward,
     pub learner: LearnerSettings,
+    /// With `base: braking`: first learn the braking law's parameters by episodic REPS from
+    /// `learner.braking` (`crate::law_search`); the GPs then correct the law found.
+    #[serde(default)]
+    pub law_search: Option<crate::law_search::LawSearchSettings>,
     pub evaluation: EvaluationSettings,
 }
 
@@ -203,6 +207,7 @@ impl Default for TrainConfig {
             },
             reward: MoveReward::default(),
             learner: LearnerSettings::default(),
+            law_search: None,
             evaluation: EvaluationSettings::default(),
         }
     }
@@ -283,6 +288,12 @@ impl TrainConfig {
         }
         if let Some(base) = base_controller(l) {
             base.check(6, 3).map_err(|e| format!("learner: {e}"))?;
+        }
+        if let Some(search) = &self.law_search {
+            if l.base != BaseChoice::Braking {
+                return Err("law_search needs learner.base: braking".into());
+            }
+            search.check()?;
         }
         if !(l.lambda_bounds.0 > 0.0 && l.lambda_bounds.0 < l.lambda_bounds.1) {
             return Err("learner.lambda_bounds must be (min, max) with 0 < min < max".into());

@@ -5,6 +5,7 @@
 
 pub mod config;
 pub mod field_robot;
+pub mod law_search;
 pub mod run;
 pub mod sampler;
 pub mod trials;

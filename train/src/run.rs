@@ -19,6 +19,7 @@ use skills::policy_store::PolicyStore;
 
 use crate::config::{base_controller, pd_base, FirstBatch, TrainConfig};
 use crate::field_robot::FieldRobot;
+use crate::law_search::LawSearchLog;
 use crate::sampler::{collect, Behaviour};
 use crate::trials::{run_trials, TrialSettings, TrialSummary};
 use crate::TrainError;
@@ -52,8 +53,11 @@ pub struct IterationLog {
 pub struct TrainOutcome {
     /// `pd_move` on the same evaluation rollouts.
     pub pd_reference: TrialSummary,
-    /// The base controller alone (residual learning only) on the same rollouts.
+    /// The base controller alone (residual learning only) on the same rollouts: the law the
+    /// GPs correct (after the law search, when there is one).
     pub base_reference: Option<TrialSummary>,
+    /// The law search's log and its starting law alone on the evaluation rollouts.
+    pub law_search: Option<(Vec<LawSearchLog>, TrialSummary)>,
     pub best: MultiGpPolicy,
     pub best_iteration: u32,
     pub log: Vec<IterationLog>,
@@ -190,14 +194,41 @@ pub fn evaluate(
 pub fn train(
     config: &TrainConfig,
     created_by: &str,
+    mut on_search: impl FnMut(&LawSearchLog),
     mut on_iteration: impl FnMut(&IterationLog),
 ) -> Result<TrainOutcome, TrainError> {
     config.check().map_err(|detail| TrainError::Config {
         path: "training config".into(),
         detail,
     })?;
-    let iteration_config = iteration_config(config);
+    let mut iteration_config = iteration_config(config);
     let pd_reference = evaluate(config, None)?;
+    let searched = match (&config.law_search, &iteration_config.base) {
+        (Some(settings), Some(learn::BaseController::Braking(base))) => {
+            Some((settings.clone(), base.clone()))
+        }
+        _ => None,
+    };
+    let law_search = match searched {
+        Some((settings, start)) => {
+            let start_law = start.law;
+            let start_policy =
+                base_only_policy(&iteration_config, learn::BaseController::Braking(start))?;
+            let start_reference = evaluate(config, Some(Arc::new(start_policy)))?;
+            let (law, log) = crate::law_search::search(
+                config,
+                &iteration_config,
+                start_law,
+                &settings,
+                &mut on_search,
+            )?;
+            if let Some(learn::BaseController::Braking(base)) = &mut iteration_config.base {
+                base.law = law;
+            }
+            Some((log, start_reference))
+        }
+        None => None,
+    };
     let base_reference = match &iteration_config.base {
         Some(base) => {
             let policy = base_only_policy(&iteration_config, base.clone())?;
@@ -289,6 +320,7 @@ pub fn train(
     Ok(TrainOutcome {
         pd_reference,
         base_reference,
+        law_search,
         best,
         best_iteration,
         log,

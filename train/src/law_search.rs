@@ -1,0 +1,192 @@
+//! Episodic REPS over the braking law's parameters (the paper's eqs. 3-4, the case without a
+//! state): a Gaussian over `ln` of the law's acceleration, gain and angular acceleration;
+//! each iteration draws candidate laws, drives each on the same seeded moves (common random
+//! numbers, so candidates differ by their law and not by their moves), weights the candidates
+//! by `exp(R / eta)` with `eta` for KL = epsilon, and refits the Gaussian to the weighted
+//! candidates. Where the step-based REPS of the GP correction sees one held action change the
+//! next state by a centimetre, a candidate law's return shows what it does over whole moves.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use engine::skill::SkillRegistry;
+use learn::iteration::IterationConfig;
+use learn::{BaseController, BrakingBase, BrakingLaw};
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+use rand_pcg::Pcg64Mcg;
+use serde::{Deserialize, Serialize};
+use skills::policy_store::PolicyStore;
+
+use crate::run::base_only_policy;
+use crate::trials::{run_trials, TrialSettings};
+use crate::{TrainConfig, TrainError};
+
+/// The search's settings (`law_search` in `configs/train.ron`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LawSearchSettings {
+    pub iterations: u32,
+    /// Candidate laws per iteration.
+    pub candidates: usize,
+    /// Moves each candidate drives (the same for all candidates of an iteration).
+    pub moves: usize,
+    /// The KL bound between the candidates' weights and uniform.
+    pub epsilon: f64,
+    /// Starting deviation of each `ln` parameter (acceleration, gain, angular acceleration).
+    pub start_deviation: f64,
+    /// The deviations never fall below this (so the search keeps looking).
+    pub min_deviation: f64,
+}
+
+impl LawSearchSettings {
+    pub fn check(&self) -> Result<(), String> {
+        if self.iterations == 0 || self.candidates < 4 || self.moves == 0 {
+            return Err("law_search needs iterations >= 1, candidates >= 4 and moves >= 1".into());
+        }
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        let min_ok = self.min_deviation.is_finite() && self.min_deviation >= 0.0;
+        if !(positive(self.epsilon) && positive(self.start_deviation) && min_ok) {
+            return Err(
+                "law_search: epsilon and start_deviation must be positive, min_deviation >= 0"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// One line of the search's log.
+#[derive(Debug, Clone, Serialize)]
+pub struct LawSearchLog {
+    pub iteration: u32,
+    /// Mean return over the candidates' moves.
+    pub mean_candidate_return: f64,
+    pub best_candidate_return: f64,
+    /// The Gaussian's mean after the update, as a law.
+    pub acceleration: f64,
+    pub gain: f64,
+    pub angular_acceleration: f64,
+    /// Its deviations (of the `ln` parameters).
+    pub deviation: [f64; 3],
+    pub eta: f64,
+    pub kl: f64,
+}
+
+const PARAMETERS: usize = 3;
+
+fn to_parameters(law: &BrakingLaw) -> [f64; PARAMETERS] {
+    [
+        law.acceleration.ln(),
+        law.gain.ln(),
+        law.angular_acceleration.ln(),
+    ]
+}
+
+fn to_law(start: &BrakingLaw, p: &[f64; PARAMETERS]) -> BrakingLaw {
+    BrakingLaw {
+        acceleration: p[0].exp(),
+        gain: p[1].exp(),
+        angular_acceleration: p[2].exp(),
+        ..*start
+    }
+}
+
+/// The mean return of `law` alone (zero correction) on `settings`' moves.
+fn law_return(
+    iteration_config: &IterationConfig,
+    law: BrakingLaw,
+    fade_radius: f64,
+    settings: &TrialSettings,
+) -> Result<f64, TrainError> {
+    let policy = base_only_policy(
+        iteration_config,
+        BaseController::Braking(BrakingBase { law, fade_radius }),
+    )?;
+    let store = PolicyStore::default();
+    let path = Path::new("<law search>");
+    store.insert(path, Arc::new(policy));
+    let mut registry = SkillRegistry::default();
+    skills::register_with(&mut registry, store);
+    let mut settings = settings.clone();
+    settings.extra = vec![(
+        "policy".into(),
+        ron::Value::String(path.display().to_string()),
+    )];
+    Ok(run_trials(&settings, &registry)?.mean_return)
+}
+
+/// Runs the search from `start`; returns the final mean law and the log.
+pub fn search(
+    config: &TrainConfig,
+    iteration_config: &IterationConfig,
+    start: BrakingLaw,
+    search: &LawSearchSettings,
+    mut on_iteration: impl FnMut(&LawSearchLog),
+) -> Result<(BrakingLaw, Vec<LawSearchLog>), TrainError> {
+    let mut rng = Pcg64Mcg::seed_from_u64(config.seed ^ 0x1a57_5eed);
+    let mut mean = to_parameters(&start);
+    let mut deviation = [search.start_deviation; PARAMETERS];
+    let mut log = Vec::new();
+    for iteration in 0..search.iterations {
+        let mut trials = TrialSettings::new(
+            "gp_move",
+            config.model,
+            &config.realism,
+            search.moves,
+            // Apart from the evaluation's and the comparison's move seeds.
+            config
+                .seed
+                .wrapping_mul(1_000_033)
+                .wrapping_add(iteration as u64),
+        );
+        trials.limit_s = config.evaluation.seconds;
+        trials.full_length = true;
+        trials.reward = config.reward;
+        trials.sample_period_s = config.sampling.sample_period_s;
+        let mut candidates = Vec::with_capacity(search.candidates);
+        let mut returns = Vec::with_capacity(search.candidates);
+        for _ in 0..search.candidates {
+            let mut p = mean;
+            for (value, sd) in p.iter_mut().zip(&deviation) {
+                let z: f64 = StandardNormal.sample(&mut rng);
+                *value += sd * z;
+            }
+            let law = to_law(&start, &p);
+            returns.push(law_return(
+                iteration_config,
+                law,
+                config.learner.fade_radius,
+                &trials,
+            )?);
+            candidates.push(p);
+        }
+        let bandit = learn::reps::solve_bandit(&returns, search.epsilon)?;
+        let w = &bandit.weights;
+        for j in 0..PARAMETERS {
+            let m: f64 = w.iter().zip(&candidates).map(|(w, c)| w * c[j]).sum();
+            let var: f64 = w
+                .iter()
+                .zip(&candidates)
+                .map(|(w, c)| w * (c[j] - m).powi(2))
+                .sum();
+            mean[j] = m;
+            deviation[j] = var.sqrt().max(search.min_deviation);
+        }
+        let law = to_law(&start, &mean);
+        let line = LawSearchLog {
+            iteration,
+            mean_candidate_return: returns.iter().sum::<f64>() / returns.len() as f64,
+            best_candidate_return: returns.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            acceleration: law.acceleration,
+            gain: law.gain,
+            angular_acceleration: law.angular_acceleration,
+            deviation,
+            eta: bandit.eta,
+            kl: bandit.kl,
+        };
+        on_iteration(&line);
+        log.push(line);
+    }
+    Ok((to_law(&start, &mean), log))
+}

@@ -1,0 +1,79 @@
+//! Episodic REPS over the braking law: from a cautious law the search learns a faster one,
+//! which does better on moves it never drove.
+
+use std::sync::Arc;
+
+use learn::BaseController;
+use train::config::{base_controller, BaseChoice};
+use train::law_search::{search, LawSearchSettings};
+use train::run::{base_only_policy, evaluate, iteration_config};
+use train::TrainConfig;
+
+#[test]
+fn the_search_learns_a_faster_law_from_a_cautious_one() {
+    let mut config = TrainConfig::default();
+    config.learner.base = BaseChoice::Braking;
+    config.learner.braking.acceleration = 0.6;
+    config.learner.braking.gain = 3.0;
+    config.evaluation.rollouts = 8;
+    config.evaluation.seconds = 4.0;
+    config.sampling.sample_period_s = 0.1;
+    let settings = LawSearchSettings {
+        iterations: 4,
+        candidates: 6,
+        moves: 3,
+        epsilon: 0.5,
+        start_deviation: 0.3,
+        min_deviation: 0.1,
+    };
+    config.law_search = Some(settings.clone());
+    config.check().expect("valid");
+    let iteration = iteration_config(&config);
+    let start = config.learner.braking;
+    let mut lines = 0;
+    let (law, log) = search(&config, &iteration, start, &settings, |_| lines += 1).expect("search");
+    assert_eq!((lines, log.len()), (4, 4));
+    assert!(
+        log.iter().all(|l| (l.kl - 0.5).abs() < 1e-6),
+        "KL bound met"
+    );
+    assert!(
+        law.acceleration > start.acceleration,
+        "{} -> {}",
+        start.acceleration,
+        law.acceleration
+    );
+    // On the evaluation moves (not the search's) the law found beats the one it started from.
+    let alone = |law| {
+        let Some(BaseController::Braking(mut base)) = base_controller(&config.learner) else {
+            panic!("a braking base");
+        };
+        base.law = law;
+        let policy = base_only_policy(&iteration, BaseController::Braking(base)).expect("policy");
+        evaluate(&config, Some(Arc::new(policy)))
+            .expect("evaluate")
+            .mean_return
+    };
+    let (before, after) = (alone(start), alone(law));
+    assert!(after > before, "return {before} -> {after}");
+}
+
+#[test]
+fn a_law_search_without_the_braking_base_is_refused() {
+    let mut config = TrainConfig {
+        law_search: Some(LawSearchSettings {
+            iterations: 1,
+            candidates: 3,
+            moves: 1,
+            epsilon: 0.5,
+            start_deviation: 0.3,
+            min_deviation: 0.1,
+        }),
+        ..TrainConfig::default()
+    };
+    let e = config.check().expect_err("pd base");
+    assert!(e.contains("law_search needs learner.base: braking"), "{e}");
+    config.learner.base = BaseChoice::Braking;
+    let e = config.check().expect_err("three candidates");
+    assert!(e.contains("candidates >= 4"), "{e}");
+}
