@@ -9,7 +9,8 @@
 //!   function taking `config=` also takes overrides: `model realism seed iterations rollouts
 //!   seconds samples keep_batches sample_period epsilon squash (false or a width) linear
 //!   scale_bounds (false or { min, max }) base ("none", "pd" or "braking") first_batch ("prior"
-//!   or "pd") initial_noise ({ vx, vy, omega })`;
+//!   or "pd") initial_noise ({ vx, vy, omega }) exploration ({ start, decay, min }) law_search (false: none; another base than
+//!   "braking" drops it too)`;
 //! - `stp.evaluate{ policy=, config=, model=, realism=, rollouts=, seconds=, seed= }`: the
 //!   evaluation of section 5.3 (no `policy`: `pd_move`), a table;
 //! - `stp.train{ config=, out=, iterations=, seed= }`: the whole fast-path training
@@ -89,6 +90,12 @@ fn train_config(t: &Table) -> mlua::Result<TrainConfig> {
             _ => return Err(runtime("initial_noise: three deviations (vx, vy, omega)")),
         }
     }
+    if let Some(x) = t.get::<Option<Table>>("exploration")? {
+        let e = &mut c.exploration;
+        e.start = x.get::<Option<f64>>("start")?.unwrap_or(e.start);
+        e.decay = x.get::<Option<f64>>("decay")?.unwrap_or(e.decay);
+        e.min = x.get::<Option<f64>>("min")?.unwrap_or(e.min);
+    }
     if let Some(e) = t.get::<Option<f64>>("epsilon")? {
         c.learner.epsilon = e;
     }
@@ -115,6 +122,13 @@ fn train_config(t: &Table) -> mlua::Result<TrainConfig> {
         Some("pd") => c.learner.base = train::config::BaseChoice::Pd,
         Some("braking") => c.learner.base = train::config::BaseChoice::Braking,
         Some(other) => return Err(runtime(format!("base {other:?} (none, pd or braking)"))),
+    }
+    // The law search belongs to the braking base: another base given here drops it, as does
+    // law_search = false.
+    if c.learner.base != train::config::BaseChoice::Braking
+        || t.get::<Value>("law_search")? == Value::Boolean(false)
+    {
+        c.law_search = None;
     }
     c.check().map_err(|e| runtime(format!("{path}: {e}")))?;
     Ok(c)

@@ -206,3 +206,20 @@ stp.plot{{ kind = "bars", path = {bars:?}, y_label = "m", series = {{ {{ name = 
         "{err}"
     );
 }
+
+#[test]
+fn lua_training_from_scratch_runs_on_the_shipped_config() {
+    // The paper's setting (base "none") on configs/train.ron, whose law search belongs to its
+    // braking base: the override drops the search instead of refusing the config.
+    let dir = tempfile::tempdir().expect("dir");
+    let script = dir.path().join("scratch.lua");
+    std::fs::write(
+        &script,
+        r#"local log = stp.train{ model = "ideal", realism = "none", base = "none", iterations = 1,
+  samples = 200, rollouts = 2, first_batch = "prior", initial_noise = { 1.0, 1.0, 2.0 },
+  scale_bounds = false, exploration = { start = 1.0, decay = 1.0 } }
+assert(#log == 1 and log[1].eval_return < 0)"#,
+    )
+    .expect("script");
+    succeeds(stp().arg("run").arg(&script));
+}
