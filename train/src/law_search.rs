@@ -6,20 +6,16 @@
 //! candidates. Where the step-based REPS of the GP correction sees one held action change the
 //! next state by a centimetre, a candidate law's return shows what it does over whole moves.
 
-use std::path::Path;
 use std::sync::Arc;
 
-use engine::skill::SkillRegistry;
 use learn::iteration::IterationConfig;
 use learn::{BaseController, BrakingBase, BrakingLaw};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
-use skills::policy_store::PolicyStore;
 
-use crate::run::base_only_policy;
-use crate::trials::{run_trials, TrialSettings};
+use crate::run::{base_only_policy, evaluate_on};
 use crate::{TrainConfig, TrainError};
 
 /// The search's settings (`law_search` in `configs/train.ron`).
@@ -92,28 +88,20 @@ fn to_law(start: &BrakingLaw, p: &[f64; PARAMETERS]) -> BrakingLaw {
     }
 }
 
-/// The mean return of `law` alone (zero correction) on `settings`' moves.
+/// The mean return of `law` alone (zero correction) on `count` moves drawn with `seed`.
 fn law_return(
+    config: &TrainConfig,
     iteration_config: &IterationConfig,
     law: BrakingLaw,
-    fade_radius: f64,
-    settings: &TrialSettings,
+    count: usize,
+    seed: u64,
 ) -> Result<f64, TrainError> {
-    let policy = base_only_policy(
-        iteration_config,
-        BaseController::Braking(BrakingBase { law, fade_radius }),
-    )?;
-    let store = PolicyStore::default();
-    let path = Path::new("<law search>");
-    store.insert(path, Arc::new(policy));
-    let mut registry = SkillRegistry::default();
-    skills::register_with(&mut registry, store);
-    let mut settings = settings.clone();
-    settings.extra = vec![(
-        "policy".into(),
-        ron::Value::String(path.display().to_string()),
-    )];
-    Ok(run_trials(&settings, &registry)?.mean_return)
+    let base = BrakingBase {
+        law,
+        fade_radius: config.learner.fade_radius,
+    };
+    let policy = base_only_policy(iteration_config, BaseController::Braking(base))?;
+    Ok(evaluate_on(config, Some(Arc::new(policy)), count, seed)?.mean_return)
 }
 
 /// Runs the search from `start`; returns the final mean law and the log.
@@ -129,21 +117,11 @@ pub fn search(
     let mut deviation = [search.start_deviation; PARAMETERS];
     let mut log = Vec::new();
     for iteration in 0..search.iterations {
-        let mut trials = TrialSettings::new(
-            "gp_move",
-            config.model,
-            &config.realism,
-            search.moves,
-            // Apart from the evaluation's and the comparison's move seeds.
-            config
-                .seed
-                .wrapping_mul(1_000_033)
-                .wrapping_add(iteration as u64),
-        );
-        trials.limit_s = config.evaluation.seconds;
-        trials.full_length = true;
-        trials.reward = config.reward;
-        trials.sample_period_s = config.sampling.sample_period_s;
+        // Apart from the evaluation's and the comparison's move seeds.
+        let seed = config
+            .seed
+            .wrapping_mul(1_000_033)
+            .wrapping_add(iteration as u64);
         let mut candidates = Vec::with_capacity(search.candidates);
         let mut returns = Vec::with_capacity(search.candidates);
         for _ in 0..search.candidates {
@@ -154,10 +132,11 @@ pub fn search(
             }
             let law = to_law(&start, &p);
             returns.push(law_return(
+                config,
                 iteration_config,
                 law,
-                config.learner.fade_radius,
-                &trials,
+                search.moves,
+                seed,
             )?);
             candidates.push(p);
         }

@@ -165,17 +165,28 @@ pub fn evaluate(
     config: &TrainConfig,
     policy: Option<Arc<MultiGpPolicy>>,
 ) -> Result<TrialSummary, TrainError> {
+    let e = &config.evaluation;
+    evaluate_on(config, policy, e.rollouts, e.seed)
+}
+
+/// As `evaluate` on `count` other moves drawn with `seed` (the evaluation's length, reward and
+/// sample period).
+pub fn evaluate_on(
+    config: &TrainConfig,
+    policy: Option<Arc<MultiGpPolicy>>,
+    count: usize,
+    seed: u64,
+) -> Result<TrialSummary, TrainError> {
     let store = PolicyStore::default();
     let mut registry = SkillRegistry::default();
     skills::register_with(&mut registry, store.clone());
-    let e = &config.evaluation;
     let skill = if policy.is_some() {
         "gp_move"
     } else {
         "pd_move"
     };
-    let mut settings = TrialSettings::new(skill, config.model, &config.realism, e.rollouts, e.seed);
-    settings.limit_s = e.seconds;
+    let mut settings = TrialSettings::new(skill, config.model, &config.realism, count, seed);
+    settings.limit_s = config.evaluation.seconds;
     settings.full_length = true;
     settings.reward = config.reward;
     settings.sample_period_s = config.sampling.sample_period_s;
