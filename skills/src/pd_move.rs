@@ -111,6 +111,22 @@ pub fn pd_law(gains: &PdGains, state: &[f64; 6]) -> [f64; 3] {
     a
 }
 
+/// `pd_law` with these gains as a residual policy's base controller (the same law: the gain rows
+/// read `dx dy dtheta vx vy omega`), the correction fading out within `fade_radius` m.
+pub fn pd_base(gains: &PdGains, fade_radius: f64) -> learn::BaseController {
+    let g = gains;
+    learn::BaseController::Linear(learn::LinearBase {
+        gains: vec![
+            vec![g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0, 0.0],
+            vec![0.0, g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0],
+            vec![0.0, 0.0, g.kp_theta, 0.0, 0.0, -g.kd_theta],
+        ],
+        max_speed: g.max_speed,
+        max_angular: g.max_angular_speed,
+        fade_radius,
+    })
+}
+
 /// Moves `from` towards `to` by at most `limit` (as a vector over the first two entries).
 pub fn limit_change(from: [f64; 3], to: [f64; 3], linear: f64, angular: f64) -> [f64; 3] {
     let (dx, dy) = (to[0] - from[0], to[1] - from[1]);

@@ -9,9 +9,7 @@ use engine::tracker::Estimate;
 use engine::world::{TeamColor, World, WorldModel};
 use faer::Mat;
 use learn::presets::{state_kernel, ACTION_NAMES, STATE_NAMES};
-use learn::{
-    BaseController, GpData, LinearBase, MultiGpPolicy, PolicyMetadata, SupportRecord, WeightedGp,
-};
+use learn::{GpData, MultiGpPolicy, PolicyMetadata, SupportRecord, WeightedGp};
 use msgs::stp::PolicyAnnouncement;
 use sim::ModelKind;
 use skills::pd_move::PdGains;
@@ -39,16 +37,7 @@ fn policy(push: f64) -> MultiGpPolicy {
         action_names: ACTION_NAMES.iter().map(|s| s.to_string()).collect(),
         action_limits: vec![(-3.0, 3.0), (-3.0, 3.0), (-10.0, 10.0)],
         gps,
-        base: Some(BaseController::Linear(LinearBase {
-            gains: vec![
-                vec![g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0, 0.0],
-                vec![0.0, g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0],
-                vec![0.0, 0.0, g.kp_theta, 0.0, 0.0, -g.kd_theta],
-            ],
-            max_speed: g.max_speed,
-            max_angular: g.max_angular_speed,
-            fade_radius: 0.1,
-        })),
+        base: Some(skills::pd_move::pd_base(&g, 0.1)),
         support: SupportRecord {
             method: "test".into(),
             max_points: n,

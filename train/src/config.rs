@@ -101,17 +101,7 @@ pub fn wheels_braking() -> learn::BrakingLaw {
 
 /// The PD law of `configs/pd.ron` as a policy's base controller.
 pub fn pd_base(fade_radius: f64) -> learn::BaseController {
-    let g = skills::pd_move::PdGains::builtin();
-    learn::BaseController::Linear(learn::LinearBase {
-        gains: vec![
-            vec![g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0, 0.0],
-            vec![0.0, g.kp_xy, 0.0, 0.0, -g.kd_xy, 0.0],
-            vec![0.0, 0.0, g.kp_theta, 0.0, 0.0, -g.kd_theta],
-        ],
-        max_speed: g.max_speed,
-        max_angular: g.max_angular_speed,
-        fade_radius,
-    })
+    skills::pd_move::pd_base(&skills::pd_move::PdGains::builtin(), fade_radius)
 }
 
 /// The base controller the learner's settings name (None: the GPs learn the actions).
