@@ -176,6 +176,8 @@ impl TrainingField {
             actions: Mat::zeros(n, 3),
             rewards: Vec::with_capacity(n),
             next_states: Mat::zeros(n, 6),
+            // SAMPLES does not carry the trainer's mean action (advantage weighting needs it).
+            behaviour_means: None,
         };
         let mut row = 0;
         for b in &batches {

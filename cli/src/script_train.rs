@@ -8,13 +8,14 @@
 //!   (`policy:save(path)`) and a report (`eta`, `kl`, `converged`, `lambda`, `weights`). Every
 //!   function taking `config=` also takes overrides: `model realism seed iterations rollouts
 //!   seconds samples keep_batches sample_period epsilon squash (false or a width) linear
-//!   scale_bounds (false or { min, max }) base ("none", "pd" or "braking") first_batch ("prior"
+//!   weighting ("joint" or "advantage") scale_bounds (false or { min, max }) base ("none", "pd" or "braking") first_batch ("prior"
 //!   or "pd") initial_noise ({ vx, vy, omega }) exploration ({ start, decay, min }) law_search (false: none; another base than
 //!   "braking" drops it too)`;
 //! - `stp.evaluate{ policy=, config=, model=, realism=, rollouts=, seconds=, seed= }`: the
 //!   evaluation of section 5.3 (no `policy`: `pd_move`), a table;
 //! - `stp.train{ config=, out=, iterations=, seed= }`: the whole fast-path training
-//!   (`stp train`), the per-iteration log as a list of tables;
+//!   (`stp train`): the per-iteration log as a list of tables, and the evaluation of the mean
+//!   the first batch explored around (where learning started);
 //! - `stp.compare{ moves=, seed=, policy=, skills={...}, matches=, minutes= }`: what
 //!   `stp compare` does, the report as a table;
 //! - `stp.sample{ policy=, count=, config=, model=, realism=, seed=, exploration= }`: samples
@@ -96,6 +97,12 @@ fn train_config(t: &Table) -> mlua::Result<TrainConfig> {
         e.decay = x.get::<Option<f64>>("decay")?.unwrap_or(e.decay);
         e.min = x.get::<Option<f64>>("min")?.unwrap_or(e.min);
     }
+    match t.get::<Option<String>>("weighting")?.as_deref() {
+        None => {}
+        Some("joint") => c.learner.weighting = learn::Weighting::Joint,
+        Some("advantage") => c.learner.weighting = learn::Weighting::Advantage,
+        Some(other) => return Err(runtime(format!("weighting {other:?} (joint or advantage)"))),
+    }
     if let Some(e) = t.get::<Option<f64>>("epsilon")? {
         c.learner.epsilon = e;
     }
@@ -161,6 +168,21 @@ impl UserData for LuaPolicy {
     fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
         methods.add_method("save", |_, this, path: String| {
             learn::policy_file::save(&this.0, std::path::Path::new(&path)).map_err(runtime)
+        });
+        // The action the policy takes (its mean, limits applied) and the GP deviations at a
+        // state of eq. 1 (6 numbers): what a script needs to draw or probe a policy.
+        methods.add_method("action", |_, this, state: Vec<f64>| {
+            let width = this.0.state_names.len();
+            if state.len() != width || state.iter().any(|x| !x.is_finite()) {
+                return Err(runtime(format!(
+                    "policy:action needs {width} finite numbers, got {:?}",
+                    state
+                )));
+            }
+            let n = this.0.action_names.len();
+            let (mut mean, mut std) = (vec![0.0; n], vec![0.0; n]);
+            this.0.evaluator().mean_and_std(&state, &mut mean, &mut std);
+            Ok((mean, std))
         });
     }
 }
@@ -237,8 +259,8 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
             )
             .map_err(runtime)?;
             let report = lua.create_table()?;
-            report.set("eta", out.reps.eta)?;
-            report.set("kl", out.reps.kl)?;
+            report.set("eta", out.fit_weights.eta)?;
+            report.set("kl", out.fit_weights.kl)?;
             report.set("converged", out.reps.converged)?;
             report.set("newton_iterations", out.reps.iterations)?;
             report.set("constraint_violation", out.reps.constraint_violation)?;
@@ -246,7 +268,7 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
             let alpha_norm = out.reps.alpha.iter().map(|a| a * a).sum::<f64>().sqrt();
             report.set("alpha_norm", alpha_norm)?;
             report.set("lambda", out.lambdas.clone())?;
-            report.set("weights", out.reps.relative_weights.clone())?;
+            report.set("weights", out.fit_weights.relative.clone())?;
             Ok((LuaPolicy(out.policy), report))
         })?,
     )?;
@@ -281,7 +303,9 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                 learn::policy_file::save(&outcome.best, std::path::Path::new(&out))
                     .map_err(runtime)?;
             }
-            lua.to_value(&outcome.log)
+            let mut prior = outcome.prior_reference;
+            prior.moves.clear();
+            Ok((lua.to_value(&outcome.log)?, lua.to_value(&prior)?))
         })?,
     )?;
     stp.set(

@@ -112,6 +112,12 @@ pub fn run(args: &TrainArgs) -> Result<()> {
     if let Some(base) = &outcome.base_reference {
         println!("{}", reference_line("the base law alone", base));
     }
+    if config.first_batch == train::config::FirstBatch::Prior && outcome.base_reference.is_none() {
+        println!(
+            "{}",
+            reference_line("standing still (the prior)", &outcome.prior_reference)
+        );
+    }
     if let Some(dir) = args.out.parent() {
         if !dir.as_os_str().is_empty() {
             std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
@@ -139,6 +145,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         "best_iteration": outcome.best_iteration,
         "pd_move_reference": reference_json(&outcome.pd_reference),
         "base_law_reference": outcome.base_reference.as_ref().map(reference_json),
+        "prior_reference": reference_json(&outcome.prior_reference),
         "law_search": outcome.law_search.as_ref().map(|(log, start)| serde_json::json!({
             "iterations": log,
             "starting_law_reference": reference_json(start),

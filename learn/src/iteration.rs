@@ -9,6 +9,7 @@ use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
+use crate::advantage::{advantage_weights, AdvantageProblem};
 use crate::error::LearnError;
 use crate::gp::{GpData, LinearPrior, WeightedGp};
 use crate::hyper::{choose, LambdaRule};
@@ -24,6 +25,9 @@ pub struct Samples {
     pub actions: Mat<f64>,
     pub rewards: Vec<f64>,
     pub next_states: Mat<f64>,
+    /// The behaviour's mean action at each state (n x actions): the exploration noise of a
+    /// sample is its action less this. Needed by `Weighting::Advantage`; None when unknown.
+    pub behaviour_means: Option<Mat<f64>>,
 }
 
 impl Samples {
@@ -45,6 +49,19 @@ impl Samples {
                     self.next_states.nrows()
                 ),
             });
+        }
+        if let Some(means) = &self.behaviour_means {
+            if means.nrows() != n || means.ncols() != self.actions.ncols() {
+                return Err(LearnError::Shape {
+                    what: "samples",
+                    detail: format!(
+                        "behaviour means are {} x {}, actions {n} x {}",
+                        means.nrows(),
+                        means.ncols(),
+                        self.actions.ncols()
+                    ),
+                });
+            }
         }
         if self.next_states.ncols() != self.states.ncols() {
             return Err(LearnError::Shape {
@@ -70,6 +87,18 @@ pub enum SupportMethod {
 }
 
 /// The GP of one action.
+/// What the GPs are fitted with.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Weighting {
+    /// The dual's weights `exp(delta / eta)` (eq. 9): the paper's.
+    #[default]
+    Joint,
+    /// Weights from the part of delta that follows the exploration noise (`crate::advantage`),
+    /// with the same KL bound.
+    Advantage,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ActionConfig {
@@ -97,6 +126,8 @@ pub struct IterationConfig {
     pub value_centres: usize,
     pub value_median_bandwidths: Option<f64>,
     pub reps: RepsConfig,
+    #[serde(default)]
+    pub weighting: Weighting,
     pub actions: Vec<ActionConfig>,
     pub linear: Option<LinearPrior>,
     pub support_points: usize,
@@ -119,10 +150,20 @@ pub struct Timings {
     pub policy_s: f64,
 }
 
+/// The weights the GPs were fitted with (relative: the largest is one), and their temperature
+/// and KL to uniform.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitWeights {
+    pub relative: Vec<f64>,
+    pub eta: f64,
+    pub kl: f64,
+}
+
 #[derive(Debug, Clone)]
 pub struct IterationOutput {
     pub policy: MultiGpPolicy,
     pub reps: RepsSolution,
+    pub fit_weights: FitWeights,
     pub lambdas: Vec<f64>,
     pub timings: Timings,
 }
@@ -263,12 +304,45 @@ pub fn reps_iteration(
         },
         &config.reps,
     )?;
+    let fit_weights = match config.weighting {
+        Weighting::Joint => FitWeights {
+            relative: solution.relative_weights.clone(),
+            eta: solution.eta,
+            kl: solution.kl,
+        },
+        Weighting::Advantage => {
+            let means = samples
+                .behaviour_means
+                .as_ref()
+                .ok_or(LearnError::Invalid {
+                    what: "samples",
+                    detail: "advantage weighting needs the behaviour's mean action of every sample"
+                        .into(),
+                })?;
+            let noise = &samples.actions - means;
+            let out = advantage_weights(
+                &AdvantageProblem {
+                    delta: &solution.delta,
+                    value_features: phi.as_ref(),
+                    states: samples.states.as_ref(),
+                    noise: noise.as_ref(),
+                    state_kernel: &value_kernel,
+                },
+                config.reps.epsilon,
+            )?;
+            FitWeights {
+                relative: out.relative_weights,
+                eta: out.eta,
+                kl: out.kl,
+            }
+        }
+    };
     let dual_s = started.elapsed().as_secs_f64();
 
     // Policy.
     let started = Instant::now();
     let support = choose_support(
-        &solution.relative_weights,
+        &fit_weights.relative,
         config.support_points,
         config.support_method,
         &mut rng,
@@ -283,10 +357,7 @@ pub fn reps_iteration(
     let x = Mat::from_fn(support.len() + anchored as usize, ds, |i, j| {
         support.get(i).map_or(0.0, |&k| samples.states[(k, j)])
     });
-    let mut weights: Vec<f64> = support
-        .iter()
-        .map(|&i| solution.relative_weights[i])
-        .collect();
+    let mut weights: Vec<f64> = support.iter().map(|&i| fit_weights.relative[i]).collect();
     if anchored {
         weights.push(1.0);
     }
@@ -363,6 +434,7 @@ pub fn reps_iteration(
     Ok(IterationOutput {
         policy,
         reps: solution,
+        fit_weights,
         lambdas,
         timings: Timings {
             model_s,

@@ -2,6 +2,7 @@
 //! horizon REPS and the weighted multi-GP policy, with its policy file. Pure computation: no
 //! LCM, no engine.
 
+pub mod advantage;
 pub mod base;
 pub mod fastmath;
 pub mod kernel;
@@ -26,5 +27,7 @@ pub use policy::{MultiGpPolicy, PolicyEvaluator, PolicyMetadata, SharedEvaluator
 pub mod hyper;
 pub mod iteration;
 
-pub use iteration::{reps_iteration, IterationConfig, IterationOutput, Samples, SupportMethod};
+pub use iteration::{
+    reps_iteration, IterationConfig, IterationOutput, Samples, SupportMethod, Weighting,
+};
 pub mod presets;

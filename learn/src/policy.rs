@@ -181,17 +181,34 @@ impl<P: Borrow<MultiGpPolicy>> PolicyEvaluator<P> {
         scale: f64,
         action: &mut [f64],
     ) {
+        let mut mean = [0.0; MAX_ACTIONS];
+        let n = action.len().min(MAX_ACTIONS);
+        self.sample_scaled_with_mean(state, rng, scale, action, &mut mean[..n]);
+    }
+
+    /// As `sample_scaled`, also writing the clamped mean the noise was added to.
+    pub fn sample_scaled_with_mean<R: Rng>(
+        &mut self,
+        state: &[f64],
+        rng: &mut R,
+        scale: f64,
+        action: &mut [f64],
+        mean: &mut [f64],
+    ) {
         let (base, gain) = self.base(state);
-        for (a, out) in action
-            .iter_mut()
-            .enumerate()
-            .take(self.policy.borrow().gps.len())
-        {
+        let count = self
+            .policy
+            .borrow()
+            .gps
+            .len()
+            .min(action.len())
+            .min(mean.len());
+        for a in 0..count {
             let (low, high) = self.policy.borrow().action_limits[a];
             let (m, v) = self.moments(a, state);
             let z: f64 = StandardNormal.sample(rng);
-            let mean = (base.get(a).copied().unwrap_or(0.0) + gain * m).clamp(low, high);
-            *out = (mean + scale * (gain * v.sqrt()) * z).clamp(low, high);
+            mean[a] = (base.get(a).copied().unwrap_or(0.0) + gain * m).clamp(low, high);
+            action[a] = (mean[a] + scale * (gain * v.sqrt()) * z).clamp(low, high);
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use crate::gp::LinearPrior;
 use crate::hyper::LambdaRule;
-use crate::iteration::{ActionConfig, IterationConfig, SupportMethod};
+use crate::iteration::{ActionConfig, IterationConfig, SupportMethod, Weighting};
 use crate::kernel::{DimKind, Kernel};
 use crate::reps::RepsConfig;
 use serde::{Deserialize, Serialize};
@@ -62,6 +62,7 @@ pub fn robot_move(support_points: usize) -> IterationConfig {
         value_centres: 150,
         value_median_bandwidths: Some(1.0),
         reps: RepsConfig::default(),
+        weighting: Weighting::Joint,
         actions: vec![action.clone(), action.clone(), action],
         linear: Some(LinearPrior {
             sigma_v: 2.0,

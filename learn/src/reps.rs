@@ -50,6 +50,9 @@ pub struct RepsSolution {
     pub alpha: Vec<f64>,
     /// `p_i`: the sample weights, summing to 1.
     pub weights: Vec<f64>,
+    /// The Bellman errors `delta_i = r_i + (H alpha)_i` at the solution, in reward units less
+    /// the mean reward.
+    pub delta: Vec<f64>,
     /// `exp((delta_i - max delta) / eta)`: the same weights scaled to a largest of 1 (eq. 9).
     pub relative_weights: Vec<f64>,
     /// The dual value at the solution (standardised units).
@@ -262,6 +265,7 @@ pub fn solve(problem: &RepsProblem<'_>, config: &RepsConfig) -> Result<RepsSolut
         eta: eta * sd,
         alpha: alpha.iter().map(|a| a * sd).collect(),
         kl: kl_to_uniform(&current.p),
+        delta: current.delta.iter().map(|d| d * sd).collect(),
         weights: current.p,
         relative_weights,
         dual: current.value,

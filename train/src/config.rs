@@ -33,6 +33,10 @@ pub struct LearnerSettings {
     pub fade_radius: f64,
     /// The KL bound of REPS.
     pub epsilon: f64,
+    /// The weights the GPs are fitted with: the dual's (`joint`, eq. 9) or those of the part of
+    /// the Bellman error that follows the exploration noise (`advantage`, `learn::advantage`).
+    #[serde(default)]
+    pub weighting: learn::Weighting,
     pub value_centres: usize,
     /// Bounds of lambda (chosen by the marginal likelihood).
     pub lambda_bounds: (f64, f64),
@@ -57,6 +61,7 @@ impl Default for LearnerSettings {
             anchor_at_zero: true,
             fade_radius: 0.1,
             epsilon: 0.5,
+            weighting: learn::Weighting::Joint,
             value_centres: 150,
             lambda_bounds: (1e-4, 1.0),
             bandwidth_factor: 1.0,

@@ -44,6 +44,8 @@ pub struct IterationLog {
     pub eval_failures: usize,
     /// Lambda of each action's GP.
     pub lambda: Vec<f64>,
+    /// Temperature and KL to uniform of the weights the GPs were fitted with (the dual's, or
+    /// the advantage's with `weighting: advantage`).
     pub eta: f64,
     pub kl: f64,
     pub reps_converged: bool,
@@ -58,6 +60,9 @@ pub struct TrainOutcome {
     pub base_reference: Option<TrialSummary>,
     /// The law search's log and its starting law alone on the evaluation rollouts.
     pub law_search: Option<(Vec<LawSearchLog>, TrialSummary)>,
+    /// The mean the first batch explored around, on the same rollouts: where learning started
+    /// (pd_move, the base law, or standing still for GPs that learn the actions from scratch).
+    pub prior_reference: TrialSummary,
     pub best: MultiGpPolicy,
     pub best_iteration: u32,
     pub log: Vec<IterationLog>,
@@ -79,6 +84,7 @@ pub fn iteration_config(config: &TrainConfig) -> IterationConfig {
     c.value_kernel = state_kernel(l.squash);
     c.value_centres = l.value_centres;
     c.reps.epsilon = l.epsilon;
+    c.weighting = l.weighting;
     c.support_method = l.support_method;
     c.base = base_controller(l);
     c.anchor_at_zero = l.anchor_at_zero;
@@ -91,29 +97,35 @@ pub fn iteration_config(config: &TrainConfig) -> IterationConfig {
 fn concat(batches: &[Samples]) -> Samples {
     let n: usize = batches.iter().map(Samples::len).sum();
     let (ds, da) = (6, 3);
-    let mut states = Mat::zeros(n, ds);
-    let mut actions = Mat::zeros(n, da);
-    let mut next_states = Mat::zeros(n, ds);
-    let mut rewards = Vec::with_capacity(n);
-    let mut row = 0;
-    for b in batches {
-        for i in 0..b.len() {
-            for j in 0..ds {
-                states[(row, j)] = b.states[(i, j)];
-                next_states[(row, j)] = b.next_states[(i, j)];
-            }
-            for j in 0..da {
-                actions[(row, j)] = b.actions[(i, j)];
-            }
-            rewards.push(b.rewards[i]);
-            row += 1;
-        }
-    }
+    // Row `i` of the whole as (batch, row in it).
+    let place: Vec<(usize, usize)> = batches
+        .iter()
+        .enumerate()
+        .flat_map(|(b, batch)| (0..batch.len()).map(move |i| (b, i)))
+        .collect();
+    let stack = |m: fn(&Samples) -> &Mat<f64>, width: usize| {
+        Mat::from_fn(n, width, |i, j| {
+            let (b, r) = place[i];
+            m(&batches[b])[(r, j)]
+        })
+    };
+    let behaviour_means = if batches.iter().all(|b| b.behaviour_means.is_some()) {
+        Some(Mat::from_fn(n, da, |i, j| {
+            let (b, r) = place[i];
+            batches[b]
+                .behaviour_means
+                .as_ref()
+                .map_or(0.0, |m| m[(r, j)])
+        }))
+    } else {
+        None
+    };
     Samples {
-        states,
-        actions,
-        rewards,
-        next_states,
+        states: stack(|s| &s.states, ds),
+        actions: stack(|s| &s.actions, da),
+        rewards: place.iter().map(|&(b, r)| batches[b].rewards[r]).collect(),
+        next_states: stack(|s| &s.next_states, ds),
+        behaviour_means,
     }
 }
 
@@ -123,6 +135,15 @@ fn concat(batches: &[Samples]) -> Samples {
 pub fn base_only_policy(
     config: &IterationConfig,
     base: learn::BaseController,
+) -> Result<MultiGpPolicy, TrainError> {
+    zero_correction_policy(config, Some(base))
+}
+
+/// The policy whose GPs know nothing (a zero mean) on `base`, or with None one that stands
+/// still: the mean the first batch explores around with `first_batch: prior`.
+pub fn zero_correction_policy(
+    config: &IterationConfig,
+    base: Option<learn::BaseController>,
 ) -> Result<MultiGpPolicy, TrainError> {
     let ds = config.state_names.len();
     let inputs = Mat::<f64>::zeros(1, ds);
@@ -143,7 +164,7 @@ pub fn base_only_policy(
         action_names: config.action_names.clone(),
         action_limits: config.action_limits.clone(),
         gps,
-        base: Some(base),
+        base,
         support: learn::SupportRecord {
             method: "none (base law alone)".into(),
             max_points: 0,
@@ -247,6 +268,14 @@ pub fn train(
         }
         None => None,
     };
+    let prior_reference = match (config.first_batch, &base_reference) {
+        (FirstBatch::Pd, _) => pd_reference.clone(),
+        (FirstBatch::Prior, Some(base)) => base.clone(),
+        (FirstBatch::Prior, None) => {
+            let still = zero_correction_policy(&iteration_config, None)?;
+            evaluate(config, Some(Arc::new(still)))?
+        }
+    };
     let mut rng = Pcg64Mcg::seed_from_u64(config.seed);
     let mut field = FieldRobot::new(config.model, &config.realism, config.seed)?;
     let mut batches: Vec<Samples> = Vec::new();
@@ -309,8 +338,8 @@ pub fn train(
             eval_median_time_s: evaluation.median_time_s,
             eval_failures: evaluation.failures,
             lambda: out.lambdas.clone(),
-            eta: out.reps.eta,
-            kl: out.reps.kl,
+            eta: out.fit_weights.eta,
+            kl: out.fit_weights.kl,
             reps_converged: out.reps.converged,
             seconds: started.elapsed().as_secs_f64(),
         };
@@ -332,6 +361,7 @@ pub fn train(
         pd_reference,
         base_reference,
         law_search,
+        prior_reference,
         best,
         best_iteration,
         log,

@@ -59,22 +59,23 @@ pub enum Behaviour<'a> {
 pub use skills::pd_move::pd_law as pd_action;
 
 impl Behaviour<'_> {
-    fn act<R: Rng>(&mut self, state: &[f64; 6], rng: &mut R) -> [f64; 3] {
+    /// The exploring action and the mean it explores around.
+    fn act<R: Rng>(&mut self, state: &[f64; 6], rng: &mut R) -> ([f64; 3], [f64; 3]) {
         match self {
             Behaviour::Noisy { base, noise } => {
-                let mut a = [0.0; 3];
+                let mut mean = [0.0; 3];
                 if let Some(base) = base {
-                    base.action(state, &mut a);
+                    base.action(state, &mut mean);
                 }
-                add_noise(a, noise, rng)
+                (add_noise(mean, noise, rng), mean)
             }
             Behaviour::Policy {
                 evaluator,
                 noise_scale,
             } => {
-                let mut a = [0.0; 3];
-                evaluator.sample_scaled(state, rng, *noise_scale, &mut a);
-                a
+                let (mut a, mut mean) = ([0.0; 3], [0.0; 3]);
+                evaluator.sample_scaled_with_mean(state, rng, *noise_scale, &mut a, &mut mean);
+                (a, mean)
             }
         }
     }
@@ -133,8 +134,16 @@ fn return_to_centre(field: &mut FieldRobot, gains: &PdGains) {
     }
 }
 
-/// One sample: s, a, r, s'.
-type Row = ([f64; 6], [f64; 3], f64, [f64; 6]);
+/// A sample waiting for its s': s, a, the behaviour's mean action at s, and the target.
+struct Pending {
+    state: [f64; 6],
+    action: [f64; 3],
+    mean: [f64; 3],
+    goal: Pose,
+}
+
+/// One sample: s, a, r, s', and the behaviour's mean action at s.
+type Row = ([f64; 6], [f64; 3], f64, [f64; 6], [f64; 3]);
 
 /// Collects `count` samples.
 pub fn collect<R: Rng>(
@@ -156,8 +165,8 @@ pub fn collect<R: Rng>(
     let mut rows: Vec<Row> = Vec::with_capacity(count);
     let mut stats = SampleStats::default();
     let mut target: Option<Pose> = None;
-    // The last period's (s, a, target): its s' is the next observation.
-    let mut pending: Option<([f64; 6], [f64; 3], Pose)> = None;
+    // The last period's sample: its s' is the next observation.
+    let mut pending: Option<Pending> = None;
     let mut guard = 0usize;
     while rows.len() < count {
         guard += 1;
@@ -171,7 +180,13 @@ pub fn collect<R: Rng>(
             field.step([0.0; 3]);
             continue;
         };
-        if let Some((state, action, goal)) = pending.take() {
+        if let Some(Pending {
+            state,
+            action,
+            mean,
+            goal,
+        }) = pending.take()
+        {
             let next_state = state_of(&robot, goal);
             let r = reward.reward(&next_state, &action);
             let finite = state
@@ -181,7 +196,7 @@ pub fn collect<R: Rng>(
                 .all(|v| v.is_finite())
                 && r.is_finite();
             if finite {
-                rows.push((state, action, r, next_state));
+                rows.push((state, action, r, next_state, mean));
             } else {
                 stats.dropped_non_finite += 1;
             }
@@ -208,13 +223,18 @@ pub fn collect<R: Rng>(
             }
         };
         let state = state_of(&robot, goal);
-        let action = behaviour.act(&state, rng);
+        let (action, mean) = behaviour.act(&state, rng);
         field.step(action);
         for _ in 1..hold {
             field.observe();
             field.step(action);
         }
-        pending = Some((state, action, goal));
+        pending = Some(Pending {
+            state,
+            action,
+            mean,
+            goal,
+        });
     }
     let n = rows.len();
     let samples = Samples {
@@ -222,6 +242,7 @@ pub fn collect<R: Rng>(
         actions: Mat::from_fn(n, 3, |i, j| rows[i].1[j]),
         rewards: rows.iter().map(|r| r.2).collect(),
         next_states: Mat::from_fn(n, 6, |i, j| rows[i].3[j]),
+        behaviour_means: Some(Mat::from_fn(n, 3, |i, j| rows[i].4[j])),
     };
     stats.samples = n;
     stats.mean_reward = samples.rewards.iter().sum::<f64>() / n.max(1) as f64;

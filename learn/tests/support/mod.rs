@@ -39,27 +39,36 @@ pub fn step(s: &[f64], a: &[f64]) -> [f64; 6] {
 }
 
 /// `n` samples from random states and actions (a crude PD plus noise, as exploration).
+/// The behaviour means are the P law, clamped.
 pub fn samples(n: usize, seed: u64) -> Samples {
+    let gain = 2.0;
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
     let mut states = Mat::<f64>::zeros(n, 6);
     let mut actions = Mat::<f64>::zeros(n, 3);
     let mut next = Mat::<f64>::zeros(n, 6);
+    let mut means = Mat::<f64>::zeros(n, 3);
     let mut rewards = Vec::with_capacity(n);
     for i in 0..n {
         let mut u = |scale: f64| (rng.random::<f64>() * 2.0 - 1.0) * scale;
         let s = [u(2.0), u(2.0), u(3.0), u(1.5), u(1.5), u(3.0)];
         let a = [
-            (2.0 * s[0] + u(1.0)).clamp(-3.0, 3.0),
-            (2.0 * s[1] + u(1.0)).clamp(-3.0, 3.0),
-            (2.0 * s[2] + u(2.0)).clamp(-10.0, 10.0),
+            (gain * s[0] + u(1.0)).clamp(-3.0, 3.0),
+            (gain * s[1] + u(1.0)).clamp(-3.0, 3.0),
+            (gain * s[2] + u(2.0)).clamp(-10.0, 10.0),
         ];
         let s2 = step(&s, &a);
         for j in 0..6 {
             states[(i, j)] = s[j];
             next[(i, j)] = s2[j];
         }
+        let mean = [
+            (gain * s[0]).clamp(-3.0, 3.0),
+            (gain * s[1]).clamp(-3.0, 3.0),
+            (gain * s[2]).clamp(-10.0, 10.0),
+        ];
         for j in 0..3 {
             actions[(i, j)] = a[j];
+            means[(i, j)] = mean[j];
         }
         rewards.push(reward(&s, &a));
     }
@@ -68,5 +77,6 @@ pub fn samples(n: usize, seed: u64) -> Samples {
         actions,
         rewards,
         next_states: next,
+        behaviour_means: Some(means),
     }
 }

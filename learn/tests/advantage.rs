@@ -1,0 +1,38 @@
+//! Advantage weighting needs the behaviour's mean actions, of the samples' shape. (What the
+//! weights prefer is tested in `learn::advantage` on made-up Bellman errors and, on the
+//! simulated robot, by `train/tests/learning_from_scratch.rs`.)
+
+mod support;
+
+use learn::presets::robot_move;
+use learn::{reps_iteration, LearnError, Weighting};
+
+#[test]
+fn advantage_weighting_without_behaviour_means_is_refused() {
+    let mut samples = support::samples(300, 2);
+    samples.behaviour_means = None;
+    let mut config = robot_move(100);
+    config.weighting = Weighting::Advantage;
+    match reps_iteration(&samples, &config, 0, 2, "test") {
+        Err(LearnError::Invalid { what, detail }) => {
+            assert_eq!(what, "samples");
+            assert!(detail.contains("mean action"), "{detail}");
+        }
+        other => panic!(
+            "expected a refusal, got {:?}",
+            other.map(|o| o.fit_weights.kl)
+        ),
+    }
+}
+
+#[test]
+fn behaviour_means_of_the_wrong_shape_are_refused() {
+    let mut samples = support::samples(300, 2);
+    samples.behaviour_means = Some(faer::Mat::zeros(299, 3));
+    let out = reps_iteration(&samples, &robot_move(100), 0, 2, "test");
+    assert!(
+        matches!(out, Err(LearnError::Shape { .. })),
+        "{:?}",
+        out.map(|_| ())
+    );
+}
