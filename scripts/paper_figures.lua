@@ -10,7 +10,11 @@
 -- by the marginal likelihood (scale_bounds = false: the kernel scale stays fixed). The first
 -- batch comes from the policy's prior, which knows
 -- nothing: zero mean, deviations 1 m/s and 2 rad/s (a start from the noisy PD law leaves REPS
--- only the GP's fitting error to lose: the return then stays flat or falls).
+-- only the GP's fitting error to lose: the return then stays flat or falls). Iteration 0 of the
+-- figures is that prior (standing still); iteration k the policy after k REPS updates.
+-- The GPs are fitted with the advantage weights (learn/src/advantage.rs): with the dual's own
+-- weights (eq. 9) the policies without the linear part stay at standing still; the fifth series
+-- shows that. Exploration: twice the GP's deviation, every iteration.
 --
 --   stp run scripts/paper_figures.lua [SEEDS] [ITERATIONS] [OUT_DIR]
 local seeds = tonumber(stp.args[1] or "6")
@@ -22,6 +26,7 @@ local configs = {
   { name = "exp-quad + linear", squash = false, linear = true },
   { name = "squashed", squash = 1.0, linear = false },
   { name = "squashed + linear", squash = 1.0, linear = true },
+  { name = "squashed, weights of eq. 9", squash = 1.0, linear = false, weighting = "joint" },
 }
 
 local function mean(t)
@@ -42,37 +47,47 @@ local data = { seeds = seeds, iterations = iterations, configs = {} }
 local reward_series, lambda_series, offset_bars = {}, {}, {}
 for _, c in ipairs(configs) do
   local rewards, lambdas, offsets = {}, {}, {}
-  for k = 1, iterations do rewards[k], lambdas[k] = {}, {} end
+  for k = 0, iterations do rewards[k], lambdas[k] = {}, {} end
   for seed = 1, seeds do
-    local log = stp.train{
+    local log, prior = stp.train{
       model = "ideal", realism = "none", base = "none", seed = seed,
       iterations = iterations, squash = c.squash, linear = c.linear,
       samples = 1500, keep_batches = 2, rollouts = 50,
       first_batch = "prior", initial_noise = { 1.0, 1.0, 2.0 }, scale_bounds = false,
+      weighting = c.weighting or "advantage", exploration = { start = 2.0, decay = 1.0, min = 2.0 },
     }
+    rewards[0][#rewards[0] + 1] = prior.mean_return
     for k, line in ipairs(log) do
       rewards[k][#rewards[k] + 1] = line.eval_return
       lambdas[k][#lambdas[k] + 1] = line.lambda[1]
     end
     offsets[#offsets + 1] = log[#log].eval_mean_offset_m
-    print(string.format("%s, seed %d: return %.2f -> %.2f, final offset %.4f m",
-      c.name, seed, log[1].eval_return, log[#log].eval_return, log[#log].eval_mean_offset_m))
+    print(string.format("%s, seed %d: return %.2f (standing still) -> %.2f -> %.2f, final offset %.4f m",
+      c.name, seed, prior.mean_return, log[1].eval_return, log[#log].eval_return,
+      log[#log].eval_mean_offset_m))
   end
   local xs, ys, es, ls = {}, {}, {}, {}
+  for k = 0, iterations do
+    xs[k + 1], ys[k + 1], es[k + 1] = k, mean(rewards[k]), ci95(rewards[k])
+  end
   for k = 1, iterations do
-    xs[k], ys[k], es[k], ls[k] = k - 1, mean(rewards[k]), ci95(rewards[k]), mean(lambdas[k])
+    ls[k] = mean(lambdas[k])
   end
   reward_series[#reward_series + 1] = { name = c.name, x = xs, y = ys, err = es }
-  lambda_series[#lambda_series + 1] = { name = c.name, x = xs, y = ls }
+  local lx = {}
+  for k = 1, iterations do lx[k] = k end
+  lambda_series[#lambda_series + 1] = { name = c.name, x = lx, y = ls }
   offset_bars[#offset_bars + 1] = { name = c.name, y = mean(offsets), err = ci95(offsets) }
   data.configs[#data.configs + 1] = {
-    name = c.name, mean_return = ys, return_ci95 = es, mean_lambda_vx = ls,
+    name = c.name, weighting = c.weighting or "advantage", iterations_x = xs,
+    mean_return = ys, return_ci95 = es, mean_lambda_vx = ls,
     final_offsets_m = offsets,
   }
 end
 
 stp.plot{ path = out .. "/fig10_reward", title = "Evaluation reward over iterations (ideal model)",
-  x_label = "iteration", y_label = "mean return of 50 rollouts", series = reward_series }
+  x_label = "REPS updates (0: the prior, standing still)", y_label = "mean return of 50 rollouts",
+  series = reward_series }
 stp.plot{ kind = "bars", path = out .. "/fig11_final_offset", title = "Final offset (95 % interval over seeds)",
   y_label = "final offset (m)", series = offset_bars }
 stp.plot{ path = out .. "/fig12_lambda", title = "lambda of the vx policy over iterations",

@@ -3,6 +3,7 @@
 -- at the target (the action's quality), its reward, its distance to the target, and its
 -- one-step progress. Weights that follow the action's quality are what a policy update needs;
 -- weights that follow the state (reward, distance) only reweight where the data came from.
+-- The same for the advantage weights (learn/src/advantage.rs) on the same batch.
 --
 --   stp run scripts/reps_weights.lua [MODEL] [SEED] [SAMPLES] [SAMPLE PERIOD s]
 local model = stp.args[1] or "ideal"
@@ -15,6 +16,8 @@ local samples = stp.sample{ model = model, realism = realism, seed = seed, count
   sample_period = period }
 local _, report = stp.reps(samples, { model = model, realism = realism, base = "none",
   sample_period = period })
+local _, advantage = stp.reps(samples, { model = model, realism = realism, base = "none",
+  sample_period = period, weighting = "advantage" })
 
 -- The PD law of configs/pd.ron (what the noise was added to).
 local kp, kd, vmax = 3.0, 0.3, 2.2
@@ -38,7 +41,7 @@ local function corr(a, b)
   return sab / math.sqrt(saa * sbb)
 end
 
-local toward, logw_far, rewards, distances, progress, logw = {}, {}, {}, {}, {}, {}
+local toward, logw_far, adv_far, rewards, distances, progress, logw = {}, {}, {}, {}, {}, {}, {}
 for i = 1, samples:count() do
   local s, a, r, s2 = samples:row(i)
   local d = math.sqrt(s[1] ^ 2 + s[2] ^ 2)
@@ -47,6 +50,7 @@ for i = 1, samples:count() do
     local px, py = pd(s)
     toward[#toward + 1] = ((a[1] - px) * s[1] + (a[2] - py) * s[2]) / d
     logw_far[#logw_far + 1] = w
+    adv_far[#adv_far + 1] = math.log(advantage.weights[i] + 1e-300)
   end
   rewards[#rewards + 1] = r
   distances[#distances + 1] = d
@@ -59,3 +63,5 @@ print(string.format("corr(log weight, noise towards the target) %.3f  (%d sample
   corr(toward, logw_far), #toward))
 print(string.format("corr(log weight, reward) %.3f, distance %.3f, one-step progress %.3f",
   corr(rewards, logw), corr(distances, logw), corr(progress, logw)))
+print(string.format("advantage weights (KL %.3f): corr(log weight, noise towards the target) %.3f",
+  advantage.kl, corr(toward, adv_far)))
