@@ -3,13 +3,16 @@
 -- SAMPLES, runs REPS, writes the policy file, announces it on POLICY (the team reloads it and
 -- explores with it), and evaluates it on rollouts independent of the training data.
 --
---   stp run scripts/train_move.lua [ITERATIONS] [SAMPLES] [OUT.ron] [EVAL_ROLLOUTS]
+--   stp run scripts/train_move.lua [ITERATIONS] [SAMPLES] [OUT.ron] [EVAL_ROLLOUTS] [WEIGHTING]
 --
+-- WEIGHTING: "joint" (the dual's weights, eq. 9; configs/train.ron's) or "advantage" (the
+-- trainers send the mean action each sample explored around, which it needs).
 -- `stp train` is the same learning on the in-process fast path (no LCM), for long runs.
 local iterations = tonumber(stp.args[1] or "4")
 local per_iteration = tonumber(stp.args[2] or "2000")
 local out = stp.args[3] or "target/train-move.ron"
 local rollouts = tonumber(stp.args[4] or "50")
+local weighting = stp.args[5]
 local log_path = out:gsub("%.ron$", "") .. "-log.json"
 
 -- The sampling of configs/train.ron: a sample every 0.1 s, a new rollout with 5 % per sample,
@@ -23,7 +26,7 @@ print(string.format("pd_move: return %.2f, mean offset %.4f m, median time %s s"
 local log = {}
 for k = 0, iterations - 1 do
   local samples, stats = field:collect(per_iteration)
-  local policy, report = stp.reps(samples, { iteration = k })
+  local policy, report = stp.reps(samples, { iteration = k, weighting = weighting })
   policy:save(out)
   field:announce(out, k + 1)
   local e = stp.evaluate{ policy = out, rollouts = rollouts }

@@ -73,15 +73,20 @@ pub fn batch_is_usable(b: &LearningSamples) -> bool {
         && b.action_dim == 3
         && b.states.len() == n
         && b.actions.len() == n
+        && b.mean_actions.len() == n
         && b.rewards.len() == n
         && b.next_states.len() == n
         && b.states.iter().chain(&b.next_states).all(|r| r.len() == 6)
-        && b.actions.iter().all(|r| r.len() == 3);
+        && b.actions
+            .iter()
+            .chain(&b.mean_actions)
+            .all(|r| r.len() == 3);
     let finite = b
         .states
         .iter()
         .chain(&b.next_states)
         .chain(&b.actions)
+        .chain(&b.mean_actions)
         .flatten()
         .chain(&b.rewards)
         .all(|v| v.is_finite());
@@ -176,9 +181,9 @@ impl TrainingField {
             actions: Mat::zeros(n, 3),
             rewards: Vec::with_capacity(n),
             next_states: Mat::zeros(n, 6),
-            // SAMPLES does not carry the trainer's mean action (advantage weighting needs it).
             behaviour_means: None,
         };
+        let mut means = Mat::zeros(n, 3);
         let mut row = 0;
         for b in &batches {
             for i in 0..b.num_samples as usize {
@@ -188,11 +193,13 @@ impl TrainingField {
                 }
                 for j in 0..3 {
                     out.actions[(row, j)] = b.actions[i][j];
+                    means[(row, j)] = b.mean_actions[i][j];
                 }
                 out.rewards.push(b.rewards[i]);
                 row += 1;
             }
         }
+        out.behaviour_means = Some(means);
         let stats = CollectStats {
             samples: n,
             batches: batches.len(),
@@ -247,6 +254,7 @@ mod tests {
             num_samples: n as i32,
             states: vec![vec![0.1; 6]; n],
             actions: vec![vec![0.2; 3]; n],
+            mean_actions: vec![vec![0.1; 3]; n],
             rewards: vec![-1.0; n],
             next_states: vec![vec![0.1; 6]; n],
             rollout_id: vec![1; n],
@@ -266,6 +274,12 @@ mod tests {
         let mut short = batch(4);
         short.actions[1].pop();
         assert!(!batch_is_usable(&short));
+        let mut no_means = batch(4);
+        no_means.mean_actions.pop();
+        assert!(!batch_is_usable(&no_means));
+        let mut nan_mean = batch(4);
+        nan_mean.mean_actions[3][0] = f64::NAN;
+        assert!(!batch_is_usable(&nan_mean));
     }
 
     #[test]
@@ -293,5 +307,13 @@ mod tests {
         assert!(samples.len() >= 300);
         let finite = (0..samples.len()).all(|i| (0..6).all(|j| samples.states[(i, j)].is_finite()));
         assert!(finite);
+        // The trainers' mean actions came along: the actions are those plus the noise.
+        let means = samples.behaviour_means.as_ref().expect("behaviour means");
+        let n = samples.len() as f64;
+        let noise = (0..samples.len())
+            .map(|i| (samples.actions[(i, 0)] - means[(i, 0)]).abs())
+            .sum::<f64>()
+            / n;
+        assert!(noise > 0.05 && noise < 2.0, "mean |a - mean| {noise}");
     }
 }

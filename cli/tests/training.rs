@@ -21,6 +21,8 @@ fn train_config(dir: &std::path::Path, name: &str, edits: &[(&str, &str)]) -> st
     path
 }
 
+/// With the advantage weights, which need the mean action every sample was explored around:
+/// the trainers send it on SAMPLES.
 #[test]
 fn the_lcm_training_loop_collects_learns_and_announces() {
     let dir = tempfile::tempdir().expect("dir");
@@ -29,7 +31,7 @@ fn the_lcm_training_loop_collects_learns_and_announces() {
         stp()
             .args(["run", "scripts/train_move.lua", "2", "400"])
             .arg(&policy)
-            .arg("5"),
+            .args(["5", "advantage"]),
     );
     let log = read_json(&dir.path().join("move-log.json"));
     let iterations = log["iterations"].as_array().expect("iterations");

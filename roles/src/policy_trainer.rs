@@ -80,6 +80,7 @@ mod defaults {
 struct Pending {
     state: [f64; 6],
     action: [f64; 3],
+    mean: [f64; 3],
     target: Pose,
     rollout: i32,
     start: bool,
@@ -136,14 +137,22 @@ impl PolicyTrainer {
         }
     }
 
-    /// The exploring action at `state`: the policy's, or the noisy PD law without one.
-    fn act(&mut self, state: &[f64; 6]) -> [f64; 3] {
+    /// The exploring action at `state` and the mean it explores around: the policy's, or the
+    /// noisy PD law without one.
+    fn act(&mut self, state: &[f64; 6]) -> ([f64; 3], [f64; 3]) {
         let rng = self.rng.get_or_insert_with(|| Pcg64Mcg::seed_from_u64(0));
-        let mut a = [0.0; 3];
+        let (mut a, mut mean) = ([0.0; 3], [0.0; 3]);
         match self.policy.get() {
-            Ok(evaluator) => evaluator.sample_scaled(state, rng, self.params.exploration, &mut a),
+            Ok(evaluator) => evaluator.sample_scaled_with_mean(
+                state,
+                rng,
+                self.params.exploration,
+                &mut a,
+                &mut mean,
+            ),
             Err(_) => {
-                a = pd_law(&self.gains, state);
+                mean = pd_law(&self.gains, state);
+                a = mean;
                 let noise = self.params.initial_noise;
                 for (value, std) in a.iter_mut().zip([noise.0, noise.1, noise.2]) {
                     if let Ok(n) = Normal::new(0.0, std) {
@@ -152,7 +161,7 @@ impl PolicyTrainer {
                 }
             }
         }
-        a
+        (a, mean)
     }
 
     fn record(&mut self, p: Pending, next_state: [f64; 6], source: String, version: i64) {
@@ -167,6 +176,7 @@ impl PolicyTrainer {
         }
         b.states.push(p.state.to_vec());
         b.actions.push(p.action.to_vec());
+        b.mean_actions.push(p.mean.to_vec());
         b.rewards.push(reward.reward(&next_state, &p.action));
         b.next_states.push(next_state.to_vec());
         b.rollout_id.push(p.rollout);
@@ -284,11 +294,12 @@ impl Role for PolicyTrainer {
                 }
             };
             let state = state_of(ctx, target);
-            let action = self.act(&state);
+            let (action, mean) = self.act(&state);
             self.action = action;
             self.pending = Some(Pending {
                 state,
                 action,
+                mean,
                 target,
                 rollout: self.rollout,
                 start: std::mem::replace(&mut self.rollout_fresh, false),
