@@ -40,8 +40,29 @@ pub struct WeightedGp {
     pub support_len: usize,
     /// `A^-1 (y - plane(x))`.
     pub coefficients: Vec<f64>,
+    /// The noise of each support point, `lambda / w_i`: the diagonal added to the kernel matrix
+    /// in `A`.
+    pub noise: Vec<f64>,
     /// The lower Cholesky factor of `A`, row `i` holding columns `0..=i`, rows one after another.
+    /// Not written to policy files (three quarters of a policy's numbers, and it follows from
+    /// the support and the noise): `restore_factor` rebuilds it after reading.
+    #[serde(skip)]
     pub cholesky: Vec<f64>,
+}
+
+/// The most support points a GP read from a file may have.
+pub const MAX_SUPPORT: usize = 5000;
+
+/// The lower triangle of the factor, row after row.
+fn packed_lower(l: MatRef<'_, f64>) -> Vec<f64> {
+    let n = l.nrows();
+    let mut packed = Vec::with_capacity(n * (n + 1) / 2);
+    for i in 0..n {
+        for j in 0..=i {
+            packed.push(l[(i, j)]);
+        }
+    }
+    packed
 }
 
 /// The inputs of one fit, kept together.
@@ -101,6 +122,7 @@ impl GpData<'_> {
 /// The factorised system of one fit, shared by the fit and the marginal likelihood.
 struct Factorised {
     kept: Vec<usize>,
+    noise: Vec<f64>,
     features: Mat<f64>,
     llt: faer::linalg::solvers::Llt<f64>,
     residual: Mat<f64>,
@@ -141,8 +163,9 @@ fn factorise(
     };
     let features = kernel.features(x.as_ref());
     let mut a = kernel.cross_features(features.as_ref(), features.as_ref());
-    for (i, wi) in w.iter().enumerate() {
-        a[(i, i)] += lambda / wi;
+    let noise: Vec<f64> = w.iter().map(|wi| lambda / wi).collect();
+    for (i, ni) in noise.iter().enumerate() {
+        a[(i, i)] += ni;
     }
     let llt = a
         .llt(Side::Lower)
@@ -156,6 +179,7 @@ fn factorise(
     });
     Ok(Factorised {
         kept,
+        noise,
         features,
         llt,
         residual,
@@ -174,13 +198,7 @@ impl WeightedGp {
         let f = factorise(kernel, data, lambda, prior)?;
         let n = f.kept.len();
         let coefficients = f.llt.solve(&f.residual);
-        let l = f.llt.L();
-        let mut cholesky = Vec::with_capacity(n * (n + 1) / 2);
-        for i in 0..n {
-            for j in 0..=i {
-                cholesky.push(l[(i, j)]);
-            }
-        }
+        let cholesky = packed_lower(f.llt.L());
         Ok(WeightedGp {
             kernel: kernel.clone(),
             lambda,
@@ -188,8 +206,45 @@ impl WeightedGp {
             support_features: column_major(f.features.as_ref()),
             support_len: n,
             coefficients: (0..n).map(|i| coefficients[(i, 0)]).collect(),
+            noise: f.noise,
             cholesky,
         })
+    }
+
+    /// Rebuilds the Cholesky factor of `A` from the support features and the noise, exactly
+    /// as the fit made it (the same kernel evaluations in the same order).
+    pub fn restore_factor(&mut self) -> Result<(), String> {
+        self.kernel.check()?;
+        let (n, f) = (self.support_len, self.kernel.feature_len());
+        if n > MAX_SUPPORT {
+            // The factorisation grows with n^3: a file may not make a reader factor for hours.
+            return Err(format!(
+                "{n} support points (at most {MAX_SUPPORT} are read)"
+            ));
+        }
+        if self.support_features.len() != n * f || self.noise.len() != n {
+            return Err(format!(
+                "{} support features and {} noise values for {n} points of {f} features",
+                self.support_features.len(),
+                self.noise.len()
+            ));
+        }
+        let finite = self.support_features.iter().all(|v| v.is_finite());
+        if !finite || self.noise.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err("a support feature is not finite or a noise value not positive".into());
+        }
+        let features = Mat::from_fn(n, f, |i, j| self.support_features[j * n + i]);
+        let mut a = self
+            .kernel
+            .cross_features(features.as_ref(), features.as_ref());
+        for (i, ni) in self.noise.iter().enumerate() {
+            a[(i, i)] += ni;
+        }
+        let llt = a
+            .llt(Side::Lower)
+            .map_err(|_| "the support's kernel matrix with its noise is not positive definite")?;
+        self.cholesky = packed_lower(llt.L());
+        Ok(())
     }
 
     /// The weighted log marginal likelihood `-1/2 r^T A^-1 r - 1/2 log|A| - n/2 log(2 pi)` of the
@@ -282,6 +337,9 @@ impl WeightedGp {
                 self.coefficients.len()
             ));
         }
+        if self.noise.len() != n {
+            return Err(format!("{} noise values for {n} points", self.noise.len()));
+        }
         if self.cholesky.len() != n * (n + 1) / 2 {
             return Err(format!(
                 "{} Cholesky entries for {n} points",
@@ -297,6 +355,7 @@ impl WeightedGp {
             .support_features
             .iter()
             .chain(&self.coefficients)
+            .chain(&self.noise)
             .chain(&self.cholesky);
         if numbers.clone().any(|v| !v.is_finite()) || !self.lambda.is_finite() || self.lambda <= 0.0
         {

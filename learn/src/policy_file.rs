@@ -10,7 +10,9 @@ use sha2::{Digest, Sha256};
 use crate::policy::MultiGpPolicy;
 
 pub const FORMAT: &str = "stp-gp-policy";
-pub const VERSION: u32 = 1;
+/// 2: the GPs carry each support point's noise instead of the Cholesky factor, which is
+/// rebuilt on reading (a 500-point policy: 0.5 MB instead of 9 MB).
+pub const VERSION: u32 = 2;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -169,7 +171,7 @@ pub fn parse_with_checksum(
             path: name.to_string(),
         });
     }
-    let policy = file.policy;
+    let mut policy = file.policy;
     for (what, wanted, found) in [
         ("state", expected.state_names, &policy.state_names),
         ("action", expected.action_names, &policy.action_names),
@@ -182,6 +184,13 @@ pub fn parse_with_checksum(
                 });
             }
         }
+    }
+    for (a, gp) in policy.gps.iter_mut().enumerate() {
+        gp.restore_factor()
+            .map_err(|detail| PolicyFileError::Inconsistent {
+                path: name.to_string(),
+                detail: format!("GP {a}: {detail}"),
+            })?;
     }
     policy
         .check()

@@ -115,7 +115,7 @@ fn damaged_mismatched_and_inconsistent_files_are_refused_with_a_reason() {
         load_text(&other),
         Err(PolicyFileError::Format { .. })
     ));
-    let newer = text.replacen("version: 1", "version: 9", 1);
+    let newer = text.replacen("version: 2", "version: 9", 1);
     let error = load_text(&newer).expect_err("version");
     assert!(error.to_string().contains("format version 9"), "{error}");
 
@@ -143,6 +143,27 @@ fn damaged_mismatched_and_inconsistent_files_are_refused_with_a_reason() {
     };
     let error = load_text(&ron::to_string(&file).expect("ron")).expect_err("inconsistent");
     assert!(error.to_string().contains("GP of action 1 (vy)"), "{error}");
+
+    // The Cholesky factor is rebuilt on reading (the file does not carry it): a noise value
+    // that is not positive, or more support points than a reader factors, is refused.
+    let with_checksum = |p: MultiGpPolicy| {
+        let file = policy_file::PolicyFile {
+            format: policy_file::FORMAT.into(),
+            version: policy_file::VERSION,
+            checksum: policy_file::checksum(&p).expect("checksum"),
+            policy: p,
+        };
+        ron::to_string(&file).expect("ron")
+    };
+    assert!(!text.contains("cholesky"), "the factor is not written");
+    let mut negative = policy.clone();
+    negative.gps[2].noise[5] = -1.0;
+    let error = load_text(&with_checksum(negative)).expect_err("noise");
+    assert!(error.to_string().contains("GP 2: "), "{error}");
+    let mut huge = policy.clone();
+    huge.gps[0].support_len = learn::gp::MAX_SUPPORT + 1;
+    let error = load_text(&with_checksum(huge)).expect_err("support");
+    assert!(error.to_string().contains("support points"), "{error}");
 
     // A missing file names the path.
     let error = policy_file::load(&dir.path().join("nope.ron"), &none).expect_err("missing");
