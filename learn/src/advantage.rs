@@ -5,8 +5,9 @@
 //! the part of `delta` that depends on the state (how far from the target a sample was) is far
 //! larger than the part that depends on the action, so `eta` grows to cover the first and the
 //! weighted GP fit sees almost no preference among the actions taken at one state: the GP mean
-//! then follows noise (measured: the correlation of `delta` with the part of the exploration
-//! noise that points at the target is 0.03 on the ideal model).
+//! then follows noise. (`scripts/reps_weights.lua`, one batch from the noisy PD law: the
+//! correlation of the log weights with the part of the exploration noise that points at the
+//! target is 0.02 on the ideal model, -0.02 on wheels; with these weights 0.13 and 0.27.)
 //!
 //! Here the Bellman errors of the solved dual are turned into an advantage in three steps:
 //! 1. the state part is removed: `delta` less its ridge regression on the value features (V's
@@ -14,8 +15,7 @@
 //! 2. the rest is projected on the exploration noise times features of the state (compatible
 //!    features: an advantage linear in the noise, `(a - mu(s))^T G psi(s)`). The noise is drawn
 //!    independently of the state, so whatever state-only error is left in step 1 does not bias
-//!    the projection, and the regression pools every sample (correlation with the noise towards
-//!    the target: 0.64 on the same batch);
+//!    the projection, and the regression pools every sample;
 //! 3. the bandit dual (eqs. 3-4) turns the advantages into weights with the same KL bound.
 
 use faer::linalg::solvers::Solve;

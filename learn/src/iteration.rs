@@ -37,6 +37,44 @@ impl Samples {
     pub fn is_empty(&self) -> bool {
         self.rewards.is_empty()
     }
+
+    /// The batches one after another (of the first batch's widths); behaviour means only when
+    /// every batch has them.
+    pub fn concat(batches: &[Samples]) -> Samples {
+        let n: usize = batches.iter().map(Samples::len).sum();
+        let width = |m: fn(&Samples) -> &Mat<f64>| batches.first().map_or(0, |b| m(b).ncols());
+        // Row `i` of the whole as (batch, row in it).
+        let place: Vec<(usize, usize)> = batches
+            .iter()
+            .enumerate()
+            .flat_map(|(b, batch)| (0..batch.len()).map(move |i| (b, i)))
+            .collect();
+        let stack = |m: fn(&Samples) -> &Mat<f64>| {
+            Mat::from_fn(n, width(m), |i, j| {
+                let (b, r) = place[i];
+                m(&batches[b])[(r, j)]
+            })
+        };
+        let behaviour_means = batches
+            .iter()
+            .all(|b| b.behaviour_means.is_some())
+            .then(|| {
+                Mat::from_fn(n, width(|s| &s.actions), |i, j| {
+                    let (b, r) = place[i];
+                    batches[b]
+                        .behaviour_means
+                        .as_ref()
+                        .map_or(0.0, |m| m[(r, j)])
+                })
+            });
+        Samples {
+            states: stack(|s| &s.states),
+            actions: stack(|s| &s.actions),
+            rewards: place.iter().map(|&(b, r)| batches[b].rewards[r]).collect(),
+            next_states: stack(|s| &s.next_states),
+            behaviour_means,
+        }
+    }
     fn check(&self) -> Result<(), LearnError> {
         let n = self.rewards.len();
         if self.states.nrows() != n || self.actions.nrows() != n || self.next_states.nrows() != n {
@@ -86,7 +124,6 @@ pub enum SupportMethod {
     Spread,
 }
 
-/// The GP of one action.
 /// What the GPs are fitted with.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -99,6 +136,7 @@ pub enum Weighting {
     Advantage,
 }
 
+/// The GP of one action.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ActionConfig {

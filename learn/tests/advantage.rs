@@ -1,6 +1,6 @@
-//! Advantage weighting needs the behaviour's mean actions, of the samples' shape. (What the
-//! weights prefer is tested in `learn::advantage` on made-up Bellman errors and, on the
-//! simulated robot, by `train/tests/learning_from_scratch.rs`.)
+//! Advantage weighting needs the behaviour's mean actions, of the samples' shape; batches keep
+//! them when concatenated. (What the weights prefer is tested in `learn::advantage` on made-up
+//! Bellman errors and, on the simulated robot, by `train/tests/learning_from_scratch.rs`.)
 
 mod support;
 
@@ -35,4 +35,21 @@ fn behaviour_means_of_the_wrong_shape_are_refused() {
         "{:?}",
         out.map(|_| ())
     );
+}
+
+#[test]
+fn batches_concatenate_in_order_keeping_means_only_when_all_have_them() {
+    let (a, b) = (support::samples(5, 1), support::samples(3, 2));
+    let both = learn::Samples::concat(&[a.clone(), b.clone()]);
+    assert_eq!(both.len(), 8);
+    assert_eq!(both.states[(6, 4)], b.states[(1, 4)]);
+    assert_eq!(both.rewards[4], a.rewards[4]);
+    let means = both.behaviour_means.as_ref().expect("means");
+    assert_eq!(
+        means[(7, 2)],
+        b.behaviour_means.as_ref().expect("b")[(2, 2)]
+    );
+    let mut c = b.clone();
+    c.behaviour_means = None;
+    assert!(learn::Samples::concat(&[a, c]).behaviour_means.is_none());
 }

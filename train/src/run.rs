@@ -94,41 +94,6 @@ pub fn iteration_config(config: &TrainConfig) -> IterationConfig {
     c
 }
 
-fn concat(batches: &[Samples]) -> Samples {
-    let n: usize = batches.iter().map(Samples::len).sum();
-    let (ds, da) = (6, 3);
-    // Row `i` of the whole as (batch, row in it).
-    let place: Vec<(usize, usize)> = batches
-        .iter()
-        .enumerate()
-        .flat_map(|(b, batch)| (0..batch.len()).map(move |i| (b, i)))
-        .collect();
-    let stack = |m: fn(&Samples) -> &Mat<f64>, width: usize| {
-        Mat::from_fn(n, width, |i, j| {
-            let (b, r) = place[i];
-            m(&batches[b])[(r, j)]
-        })
-    };
-    let behaviour_means = if batches.iter().all(|b| b.behaviour_means.is_some()) {
-        Some(Mat::from_fn(n, da, |i, j| {
-            let (b, r) = place[i];
-            batches[b]
-                .behaviour_means
-                .as_ref()
-                .map_or(0.0, |m| m[(r, j)])
-        }))
-    } else {
-        None
-    };
-    Samples {
-        states: stack(|s| &s.states, ds),
-        actions: stack(|s| &s.actions, da),
-        rewards: place.iter().map(|&(b, r)| batches[b].rewards[r]).collect(),
-        next_states: stack(|s| &s.next_states, ds),
-        behaviour_means,
-    }
-}
-
 /// A policy that is its base controller alone: every GP is fitted to a zero correction (one
 /// support point at the zero state), so its mean is the base law exactly. The reference a
 /// residual policy's learning is measured against.
@@ -313,7 +278,7 @@ pub fn train(
         if batches.len() > config.keep_batches {
             batches.remove(0);
         }
-        let samples = concat(&batches);
+        let samples = Samples::concat(&batches);
         let mut out = reps_iteration(
             &samples,
             &iteration_config,
