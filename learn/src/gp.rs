@@ -318,6 +318,11 @@ impl WeightedGp {
     pub fn check(&self, input_len: usize) -> Result<(), String> {
         self.kernel.check()?;
         let n = self.support_len;
+        if n > MAX_SUPPORT {
+            return Err(format!(
+                "{n} support points (at most {MAX_SUPPORT} are read)"
+            ));
+        }
         let f = self.kernel.feature_len();
         if self.kernel.input_len() > input_len {
             return Err(format!(

@@ -267,6 +267,13 @@ impl TrainConfig {
         if l.support_points == 0 || l.value_centres == 0 {
             return Err("learner.support_points and learner.value_centres must be positive".into());
         }
+        if l.support_points >= learn::gp::MAX_SUPPORT {
+            // One more point may be the anchor at zero; a policy file holds at most MAX_SUPPORT.
+            return Err(format!(
+                "learner.support_points must be below {} (what a policy file may hold)",
+                learn::gp::MAX_SUPPORT
+            ));
+        }
         if l.epsilon.is_nan() || l.epsilon <= 0.0 {
             return Err(format!(
                 "learner.epsilon must be positive, is {}",
