@@ -214,25 +214,8 @@ impl WeightedGp {
     /// Rebuilds the Cholesky factor of `A` from the support features and the noise, exactly
     /// as the fit made it (the same kernel evaluations in the same order).
     pub fn restore_factor(&mut self) -> Result<(), String> {
-        self.kernel.check()?;
+        self.check_support()?;
         let (n, f) = (self.support_len, self.kernel.feature_len());
-        if n > MAX_SUPPORT {
-            // The factorisation grows with n^3: a file may not make a reader factor for hours.
-            return Err(format!(
-                "{n} support points (at most {MAX_SUPPORT} are read)"
-            ));
-        }
-        if self.support_features.len() != n * f || self.noise.len() != n {
-            return Err(format!(
-                "{} support features and {} noise values for {n} points of {f} features",
-                self.support_features.len(),
-                self.noise.len()
-            ));
-        }
-        let finite = self.support_features.iter().all(|v| v.is_finite());
-        if !finite || self.noise.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-            return Err("a support feature is not finite or a noise value not positive".into());
-        }
         let features = Mat::from_fn(n, f, |i, j| self.support_features[j * n + i]);
         let mut a = self
             .kernel
@@ -314,26 +297,39 @@ impl WeightedGp {
         (mean, variance)
     }
 
-    /// Checks what a loaded GP must satisfy before evaluation (sizes, finite numbers).
-    pub fn check(&self, input_len: usize) -> Result<(), String> {
+    /// The kernel, the support's size (at most `MAX_SUPPORT`), its features and noise: what
+    /// the factor is built from.
+    fn check_support(&self) -> Result<(), String> {
         self.kernel.check()?;
-        let n = self.support_len;
+        let (n, f) = (self.support_len, self.kernel.feature_len());
         if n > MAX_SUPPORT {
+            // The factorisation grows with n^3: a file may not make a reader factor for hours.
             return Err(format!(
                 "{n} support points (at most {MAX_SUPPORT} are read)"
             ));
         }
-        let f = self.kernel.feature_len();
+        if self.support_features.len() != n * f || self.noise.len() != n {
+            return Err(format!(
+                "{} support features and {} noise values for {n} points of {f} features",
+                self.support_features.len(),
+                self.noise.len()
+            ));
+        }
+        let finite = self.support_features.iter().all(|v| v.is_finite());
+        if !finite || self.noise.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err("a support feature is not finite or a noise value not positive".into());
+        }
+        Ok(())
+    }
+
+    /// Checks what a loaded GP must satisfy before evaluation (sizes, finite numbers).
+    pub fn check(&self, input_len: usize) -> Result<(), String> {
+        self.check_support()?;
+        let n = self.support_len;
         if self.kernel.input_len() > input_len {
             return Err(format!(
                 "kernel reads input {} of a {input_len}-dimensional state",
                 self.kernel.input_len() - 1
-            ));
-        }
-        if self.support_features.len() != n * f {
-            return Err(format!(
-                "{} support features for {n} points of {f} features",
-                self.support_features.len()
             ));
         }
         if self.coefficients.len() != n {
@@ -341,9 +337,6 @@ impl WeightedGp {
                 "{} coefficients for {n} points",
                 self.coefficients.len()
             ));
-        }
-        if self.noise.len() != n {
-            return Err(format!("{} noise values for {n} points", self.noise.len()));
         }
         if self.cholesky.len() != n * (n + 1) / 2 {
             return Err(format!(
@@ -356,14 +349,8 @@ impl WeightedGp {
                 return Err(format!("{} slopes for {input_len} inputs", l.slopes.len()));
             }
         }
-        let numbers = self
-            .support_features
-            .iter()
-            .chain(&self.coefficients)
-            .chain(&self.noise)
-            .chain(&self.cholesky);
-        if numbers.clone().any(|v| !v.is_finite()) || !self.lambda.is_finite() || self.lambda <= 0.0
-        {
+        let mut numbers = self.coefficients.iter().chain(&self.cholesky);
+        if numbers.any(|v| !v.is_finite()) || !self.lambda.is_finite() || self.lambda <= 0.0 {
             return Err("a number is not finite (or lambda not positive)".into());
         }
         let mut offset = 0;
