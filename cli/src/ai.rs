@@ -5,11 +5,10 @@ use std::sync::Arc;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use engine::node::TeamNode;
-use engine::skill::SkillRegistry;
-use engine::team::{Team, TeamConfig};
+use engine::skill::Command;
 use engine::world::TeamColor;
 use msgs::stp::SkillRequest;
+use skills::{MoveSkill, SkillCommand};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum ColorArg {
@@ -26,6 +25,11 @@ impl From<ColorArg> for TeamColor {
     }
 }
 
+/// A skill command without parameters, by name (`--idle-skill`).
+fn idle_command(name: &str) -> Result<SkillCommand, String> {
+    SkillCommand::parse(name, "").map_err(|e| e.to_string())
+}
+
 #[derive(Debug, Args)]
 pub struct AiArgs {
     /// The team this node plays.
@@ -34,12 +38,12 @@ pub struct AiArgs {
     /// LCM URL.
     #[arg(long, default_value = crate::DEFAULT_URL)]
     pub url: String,
-    /// What a robot with nothing to do runs.
-    #[arg(long, default_value = "halt")]
-    pub idle_skill: String,
-    /// The move skill the roles use.
+    /// What a robot with nothing to do runs (a skill without parameters: halt, intercept).
+    #[arg(long, default_value = "halt", value_parser = idle_command)]
+    pub idle_skill: SkillCommand,
+    /// The move skill the roles use: pd_move, trajectory_move or gp_move.
     #[arg(long, default_value = "pd_move")]
-    pub move_skill: String,
+    pub move_skill: MoveSkill,
     /// A folder of Lua plays; without it the robots only follow skill requests.
     #[arg(long)]
     pub plays: Option<std::path::PathBuf>,
@@ -51,68 +55,40 @@ pub struct AiArgs {
     pub policy: std::path::PathBuf,
 }
 
-/// Every skill the program knows (`gp_move` with the default policy file).
-pub fn registry() -> SkillRegistry {
-    registry_with(&skills::policy_store::PolicyStore::default())
-}
-
-/// Every skill, `gp_move` reading its policies through `store`.
-pub fn registry_with(store: &skills::policy_store::PolicyStore) -> SkillRegistry {
-    let mut registry = SkillRegistry::default();
-    skills::register_with(&mut registry, store.clone());
-    registry
-}
-
 /// The policy store of a team: `policy` is gp_move's default file, parsed now when the team
 /// moves with gp_move (before the game, not in its first frame; a failure is logged and
 /// gp_move drives with pd_move).
 pub fn team_policy_store(
-    move_skill: &str,
+    move_skill: MoveSkill,
     policy: Option<std::path::PathBuf>,
 ) -> skills::policy_store::PolicyStore {
     let store = skills::policy_store::PolicyStore::new(policy);
-    if move_skill == "gp_move" {
+    if move_skill == MoveSkill::GpMove {
         let _ = store.preload();
     }
     store
 }
 
-/// Every role, `policy_trainer` reading policies through `store`.
-pub fn role_registry_with(store: &skills::policy_store::PolicyStore) -> engine::role::RoleRegistry {
-    let mut registry = engine::role::RoleRegistry::default();
-    roles::register_with(&mut registry, store.clone());
-    registry
-}
-
 pub fn run_ai(args: &AiArgs) -> Result<()> {
-    let mut config = TeamConfig::new(args.team.into());
-    config.idle_skill = args.idle_skill.clone();
-    config.move_skill = args.move_skill.clone();
-    registry()
-        .create(
-            &config.move_skill,
-            &engine::skill::MoveParams {
-                target: engine::geometry::Pose::default(),
-                max_speed: None,
-            }
-            .to_value(),
-        )
-        .context("--move-skill")?;
-    let store = team_policy_store(&config.move_skill, Some(args.policy.clone()));
-    let mut team = Team::new(config, registry_with(&store), role_registry_with(&store))?;
-    if let Some(dir) = &args.plays {
-        let playbook = engine::playbook::Playbook::load_dir(dir)?;
-        eprintln!("stp ai: plays {}", playbook.play_names().join(", "));
-        team.set_playbook(playbook);
-    }
+    let config = roles::TeamConfig::new(args.team.into(), args.idle_skill.clone(), args.move_skill);
+    let store = team_policy_store(args.move_skill, Some(args.policy.clone()));
+    let playbook = match &args.plays {
+        Some(dir) => {
+            let playbook = roles::Playbook::load_dir(dir)?;
+            eprintln!("stp ai: plays {}", playbook.play_names().join(", "));
+            Some(playbook)
+        }
+        None => None,
+    };
     let lcm = lcm_rs::Lcm::new(&args.url)?;
-    let mut node = TeamNode::new(team, lcm).context("starting the team")?;
-    node.set_policy_listener(Box::new(move |m| store.announce(m)));
+    let samples = roles::policy_trainer::publish_samples(lcm.clone());
+    let team = roles::build::team(config, playbook, &store, samples)?;
+    let mut node = roles::build::node(team, &store, lcm).context("starting the team")?;
     eprintln!(
         "stp ai: {} team on {} (skills: {})",
         TeamColor::from(args.team).name(),
         args.url,
-        registry().names().join(", ")
+        SkillCommand::skill_names().join(", ")
     );
     let stop = Arc::new(AtomicBool::new(false));
     if args.watch {
@@ -146,12 +122,7 @@ pub fn run_skill(args: &SkillArgs) -> Result<()> {
     let skill = args.skill.clone().unwrap_or_default();
     if !args.release {
         // Check here what the team would refuse, so the mistake is reported where it was made.
-        let params: ron::Value = if args.params.trim().is_empty() {
-            ron::Value::Unit
-        } else {
-            ron::from_str(&args.params).with_context(|| format!("--params {:?}", args.params))?
-        };
-        registry().create(&skill, &params)?;
+        SkillCommand::parse(&skill, &args.params)?;
     }
     let request = SkillRequest {
         request_id: std::process::id() as i64,

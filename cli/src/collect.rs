@@ -8,15 +8,12 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 
 use anyhow::{Context, Result};
-use engine::node::TeamNode;
-use engine::playbook::Playbook;
-use engine::skill::SkillRegistry;
-use engine::team::{Team, TeamConfig};
 use engine::world::TeamColor;
 use faer::Mat;
 use lcm_rs::{Lcm, Received, Subscription};
 use learn::Samples;
 use msgs::stp::{LearningSamples, PolicyAnnouncement};
+use roles::TeamNode;
 use sim::{ModelKind, NodeOptions, SimNode, Simulator, WaitFor};
 use skills::policy_store::PolicyStore;
 
@@ -109,11 +106,11 @@ impl TrainingField {
             Some(path) => PolicyStore::new(Some(path.clone())),
             None => PolicyStore::awaiting_announcement(),
         };
-        let mut skills = SkillRegistry::default();
-        skills::register_with(&mut skills, store.clone());
-        let mut roles = engine::role::RoleRegistry::default();
-        roles::register_with(&mut roles, store.clone());
-        let mut team_config = TeamConfig::new(TeamColor::Yellow);
+        let mut team_config = roles::TeamConfig::new(
+            TeamColor::Yellow,
+            skills::SkillCommand::halt(),
+            skills::MoveSkill::PdMove,
+        );
         team_config.vars.insert("mode".into(), "train".into());
         team_config
             .vars
@@ -121,11 +118,10 @@ impl TrainingField {
         for (k, v) in &settings.vars {
             team_config.vars.insert(k.clone(), v.clone());
         }
-        let mut team = Team::new(team_config, skills, roles)?;
-        team.set_playbook(Playbook::load_dir(&settings.plays)?);
-        let mut team_node = TeamNode::new(team, lcm.clone())?;
-        let listener_store = store.clone();
-        team_node.set_policy_listener(Box::new(move |m| listener_store.announce(m)));
+        let playbook = roles::Playbook::load_dir(&settings.plays)?;
+        let samples = roles::policy_trainer::publish_samples(lcm.clone());
+        let team = roles::build::team(team_config, Some(playbook), &store, samples)?;
+        let team_node = roles::build::node(team, &store, lcm.clone())?;
         let samples = lcm.subscribe_message::<LearningSamples>(msgs::channels::SAMPLES)?;
         samples.set_queue_capacity(0);
         let options = NodeOptions {

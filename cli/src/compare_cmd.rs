@@ -32,7 +32,7 @@ pub struct CompareArgs {
         default_value = "pd_move,trajectory_move,gp_move",
         value_delimiter = ','
     )]
-    pub skills: Vec<String>,
+    pub skills: Vec<skills::MoveSkill>,
     /// Matches per colour assignment (seeds 1..=N); 0: no matches.
     #[arg(long, default_value_t = 2)]
     pub matches: u64,
@@ -56,7 +56,7 @@ pub const PROFILES: [(&str, ModelKind, &str); 2] = [
 ];
 
 pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
-    if !args.policy.exists() && args.skills.iter().any(|s| s == "gp_move") {
+    if !args.policy.exists() && args.skills.contains(&skills::MoveSkill::GpMove) {
         anyhow::bail!(
             "{}: no policy file (train one with `stp train`, or pass --policy)",
             args.policy.display()
@@ -66,11 +66,12 @@ pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
     if let (Err(e), _) = store.get(None) {
         anyhow::bail!("{e}");
     }
-    let registry = crate::ai::registry_with(&store);
+    let registry = skills::registry_with(store.clone());
     let mut results = Vec::new();
     for (profile, model, realism) in PROFILES {
         for skill in &args.skills {
-            let mut settings = TrialSettings::new(skill, model, realism, args.moves, args.seed);
+            let command = skill.to(engine::geometry::Pose::default());
+            let mut settings = TrialSettings::new(command, model, realism, args.moves, args.seed);
             settings.limit_s = 8.0;
             let mut s = run_trials(&settings, &registry).with_context(|| skill.to_string())?;
             let overshoots: Vec<f64> = s.moves.iter().map(|m| m.overshoot_m).collect();

@@ -73,7 +73,15 @@ fn main() {
         )
         .with_writer(std::io::stderr)
         .init();
-    let cli = Cli::parse();
+    // A bad argument (an unknown move skill, say) exits 1 like every other error; help and
+    // version exit 0.
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            std::process::exit(if e.use_stderr() { 1 } else { 0 });
+        }
+    };
     let result = match &cli.command {
         Command::Spy(args) => spy::run(args),
         Command::Log {

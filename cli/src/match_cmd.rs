@@ -8,15 +8,14 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Args;
 use engine::arrivals::ArrivalSummary;
-use engine::node::TeamNode;
-use engine::playbook::Playbook;
-use engine::team::{Team, TeamConfig};
 use engine::world::TeamColor;
+use roles::TeamNode;
 use serde::Deserialize;
 use sim::referee::GameEvent;
 use sim::{NodeOptions, SimNode, Simulator, WaitFor};
+use skills::{MoveSkill, SkillCommand};
 
-use crate::ai::{registry_with, role_registry_with, team_policy_store};
+use crate::ai::team_policy_store;
 use crate::sim_cmd::{ModeArg, ModelArg, SimArgs};
 
 #[derive(Debug, Args)]
@@ -49,7 +48,7 @@ pub struct MatchArgs {
 #[serde(deny_unknown_fields)]
 struct TeamFile {
     plays: String,
-    move_skill: String,
+    move_skill: MoveSkill,
     /// gp_move's policy file, relative to the team file (default: `policies/move.ron` in the
     /// working directory).
     #[serde(default)]
@@ -59,20 +58,18 @@ struct TeamFile {
 /// A team config file, its paths resolved against the file's folder.
 pub struct TeamSetup {
     pub plays: PathBuf,
-    pub move_skill: String,
+    pub move_skill: MoveSkill,
     pub policy: Option<PathBuf>,
 }
 
 fn team_node(path: &Path, color: TeamColor, lcm: &lcm_rs::Lcm) -> Result<TeamNode> {
     let setup = read_team(path)?;
-    let mut config = TeamConfig::new(color);
-    config.move_skill = setup.move_skill;
-    let store = team_policy_store(&config.move_skill, setup.policy);
-    let mut team = Team::new(config, registry_with(&store), role_registry_with(&store))?;
-    team.set_playbook(Playbook::load_dir(&setup.plays)?);
-    let mut node = TeamNode::new(team, lcm.clone())?;
-    node.set_policy_listener(Box::new(move |m| store.announce(m)));
-    Ok(node)
+    let config = roles::TeamConfig::new(color, SkillCommand::halt(), setup.move_skill);
+    let store = team_policy_store(setup.move_skill, setup.policy);
+    let playbook = roles::Playbook::load_dir(&setup.plays)?;
+    let samples = roles::policy_trainer::publish_samples(lcm.clone());
+    let team = roles::build::team(config, Some(playbook), &store, samples)?;
+    Ok(roles::build::node(team, &store, lcm.clone())?)
 }
 
 /// A team node stepped on the simulator's thread. The node owns its peers and drops them when
@@ -163,7 +160,7 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
                 "--url",
                 &args.url,
                 "--move-skill",
-                &setup.move_skill,
+                setup.move_skill.name(),
                 "--plays",
             ])
             .arg(&setup.plays);

@@ -99,18 +99,30 @@ pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
                     )))
                 }
             };
-            let mut extra = Vec::new();
-            if let Some(params) = settings.get::<Option<Table>>("params")? {
-                for pair in params.pairs::<String, Value>() {
-                    let (k, v) = pair?;
-                    let value = engine::playbook::lua_to_ron(&v).map_err(mlua::Error::runtime)?;
-                    extra.push((k, value));
+            // The move as a skill command: its name and parameters (a placeholder target,
+            // replaced by every trial's), read with serde so a misspelt option is refused.
+            let skill = settings
+                .get::<Option<String>>("skill")?
+                .unwrap_or_else(|| "pd_move".into());
+            let params = match settings.get::<Option<Table>>("params")? {
+                Some(p) => p,
+                None => lua.create_table()?,
+            };
+            if params.get::<Value>("target")?.is_nil() {
+                let origin = lua.create_table()?;
+                for axis in ["x", "y", "theta"] {
+                    origin.set(axis, 0.0)?;
                 }
+                params.set("target", origin)?;
             }
+            let entry = lua.create_table()?;
+            entry.set("skill", skill.as_str())?;
+            entry.set("params", params)?;
+            let command: skills::SkillCommand = lua
+                .from_value(Value::Table(entry))
+                .map_err(|e| mlua::Error::runtime(format!("move_trials: skill {skill:?}: {e}")))?;
             let mut trial = train::trials::TrialSettings::new(
-                &settings
-                    .get::<Option<String>>("skill")?
-                    .unwrap_or_else(|| "pd_move".into()),
+                command,
                 model,
                 &settings
                     .get::<Option<String>>("realism")?
@@ -119,8 +131,7 @@ pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
                 settings.get::<Option<u64>>("seed")?.unwrap_or(1),
             );
             trial.limit_s = settings.get::<Option<f64>>("limit_s")?.unwrap_or(8.0);
-            trial.extra = extra;
-            let summary = train::trials::run_trials(&trial, &crate::ai::registry())
+            let summary = train::trials::run_trials(&trial, &skills::registry())
                 .map_err(|e| mlua::Error::runtime(e.to_string()))?;
             lua.to_value(&summary)
         })?,

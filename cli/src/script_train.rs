@@ -319,7 +319,7 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                     || PathBuf::from(skills::policy_store::DEFAULT_POLICY),
                     PathBuf::from,
                 ),
-                skills: vec!["pd_move".into(), "trajectory_move".into(), "gp_move".into()],
+                skills: skills::MoveSkill::ALL.to_vec(),
                 matches: t.get::<Option<u64>>("matches")?.unwrap_or(2),
                 minutes: t.get::<Option<f64>>("minutes")?.unwrap_or(4.0),
                 pd_team: "configs/team_default.ron".into(),
@@ -327,7 +327,10 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                 json: None,
             };
             if let Some(list) = t.get::<Option<Vec<String>>>("skills")? {
-                args.skills = list;
+                args.skills = list
+                    .iter()
+                    .map(|s| s.parse::<skills::MoveSkill>().map_err(runtime))
+                    .collect::<mlua::Result<_>>()?;
             }
             let report =
                 crate::compare_cmd::compare(&args).map_err(|e| runtime(format!("{e:#}")))?;

@@ -81,6 +81,68 @@ fn a_broken_play_or_config_is_one_clear_error() {
 }
 
 #[test]
+fn an_unknown_move_skill_stops_match_and_ai_before_the_game_with_status_1() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let team = dir.path().join("team.ron");
+    std::fs::write(
+        &team,
+        format!(
+            "(plays: {:?}, move_skill: \"pd_mov\")",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../plays")
+        ),
+    )
+    .expect("write");
+    let started = std::time::Instant::now();
+    let out = stp()
+        .args(["match", "--minutes", "0.5", "--yellow"])
+        .arg(&team)
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("team.ron") && err.contains("pd_mov") && err.contains("gp_move"),
+        "{err}"
+    );
+    // Refused before the game: no half-minute match was played.
+    assert!(started.elapsed() < std::time::Duration::from_secs(20));
+    let out = stp()
+        .args([
+            "ai",
+            "--team",
+            "blue",
+            "--url",
+            "memq://",
+            "--move-skill",
+            "pd_mov",
+        ])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("pd_mov") && err.contains("trajectory_move"),
+        "{err}"
+    );
+    // A misspelt skill or parameter for `stp skill` is refused where it is typed.
+    for (skill, params, wanted) in [
+        ("pd_mov", "", "pd_mov"),
+        ("pd_move", "(targett: (x: 1, y: 0, theta: 0))", "targett"),
+    ] {
+        let out = stp()
+            .args([
+                "skill", "--team", "yellow", "--robot", "0", "--url", "memq://",
+            ])
+            .args(["--skill", skill, "--params", params])
+            .output()
+            .expect("runs");
+        assert_eq!(out.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(wanted), "{err}");
+    }
+}
+
+#[test]
 fn stp_run_plays_matches_from_lua_and_writes_their_reports() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("results.json");

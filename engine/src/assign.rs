@@ -15,7 +15,7 @@ use crate::trajectory::time_to_reach;
 /// A role as the assignment sees it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoleSlot {
-    pub name: String,
+    pub name: &'static str,
     /// Where the role wants its robot; `None`: anywhere (cost zero).
     pub position: Option<Vec2>,
     /// The goalie role: always the goalie's robot.
@@ -45,7 +45,8 @@ impl Default for AssignConfig {
 const SCALE: f64 = 1e6;
 
 /// `result[r]` is the robot id given role `r` (in `roles` order), if any. `previous[r]` is last
-/// frame's holder of the role with the same name and position in the list.
+/// frame's holder of the role at the same position in the list (the team does not yet check
+/// that the role there kept its name: see `Team::assign_roles`).
 pub fn assign(
     robots: &[Estimate],
     roles: &[RoleSlot],
@@ -114,9 +115,9 @@ mod tests {
         }
     }
 
-    fn role(name: &str, x: f64, y: f64) -> RoleSlot {
+    fn role(name: &'static str, x: f64, y: f64) -> RoleSlot {
         RoleSlot {
-            name: name.into(),
+            name,
             position: Some(Vec2::new(x, y)),
             goalie: false,
         }

@@ -4,10 +4,13 @@
 pub mod arrivals;
 pub mod assign;
 pub mod geometry;
+pub mod lua_world;
 pub mod node;
 pub mod playbook;
+pub mod registry;
 pub mod role;
 pub mod skill;
+mod slot;
 pub mod team;
 pub mod tracker;
 pub mod trajectory;

@@ -12,6 +12,8 @@ use msgs::channels;
 use msgs::stp::{PolicyAnnouncement, RefereeState, SkillRequest, VisionFrame};
 use tracing::warn;
 
+use crate::role::RoleSpec;
+use crate::skill::Command;
 use crate::team::Team;
 use crate::world::TeamColor;
 
@@ -21,9 +23,9 @@ pub enum NodeError {
     Lcm(#[from] LcmError),
 }
 
-pub struct TeamNode {
+pub struct TeamNode<C: Command, R: RoleSpec> {
     lcm: Lcm,
-    team: Team,
+    team: Team<C, R>,
     vision: Subscription<Received<VisionFrame>>,
     referee: Subscription<Received<RefereeState>>,
     requests: Subscription<Received<SkillRequest>>,
@@ -40,8 +42,8 @@ pub struct TeamNode {
 /// What a team does with a `POLICY` announcement; an error is logged.
 pub type PolicyListener = Box<dyn FnMut(&PolicyAnnouncement) -> Result<(), String> + Send>;
 
-impl TeamNode {
-    pub fn new(team: Team, lcm: Lcm) -> Result<TeamNode, NodeError> {
+impl<C: Command, R: RoleSpec> TeamNode<C, R> {
+    pub fn new(team: Team<C, R>, lcm: Lcm) -> Result<TeamNode<C, R>, NodeError> {
         let vision = lcm.subscribe_message::<VisionFrame>(channels::VISION)?;
         vision.set_queue_capacity(0);
         let referee = lcm.subscribe_message::<RefereeState>(channels::REFEREE)?;
@@ -93,7 +95,7 @@ impl TeamNode {
         }
     }
 
-    pub fn team(&self) -> &Team {
+    pub fn team(&self) -> &Team<C, R> {
         &self.team
     }
 
@@ -128,9 +130,6 @@ impl TeamNode {
                 .publish_message(self.telemetry_channel, &out.telemetry)?;
             answered += 1;
             self.frames += 1;
-            for batch in self.team.take_samples() {
-                self.lcm.publish_message(channels::SAMPLES, &batch)?;
-            }
         }
         Ok(answered)
     }

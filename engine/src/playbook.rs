@@ -12,6 +12,10 @@
 //! }
 //! ```
 //!
+//! Each role entry is read with serde into the team's role spec type (`{ role = name, params =
+//! { ... } }`, `params` optional; `nil` is an absent option): an unknown role or parameter is
+//! refused there, naming the play's file and line.
+//!
 //! Each frame the playbook keeps the current play while it is applicable and not done, else takes
 //! the applicable play of highest priority, and asks it for its roles. A Lua error (syntax, run
 //! time, a bad return value, or more than the instruction limit in one frame) is reported with
@@ -23,9 +27,11 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::SystemTime;
 
-use mlua::{Function, HookTriggers, Lua, Table, Value as LuaValue, VmState};
+use mlua::{Function, HookTriggers, Lua, LuaSerdeExt, Table, Value as LuaValue, VmState};
 use tracing::warn;
 
+use crate::lua_world::world_table;
+use crate::role::RoleSpec;
 use crate::world::World;
 
 /// Instructions one frame may run in Lua (all plays together).
@@ -50,10 +56,8 @@ struct Play {
     modified: Option<SystemTime>,
 }
 
-/// Roles as the team takes them: name and RON parameters, in priority order.
-pub type RoleList = Vec<(String, ron::Value)>;
-
-pub struct Playbook {
+/// The plays of a team whose roles are specs of type `R`.
+pub struct Playbook<R> {
     lua: Lua,
     plays: Vec<Play>,
     current: Option<usize>,
@@ -62,15 +66,16 @@ pub struct Playbook {
     errors: u64,
     /// `world.vars`: strings from the team's config.
     vars: std::collections::BTreeMap<String, String>,
+    roles: std::marker::PhantomData<fn() -> R>,
 }
 
 fn lua_error(e: mlua::Error) -> PlayError {
     PlayError::Lua(e.to_string())
 }
 
-impl Playbook {
+impl<R: RoleSpec> Playbook<R> {
     /// Every `*.lua` file of `dir`, in name order.
-    pub fn load_dir(dir: &Path) -> Result<Playbook, PlayError> {
+    pub fn load_dir(dir: &Path) -> Result<Playbook<R>, PlayError> {
         let entries = std::fs::read_dir(dir).map_err(|e| PlayError::File {
             path: dir.display().to_string(),
             detail: e.to_string(),
@@ -92,7 +97,7 @@ impl Playbook {
     }
 
     /// Plays from `(path, source)` pairs (the path names them in errors).
-    pub fn from_sources(sources: &[(PathBuf, String)]) -> Result<Playbook, PlayError> {
+    pub fn from_sources(sources: &[(PathBuf, String)]) -> Result<Playbook<R>, PlayError> {
         let lua = Lua::new();
         let instructions = Arc::new(AtomicU64::new(0));
         let mut book = Playbook {
@@ -103,6 +108,7 @@ impl Playbook {
             limit: DEFAULT_INSTRUCTION_LIMIT,
             errors: 0,
             vars: Default::default(),
+            roles: std::marker::PhantomData,
         };
         book.install_hook().map_err(lua_error)?;
         for (path, source) in sources {
@@ -227,7 +233,7 @@ impl Playbook {
     }
 
     /// This frame's play and its roles.
-    pub fn select(&mut self, world: &World) -> Result<(String, RoleList), PlayError> {
+    pub fn select(&mut self, world: &World) -> Result<(String, Vec<R>), PlayError> {
         self.instructions.store(0, Ordering::Relaxed);
         let result = self.select_inner(world);
         if result.is_err() {
@@ -236,7 +242,7 @@ impl Playbook {
         result
     }
 
-    fn select_inner(&mut self, world: &World) -> Result<(String, RoleList), PlayError> {
+    fn select_inner(&mut self, world: &World) -> Result<(String, Vec<R>), PlayError> {
         let table = world_table(&self.lua, world).map_err(lua_error)?;
         let vars = self.lua.create_table().map_err(lua_error)?;
         for (k, v) in &self.vars {
@@ -280,152 +286,46 @@ impl Playbook {
         let play = &self.plays[i];
         let lua_play: Table = self.lua.registry_value(&play.table).map_err(lua_error)?;
         let roles: Function = lua_play.get("roles").map_err(lua_error)?;
+        // Errors name the file and the line where `roles` is defined.
+        let at = format!(
+            "{}:{}",
+            play.path.display(),
+            roles.info().line_defined.unwrap_or(0)
+        );
         let list: Table = roles
             .call(table)
-            .map_err(|e| PlayError::Lua(format!("{}: roles(): {e}", play.path.display())))?;
+            .map_err(|e| PlayError::Lua(format!("{at}: roles(): {e}")))?;
         let mut out = Vec::new();
-        for entry in list.sequence_values::<Table>() {
-            let entry = entry
-                .map_err(|e| PlayError::Lua(format!("{}: roles(): {e}", play.path.display())))?;
-            let role: String = entry.get("role").map_err(|_| {
+        for (i, entry) in list.sequence_values::<Table>().enumerate() {
+            let entry = entry.map_err(|e| PlayError::Lua(format!("{at}: roles(): {e}")))?;
+            out.push(self.role_spec(&entry).map_err(|e| {
+                let name = entry.get::<Option<String>>("role").ok().flatten();
                 PlayError::Lua(format!(
-                    "{}: roles(): an entry without a role name",
-                    play.path.display()
+                    "{at}: roles(): entry {} ({}): {e}",
+                    i + 1,
+                    name.map_or("no role name".to_string(), |n| format!("role {n:?}"))
                 ))
-            })?;
-            let params = match entry.get::<LuaValue>("params").map_err(lua_error)? {
-                LuaValue::Nil => ron::Value::Unit,
-                v => lua_to_ron(&v)
-                    .map_err(|e| PlayError::Lua(format!("{}: {role}: {e}", play.path.display())))?,
-            };
-            out.push((role, params));
+            })?);
         }
         Ok((play.name.clone(), out))
     }
-}
 
-/// A Lua value as a RON value (tables with keys 1..n are sequences, others maps).
-pub fn lua_to_ron(value: &LuaValue) -> Result<ron::Value, String> {
-    Ok(match value {
-        LuaValue::Nil => ron::Value::Unit,
-        LuaValue::Boolean(b) => ron::Value::Bool(*b),
-        LuaValue::Integer(i) => ron::Value::Number(ron::value::Number::new(*i)),
-        LuaValue::Number(n) => ron::Value::Number(ron::value::Number::new(*n)),
-        LuaValue::String(s) => {
-            ron::Value::String(s.to_str().map_err(|e| e.to_string())?.to_string())
-        }
-        LuaValue::Table(t) => {
-            let len = t.raw_len();
-            let pairs: Vec<(LuaValue, LuaValue)> = t
-                .pairs()
-                .collect::<Result<_, _>>()
-                .map_err(|e| e.to_string())?;
-            if len > 0 && pairs.len() == len {
-                let mut seq = Vec::with_capacity(len);
-                for i in 1..=len {
-                    let v: LuaValue = t.raw_get(i).map_err(|e| e.to_string())?;
-                    seq.push(lua_to_ron(&v)?);
-                }
-                ron::Value::Seq(seq)
-            } else {
-                let mut map = ron::Map::new();
-                for (k, v) in pairs {
-                    let key = match &k {
-                        LuaValue::String(s) => {
-                            ron::Value::String(s.to_str().map_err(|e| e.to_string())?.to_string())
-                        }
-                        other => lua_to_ron(other)?,
-                    };
-                    map.insert(key, lua_to_ron(&v)?);
-                }
-                ron::Value::Map(map)
+    /// One `{ role = name, params = { ... } }` entry as a spec (no `params`: an empty table).
+    fn role_spec(&self, entry: &Table) -> mlua::Result<R> {
+        for pair in entry.pairs::<LuaValue, LuaValue>() {
+            let (key, _) = pair?;
+            let known = matches!(&key, LuaValue::String(k) if k == "role" || k == "params");
+            if !known {
+                return Err(mlua::Error::runtime(format!(
+                    "unknown key {} (an entry has `role` and `params`)",
+                    key.to_string()
+                        .unwrap_or_else(|_| key.type_name().to_string())
+                )));
             }
         }
-        other => return Err(format!("a {} cannot be a parameter", other.type_name())),
-    })
-}
-
-/// The game state from our side, as plays read it.
-pub fn game_state_name(command: i8, ours: bool) -> &'static str {
-    let side = |ours_name, theirs_name| if ours { ours_name } else { theirs_name };
-    match command {
-        0 => "halt",
-        1 => "stop",
-        2 | 3 => "running",
-        4 | 5 => side("kickoff_ours", "kickoff_theirs"),
-        6 | 7 => side("penalty_ours", "penalty_theirs"),
-        8 | 9 => side("free_kick_ours", "free_kick_theirs"),
-        10 | 11 => "timeout",
-        12 | 13 => side("ball_placement_ours", "ball_placement_theirs"),
-        _ => "halt",
+        if entry.get::<LuaValue>("params")?.is_nil() {
+            entry.set("params", self.lua.create_table()?)?;
+        }
+        self.lua.from_value(LuaValue::Table(entry.clone()))
     }
-}
-
-fn robot_table(lua: &Lua, r: &crate::tracker::Estimate) -> mlua::Result<Table> {
-    let t = lua.create_table()?;
-    t.set("id", r.id)?;
-    t.set("x", r.pose.x)?;
-    t.set("y", r.pose.y)?;
-    t.set("theta", r.pose.theta)?;
-    t.set("vx", r.velocity.x)?;
-    t.set("vy", r.velocity.y)?;
-    t.set("omega", r.angular)?;
-    t.set("visible", r.visible)?;
-    Ok(t)
-}
-
-/// The world as a Lua table: `time`, `color`, `our_side`, `ours`, `theirs` (lists of robots with
-/// `id x y theta vx vy omega visible`), `ball` (`x y vx vy`, or nil), `game` (`state` from our
-/// side, `command` as sent, `our_score`, `their_score`, `our_goalie`, `designated = {x, y}`,
-/// `time_left`), `field` (`length width goal_width penalty_area_depth penalty_area_width
-/// center_circle_radius`, m).
-pub fn world_table(lua: &Lua, world: &World) -> mlua::Result<Table> {
-    let t = lua.create_table()?;
-    t.set("time", world.time)?;
-    t.set("frame", world.frame_number)?;
-    t.set("color", world.color.name())?;
-    t.set("our_side", world.our_side)?;
-    let ours = lua.create_table()?;
-    for (i, r) in world.ours.iter().enumerate() {
-        ours.set(i + 1, robot_table(lua, r)?)?;
-    }
-    t.set("ours", ours)?;
-    let theirs = lua.create_table()?;
-    for (i, r) in world.theirs.iter().enumerate() {
-        theirs.set(i + 1, robot_table(lua, r)?)?;
-    }
-    t.set("theirs", theirs)?;
-    if let Some(b) = &world.ball {
-        let ball = lua.create_table()?;
-        ball.set("x", b.position.x)?;
-        ball.set("y", b.position.y)?;
-        ball.set("vx", b.velocity.x)?;
-        ball.set("vy", b.velocity.y)?;
-        t.set("ball", ball)?;
-    }
-    let g = &world.game;
-    let game = lua.create_table()?;
-    // Which side a "_YELLOW" / "_BLUE" command favours: even codes are yellow's.
-    let ours = (g.command % 2 == 0) == (world.color.wire() == 0);
-    game.set("state", game_state_name(g.command, ours))?;
-    game.set("command", g.command)?;
-    game.set("our_score", g.our_score)?;
-    game.set("their_score", g.their_score)?;
-    game.set("our_goalie", g.our_goalie)?;
-    let designated = lua.create_table()?;
-    designated.set("x", g.designated_position.x)?;
-    designated.set("y", g.designated_position.y)?;
-    game.set("designated", designated)?;
-    game.set("time_left", g.stage_time_left)?;
-    t.set("game", game)?;
-    let f = &world.field;
-    let field = lua.create_table()?;
-    field.set("length", f.length)?;
-    field.set("width", f.width)?;
-    field.set("goal_width", f.goal_width)?;
-    field.set("penalty_area_depth", f.penalty_area_depth)?;
-    field.set("penalty_area_width", f.penalty_area_width)?;
-    field.set("center_circle_radius", f.center_circle_radius)?;
-    t.set("field", field)?;
-    Ok(t)
 }

@@ -1,97 +1,98 @@
 //! Roles (tactics): one robot's behaviour over time. Each frame a role says where it wants its
-//! robot (for the assignment) and which skill the robot runs with which parameters; the team
-//! keeps the skill running across frames and only hands it new parameters, so a moving target
-//! does not restart it. Roles register by name, like skills.
+//! robot (for the assignment) and which skill command the robot runs; the team keeps the skill
+//! running across frames and only hands it the new command, so a moving target does not restart
+//! it. The role sees how its last command went (running, succeeded, failed and why), so a tactic
+//! can sequence on "the kick succeeded". A role is made from a typed spec (the roles crate's
+//! `RoleSpec`, parsed from a play's Lua table once, where it enters).
 
-use std::collections::BTreeMap;
+use std::fmt::Debug;
+
+use serde::de::DeserializeOwned;
 
 use crate::geometry::Vec2;
-use crate::skill::SkillError;
+use crate::registry::{Registry, UnknownName};
+use crate::skill::{Command, SkillError, SkillStatus};
 use crate::tracker::Estimate;
 use crate::world::World;
 
-/// What a role sees.
-pub struct RoleContext<'a> {
-    pub world: &'a World,
-    pub robot: &'a Estimate,
-    /// The team's move skill (`pd_move`, `trajectory_move`, `gp_move`): roles move with it.
-    pub move_skill: &'a str,
+/// The command a robot ran last frame for this role, and how it went.
+#[derive(Debug)]
+pub struct LastCommand<'a, C> {
+    pub command: &'a C,
+    pub status: &'a SkillStatus,
 }
 
-/// The skill a role wants its robot to run this frame.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RoleDecision {
-    pub skill: String,
-    pub params: ron::Value,
+impl<C> Clone for LastCommand<'_, C> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<C> Copy for LastCommand<'_, C> {}
+
+/// What a role sees.
+pub struct RoleContext<'a, C: Command> {
+    pub world: &'a World,
+    pub robot: &'a Estimate,
+    /// The team's move skill: roles move with it.
+    pub move_skill: C::MoveSkill,
+    /// This robot's command and status of last frame, when it held this role then.
+    pub last: Option<LastCommand<'a, C>>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RoleError {
-    #[error("unknown role {name:?} (known: {known})")]
-    Unknown { name: String, known: String },
+    #[error(transparent)]
+    Unknown(#[from] UnknownName),
     #[error("role {role}: parameters: {detail}")]
     Params { role: String, detail: String },
+    #[error("role {role} cannot take a {given} spec")]
+    WrongSpec {
+        role: &'static str,
+        given: &'static str,
+    },
     #[error(transparent)]
     Skill(#[from] SkillError),
 }
 
-pub trait Role: Send {
+/// The type of role specs a team's plays give: one enum of every role's parameters, read from
+/// Lua with serde (so an unknown role or parameter is refused where the play gives it).
+pub trait RoleSpec: Clone + PartialEq + Debug + Send + Sync + DeserializeOwned + 'static {
+    /// The registered name of the role (stickiness of the assignment, telemetry).
+    fn role_name(&self) -> &'static str;
+    /// Every name `role_name` can give: a team checks its registry has them all.
+    fn role_names() -> &'static [&'static str];
+}
+
+pub trait Role<C: Command, R>: Send {
     fn name(&self) -> &'static str;
-    /// New parameters while running; a refused set leaves the old ones.
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), RoleError>;
+    /// New parameters while running; a refused spec leaves the old ones.
+    fn update(&mut self, spec: &R) -> Result<(), RoleError>;
     /// Where the role wants its robot now (`None`: anywhere).
     fn position(&self, world: &World) -> Option<Vec2>;
-    /// This frame's skill for the robot holding the role.
-    fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision;
+    /// This frame's command for the robot holding the role.
+    fn decide(&mut self, ctx: &RoleContext<'_, C>) -> C;
     /// Whether this is the goalie's role (fixed to the goalie's robot).
     fn is_goalie(&self) -> bool {
         false
     }
-    /// Learning samples the role has collected since last asked (the policy trainer's); the
-    /// team node publishes them on `SAMPLES`.
-    fn take_samples(&mut self) -> Option<msgs::stp::LearningSamples> {
-        None
-    }
 }
 
-/// Typed parameters from a RON value, the error naming the role.
-pub fn parse_role_params<T: serde::de::DeserializeOwned>(
-    role: &str,
-    params: &ron::Value,
-) -> Result<T, RoleError> {
-    params.clone().into_rust().map_err(|e| RoleError::Params {
-        role: role.to_string(),
-        detail: e.to_string(),
-    })
+/// Makes a role from its spec.
+pub type RoleFactory<C, R> = dyn Fn(&R) -> Result<Box<dyn Role<C, R>>, RoleError> + Send + Sync;
+
+/// Roles by name.
+pub type RoleRegistry<C, R> = Registry<RoleFactory<C, R>>;
+
+/// A role registry with nothing in it yet.
+pub fn role_registry<C: Command, R>() -> RoleRegistry<C, R> {
+    Registry::new("role")
 }
 
-/// Makes a role from its parameters; a closure, so a plugin can share state between its roles.
-pub type RoleFactory =
-    std::sync::Arc<dyn Fn(&ron::Value) -> Result<Box<dyn Role>, RoleError> + Send + Sync>;
-
-#[derive(Default, Clone)]
-pub struct RoleRegistry {
-    factories: BTreeMap<&'static str, RoleFactory>,
-}
-
-impl RoleRegistry {
-    pub fn register(
-        &mut self,
-        name: &'static str,
-        factory: impl Fn(&ron::Value) -> Result<Box<dyn Role>, RoleError> + Send + Sync + 'static,
-    ) {
-        self.factories.insert(name, std::sync::Arc::new(factory));
-    }
-
-    pub fn names(&self) -> Vec<&'static str> {
-        self.factories.keys().copied().collect()
-    }
-
-    pub fn create(&self, name: &str, params: &ron::Value) -> Result<Box<dyn Role>, RoleError> {
-        let factory = self.factories.get(name).ok_or_else(|| RoleError::Unknown {
-            name: name.to_string(),
-            known: self.names().join(", "),
-        })?;
-        factory(params)
-    }
+/// Makes the role `spec` names.
+pub fn create<C: Command, R: RoleSpec>(
+    registry: &RoleRegistry<C, R>,
+    spec: &R,
+) -> Result<Box<dyn Role<C, R>>, RoleError> {
+    registry.get(spec.role_name())?(spec)
 }

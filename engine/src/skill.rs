@@ -1,13 +1,15 @@
-//! Skills: the lowest level of STP, one robot's command for this frame. A skill is created by
-//! name from a registry with parameters (RON values, from a config file or from Lua) and can
-//! take new parameters while it runs (a new target) without starting over.
+//! Skills: the lowest level of STP, one robot's command for this frame. A skill is made from a
+//! typed command (the engine is generic over the command type, which the skills crate defines)
+//! and takes new commands of its own kind while it runs (a new target) without starting over.
+//! Text (a `SKILL_REQUEST`'s RON, a Lua table) becomes a command once, where it enters.
 
-use std::collections::BTreeMap;
+use std::fmt::Debug;
+use std::sync::Arc;
 
-use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::Pose;
+use crate::registry::{Registry, UnknownName};
 use crate::tracker::Estimate;
 use crate::world::World;
 
@@ -16,6 +18,17 @@ pub enum SkillStatus {
     Running,
     Succeeded,
     Failed(String),
+}
+
+impl SkillStatus {
+    /// `robot_telemetry.status`: 1 running, 2 succeeded, 3 failed.
+    pub fn wire(&self) -> i8 {
+        match self {
+            SkillStatus::Running => 1,
+            SkillStatus::Succeeded => 2,
+            SkillStatus::Failed(_) => 3,
+        }
+    }
 }
 
 /// One frame's output of a skill.
@@ -50,136 +63,84 @@ pub struct SkillContext<'a> {
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SkillError {
-    #[error("unknown skill {name:?} (known: {known})")]
-    Unknown { name: String, known: String },
+    #[error(transparent)]
+    Unknown(#[from] UnknownName),
     #[error("skill {skill}: parameters: {detail}")]
     Params { skill: String, detail: String },
+    /// A running skill was handed a command for another skill (the team never does this).
+    #[error("skill {skill} cannot run a {given} command")]
+    WrongCommand {
+        skill: &'static str,
+        given: &'static str,
+    },
 }
 
-pub trait Skill: Send {
+/// The type of skill commands a team runs: one enum of every skill's parameters (the skills
+/// crate's `SkillCommand`; an engine test has its own).
+pub trait Command: Clone + PartialEq + Debug + Send + Sync + 'static {
+    /// Which move skill a team moves with (`pd_move`, `trajectory_move`, `gp_move`): roles get
+    /// it in their context and move with it.
+    type MoveSkill: Copy + PartialEq + Debug + Send + Sync + 'static;
+    /// The registered name of the skill that runs this command (also in telemetry).
+    fn skill_name(&self) -> &'static str;
+    /// Every name `skill_name` can give: a team checks its registry has them all.
+    fn skill_names() -> &'static [&'static str];
+    /// Where the command takes the robot, when it is a move (telemetry, arrival times).
+    fn target(&self) -> Option<Pose>;
+    /// A command from a skill name and its parameters as RON text (`SKILL_REQUEST`, `stp
+    /// skill`); an unknown skill or parameter is refused, naming it.
+    fn parse(skill: &str, params: &str) -> Result<Self, SkillError>;
+}
+
+pub trait Skill<C>: Send {
     fn name(&self) -> &'static str;
-    /// New parameters while running; a refused set leaves the old ones.
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError>;
+    /// A new command for this skill while it runs; a refused one leaves the old.
+    fn update(&mut self, command: &C) -> Result<(), SkillError>;
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput;
 }
 
-/// Typed parameters from a RON value, the error naming the skill.
-pub fn parse_params<T: DeserializeOwned>(
-    skill: &str,
-    params: &ron::Value,
-) -> Result<T, SkillError> {
-    params.clone().into_rust().map_err(|e| SkillError::Params {
-        skill: skill.to_string(),
-        detail: e.to_string(),
-    })
-}
-
 /// The parameters every move skill takes, so that a role can use any of them.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MoveParams {
     /// Field frame.
     pub target: Pose,
-    /// A lower speed limit than the skill's own (STOP: 1.5 m/s).
-    #[serde(default, deserialize_with = "lenient_option")]
+    /// A lower speed limit than the skill's own (STOP).
+    #[serde(default)]
     pub max_speed: Option<f64>,
 }
 
 impl MoveParams {
-    /// As a parameter value (through RON text: plain numbers always serialise and parse).
-    pub fn to_value(&self) -> ron::Value {
-        ron::to_string(self)
-            .ok()
-            .and_then(|text| ron::from_str(&text).ok())
-            .unwrap_or(ron::Value::Unit)
+    pub fn to(target: Pose) -> MoveParams {
+        MoveParams {
+            target,
+            max_speed: None,
+        }
     }
 }
 
-/// An optional parameter that may come as RON's `Some(x)` / `None` or, from Lua, as a bare
-/// value (Lua has no option type: a missing field is the `None`).
-pub fn lenient_option<'de, D, T>(deserializer: D) -> Result<Option<T>, D::Error>
-where
-    D: serde::Deserializer<'de>,
-    T: Deserialize<'de>,
-{
-    #[derive(Deserialize)]
-    #[serde(untagged)]
-    enum Either<T> {
-        Wrapped(Option<T>),
-        Bare(T),
-    }
-    Ok(match Either::deserialize(deserializer)? {
-        Either::Wrapped(v) => v,
-        Either::Bare(v) => Some(v),
-    })
-}
-
-/// Makes a skill from its parameters. A closure, so a plugin can share state between its
-/// skills (e.g. `gp_move`'s loaded policies).
-pub type SkillFactory =
-    std::sync::Arc<dyn Fn(&ron::Value) -> Result<Box<dyn Skill>, SkillError> + Send + Sync>;
+/// Makes a skill from its command.
+pub type SkillFactory<C> = dyn Fn(&C) -> Result<Box<dyn Skill<C>>, SkillError> + Send + Sync;
 
 /// Skills by name.
-#[derive(Default, Clone)]
-pub struct SkillRegistry {
-    factories: BTreeMap<&'static str, SkillFactory>,
+pub type SkillRegistry<C> = Registry<SkillFactory<C>>;
+
+/// Makes the skill `command` names.
+pub fn create<C: Command>(
+    registry: &SkillRegistry<C>,
+    command: &C,
+) -> Result<Box<dyn Skill<C>>, SkillError> {
+    registry.get(command.skill_name())?(command)
 }
 
-impl SkillRegistry {
-    pub fn register(
-        &mut self,
-        name: &'static str,
-        factory: impl Fn(&ron::Value) -> Result<Box<dyn Skill>, SkillError> + Send + Sync + 'static,
-    ) {
-        self.factories.insert(name, std::sync::Arc::new(factory));
-    }
-
-    pub fn names(&self) -> Vec<&'static str> {
-        self.factories.keys().copied().collect()
-    }
-
-    pub fn create(&self, name: &str, params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        let factory = self
-            .factories
-            .get(name)
-            .ok_or_else(|| SkillError::Unknown {
-                name: name.to_string(),
-                known: self.names().join(", "),
-            })?;
-        factory(params)
-    }
+/// A skill registry with nothing in it yet.
+pub fn skill_registry<C>() -> SkillRegistry<C> {
+    Registry::new("skill")
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn move_params_round_trip_through_a_value() {
-        let p = MoveParams {
-            target: Pose {
-                x: 1.0,
-                y: -2.0,
-                theta: 0.5,
-            },
-            max_speed: Some(1.5),
-        };
-        let back: MoveParams = parse_params("test", &p.to_value()).expect("parses");
-        assert_eq!(back, p);
-        let text: ron::Value = ron::from_str("(target: (x: 1, y: 2, theta: 0))").expect("ron");
-        let parsed: MoveParams = parse_params("test", &text).expect("integers are numbers too");
-        assert_eq!(parsed.target.y, 2.0);
-        // From Lua an optional number comes bare.
-        let bare: ron::Value =
-            ron::from_str("{\"target\": (x: 1, y: 2, theta: 0), \"max_speed\": 1.5}").expect("ron");
-        let parsed: MoveParams = parse_params("test", &bare).expect("bare option");
-        assert_eq!(parsed.max_speed, Some(1.5));
-        assert!(parse_params::<MoveParams>(
-            "pd_move",
-            &ron::from_str("(targett: 1)").expect("ron")
-        )
-        .expect_err("unknown field")
-        .to_string()
-        .contains("pd_move"));
-    }
+/// A factory from a plain function.
+pub fn factory<C: Command>(
+    f: impl Fn(&C) -> Result<Box<dyn Skill<C>>, SkillError> + Send + Sync + 'static,
+) -> Arc<SkillFactory<C>> {
+    Arc::new(f)
 }

@@ -1,7 +1,10 @@
 //! The control loop of one team, one vision frame at a time: vision -> tracker -> role
 //! assignment -> roles -> skills -> commands and telemetry. The play (set by the Lua host, or
-//! directly) is a list of roles in priority order. A `SKILL_REQUEST` drives one robot with a
-//! named skill until it is released; robots without a role or request run the idle skill.
+//! directly) is a list of role specs in priority order. A `SKILL_REQUEST` drives one robot with
+//! a skill command until it is released; robots without a role or request run the idle command.
+//!
+//! Generic over the command type `C` and the role spec type `R` (the skills and roles crates
+//! define them), so skills and roles are plugins the engine never names.
 
 use std::collections::BTreeMap;
 
@@ -9,42 +12,39 @@ use msgs::stp::{
     Pose2d, RefereeState, RobotCommand, RobotTelemetry, SkillRequest, TeamCommands, Telemetry,
     Twist2d, VisionFrame,
 };
-use serde::{Deserialize, Serialize};
 use tracing::warn;
 
 use crate::arrivals::{ArrivalSummary, Arrivals};
 use crate::assign::{assign, AssignConfig, RoleSlot};
-use crate::geometry::Pose;
-use crate::playbook::{Playbook, RoleList};
-use crate::role::{Role, RoleContext, RoleError, RoleRegistry};
-use crate::skill::{MoveParams, Skill, SkillContext, SkillError, SkillRegistry, SkillStatus};
+use crate::playbook::Playbook;
+use crate::role::{self, LastCommand, Role, RoleContext, RoleError, RoleRegistry, RoleSpec};
+use crate::skill::{Command, SkillContext, SkillError, SkillRegistry};
+use crate::slot::Slot;
 use crate::tracker::TrackerConfig;
 use crate::world::{TeamColor, World, WorldModel};
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TeamConfig {
+#[derive(Debug, Clone, PartialEq)]
+pub struct TeamConfig<C: Command> {
     pub color: TeamColor,
     pub control_period_s: f64,
     pub tracker: TrackerConfig,
     /// What a robot with nothing else to do runs.
-    pub idle_skill: String,
+    pub idle: C,
     /// The move skill every role moves with.
-    pub move_skill: String,
+    pub move_skill: C::MoveSkill,
     pub field: crate::world::FieldConfig,
     /// Strings the plays read as `world.vars` (e.g. `mode = "train"` for the training play).
-    #[serde(default)]
     pub vars: BTreeMap<String, String>,
 }
 
-impl TeamConfig {
-    pub fn new(color: TeamColor) -> TeamConfig {
+impl<C: Command> TeamConfig<C> {
+    pub fn new(color: TeamColor, idle: C, move_skill: C::MoveSkill) -> TeamConfig<C> {
         TeamConfig {
             color,
             control_period_s: 0.01,
             tracker: TrackerConfig::default(),
-            idle_skill: "halt".into(),
-            move_skill: "pd_move".into(),
+            idle,
+            move_skill,
             field: crate::world::FieldConfig::division_b(),
             vars: BTreeMap::new(),
         }
@@ -61,70 +61,10 @@ pub enum TeamError {
     Role(#[from] RoleError),
 }
 
-/// What one robot runs.
-struct Slot {
-    skill_name: String,
-    skill: Box<dyn Skill>,
-    params: ron::Value,
-    requested: bool,
-    status: SkillStatus,
-    target: Option<Pose>,
-    role: Option<String>,
-}
-
-impl Slot {
-    fn new(registry: &SkillRegistry, name: &str, params: ron::Value) -> Result<Slot, SkillError> {
-        let skill = registry.create(name, &params)?;
-        Ok(Slot {
-            skill_name: name.to_string(),
-            skill,
-            target: target_of(&params),
-            params,
-            requested: false,
-            status: SkillStatus::Running,
-            role: None,
-        })
-    }
-
-    /// Runs `name` with `params`: the running skill takes the new parameters when it is the
-    /// same one, otherwise a new one starts.
-    fn ensure(
-        &mut self,
-        registry: &SkillRegistry,
-        name: &str,
-        params: ron::Value,
-    ) -> Result<(), SkillError> {
-        if self.skill_name == name {
-            if self.params != params {
-                self.skill.set_params(&params)?;
-                self.target = target_of(&params);
-                self.params = params;
-            }
-            return Ok(());
-        }
-        let fresh = Slot::new(registry, name, params)?;
-        *self = Slot {
-            requested: self.requested,
-            role: self.role.take(),
-            ..fresh
-        };
-        Ok(())
-    }
-}
-
-fn target_of(params: &ron::Value) -> Option<Pose> {
-    params
-        .clone()
-        .into_rust::<MoveParams>()
-        .ok()
-        .map(|m| m.target)
-}
-
 /// A role of the current play.
-struct ActiveRole {
-    name: String,
-    params: ron::Value,
-    role: Box<dyn Role>,
+struct ActiveRole<C: Command, R> {
+    spec: R,
+    role: Box<dyn Role<C, R>>,
 }
 
 /// One frame's answer.
@@ -135,42 +75,38 @@ pub struct FrameOutput {
     pub world: World,
 }
 
-pub struct Team {
-    config: TeamConfig,
+pub struct Team<C: Command, R: RoleSpec> {
+    config: TeamConfig<C>,
     model: WorldModel,
-    registry: SkillRegistry,
-    role_registry: RoleRegistry,
-    slots: BTreeMap<u32, Slot>,
-    roles: Vec<ActiveRole>,
-    /// Last frame's holder of each role.
+    registry: SkillRegistry<C>,
+    role_registry: RoleRegistry<C, R>,
+    slots: BTreeMap<u32, Slot<C>>,
+    roles: Vec<ActiveRole<C, R>>,
+    /// Last frame's holder of each place in the role list.
     holders: Vec<Option<u32>>,
     play: String,
-    playbook: Option<Playbook>,
+    playbook: Option<Playbook<R>>,
     /// The roles last taken from the playbook, and its last error (logged once).
-    applied: Option<(String, RoleList)>,
+    applied: Option<(String, Vec<R>)>,
     last_play_error: Option<String>,
     arrivals: Arrivals,
 }
 
-/// `referee_state.command` HALT: robots stand still, nothing to time.
-const HALT_COMMAND: i8 = 0;
-
-fn status_code(status: &SkillStatus) -> i8 {
-    match status {
-        SkillStatus::Running => 1,
-        SkillStatus::Succeeded => 2,
-        SkillStatus::Failed(_) => 3,
-    }
-}
-
-impl Team {
-    /// A team; fails when the idle skill is not in the registry.
+impl<C: Command, R: RoleSpec> Team<C, R> {
+    /// A team; fails when a skill or role its command and spec types can name is not registered
+    /// (so no frame meets a missing plugin) or the idle command is refused.
     pub fn new(
-        config: TeamConfig,
-        registry: SkillRegistry,
-        role_registry: RoleRegistry,
-    ) -> Result<Team, TeamError> {
-        registry.create(&config.idle_skill, &ron::Value::Unit)?;
+        config: TeamConfig<C>,
+        registry: SkillRegistry<C>,
+        role_registry: RoleRegistry<C, R>,
+    ) -> Result<Team<C, R>, TeamError> {
+        registry
+            .require(C::skill_names())
+            .map_err(SkillError::from)?;
+        role_registry
+            .require(R::role_names())
+            .map_err(RoleError::from)?;
+        crate::skill::create(&registry, &config.idle)?;
         Ok(Team {
             model: WorldModel::new(config.color, config.tracker, config.field.clone()),
             config,
@@ -188,13 +124,13 @@ impl Team {
     }
 
     /// Lets the Lua playbook choose the play every frame.
-    pub fn set_playbook(&mut self, mut playbook: Playbook) {
+    pub fn set_playbook(&mut self, mut playbook: Playbook<R>) {
         playbook.set_vars(self.config.vars.clone());
         self.playbook = Some(playbook);
         self.applied = None;
     }
 
-    pub fn playbook_mut(&mut self) -> Option<&mut Playbook> {
+    pub fn playbook_mut(&mut self) -> Option<&mut Playbook<R>> {
         self.playbook.as_mut()
     }
 
@@ -203,8 +139,7 @@ impl Team {
         let Some(book) = self.playbook.as_mut() else {
             return;
         };
-        let chosen = book.select(world);
-        match chosen {
+        match book.select(world) {
             Ok(choice) => {
                 if self.applied.as_ref() != Some(&choice) {
                     match self.set_roles(&choice.0, &choice.1) {
@@ -232,14 +167,6 @@ impl Team {
         self.last_play_error.as_deref()
     }
 
-    /// The learning samples the roles have collected since the last call.
-    pub fn take_samples(&mut self) -> Vec<msgs::stp::LearningSamples> {
-        self.roles
-            .iter_mut()
-            .filter_map(|r| r.role.take_samples())
-            .collect()
-    }
-
     /// Times from a new move target to being there, over the team's life so far.
     pub fn arrivals(&self) -> ArrivalSummary {
         self.arrivals.summary()
@@ -249,52 +176,50 @@ impl Team {
         self.config.color
     }
 
+    pub fn config(&self) -> &TeamConfig<C> {
+        &self.config
+    }
+
     pub fn on_referee(&mut self, referee: &RefereeState) {
         self.model.on_referee(referee);
     }
 
-    /// Sets the play: its name and its roles in priority order, each a registered role with
-    /// parameters. A role at the same place with the same name keeps running with the new
-    /// parameters. All or nothing: an unknown role or bad parameters keep the old play.
-    pub fn set_roles(
-        &mut self,
-        play: &str,
-        roles: &[(String, ron::Value)],
-    ) -> Result<(), TeamError> {
+    /// Sets the play: its name and its roles in priority order. A role at the same place with
+    /// the same name keeps running with the new parameters. All or nothing: a role that refuses
+    /// its parameters keeps the old play.
+    pub fn set_roles(&mut self, play: &str, specs: &[R]) -> Result<(), TeamError> {
         // Check everything first, so a failure changes nothing.
-        for (i, (name, params)) in roles.iter().enumerate() {
+        for (i, spec) in specs.iter().enumerate() {
             match self.roles.get(i) {
-                Some(active) if &active.name == name => {
-                    if &active.params != params {
-                        // A fresh instance takes the parameters or says why not.
-                        self.role_registry.create(name, params)?;
-                    }
+                Some(active) if active.spec == *spec => {}
+                Some(active) if active.spec.role_name() == spec.role_name() => {
+                    // A fresh instance takes the parameters or says why not.
+                    role::create(&self.role_registry, spec)?;
                 }
                 _ => {
-                    self.role_registry.create(name, params)?;
+                    role::create(&self.role_registry, spec)?;
                 }
             }
         }
-        let mut old: Vec<Option<ActiveRole>> = std::mem::take(&mut self.roles)
+        let mut old: Vec<Option<ActiveRole<C, R>>> = std::mem::take(&mut self.roles)
             .into_iter()
             .map(Some)
             .collect();
-        for (i, (name, params)) in roles.iter().enumerate() {
+        for (i, spec) in specs.iter().enumerate() {
             let reused = old
                 .get_mut(i)
-                .and_then(|slot| slot.take_if(|r| &r.name == name));
+                .and_then(|slot| slot.take_if(|r| r.spec.role_name() == spec.role_name()));
             let active = match reused {
                 Some(mut active) => {
-                    if &active.params != params {
-                        active.role.set_params(params)?;
-                        active.params = params.clone();
+                    if active.spec != *spec {
+                        active.role.update(spec)?;
+                        active.spec = spec.clone();
                     }
                     active
                 }
                 None => ActiveRole {
-                    name: name.clone(),
-                    params: params.clone(),
-                    role: self.role_registry.create(name, params)?,
+                    spec: spec.clone(),
+                    role: role::create(&self.role_registry, spec)?,
                 },
             };
             self.roles.push(active);
@@ -304,7 +229,8 @@ impl Team {
         Ok(())
     }
 
-    /// Takes a skill request for one of our robots (requests for the other team are ignored).
+    /// Takes a skill request for one of our robots (requests for the other team are ignored):
+    /// its RON is parsed here, once, and a bad one refused naming the request.
     pub fn on_skill_request(&mut self, request: &SkillRequest) -> Result<bool, TeamError> {
         if request.team != self.config.color.wire() {
             return Ok(false);
@@ -323,18 +249,14 @@ impl Team {
             }
             return Ok(true);
         }
-        let params: ron::Value = if request.parameters.trim().is_empty() {
-            ron::Value::Unit
-        } else {
-            ron::from_str(&request.parameters).map_err(|e| fail(format!("parameters: {e}")))?
-        };
+        let command =
+            C::parse(&request.skill, &request.parameters).map_err(|e| fail(e.to_string()))?;
         match self.slots.get_mut(&id) {
             Some(slot) => slot
-                .ensure(&self.registry, &request.skill, params)
+                .ensure(&self.registry, &command)
                 .map_err(|e| fail(e.to_string()))?,
             None => {
-                let slot = Slot::new(&self.registry, &request.skill, params)
-                    .map_err(|e| fail(e.to_string()))?;
+                let slot = Slot::new(&self.registry, command).map_err(|e| fail(e.to_string()))?;
                 self.slots.insert(id, slot);
             }
         }
@@ -357,11 +279,15 @@ impl Team {
             .roles
             .iter()
             .map(|r| RoleSlot {
-                name: r.name.clone(),
+                name: r.spec.role_name(),
                 position: r.role.position(world),
                 goalie: r.role.is_goalie(),
             })
             .collect();
+        // Last frame's holder at each place keeps its bonus whatever role is there now. Keying
+        // it by the role's name (as `assign` documents) is right, but it changes which robot
+        // crosses the field after a play change, and without obstacle avoidance the seeded
+        // STOP scenario then ends in a collision; it comes with the path planner.
         let holders = assign(
             &available,
             &wanted,
@@ -387,7 +313,7 @@ impl Team {
         let mut robots = Vec::with_capacity(world.ours.len());
         for robot in &world.ours {
             if !self.slots.contains_key(&robot.id) {
-                match Slot::new(&self.registry, &self.config.idle_skill, ron::Value::Unit) {
+                match Slot::new(&self.registry, self.config.idle.clone()) {
                     Ok(slot) => {
                         self.slots.insert(robot.id, slot);
                     }
@@ -401,23 +327,33 @@ impl Team {
                 continue;
             };
             if !slot.requested {
-                let (name, params, role) = match role_of.get(&robot.id) {
+                match role_of.get(&robot.id) {
                     Some(&r) => {
                         let active = &mut self.roles[r];
-                        let decision = active.role.decide(&RoleContext {
+                        let name = active.spec.role_name();
+                        let last = (slot.role == Some(name)).then_some(LastCommand {
+                            command: &slot.command,
+                            status: &slot.status,
+                        });
+                        let command = active.role.decide(&RoleContext {
                             world: &world,
                             robot,
-                            move_skill: &self.config.move_skill,
+                            move_skill: self.config.move_skill,
+                            last,
                         });
-                        (decision.skill, decision.params, Some(active.name.clone()))
+                        slot.ensure_or_idle(&self.registry, &command, &self.config.idle, robot.id);
+                        slot.role = Some(name);
                     }
-                    None => (self.config.idle_skill.clone(), ron::Value::Unit, None),
-                };
-                if let Err(e) = slot.ensure(&self.registry, &name, params) {
-                    warn!("robot {}: {e}; it idles", robot.id);
-                    let _ = slot.ensure(&self.registry, &self.config.idle_skill, ron::Value::Unit);
+                    None => {
+                        slot.ensure_or_idle(
+                            &self.registry,
+                            &self.config.idle,
+                            &self.config.idle,
+                            robot.id,
+                        );
+                        slot.role = None;
+                    }
                 }
-                slot.role = role;
             }
             let out = slot.skill.tick(&SkillContext {
                 world: &world,
@@ -430,7 +366,8 @@ impl Team {
             if !finite {
                 warn!(
                     "robot {}: skill {} gave a non-finite command; sent stop",
-                    robot.id, slot.skill_name
+                    robot.id,
+                    slot.skill.name()
                 );
             }
             self.model.record_command(world.time, robot.id, velocity);
@@ -445,29 +382,30 @@ impl Team {
                 chip: out.chip,
                 dribbler: out.dribbler.clamp(0.0, 1.0) as f32,
             });
-            if world.game.command != HALT_COMMAND {
+            let target = slot.command.target();
+            if !world.game.is_halted() {
                 self.arrivals.observe(
                     world.time,
                     robot.id,
                     robot.pose.position(),
-                    slot.target.map(|t| t.position()),
+                    target.map(|t| t.position()),
                 );
             }
-            let target = slot.target.unwrap_or_default();
+            let shown = target.unwrap_or_default();
             robots.push(RobotTelemetry {
                 id: robot.id as i32,
-                role: match (&slot.role, slot.requested) {
+                role: match (slot.role, slot.requested) {
                     (_, true) => "requested".into(),
-                    (Some(role), false) => role.clone(),
+                    (Some(role), false) => role.into(),
                     (None, false) => "idle".into(),
                 },
-                skill: slot.skill_name.clone(),
-                status: status_code(&slot.status),
-                has_target: slot.target.is_some(),
+                skill: slot.skill.name().into(),
+                status: slot.status.wire(),
+                has_target: target.is_some(),
                 target: Pose2d {
-                    x: target.x,
-                    y: target.y,
-                    theta: target.theta,
+                    x: shown.x,
+                    y: shown.y,
+                    theta: shown.theta,
                 },
             });
         }

@@ -58,6 +58,13 @@ pub struct GameState {
     pub stage_time_left: f64,
 }
 
+impl GameState {
+    /// HALT: robots stand still.
+    pub fn is_halted(&self) -> bool {
+        self.command == 0
+    }
+}
+
 /// The ball estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ball {

@@ -1,10 +1,15 @@
 //! The Lua playbook: selection by applicability and priority, parameters from Lua tables, and
 //! every kind of broken play reported with file and line while the last good play goes on.
 
+mod support;
+
 use std::path::PathBuf;
 
 use engine::geometry::Vec2;
-use engine::playbook::{PlayError, Playbook};
+use engine::playbook::PlayError;
+use support::{AtParams, FakeSpec, NoParams};
+
+type Playbook = engine::playbook::Playbook<FakeSpec>;
 use engine::world::{Ball, GameState, TeamColor, World};
 
 fn world(command: i8, ball_x: f64) -> World {
@@ -73,28 +78,26 @@ fn the_applicable_play_of_highest_priority_gives_its_roles() {
     let (name, roles) = playbook.select(&world(3, -1.0)).expect("selects");
     assert_eq!(name, "defense");
     assert_eq!(roles.len(), 2);
-    assert_eq!(roles[0], ("goalie".to_string(), ron::Value::Unit));
-    #[derive(serde::Deserialize, Debug, PartialEq)]
-    struct At {
-        at: engine::geometry::Pose,
-    }
-    let at: At = roles[1].1.clone().into_rust().expect("a pose");
+    assert_eq!(roles[0], FakeSpec::Goalie(NoParams {}));
     assert_eq!(
-        at.at,
-        engine::geometry::Pose {
-            x: -2.0,
-            y: 0.5,
-            theta: 0.0
-        }
+        roles[1],
+        FakeSpec::Waiter(AtParams {
+            at: engine::geometry::Pose {
+                x: -2.0,
+                y: 0.5,
+                theta: 0.0
+            },
+            tags: None,
+        })
     );
     // Ball in their half: only offense applies.
     let (name, roles) = playbook.select(&world(3, 1.0)).expect("selects");
     assert_eq!(name, "offense");
-    let params = format!("{:?}", roles[0].1);
-    assert!(
-        params.contains("\"a\"") && params.contains("1.5"),
-        "{params}"
-    );
+    let FakeSpec::Waiter(p) = &roles[0] else {
+        panic!("not a waiter: {:?}", roles[0]);
+    };
+    assert_eq!(p.tags, Some(vec!["a".to_string(), "b".to_string()]));
+    assert_eq!(p.at.theta, 1.5);
     // A stopped game: nothing applies.
     assert_eq!(
         playbook.select(&world(1, 1.0)),
@@ -199,4 +202,71 @@ fn an_edited_play_is_reloaded_and_a_broken_edit_keeps_the_old_version() {
             .len(),
         2
     );
+}
+
+#[test]
+fn a_misspelt_role_or_parameter_is_refused_naming_the_play_file_and_line() {
+    let play = |entry: &str| {
+        format!(
+            "-- a play\nreturn {{\n  name = \"p\",\n  applicable = function(world) return true end,\n  roles = function(world)\n    return {{ {{ role = \"goalie\" }}, {entry} }}\n  end,\n}}\n"
+        )
+    };
+    for (entry, wanted) in [
+        (
+            r#"{ role = "waitr", params = { at = { x = 0, y = 0, theta = 0 } } }"#,
+            "waitr",
+        ),
+        (
+            r#"{ role = "waiter", params = { att = { x = 0, y = 0, theta = 0 } } }"#,
+            "att",
+        ),
+        (
+            r#"{ role = "waiter", params = { at = { x = 0, y = 0 } } }"#,
+            "theta",
+        ),
+        (
+            r#"{ role = "waiter", parms = { at = { x = 0, y = 0, theta = 0 } } }"#,
+            "parms",
+        ),
+        (r#"{ role = "goalie", params = { at = 1 } }"#, "at"),
+    ] {
+        let mut playbook = book(&[("plays/p.lua", &play(entry))]).expect("loads");
+        let error = playbook
+            .select(&world(3, 0.0))
+            .expect_err(entry)
+            .to_string();
+        assert!(
+            error.contains("plays/p.lua:5") && error.contains("entry 2") && error.contains(wanted),
+            "{entry}: {error}"
+        );
+    }
+    // nil is an absent option: the waiter without tags.
+    let mut playbook = book(&[(
+        "plays/p.lua",
+        &play(r#"{ role = "waiter", params = { at = { x = 0, y = 0, theta = 0 }, tags = nil } }"#),
+    )])
+    .expect("loads");
+    assert!(playbook.select(&world(3, 0.0)).is_ok());
+}
+
+#[test]
+fn a_cyclic_table_as_parameters_is_an_error_not_a_crash() {
+    let cyclic = r#"
+return {
+  name = "cyclic",
+  applicable = function(world) return true end,
+  roles = function(world)
+    local at = { x = 0, y = 0, theta = 0 }
+    local params = { at = at }
+    params.tags = params
+    return { { role = "waiter", params = params } }
+  end,
+}
+"#;
+    let mut playbook = book(&[("plays/cyclic.lua", cyclic)]).expect("loads");
+    let error = playbook
+        .select(&world(3, 0.0))
+        .expect_err("cyclic")
+        .to_string();
+    assert!(error.contains("plays/cyclic.lua"), "{error}");
 }

@@ -9,14 +9,14 @@ use engine::world::TeamColor;
 use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
 
 fn bench(c: &mut Criterion) {
-    for skill in ["pd_move", "gp_move"] {
+    for skill in [skills::MoveSkill::PdMove, skills::MoveSkill::GpMove] {
         bench_with(c, skill);
     }
 }
 
 /// The frames of a game with both teams on pd_move; then yellow's frames timed with every role
 /// moving by `move_skill`.
-fn bench_with(c: &mut Criterion, move_skill: &str) {
+fn bench_with(c: &mut Criterion, move_skill: skills::MoveSkill) {
     let mut config = SimConfig::builtin().expect("config");
     config.model = ModelKind::Wheels;
     config.realism = config.realism_source.load("realistic").expect("profile");

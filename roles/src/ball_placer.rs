@@ -2,33 +2,46 @@
 //! position, then stand clear of it.
 
 use engine::geometry::Vec2;
-use engine::role::{Role, RoleContext, RoleDecision, RoleError};
+use engine::role::{Role, RoleError};
 use engine::world::World;
+use skills::dribble::DribbleParams;
+use skills::SkillCommand;
+
+use crate::spec::{wrong, RoleSpec};
+use crate::RoleContext;
+
+/// Carrying speed, m/s.
+const CARRY_SPEED: f64 = 1.0;
 
 pub struct BallPlacer;
 
 impl BallPlacer {
-    pub fn factory(_params: &ron::Value) -> Result<Box<dyn Role>, RoleError> {
+    pub fn factory(spec: &RoleSpec) -> Result<Box<crate::Role>, RoleError> {
+        let RoleSpec::BallPlacer(_) = spec else {
+            return Err(wrong("ball_placer", spec));
+        };
         Ok(Box::new(BallPlacer))
     }
 }
 
-impl Role for BallPlacer {
+impl Role<SkillCommand, RoleSpec> for BallPlacer {
     fn name(&self) -> &'static str {
         "ball_placer"
     }
-    fn set_params(&mut self, _params: &ron::Value) -> Result<(), RoleError> {
+    fn update(&mut self, spec: &RoleSpec) -> Result<(), RoleError> {
+        let RoleSpec::BallPlacer(_) = spec else {
+            return Err(wrong("ball_placer", spec));
+        };
         Ok(())
     }
     fn position(&self, world: &World) -> Option<Vec2> {
         world.ball.map(|b| b.position)
     }
-    fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
+    fn decide(&mut self, ctx: &RoleContext<'_>) -> SkillCommand {
         let to = ctx.world.game.designated_position;
-        let text = format!("(to: ({}, {}), max_speed: 1.0)", to.x, to.y);
-        RoleDecision {
-            skill: "dribble".into(),
-            params: ron::from_str(&text).unwrap_or(ron::Value::Unit),
-        }
+        SkillCommand::Dribble(DribbleParams {
+            to: (to.x, to.y),
+            max_speed: CARRY_SPEED,
+        })
     }
 }

@@ -2,10 +2,14 @@
 //! ball and a shot at their goal).
 
 use engine::geometry::{Pose, Vec2};
-use engine::role::{parse_role_params, Role, RoleContext, RoleDecision, RoleError};
-use engine::skill::MoveParams;
+use engine::role::{Role, RoleError};
 use engine::world::World;
 use serde::{Deserialize, Serialize};
+use skills::kick::KickParams;
+use skills::{NoParams, SkillCommand};
+
+use crate::spec::{wrong, RoleSpec};
+use crate::RoleContext;
 
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -23,13 +27,13 @@ pub struct Defender {
 const DEFENCE_RADIUS: f64 = 1.4;
 
 impl Defender {
-    pub fn factory(params: &ron::Value) -> Result<Box<dyn Role>, RoleError> {
-        let params = if *params == ron::Value::Unit {
-            DefenderParams::default()
-        } else {
-            parse_role_params("defender", params)?
+    pub fn factory(spec: &RoleSpec) -> Result<Box<crate::Role>, RoleError> {
+        let RoleSpec::Defender(params) = spec else {
+            return Err(wrong("defender", spec));
         };
-        Ok(Box::new(Defender { params }))
+        Ok(Box::new(Defender {
+            params: params.clone(),
+        }))
     }
 
     fn spot(&self, world: &World) -> Pose {
@@ -51,26 +55,22 @@ impl Defender {
     }
 }
 
-impl Role for Defender {
+impl Role<SkillCommand, RoleSpec> for Defender {
     fn name(&self) -> &'static str {
         "defender"
     }
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), RoleError> {
-        self.params = parse_role_params("defender", params)?;
+    fn update(&mut self, spec: &RoleSpec) -> Result<(), RoleError> {
+        let RoleSpec::Defender(params) = spec else {
+            return Err(wrong("defender", spec));
+        };
+        self.params = params.clone();
         Ok(())
     }
     fn position(&self, world: &World) -> Option<Vec2> {
         Some(self.spot(world).position())
     }
-    fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
-        RoleDecision {
-            skill: ctx.move_skill.to_string(),
-            params: MoveParams {
-                target: self.spot(ctx.world),
-                max_speed: None,
-            }
-            .to_value(),
-        }
+    fn decide(&mut self, ctx: &RoleContext<'_>) -> SkillCommand {
+        ctx.move_skill.to(self.spot(ctx.world))
     }
 }
 
@@ -93,7 +93,10 @@ pub struct Attacker {
 const COMMIT_DISTANCE: f64 = 0.35;
 
 impl Attacker {
-    pub fn factory(_params: &ron::Value) -> Result<Box<dyn Role>, RoleError> {
+    pub fn factory(spec: &RoleSpec) -> Result<Box<crate::Role>, RoleError> {
+        let RoleSpec::Attacker(_) = spec else {
+            return Err(wrong("attacker", spec));
+        };
         Ok(Box::new(Attacker { committed: None }))
     }
 
@@ -118,17 +121,20 @@ impl Attacker {
     }
 }
 
-impl Role for Attacker {
+impl Role<SkillCommand, RoleSpec> for Attacker {
     fn name(&self) -> &'static str {
         "attacker"
     }
-    fn set_params(&mut self, _params: &ron::Value) -> Result<(), RoleError> {
+    fn update(&mut self, spec: &RoleSpec) -> Result<(), RoleError> {
+        let RoleSpec::Attacker(_) = spec else {
+            return Err(wrong("attacker", spec));
+        };
         Ok(())
     }
     fn position(&self, world: &World) -> Option<Vec2> {
         world.ball.map(|b| b.position)
     }
-    fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
+    fn decide(&mut self, ctx: &RoleContext<'_>) -> SkillCommand {
         let near = ctx
             .world
             .ball
@@ -167,14 +173,11 @@ impl Role for Attacker {
             }
             _ => (aim, 5.5),
         };
-        let text = format!(
-            "(target: ({}, {}), speed: {speed}, chip: {chip})",
-            target.x, target.y
-        );
-        RoleDecision {
-            skill: "kick".into(),
-            params: ron::from_str(&text).unwrap_or(ron::Value::Unit),
-        }
+        SkillCommand::Kick(KickParams {
+            target: (target.x, target.y),
+            speed,
+            chip,
+        })
     }
 }
 
@@ -276,7 +279,10 @@ pub struct Supporter {
 const SIDE_HYSTERESIS: f64 = 0.4;
 
 impl Supporter {
-    pub fn factory(_params: &ron::Value) -> Result<Box<dyn Role>, RoleError> {
+    pub fn factory(spec: &RoleSpec) -> Result<Box<crate::Role>, RoleError> {
+        let RoleSpec::Supporter(_) = spec else {
+            return Err(wrong("supporter", spec));
+        };
         Ok(Box::new(Supporter { side: 1.0 }))
     }
 
@@ -295,17 +301,20 @@ impl Supporter {
     }
 }
 
-impl Role for Supporter {
+impl Role<SkillCommand, RoleSpec> for Supporter {
     fn name(&self) -> &'static str {
         "supporter"
     }
-    fn set_params(&mut self, _params: &ron::Value) -> Result<(), RoleError> {
+    fn update(&mut self, spec: &RoleSpec) -> Result<(), RoleError> {
+        let RoleSpec::Supporter(_) = spec else {
+            return Err(wrong("supporter", spec));
+        };
         Ok(())
     }
     fn position(&self, world: &World) -> Option<Vec2> {
         Some(self.spot(world).position())
     }
-    fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
+    fn decide(&mut self, ctx: &RoleContext<'_>) -> SkillCommand {
         if let Some(ball) = ctx.world.ball {
             if ball.position.y * self.side > SIDE_HYSTERESIS {
                 self.side = -self.side;
@@ -316,19 +325,9 @@ impl Role for Supporter {
                 && to_me.norm() > 0.2
                 && ball.velocity.dot(&to_me) / (speed * to_me.norm()) > 0.9
             {
-                return RoleDecision {
-                    skill: "intercept".into(),
-                    params: ron::Value::Unit,
-                };
+                return SkillCommand::Intercept(NoParams {});
             }
         }
-        RoleDecision {
-            skill: ctx.move_skill.to_string(),
-            params: MoveParams {
-                target: self.spot(ctx.world),
-                max_speed: None,
-            }
-            .to_value(),
-        }
+        ctx.move_skill.to(self.spot(ctx.world))
     }
 }

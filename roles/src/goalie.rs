@@ -2,9 +2,13 @@
 //! would cross the line), facing the ball. Always the goalie's robot.
 
 use engine::geometry::{Pose, Vec2};
-use engine::role::{Role, RoleContext, RoleDecision, RoleError};
+use engine::role::{Role, RoleError};
 use engine::skill::MoveParams;
 use engine::world::World;
+use skills::{MoveSkill, SkillCommand};
+
+use crate::spec::{wrong, RoleSpec};
+use crate::RoleContext;
 
 /// How far in front of the goal line the goalie stands, m.
 const IN_FRONT: f64 = 0.15;
@@ -17,7 +21,10 @@ const STOP_SPEED: f64 = 1.4;
 pub struct Goalie;
 
 impl Goalie {
-    pub fn factory(_params: &ron::Value) -> Result<Box<dyn Role>, RoleError> {
+    pub fn factory(spec: &RoleSpec) -> Result<Box<crate::Role>, RoleError> {
+        let RoleSpec::Goalie(_) = spec else {
+            return Err(wrong("goalie", spec));
+        };
         Ok(Box::new(Goalie))
     }
 
@@ -60,17 +67,20 @@ impl Goalie {
     }
 }
 
-impl Role for Goalie {
+impl Role<SkillCommand, RoleSpec> for Goalie {
     fn name(&self) -> &'static str {
         "goalie"
     }
-    fn set_params(&mut self, _params: &ron::Value) -> Result<(), RoleError> {
+    fn update(&mut self, spec: &RoleSpec) -> Result<(), RoleError> {
+        let RoleSpec::Goalie(_) = spec else {
+            return Err(wrong("goalie", spec));
+        };
         Ok(())
     }
     fn position(&self, world: &World) -> Option<Vec2> {
         Some(Goalie::spot(world).position())
     }
-    fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
+    fn decide(&mut self, ctx: &RoleContext<'_>) -> SkillCommand {
         // Against a shot the fastest move there is, whatever the team's move skill.
         let shot = ctx
             .world
@@ -78,18 +88,15 @@ impl Role for Goalie {
             .is_some_and(|b| b.velocity.x * ctx.world.our_side > SHOT_SPEED);
         // In STOP everyone keeps to 1.5 m/s, the goalie too.
         let stopped = ctx.world.game.command == STOP_COMMAND;
-        RoleDecision {
-            skill: if shot {
-                "trajectory_move".to_string()
-            } else {
-                ctx.move_skill.to_string()
-            },
-            params: MoveParams {
-                target: Goalie::spot(ctx.world),
-                max_speed: stopped.then_some(STOP_SPEED),
-            }
-            .to_value(),
-        }
+        let skill = if shot {
+            MoveSkill::TrajectoryMove
+        } else {
+            ctx.move_skill
+        };
+        skill.command(MoveParams {
+            target: Goalie::spot(ctx.world),
+            max_speed: stopped.then_some(STOP_SPEED),
+        })
     }
     fn is_goalie(&self) -> bool {
         true

@@ -1,29 +1,61 @@
-//! Role plugins: `goalie`, `defender`, `attacker`, `supporter`, `waiter`, `ball_placer`, `policy_trainer`. `register` adds them to a registry by name.
+//! Role plugins: `goalie`, `defender`, `attacker`, `supporter`, `waiter`, `ball_placer`,
+//! `policy_trainer`. Their specs are one enum, [`RoleSpec`]; `registry_with` makes a registry of
+//! their factories under the names the specs carry.
 
 pub mod ball_placer;
+pub mod build;
 pub mod field_player;
 pub mod goalie;
 pub mod policy_trainer;
+pub mod spec;
 pub mod waiter;
 
-use engine::role::RoleRegistry;
+use std::sync::Arc;
 
-/// Adds every role of this crate to `registry`; `policy_trainer` reads policies through a
-/// store of its own.
-pub fn register(registry: &mut RoleRegistry) {
-    register_with(registry, skills::policy_store::PolicyStore::default());
-}
+use skills::SkillCommand;
 
-/// Adds every role, `policy_trainer` sharing `store` with the team's `gp_move`.
-pub fn register_with(registry: &mut RoleRegistry, store: skills::policy_store::PolicyStore) {
+pub use policy_trainer::SampleSink;
+pub use spec::RoleSpec;
+
+/// A role of this crate.
+pub type Role = dyn engine::role::Role<SkillCommand, RoleSpec>;
+/// The registry of this crate's roles.
+pub type RoleRegistry = engine::role::RoleRegistry<SkillCommand, RoleSpec>;
+/// A team with this crate's skills and roles.
+pub type Team = engine::team::Team<SkillCommand, RoleSpec>;
+/// Its configuration.
+pub type TeamConfig = engine::team::TeamConfig<SkillCommand>;
+/// It as an LCM node.
+pub type TeamNode = engine::node::TeamNode<SkillCommand, RoleSpec>;
+/// Its playbook.
+pub type Playbook = engine::playbook::Playbook<RoleSpec>;
+/// The context a role of this crate decides in.
+pub type RoleContext<'a> = engine::role::RoleContext<'a, SkillCommand>;
+
+/// Every role; `policy_trainer` reads policies through `store` (shared with the team's
+/// `gp_move`) and hands its samples to `samples`.
+pub fn registry_with(
+    store: skills::policy_store::PolicyStore,
+    samples: SampleSink,
+) -> RoleRegistry {
+    let mut registry = engine::role::role_registry();
     registry.register(
         "policy_trainer",
-        policy_trainer::PolicyTrainer::factory(store),
+        Arc::new(policy_trainer::PolicyTrainer::factory(store, samples)),
     );
-    registry.register("waiter", waiter::Waiter::factory);
-    registry.register("goalie", goalie::Goalie::factory);
-    registry.register("defender", field_player::Defender::factory);
-    registry.register("attacker", field_player::Attacker::factory);
-    registry.register("supporter", field_player::Supporter::factory);
-    registry.register("ball_placer", ball_placer::BallPlacer::factory);
+    registry.register("waiter", Arc::new(waiter::Waiter::factory));
+    registry.register("goalie", Arc::new(goalie::Goalie::factory));
+    registry.register("defender", Arc::new(field_player::Defender::factory));
+    registry.register("attacker", Arc::new(field_player::Attacker::factory));
+    registry.register("supporter", Arc::new(field_player::Supporter::factory));
+    registry.register("ball_placer", Arc::new(ball_placer::BallPlacer::factory));
+    registry
+}
+
+/// Every role, the trainer's samples dropped (a game has no trainer).
+pub fn registry() -> RoleRegistry {
+    registry_with(
+        skills::policy_store::PolicyStore::default(),
+        policy_trainer::discard_samples(),
+    )
 }

@@ -4,12 +4,14 @@
 //! mean plus its exploration noise, or, before any policy exists, the PD law plus Gaussian
 //! noise. The action is held for the period (the `velocity` skill). Near the field border the
 //! robot is driven back to the centre with `pd_move` and the rollout starts again there.
-//! Batches of samples go out on `SAMPLES` (through `Role::take_samples`).
+//! Batches of samples go to the sink the role factory was given (a team over LCM publishes
+//! them on `SAMPLES`).
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use engine::geometry::{Pose, Vec2};
-use engine::role::{parse_role_params, Role, RoleContext, RoleDecision, RoleError};
+use engine::role::{Role, RoleError};
 use engine::skill::MoveParams;
 use engine::world::World;
 use learn::presets::{random_target, MoveReward};
@@ -18,9 +20,31 @@ use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
+use skills::basic::VelocityParams;
 use skills::gp_move::move_state;
 use skills::pd_move::{pd_law, PdGains};
 use skills::policy_store::{CurrentPolicy, PolicyStore};
+use skills::{MoveSkill, SkillCommand};
+
+use crate::spec::{wrong, RoleSpec};
+use crate::RoleContext;
+
+/// Where a trainer's batches of samples go.
+pub type SampleSink = Arc<dyn Fn(LearningSamples) + Send + Sync>;
+
+/// A sink that drops what it gets (a team that trains nothing).
+pub fn discard_samples() -> SampleSink {
+    Arc::new(|_| {})
+}
+
+/// A sink that publishes every batch on `SAMPLES` (a failure is logged: the next batch may go).
+pub fn publish_samples(lcm: lcm_rs::Lcm) -> SampleSink {
+    Arc::new(move |batch| {
+        if let Err(e) = lcm.publish_message(msgs::channels::SAMPLES, &batch) {
+            tracing::warn!("SAMPLES: {e}");
+        }
+    })
+}
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -28,7 +52,7 @@ pub struct PolicyTrainerParams {
     #[serde(default)]
     pub seed: u64,
     /// The policy file to explore with; the store's default when not given.
-    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    #[serde(default)]
     pub policy: Option<String>,
     #[serde(default = "defaults::reset_probability")]
     pub reset_probability: f64,
@@ -47,7 +71,7 @@ pub struct PolicyTrainerParams {
     /// Noise around the PD law while there is no policy (vx, vy, omega).
     #[serde(default = "defaults::initial_noise")]
     pub initial_noise: (f64, f64, f64),
-    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    #[serde(default)]
     pub reward: Option<MoveReward>,
 }
 
@@ -98,30 +122,26 @@ pub struct PolicyTrainer {
     pending: Option<Pending>,
     action: [f64; 3],
     buffer: LearningSamples,
-    ready: Vec<LearningSamples>,
+    sink: SampleSink,
     gains: PdGains,
 }
 
 impl PolicyTrainer {
     pub fn factory(
         store: PolicyStore,
-    ) -> impl Fn(&ron::Value) -> Result<Box<dyn Role>, RoleError> + Send + Sync + 'static {
-        move |params| {
-            let params: PolicyTrainerParams = if *params == ron::Value::Unit {
-                ron::from_str("()").map_err(|e| RoleError::Params {
-                    role: "policy_trainer".into(),
-                    detail: e.to_string(),
-                })?
-            } else {
-                parse_role_params("policy_trainer", params)?
+        sink: SampleSink,
+    ) -> impl Fn(&RoleSpec) -> Result<Box<crate::Role>, RoleError> + Send + Sync + 'static {
+        move |spec| {
+            let RoleSpec::PolicyTrainer(params) = spec else {
+                return Err(wrong("policy_trainer", spec));
             };
-            check(&params)?;
+            check(params)?;
             Ok(Box::new(PolicyTrainer {
                 policy: CurrentPolicy::new(
                     store.clone(),
                     params.policy.as_ref().map(PathBuf::from),
                 ),
-                params,
+                params: params.clone(),
                 rng: None,
                 target: None,
                 rollout: 0,
@@ -131,7 +151,7 @@ impl PolicyTrainer {
                 pending: None,
                 action: [0.0; 3],
                 buffer: LearningSamples::default(),
-                ready: Vec::new(),
+                sink: sink.clone(),
                 gains: PdGains::builtin(),
             }))
         }
@@ -183,7 +203,7 @@ impl PolicyTrainer {
         b.rollout_start.push(p.start);
         b.num_samples += 1;
         if b.num_samples as usize >= self.params.batch {
-            self.ready.push(std::mem::take(&mut self.buffer));
+            (self.sink)(std::mem::take(&mut self.buffer));
         }
     }
 }
@@ -214,16 +234,18 @@ fn state_of(ctx: &RoleContext<'_>, target: Pose) -> [f64; 6] {
     move_state(ctx.robot, target)
 }
 
-impl Role for PolicyTrainer {
+impl Role<SkillCommand, RoleSpec> for PolicyTrainer {
     fn name(&self) -> &'static str {
         "policy_trainer"
     }
 
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), RoleError> {
-        let p: PolicyTrainerParams = parse_role_params("policy_trainer", params)?;
-        check(&p)?;
+    fn update(&mut self, spec: &RoleSpec) -> Result<(), RoleError> {
+        let RoleSpec::PolicyTrainer(p) = spec else {
+            return Err(wrong("policy_trainer", spec));
+        };
+        check(p)?;
         self.policy.set_path(p.policy.as_ref().map(PathBuf::from));
-        self.params = p;
+        self.params = p.clone();
         Ok(())
     }
 
@@ -231,7 +253,7 @@ impl Role for PolicyTrainer {
         None
     }
 
-    fn decide(&mut self, ctx: &RoleContext<'_>) -> RoleDecision {
+    fn decide(&mut self, ctx: &RoleContext<'_>) -> SkillCommand {
         let seed = self.params.seed ^ (ctx.robot.id as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
         self.rng
             .get_or_insert_with(|| Pcg64Mcg::seed_from_u64(seed));
@@ -249,18 +271,11 @@ impl Role for PolicyTrainer {
             if p.norm() < 0.3 {
                 self.returning = false;
             } else {
-                let to_centre = MoveParams {
-                    target: Pose {
-                        x: 0.0,
-                        y: 0.0,
-                        theta: ctx.robot.pose.theta,
-                    },
-                    max_speed: None,
-                };
-                return RoleDecision {
-                    skill: "pd_move".into(),
-                    params: to_centre.to_value(),
-                };
+                return MoveSkill::PdMove.command(MoveParams::to(Pose {
+                    x: 0.0,
+                    y: 0.0,
+                    theta: ctx.robot.pose.theta,
+                }));
             }
         }
         let now = ctx.world.time;
@@ -305,21 +320,10 @@ impl Role for PolicyTrainer {
                 start: std::mem::replace(&mut self.rollout_fresh, false),
             });
         }
-        let text = format!(
-            "(vx: {}, vy: {}, omega: {})",
-            self.action[0], self.action[1], self.action[2]
-        );
-        RoleDecision {
-            skill: "velocity".into(),
-            params: ron::from_str(&text).unwrap_or(ron::Value::Unit),
-        }
-    }
-
-    fn take_samples(&mut self) -> Option<LearningSamples> {
-        if self.ready.is_empty() {
-            None
-        } else {
-            Some(self.ready.remove(0))
-        }
+        SkillCommand::Velocity(VelocityParams {
+            vx: self.action[0],
+            vy: self.action[1],
+            omega: self.action[2],
+        })
     }
 }

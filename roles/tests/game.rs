@@ -3,8 +3,8 @@
 
 mod support;
 
-use engine::team::Team;
 use engine::world::TeamColor;
+use roles::Team;
 use sim::geometry::Vec2;
 use sim::referee::{NORMAL_START, PREPARE_KICKOFF_BLUE, PREPARE_KICKOFF_YELLOW, STOP};
 use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};

@@ -4,8 +4,8 @@
 
 mod support;
 
-use engine::team::Team;
 use engine::world::TeamColor;
+use roles::Team;
 use sim::geometry::Vec2;
 use sim::referee::{
     BALL_PLACEMENT_YELLOW, DIRECT_FREE_BLUE, FORCE_START, PREPARE_KICKOFF_BLUE,

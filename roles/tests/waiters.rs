@@ -2,16 +2,19 @@
 //! waiter spot its own robot, does not flip once made, leaves the fourth robot idle, and a bad
 //! play is refused while the old one keeps running.
 
-use engine::geometry::Vec2;
-use engine::role::RoleRegistry;
-use engine::skill::SkillRegistry;
-use engine::team::{Team, TeamConfig};
+use engine::geometry::{Pose, Vec2};
 use engine::world::TeamColor;
+use roles::policy_trainer::PolicyTrainerParams;
+use roles::waiter::WaiterParams;
+use roles::{RoleSpec, TeamConfig};
 use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
+use skills::{MoveSkill, SkillCommand};
 
-fn waiter(x: f64, y: f64) -> (String, ron::Value) {
-    let text = format!("(at: (x: {x}, y: {y}, theta: 0.0))");
-    ("waiter".to_string(), ron::from_str(&text).expect("ron"))
+fn waiter(x: f64, y: f64) -> RoleSpec {
+    RoleSpec::Waiter(WaiterParams {
+        at: Pose { x, y, theta: 0.0 },
+        skill: None,
+    })
 }
 
 #[test]
@@ -22,19 +25,25 @@ fn waiters_are_assigned_distinct_robots_that_reach_their_spots_and_stay_assigned
     config.robots.blue = 0;
     config.referee.enabled = false;
     let mut sim = Simulator::new(config);
-    let mut skills = SkillRegistry::default();
-    skills::register(&mut skills);
-    let mut roles = RoleRegistry::default();
-    roles::register(&mut roles);
-    let mut team = Team::new(TeamConfig::new(TeamColor::Yellow), skills, roles).expect("team");
+    let config = TeamConfig::new(TeamColor::Yellow, SkillCommand::halt(), MoveSkill::PdMove);
+    let mut team = roles::build::team(
+        config,
+        None,
+        &skills::policy_store::PolicyStore::default(),
+        roles::policy_trainer::discard_samples(),
+    )
+    .expect("team");
     let spots = [(-1.0, 1.5), (-1.0, -1.5), (-2.5, 0.0)];
     let play: Vec<_> = spots.iter().map(|&(x, y)| waiter(x, y)).collect();
     team.set_roles("waiters", &play).expect("play");
-    // A play with an unknown role is refused and the waiters stay.
-    let bad = vec![waiter(0.0, 0.0), ("juggler".to_string(), ron::Value::Unit)];
-    let error = team.set_roles("bad", &bad).expect_err("unknown role");
+    // A play with a role that refuses its parameters is refused and the waiters stay.
+    let bad_trainer: PolicyTrainerParams =
+        ron::from_str("(reset_probability: 2.0)").expect("parameters");
+    let bad = vec![waiter(0.0, 0.0), RoleSpec::PolicyTrainer(bad_trainer)];
+    let error = team.set_roles("bad", &bad).expect_err("bad parameters");
     assert!(
-        error.to_string().contains("juggler") && error.to_string().contains("waiter"),
+        error.to_string().contains("policy_trainer")
+            && error.to_string().contains("reset_probability"),
         "{error}"
     );
     let mut holders: Vec<Vec<(i32, String)>> = Vec::new();

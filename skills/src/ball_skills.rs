@@ -3,11 +3,12 @@
 //! facing the ball).
 
 use engine::geometry::{wrap_angle, Pose, Vec2};
-use engine::skill::{
-    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
-};
+use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use engine::trajectory::time_to_reach;
 use serde::{Deserialize, Serialize};
+
+use crate::command::SkillCommand;
+use crate::pd_move::wrong;
 
 use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
 
@@ -15,13 +16,7 @@ use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
 pub(crate) const FRONT_TO_BALL: f64 = 0.073 + 0.0215;
 
 pub(crate) fn mover() -> TrajectoryMove {
-    TrajectoryMove::new(
-        MoveParams {
-            target: Pose::default(),
-            max_speed: None,
-        },
-        TrajectoryLimits::default(),
-    )
+    TrajectoryMove::new(MoveParams::to(Pose::default()), TrajectoryLimits::default())
 }
 
 fn steer(
@@ -31,15 +26,14 @@ fn steer(
     theta: f64,
     max_speed: Option<f64>,
 ) -> SkillOutput {
-    let params = MoveParams {
+    mover.set_move(MoveParams {
         target: Pose {
             x: at.x,
             y: at.y,
             theta,
         },
         max_speed,
-    };
-    let _ = mover.set_params(&params.to_value());
+    });
     mover.tick(ctx)
 }
 
@@ -70,17 +64,23 @@ impl GetBall {
         }
     }
 
-    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        Ok(Box::new(GetBall::new(parse_params("get_ball", params)?)))
+    pub fn factory(command: &SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> {
+        let SkillCommand::GetBall(params) = command else {
+            return Err(wrong("get_ball", command));
+        };
+        Ok(Box::new(GetBall::new(params.clone())))
     }
 }
 
-impl Skill for GetBall {
+impl Skill<SkillCommand> for GetBall {
     fn name(&self) -> &'static str {
         "get_ball"
     }
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
-        self.params = parse_params("get_ball", params)?;
+    fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
+        let SkillCommand::GetBall(params) = command else {
+            return Err(wrong("get_ball", command));
+        };
+        self.params = params.clone();
         Ok(())
     }
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
@@ -130,7 +130,10 @@ pub struct Intercept {
 }
 
 impl Intercept {
-    pub fn factory(_params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+    pub fn factory(command: &SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> {
+        let SkillCommand::Intercept(_) = command else {
+            return Err(wrong("intercept", command));
+        };
         Ok(Box::new(Intercept { mover: mover() }))
     }
 }
@@ -139,11 +142,14 @@ impl Intercept {
 /// middle between sliding and rolling).
 const BALL_DECELERATION: f64 = 0.5;
 
-impl Skill for Intercept {
+impl Skill<SkillCommand> for Intercept {
     fn name(&self) -> &'static str {
         "intercept"
     }
-    fn set_params(&mut self, _params: &ron::Value) -> Result<(), SkillError> {
+    fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
+        let SkillCommand::Intercept(_) = command else {
+            return Err(wrong("intercept", command));
+        };
         Ok(())
     }
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {

@@ -3,25 +3,31 @@
 //! pushed out of that circle).
 
 use engine::geometry::{Pose, Vec2};
-use engine::skill::{
-    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
-};
+use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 
+use crate::command::SkillCommand;
+use crate::pd_move::wrong;
 use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
 
 pub struct Halt;
 
 impl Halt {
-    pub fn factory(_params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
+    pub fn factory(command: &SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> {
+        let SkillCommand::Halt(_) = command else {
+            return Err(wrong("halt", command));
+        };
         Ok(Box::new(Halt))
     }
 }
 
-impl Skill for Halt {
+impl Skill<SkillCommand> for Halt {
     fn name(&self) -> &'static str {
         "halt"
     }
-    fn set_params(&mut self, _params: &ron::Value) -> Result<(), SkillError> {
+    fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
+        let SkillCommand::Halt(_) = command else {
+            return Err(wrong("halt", command));
+        };
         Ok(())
     }
     fn tick(&mut self, _ctx: &SkillContext<'_>) -> SkillOutput {
@@ -43,20 +49,24 @@ pub struct Velocity {
 }
 
 impl Velocity {
-    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        let p: VelocityParams = parse_params("velocity", params)?;
+    pub fn factory(command: &SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> {
+        let SkillCommand::Velocity(p) = command else {
+            return Err(wrong("velocity", command));
+        };
         Ok(Box::new(Velocity {
             command: [p.vx, p.vy, p.omega],
         }))
     }
 }
 
-impl Skill for Velocity {
+impl Skill<SkillCommand> for Velocity {
     fn name(&self) -> &'static str {
         "velocity"
     }
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
-        let p: VelocityParams = parse_params("velocity", params)?;
+    fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
+        let SkillCommand::Velocity(p) = command else {
+            return Err(wrong("velocity", command));
+        };
         self.command = [p.vx, p.vy, p.omega];
         Ok(())
     }
@@ -76,11 +86,13 @@ pub struct Stop {
 }
 
 impl Stop {
-    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        let params: MoveParams = parse_params("stop", params)?;
+    pub fn factory(command: &SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> {
+        let SkillCommand::Stop(params) = command else {
+            return Err(wrong("stop", command));
+        };
         Ok(Box::new(Stop {
-            inner: TrajectoryMove::new(params.clone(), TrajectoryLimits::default()),
-            params,
+            inner: TrajectoryMove::new(*params, TrajectoryLimits::default()),
+            params: *params,
         }))
     }
 }
@@ -105,12 +117,15 @@ pub fn outside_circle(target: Pose, ball: Vec2, radius: f64) -> Pose {
     }
 }
 
-impl Skill for Stop {
+impl Skill<SkillCommand> for Stop {
     fn name(&self) -> &'static str {
         "stop"
     }
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
-        self.params = parse_params("stop", params)?;
+    fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
+        let SkillCommand::Stop(params) = command else {
+            return Err(wrong("stop", command));
+        };
+        self.params = *params;
         Ok(())
     }
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
@@ -122,12 +137,10 @@ impl Skill for Stop {
             .params
             .max_speed
             .map_or(STOP_SPEED, |m| m.min(STOP_SPEED));
-        let inner = MoveParams {
+        self.inner.set_move(MoveParams {
             target,
             max_speed: Some(speed),
-        };
-        // Always valid: it is a MoveParams we just made.
-        let _ = self.inner.set_params(&inner.to_value());
+        });
         self.inner.tick(ctx)
     }
 }

@@ -2,10 +2,11 @@
 //! at a speed and acceleration the grip holds, let go and back off. Ball placement uses it.
 
 use engine::geometry::{Pose, Vec2};
-use engine::skill::{
-    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
-};
+use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use serde::{Deserialize, Serialize};
+
+use crate::command::SkillCommand;
+use crate::pd_move::wrong;
 
 use crate::ball_skills::{GetBall, GetBallParams, FRONT_TO_BALL};
 use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
@@ -49,20 +50,17 @@ pub struct Dribble {
 }
 
 impl Dribble {
-    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        let params: DribbleParams = parse_params("dribble", params)?;
+    pub fn factory(command: &SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> {
+        let SkillCommand::Dribble(params) = command else {
+            return Err(wrong("dribble", command));
+        };
+        let params = params.clone();
         let limits = TrajectoryLimits {
             max_speed: params.max_speed,
             max_acceleration: CARRY_ACCELERATION,
             ..TrajectoryLimits::default()
         };
-        let carry = TrajectoryMove::new(
-            MoveParams {
-                target: Pose::default(),
-                max_speed: None,
-            },
-            limits,
-        );
+        let carry = TrajectoryMove::new(MoveParams::to(Pose::default()), limits);
         Ok(Box::new(Dribble {
             take: GetBall::new(GetBallParams { facing: params.to }),
             params,
@@ -72,13 +70,16 @@ impl Dribble {
     }
 }
 
-impl Skill for Dribble {
+impl Skill<SkillCommand> for Dribble {
     fn name(&self) -> &'static str {
         "dribble"
     }
 
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
-        let params: DribbleParams = parse_params("dribble", params)?;
+    fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
+        let SkillCommand::Dribble(params) = command else {
+            return Err(wrong("dribble", command));
+        };
+        let params = params.clone();
         if params.to != self.params.to {
             self.take = GetBall::new(GetBallParams { facing: params.to });
             self.phase = Phase::Taking;
@@ -118,15 +119,11 @@ impl Skill for Dribble {
                 // The robot's centre where the ball on its front is at the destination.
                 let forward = Vec2::new(heading.cos(), heading.sin());
                 let at = to - forward * FRONT_TO_BALL;
-                let params = MoveParams {
-                    target: Pose {
-                        x: at.x,
-                        y: at.y,
-                        theta: heading,
-                    },
-                    max_speed: None,
-                };
-                let _ = self.carry.set_params(&params.to_value());
+                self.carry.set_move(MoveParams::to(Pose {
+                    x: at.x,
+                    y: at.y,
+                    theta: heading,
+                }));
                 let mut out = self.carry.tick(ctx);
                 out.dribbler = 1.0;
                 out.status = SkillStatus::Running;

@@ -6,26 +6,25 @@
 use std::path::PathBuf;
 
 use engine::geometry::{Pose, Vec2};
-use engine::skill::{
-    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
-};
+use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use learn::presets::robot_frame_state;
 use learn::SharedEvaluator;
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
-use crate::pd_move::{PdGains, PdMove};
+use crate::command::SkillCommand;
+use crate::pd_move::{wrong, PdGains, PdMove};
 use crate::policy_store::{CurrentPolicy, PolicyStore};
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GpMoveParams {
     pub target: Pose,
-    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    #[serde(default)]
     pub max_speed: Option<f64>,
     /// The policy file; the store's default (`policies/move.ron`) when not given.
-    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    #[serde(default)]
     pub policy: Option<String>,
     /// Draw the command around the mean (training); the mean alone otherwise.
     #[serde(default)]
@@ -61,10 +60,13 @@ impl GpMove {
     /// A factory for the registry: every skill it makes shares `store`.
     pub fn factory(
         store: PolicyStore,
-    ) -> impl Fn(&ron::Value) -> Result<Box<dyn Skill>, SkillError> + Send + Sync + 'static {
-        move |params| {
-            let p: GpMoveParams = parse_params("gp_move", params)?;
-            Ok(Box::new(GpMove::new(p, store.clone())))
+    ) -> impl Fn(&SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> + Send + Sync + 'static
+    {
+        move |command| {
+            let SkillCommand::GpMove(p) = command else {
+                return Err(wrong("gp_move", command));
+            };
+            Ok(Box::new(GpMove::new(p.clone(), store.clone())))
         }
     }
 
@@ -92,19 +94,21 @@ fn move_params(p: &GpMoveParams) -> MoveParams {
     }
 }
 
-impl Skill for GpMove {
+impl Skill<SkillCommand> for GpMove {
     fn name(&self) -> &'static str {
         "gp_move"
     }
 
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
-        let p: GpMoveParams = parse_params("gp_move", params)?;
+    fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
+        let SkillCommand::GpMove(p) = command else {
+            return Err(wrong("gp_move", command));
+        };
         if p.seed != self.params.seed {
             self.rng = Pcg64Mcg::seed_from_u64(p.seed);
         }
         self.policy.set_path(p.policy.as_ref().map(PathBuf::from));
-        self.fallback.set_params(&move_params(&p).to_value())?;
-        self.params = p;
+        self.fallback.set_move(move_params(p));
+        self.params = p.clone();
         Ok(())
     }
 

@@ -3,10 +3,11 @@
 //! flat front.
 
 use engine::geometry::{to_robot_frame, wrap_angle, Pose, Vec2};
-use engine::skill::{
-    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
-};
+use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use serde::{Deserialize, Serialize};
+
+use crate::command::SkillCommand;
+use crate::pd_move::wrong;
 
 use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
 
@@ -43,27 +44,31 @@ pub struct Kick {
 }
 
 impl Kick {
-    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        let params: KickParams = parse_params("kick", params)?;
-        let placeholder = MoveParams {
-            target: Pose::default(),
-            max_speed: None,
+    pub fn factory(command: &SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> {
+        let SkillCommand::Kick(params) = command else {
+            return Err(wrong("kick", command));
         };
         Ok(Box::new(Kick {
-            params,
-            approach: TrajectoryMove::new(placeholder, TrajectoryLimits::default()),
+            params: params.clone(),
+            approach: TrajectoryMove::new(
+                MoveParams::to(Pose::default()),
+                TrajectoryLimits::default(),
+            ),
             kicked: false,
         }))
     }
 }
 
-impl Skill for Kick {
+impl Skill<SkillCommand> for Kick {
     fn name(&self) -> &'static str {
         "kick"
     }
 
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
-        self.params = parse_params("kick", params)?;
+    fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
+        let SkillCommand::Kick(params) = command else {
+            return Err(wrong("kick", command));
+        };
+        self.params = params.clone();
         Ok(())
     }
 
@@ -119,15 +124,11 @@ impl Skill for Kick {
         } else {
             behind
         };
-        let goal = MoveParams {
-            target: Pose {
-                x: waypoint.x,
-                y: waypoint.y,
-                theta: heading,
-            },
-            max_speed: None,
-        };
-        let _ = self.approach.set_params(&goal.to_value());
+        self.approach.set_move(MoveParams::to(Pose {
+            x: waypoint.x,
+            y: waypoint.y,
+            theta: heading,
+        }));
         let mut out = self.approach.tick(ctx);
         out.status = SkillStatus::Running;
         out

@@ -1,9 +1,11 @@
 //! Skill plugins: `pd_move` (the paper's baseline), `trajectory_move` (time-optimal), `gp_move`
 //! (the learned policy), `velocity` (a given command), `stop`, `halt`, `kick`, `get_ball`,
-//! `dribble`, `intercept`. `register` adds them to a registry by name.
+//! `dribble`, `intercept`. Their commands are one enum, [`SkillCommand`]; `register` adds their
+//! factories to a registry under the names the commands carry.
 
 pub mod ball_skills;
 pub mod basic;
+pub mod command;
 pub mod dribble;
 pub mod gp_move;
 pub mod kick;
@@ -11,24 +13,34 @@ pub mod pd_move;
 pub mod policy_store;
 pub mod trajectory_move;
 
-use engine::skill::SkillRegistry;
+use std::sync::Arc;
 
-/// Adds every skill of this crate to `registry`; `gp_move` reads its policies through a store
-/// of its own (default file `policies/move.ron`).
-pub fn register(registry: &mut SkillRegistry) {
-    register_with(registry, policy_store::PolicyStore::default());
+pub use command::{MoveSkill, NoParams, SkillCommand};
+
+/// The registry of this crate's skills.
+pub type SkillRegistry = engine::skill::SkillRegistry<SkillCommand>;
+
+/// Every skill of this crate; `gp_move` reads its policies through a store of its own (default
+/// file `policies/move.ron`).
+pub fn registry() -> SkillRegistry {
+    registry_with(policy_store::PolicyStore::default())
 }
 
-/// Adds every skill, `gp_move` sharing `store` (which the caller also tells about `POLICY`).
-pub fn register_with(registry: &mut SkillRegistry, store: policy_store::PolicyStore) {
-    registry.register("gp_move", gp_move::GpMove::factory(store));
-    registry.register("velocity", basic::Velocity::factory);
-    registry.register("pd_move", pd_move::PdMove::factory);
-    registry.register("trajectory_move", trajectory_move::TrajectoryMove::factory);
-    registry.register("stop", basic::Stop::factory);
-    registry.register("halt", basic::Halt::factory);
-    registry.register("kick", kick::Kick::factory);
-    registry.register("get_ball", ball_skills::GetBall::factory);
-    registry.register("dribble", dribble::Dribble::factory);
-    registry.register("intercept", ball_skills::Intercept::factory);
+/// Every skill, `gp_move` sharing `store` (which the caller also tells about `POLICY`).
+pub fn registry_with(store: policy_store::PolicyStore) -> SkillRegistry {
+    let mut registry = engine::skill::skill_registry();
+    registry.register("gp_move", Arc::new(gp_move::GpMove::factory(store)));
+    registry.register("velocity", Arc::new(basic::Velocity::factory));
+    registry.register("pd_move", Arc::new(pd_move::PdMove::factory));
+    registry.register(
+        "trajectory_move",
+        Arc::new(trajectory_move::TrajectoryMove::factory),
+    );
+    registry.register("stop", Arc::new(basic::Stop::factory));
+    registry.register("halt", Arc::new(basic::Halt::factory));
+    registry.register("kick", Arc::new(kick::Kick::factory));
+    registry.register("get_ball", Arc::new(ball_skills::GetBall::factory));
+    registry.register("dribble", Arc::new(dribble::Dribble::factory));
+    registry.register("intercept", Arc::new(ball_skills::Intercept::factory));
+    registry
 }

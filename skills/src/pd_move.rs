@@ -3,10 +3,10 @@
 //! the change from the last command limited by the acceleration.
 
 use engine::geometry::{to_robot_frame, wrap_angle, Vec2};
-use engine::skill::{
-    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
-};
+use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use serde::{Deserialize, Serialize};
+
+use crate::command::SkillCommand;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -53,20 +53,20 @@ impl PdGains {
 #[serde(deny_unknown_fields)]
 pub struct PdMoveParams {
     pub target: engine::geometry::Pose,
-    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    #[serde(default)]
     pub max_speed: Option<f64>,
-    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    #[serde(default)]
     pub gains: Option<PdGains>,
 }
 
 impl PdMoveParams {
-    fn split(self) -> (MoveParams, PdGains) {
+    fn split(&self) -> (MoveParams, PdGains) {
         (
             MoveParams {
                 target: self.target,
                 max_speed: self.max_speed,
             },
-            self.gains.unwrap_or_else(PdGains::builtin),
+            self.gains.clone().unwrap_or_else(PdGains::builtin),
         )
     }
 }
@@ -86,10 +86,26 @@ impl PdMove {
         }
     }
 
-    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        let p: PdMoveParams = parse_params("pd_move", params)?;
+    pub fn factory(command: &SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> {
+        let SkillCommand::PdMove(p) = command else {
+            return Err(wrong("pd_move", command));
+        };
         let (target, gains) = p.split();
         Ok(Box::new(PdMove::new(target, gains)))
+    }
+
+    /// A new move (the gains stay): how composites such as `gp_move`'s fallback drive it.
+    pub fn set_move(&mut self, params: MoveParams) {
+        self.params = params;
+    }
+}
+
+/// The error of a skill handed another skill's command.
+pub(crate) fn wrong(skill: &'static str, command: &SkillCommand) -> SkillError {
+    use engine::skill::Command;
+    SkillError::WrongCommand {
+        skill,
+        given: command.skill_name(),
     }
 }
 
@@ -143,13 +159,15 @@ pub fn limit_change(from: [f64; 3], to: [f64; 3], linear: f64, angular: f64) -> 
     ]
 }
 
-impl Skill for PdMove {
+impl Skill<SkillCommand> for PdMove {
     fn name(&self) -> &'static str {
         "pd_move"
     }
 
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
-        let p: PdMoveParams = parse_params("pd_move", params)?;
+    fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
+        let SkillCommand::PdMove(p) = command else {
+            return Err(wrong("pd_move", command));
+        };
         let (target, gains) = p.split();
         self.params = target;
         self.gains = gains;

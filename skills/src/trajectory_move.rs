@@ -6,11 +6,12 @@
 //! the time-to-reach estimate used elsewhere.
 
 use engine::geometry::{to_robot_frame, wrap_angle, Pose, Vec2};
-use engine::skill::{
-    parse_params, MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus,
-};
+use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use engine::trajectory::{Profile1d, Profile2d};
 use serde::{Deserialize, Serialize};
+
+use crate::command::SkillCommand;
+use crate::pd_move::wrong;
 
 /// The limits the plan respects (the robot's own: `configs/robot.ron`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -45,13 +46,13 @@ impl Default for TrajectoryLimits {
 #[serde(deny_unknown_fields)]
 pub struct TrajectoryMoveParams {
     pub target: Pose,
-    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    #[serde(default)]
     pub max_speed: Option<f64>,
-    #[serde(default, deserialize_with = "engine::skill::lenient_option")]
+    #[serde(default)]
     pub limits: Option<TrajectoryLimits>,
 }
 
-fn split(p: TrajectoryMoveParams) -> (MoveParams, Option<TrajectoryLimits>) {
+fn split(p: &TrajectoryMoveParams) -> (MoveParams, Option<TrajectoryLimits>) {
     (
         MoveParams {
             target: p.target,
@@ -102,23 +103,35 @@ impl TrajectoryMove {
         }
     }
 
-    pub fn factory(params: &ron::Value) -> Result<Box<dyn Skill>, SkillError> {
-        let (params, limits) = split(parse_params("trajectory_move", params)?);
+    pub fn factory(command: &SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> {
+        let SkillCommand::TrajectoryMove(p) = command else {
+            return Err(wrong("trajectory_move", command));
+        };
+        let (params, limits) = split(p);
         Ok(Box::new(TrajectoryMove::new(
             params,
             limits.unwrap_or_default(),
         )))
     }
+
+    /// A new move within the limits the skill was made with (how composites drive it: dribble
+    /// carries slowly).
+    pub fn set_move(&mut self, params: MoveParams) {
+        self.params = params;
+    }
 }
 
-impl Skill for TrajectoryMove {
+impl Skill<SkillCommand> for TrajectoryMove {
     fn name(&self) -> &'static str {
         "trajectory_move"
     }
 
-    fn set_params(&mut self, params: &ron::Value) -> Result<(), SkillError> {
-        // Limits not given keep the ones the skill was made with (dribble carries slowly).
-        let (params, limits) = split(parse_params("trajectory_move", params)?);
+    fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
+        let SkillCommand::TrajectoryMove(p) = command else {
+            return Err(wrong("trajectory_move", command));
+        };
+        // Limits not given keep the ones the skill was made with.
+        let (params, limits) = split(p);
         if let Some(limits) = limits.filter(|l| *l != self.limits) {
             self.limits = limits;
             self.plan = None;

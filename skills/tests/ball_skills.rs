@@ -29,9 +29,9 @@ fn get_ball_holds_the_ball_on_the_front_facing_the_target() {
         ] {
             let mut sim = support::field(model, "none", start);
             sim.place_ball(ball, Vec2::zeros());
-            let params: ron::Value = ron::from_str("(facing: (4.5, 0.0))").expect("ron");
+            let params = "(facing: (4.5, 0.0))";
             let mut done = false;
-            support::drive(&mut sim, "get_ball", &params, 8.0, |_, status| {
+            support::drive(&mut sim, "get_ball", params, 8.0, |_, status| {
                 done = *status == SkillStatus::Succeeded;
                 done
             });
@@ -65,7 +65,7 @@ fn intercept_meets_a_rolling_ball() {
         );
         sim.place_ball(Vec2::new(-3.0, 1.0), Vec2::new(2.5, -0.4));
         let mut met = false;
-        support::drive(&mut sim, "intercept", &ron::Value::Unit, 5.0, |sim, _| {
+        support::drive(&mut sim, "intercept", "", 5.0, |sim, _| {
             let gap = (sim.world.ball.position - sim.world.robots[0].position).norm();
             met |= gap < 0.09 + 0.0215 + 0.01;
             met
@@ -85,9 +85,9 @@ fn dribble_carries_the_ball_to_the_spot_and_lets_go() {
         let mut sim = support::field(model, "none", start);
         sim.place_ball(Vec2::new(0.0, 0.0), Vec2::zeros());
         let spot = Vec2::new(1.5, 1.0);
-        let params: ron::Value = ron::from_str("(to: (1.5, 1.0))").expect("ron");
+        let params = "(to: (1.5, 1.0))";
         let mut done = false;
-        support::drive(&mut sim, "dribble", &params, 12.0, |_, status| {
+        support::drive(&mut sim, "dribble", params, 12.0, |_, status| {
             done = *status == SkillStatus::Succeeded;
             done
         });

@@ -4,7 +4,7 @@
 mod support;
 
 use engine::geometry::{Pose, Vec2};
-use engine::skill::{SkillContext, SkillRegistry};
+use engine::skill::{Command, SkillContext};
 use engine::tracker::Estimate;
 use engine::world::{TeamColor, World, WorldModel};
 use faer::Mat;
@@ -14,6 +14,7 @@ use msgs::stp::PolicyAnnouncement;
 use sim::ModelKind;
 use skills::pd_move::PdGains;
 use skills::policy_store::PolicyStore;
+use skills::SkillCommand;
 
 /// A policy of the PD law as its base and GPs fitted to a correction of `push` m/s on vx.
 fn policy(push: f64) -> MultiGpPolicy {
@@ -54,12 +55,6 @@ fn policy(push: f64) -> MultiGpPolicy {
     }
 }
 
-fn registry(store: &PolicyStore) -> SkillRegistry {
-    let mut r = SkillRegistry::default();
-    skills::register_with(&mut r, store.clone());
-    r
-}
-
 /// Writes `policy` to `path` and announces it to `store` as the trainer would on `POLICY`.
 fn save_and_announce(store: &PolicyStore, policy: &MultiGpPolicy, path: &std::path::Path) {
     let checksum = learn::policy_file::save(policy, path).expect("save");
@@ -75,9 +70,13 @@ fn save_and_announce(store: &PolicyStore, policy: &MultiGpPolicy, path: &std::pa
 
 /// One command from `gp_move` at rest 1 m behind the target.
 fn first_command(store: &PolicyStore, extra: &str) -> [f64; 3] {
-    let params: ron::Value =
-        ron::from_str(&format!("(target: (x: 1.0, y: 0.0, theta: 0.0){extra})")).expect("ron");
-    let mut skill = registry(store).create("gp_move", &params).expect("skill");
+    let command = SkillCommand::parse(
+        "gp_move",
+        &format!("(target: (x: 1.0, y: 0.0, theta: 0.0){extra})"),
+    )
+    .expect("command");
+    let mut skill =
+        engine::skill::create(&skills::registry_with(store.clone()), &command).expect("skill");
     let world: World = WorldModel::new(
         TeamColor::Yellow,
         Default::default(),
@@ -176,11 +175,10 @@ fn gp_move_with_a_pd_based_policy_settles_on_the_target() {
     learn::policy_file::save(&policy(0.0), &path).expect("save");
     for model in [ModelKind::Ideal, ModelKind::Wheels] {
         let mut sim = support::field(model, "none", Pose::default());
-        let params: ron::Value = ron::from_str(&format!(
+        let params = format!(
             "(target: (x: 1.5, y: -0.8, theta: 1.0), policy: {:?})",
             path.display().to_string()
-        ))
-        .expect("ron");
+        );
         let mut settled = false;
         support::drive(&mut sim, "gp_move", &params, 6.0, |sim, _| {
             let r = &sim.world.robots[0];

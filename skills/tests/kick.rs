@@ -10,9 +10,9 @@ use sim::ModelKind;
 fn kick_into_goal(model: ModelKind, start: Pose, ball: Vec2) -> (bool, bool) {
     let mut sim = support::field(model, "none", start);
     sim.place_ball(ball, Vec2::zeros());
-    let params: ron::Value = ron::from_str("(target: (4.6, 0.0), speed: 5.0)").expect("ron");
+    let params = "(target: (4.6, 0.0), speed: 5.0)";
     let (mut scored, mut succeeded) = (false, false);
-    support::drive(&mut sim, "kick", &params, 8.0, |sim, status| {
+    support::drive(&mut sim, "kick", params, 8.0, |sim, status| {
         succeeded |= *status == SkillStatus::Succeeded;
         let b = sim.world.ball.position;
         scored |= b.x > 4.5 && b.y.abs() < 0.5;

@@ -5,7 +5,7 @@
 mod support;
 
 use engine::geometry::{Pose, Vec2};
-use engine::skill::{MoveParams, SkillRegistry};
+use engine::skill::Command;
 use sim::ModelKind;
 
 struct Outcome {
@@ -25,33 +25,27 @@ fn run(
     seconds: f64,
 ) -> Outcome {
     let mut sim = support::field(model, realism, start);
-    let params = MoveParams {
-        target,
-        max_speed: None,
-    };
+    let command = skill
+        .parse::<skills::MoveSkill>()
+        .expect("a move skill")
+        .to(target);
     let (mut reached, mut inside_since) = (None, None::<f64>);
-    support::drive(
-        &mut sim,
-        skill,
-        &params.to_value(),
-        seconds,
-        |sim, _status| {
-            // Judge on the truth, not the estimate.
-            let truth = &sim.world.robots[0];
-            let offset = (truth.position - Vec2::new(target.x, target.y)).norm();
-            let angle = engine::geometry::wrap_angle(truth.heading - target.theta).abs();
-            if offset < 0.02 && angle < 2f64.to_radians() {
-                let since = *inside_since.get_or_insert(sim.time());
-                if reached.is_none() && sim.time() - since >= 0.5 {
-                    reached = Some(since);
-                }
-            } else {
-                inside_since = None;
-                reached = None;
+    support::drive_command(&mut sim, &command, seconds, |sim, _status| {
+        // Judge on the truth, not the estimate.
+        let truth = &sim.world.robots[0];
+        let offset = (truth.position - Vec2::new(target.x, target.y)).norm();
+        let angle = engine::geometry::wrap_angle(truth.heading - target.theta).abs();
+        if offset < 0.02 && angle < 2f64.to_radians() {
+            let since = *inside_since.get_or_insert(sim.time());
+            if reached.is_none() && sim.time() - since >= 0.5 {
+                reached = Some(since);
             }
-            false
-        },
-    );
+        } else {
+            inside_since = None;
+            reached = None;
+        }
+        false
+    });
     let truth = &sim.world.robots[0];
     Outcome {
         reached,
@@ -152,27 +146,29 @@ fn trajectory_move_is_near_the_time_optimal_bound() {
 }
 
 #[test]
-fn the_registry_names_unknown_skills_and_bad_parameters() {
-    let mut registry = SkillRegistry::default();
-    skills::register(&mut registry);
-    let error = registry
-        .create("teleport", &ron::Value::Unit)
-        .err()
-        .expect("unknown");
+fn unknown_skills_and_bad_parameters_are_refused_naming_them() {
+    let error = skills::SkillCommand::parse("teleport", "").expect_err("unknown");
     assert!(
         error.to_string().contains(
             "known: dribble, get_ball, gp_move, halt, intercept, kick, pd_move, stop, trajectory_move, velocity"
         ),
         "{error}"
     );
-    let bad: ron::Value = ron::from_str("(target: (x: 1.0, y: 2.0))").expect("ron");
-    let error = registry
-        .create("pd_move", &bad)
-        .err()
-        .expect("missing theta");
+    let error = skills::SkillCommand::parse("pd_move", "(target: (x: 1.0, y: 2.0))")
+        .expect_err("missing theta");
     assert!(
         error.to_string().contains("pd_move") && error.to_string().contains("theta"),
         "{error}"
+    );
+    // Every name a command can give has a skill in the registry.
+    let registry = skills::registry();
+    assert_eq!(
+        {
+            let mut names = skills::SkillCommand::skill_names().to_vec();
+            names.sort_unstable();
+            names
+        },
+        registry.names()
     );
 }
 
@@ -185,14 +181,12 @@ fn trajectory_move_keeps_to_limits_given_in_its_parameters() {
         theta: 0.0,
     };
     let mut sim = support::field(ModelKind::Ideal, "none", start);
-    let params: ron::Value = ron::from_str(
+    let params =
         "(target: (x: 3.0, y: 0.0, theta: 0.0), limits: (max_speed: 1.0, max_acceleration: 2.0, \
          max_angular_speed: 8.0, max_angular_acceleration: 40.0, position_tolerance: 0.02, \
-         angle_tolerance: 0.035, settle_speed: 0.1))",
-    )
-    .expect("ron");
+         angle_tolerance: 0.035, settle_speed: 0.1))";
     let mut peak = 0.0f64;
-    support::drive(&mut sim, "trajectory_move", &params, 6.0, |sim, _| {
+    support::drive(&mut sim, "trajectory_move", params, 6.0, |sim, _| {
         peak = peak.max(sim.world.robots[0].velocity.norm());
         false
     });

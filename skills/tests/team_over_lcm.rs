@@ -4,14 +4,27 @@
 
 use std::sync::{Arc, Mutex};
 
-use engine::node::TeamNode;
-use engine::skill::SkillRegistry;
 use engine::team::{Team, TeamConfig};
 use engine::world::TeamColor;
 use lcm_rs::Lcm;
 use msgs::channels;
 use msgs::stp::{SkillRequest, Telemetry};
 use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, Team as SimTeam, WaitFor};
+
+/// A team without roles: only skill requests drive it.
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+enum NoRoles {}
+
+impl engine::role::RoleSpec for NoRoles {
+    fn role_name(&self) -> &'static str {
+        match *self {}
+    }
+    fn role_names() -> &'static [&'static str] {
+        &[]
+    }
+}
+
+type TeamNode = engine::node::TeamNode<skills::SkillCommand, NoRoles>;
 
 /// The team node as a simulator peer.
 struct Embedded(Arc<Mutex<TeamNode>>);
@@ -45,12 +58,14 @@ fn a_skill_request_drives_a_robot_to_its_target_and_a_release_stops_it() {
     config.robots.yellow = 2;
     config.robots.blue = 0;
     config.referee.enabled = false;
-    let mut registry = SkillRegistry::default();
-    skills::register(&mut registry);
     let team = Team::new(
-        TeamConfig::new(TeamColor::Yellow),
-        registry,
-        Default::default(),
+        TeamConfig::new(
+            TeamColor::Yellow,
+            skills::SkillCommand::halt(),
+            skills::MoveSkill::PdMove,
+        ),
+        skills::registry(),
+        engine::role::role_registry(),
     )
     .expect("team");
     let team_node = Arc::new(Mutex::new(

@@ -6,7 +6,7 @@ use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
-use engine::skill::SkillRegistry;
+use engine::geometry::Pose;
 use faer::Mat;
 use learn::hyper::LambdaRule;
 use learn::iteration::IterationConfig;
@@ -15,7 +15,9 @@ use learn::{reps_iteration, MultiGpPolicy, Samples, SharedEvaluator};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 use serde::Serialize;
+use skills::gp_move::GpMoveParams;
 use skills::policy_store::PolicyStore;
+use skills::{MoveSkill, SkillCommand};
 
 use crate::config::{base_controller, pd_base, FirstBatch, TrainConfig};
 use crate::field_robot::FieldRobot;
@@ -164,28 +166,27 @@ pub fn evaluate_on(
     seed: u64,
 ) -> Result<TrialSummary, TrainError> {
     let store = PolicyStore::default();
-    let mut registry = SkillRegistry::default();
-    skills::register_with(&mut registry, store.clone());
-    let skill = if policy.is_some() {
-        "gp_move"
-    } else {
-        "pd_move"
+    let registry = skills::registry_with(store.clone());
+    let command = match &policy {
+        Some(_) => SkillCommand::GpMove(GpMoveParams {
+            policy: Some(TRAINING_POLICY.into()),
+            ..GpMoveParams::default()
+        }),
+        None => MoveSkill::PdMove.to(Pose::default()),
     };
-    let mut settings = TrialSettings::new(skill, config.model, &config.realism, count, seed);
+    let mut settings = TrialSettings::new(command, config.model, &config.realism, count, seed);
     settings.limit_s = config.evaluation.seconds;
     settings.full_length = true;
     settings.reward = config.reward;
     settings.sample_period_s = config.sampling.sample_period_s;
     if let Some(policy) = policy {
-        let path = Path::new("<training>");
-        store.insert(path, policy);
-        settings.extra = vec![(
-            "policy".into(),
-            ron::Value::String(path.display().to_string()),
-        )];
+        store.insert(Path::new(TRAINING_POLICY), policy);
     }
     run_trials(&settings, &registry)
 }
+
+/// The name the policy being evaluated goes by in its store.
+const TRAINING_POLICY: &str = "<training>";
 
 /// Runs the whole training; `on_iteration` sees every log line as it is made.
 pub fn train(

@@ -5,20 +5,23 @@
 //! the overshoot, and the return (the move reward summed every sample period over the run).
 
 use engine::geometry::{wrap_angle, Pose, Vec2};
-use engine::skill::{MoveParams, SkillContext, SkillRegistry};
+use engine::skill::{Command, SkillContext};
 use engine::trajectory::time_to_reach;
 use learn::presets::{robot_frame_state, MoveReward};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 use serde::Serialize;
 use sim::ModelKind;
+use skills::{SkillCommand, SkillRegistry};
 
 use crate::field_robot::FieldRobot;
 use crate::TrainError;
 
 #[derive(Debug, Clone)]
 pub struct TrialSettings {
-    pub skill: String,
+    /// The move every trial runs, its target replaced by each trial's (other options, such as
+    /// `gains` for pd_move, as given).
+    pub command: SkillCommand,
     pub model: ModelKind,
     pub realism: String,
     pub count: usize,
@@ -28,23 +31,26 @@ pub struct TrialSettings {
     /// Run every move for the whole `limit_s` (for the return and the settled offset) instead
     /// of ending it once the target is reached.
     pub full_length: bool,
-    /// Extra skill parameters merged beside `target` (e.g. `gains` for pd_move).
-    pub extra: Vec<(String, ron::Value)>,
     pub reward: MoveReward,
     pub sample_period_s: f64,
 }
 
 impl TrialSettings {
-    pub fn new(skill: &str, model: ModelKind, realism: &str, count: usize, seed: u64) -> Self {
+    pub fn new(
+        command: SkillCommand,
+        model: ModelKind,
+        realism: &str,
+        count: usize,
+        seed: u64,
+    ) -> Self {
         TrialSettings {
-            skill: skill.into(),
+            command,
             model,
             realism: realism.into(),
             count,
             seed,
             limit_s: 8.0,
             full_length: false,
-            extra: Vec::new(),
             reward: MoveReward::default(),
             sample_period_s: 0.04,
         }
@@ -114,22 +120,6 @@ pub fn mean_ci95(v: &[f64]) -> (f64, f64) {
     (mean, 1.96 * (var / n).sqrt())
 }
 
-/// The skill parameters for a target: `target` plus the extra entries.
-fn params(target: Pose, extra: &[(String, ron::Value)]) -> Result<ron::Value, TrainError> {
-    let base = MoveParams {
-        target,
-        max_speed: None,
-    }
-    .to_value();
-    let ron::Value::Map(mut map) = base else {
-        return Err(TrainError::Sampling("move parameters are not a map".into()));
-    };
-    for (k, v) in extra {
-        map.insert(ron::Value::String(k.clone()), v.clone());
-    }
-    Ok(ron::Value::Map(map))
-}
-
 /// `count` start/target pairs anywhere on the field (inside 1 m of the touch lines), seeded.
 pub fn move_set(count: usize, seed: u64) -> Vec<(Pose, Pose)> {
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
@@ -168,7 +158,7 @@ pub fn run_trials(
         field.teleport(start)?;
         moves.push(one_move(&mut field, settings, registry, start, target)?);
     }
-    Ok(summarise(&settings.skill, moves))
+    Ok(summarise(settings.command.skill_name(), moves))
 }
 
 fn one_move(
@@ -178,9 +168,14 @@ fn one_move(
     start: Pose,
     target: Pose,
 ) -> Result<MoveResult, TrainError> {
-    let mut skill = registry
-        .create(&settings.skill, &params(target, &settings.extra)?)
-        .map_err(|e| TrainError::Skill(e.to_string()))?;
+    let command = settings.command.with_target(target).ok_or_else(|| {
+        TrainError::Skill(format!(
+            "{} is not a move: trials need a move skill",
+            settings.command.skill_name()
+        ))
+    })?;
+    let mut skill =
+        engine::skill::create(registry, &command).map_err(|e| TrainError::Skill(e.to_string()))?;
     let dt = field.control_period();
     let every = (settings.sample_period_s / dt).round().max(1.0) as u64;
     let goal = Vec2::new(target.x, target.y);

@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use engine::geometry::Pose;
-use engine::skill::{SkillContext, SkillRegistry, SkillStatus};
+use engine::skill::{Command, SkillContext, SkillStatus};
 use engine::tracker::TrackerConfig;
 use engine::world::{TeamColor, WorldModel};
 use msgs::stp::{RobotCommand, TeamCommands, Twist2d};
@@ -37,18 +37,29 @@ pub fn field(model: ModelKind, realism: &str, start: Pose) -> Simulator {
     sim
 }
 
-/// Runs the named skill on yellow 0 for at most `seconds`; after every control period
-/// `after(sim, status)` may end the run by returning true.
+/// Runs the named skill with its RON parameters (as a `SKILL_REQUEST` gives them) on yellow 0
+/// for at most `seconds`; after every control period `after(sim, status)` may end the run by
+/// returning true.
 pub fn drive(
     sim: &mut Simulator,
     skill: &str,
-    params: &ron::Value,
+    params: &str,
+    seconds: f64,
+    after: impl FnMut(&Simulator, &SkillStatus) -> bool,
+) {
+    let command = skills::SkillCommand::parse(skill, params).expect("command");
+    drive_command(sim, &command, seconds, after);
+}
+
+/// Runs `command` on yellow 0, as `drive`.
+pub fn drive_command(
+    sim: &mut Simulator,
+    command: &skills::SkillCommand,
     seconds: f64,
     mut after: impl FnMut(&Simulator, &SkillStatus) -> bool,
 ) {
-    let mut registry = SkillRegistry::default();
-    skills::register(&mut registry);
-    let mut skill = registry.create(skill, params).expect("skill");
+    let registry = skills::registry();
+    let mut skill = engine::skill::create(&registry, command).expect("skill");
     let mut world_model = WorldModel::new(
         TeamColor::Yellow,
         TrackerConfig::default(),
