@@ -125,7 +125,7 @@ impl TrainingField {
         let samples = lcm.subscribe_message::<LearningSamples>(msgs::channels::SAMPLES)?;
         samples.set_queue_capacity(0);
         let options = NodeOptions {
-            wait_for: WaitFor::Teams(vec![sim::Team::Yellow]),
+            wait_for: WaitFor::Teams(vec![TeamColor::Yellow]),
             max_sim_time: None,
             max_frames: None,
         };

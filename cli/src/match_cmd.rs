@@ -292,7 +292,7 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
     let yellow = team_node(&args.yellow, TeamColor::Yellow, &lcm).context("yellow team")?;
     let blue = team_node(&args.blue, TeamColor::Blue, &lcm).context("blue team")?;
     let options = NodeOptions {
-        wait_for: WaitFor::Teams(vec![sim::Team::Yellow, sim::Team::Blue]),
+        wait_for: WaitFor::Teams(vec![TeamColor::Yellow, TeamColor::Blue]),
         max_sim_time: Some(2.0 * half + config.referee.half_time_s + 0.5),
         max_frames: None,
     };
@@ -324,9 +324,9 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
     let stats = node.run_with(|sim| {
         if sim.referee.command == sim::referee::STOP {
             let since = *stop_since.get_or_insert(sim.time());
-            if sim.time() - since > 1.0 {
+            if sim.time() - since > vocab::rules::STOP_BRAKING_GRACE_S {
                 for r in &sim.world.robots {
-                    if r.velocity.norm() > 1.5 {
+                    if r.velocity.norm() > vocab::rules::STOP_MAX_SPEED {
                         stop_violations[r.team.index()] += 1;
                     }
                 }

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, StepMode, Team, WaitFor};
+use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, StepMode, TeamColor, WaitFor};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum ModeArg {
@@ -42,7 +42,7 @@ pub struct SimArgs {
     /// Lockstep: always wait for these teams (comma-separated: yellow,blue). Without it a team is
     /// waited for once it answers.
     #[arg(long, value_delimiter = ',')]
-    pub wait_for: Vec<Team>,
+    pub wait_for: Vec<TeamColor>,
     /// Stop after this much simulation time, s.
     #[arg(long)]
     pub seconds: Option<f64>,

@@ -33,9 +33,10 @@ pub struct AssignConfig {
 
 impl Default for AssignConfig {
     fn default() -> Self {
+        let limits = &vocab::robot::builtin().limits;
         AssignConfig {
-            max_speed: 3.0,
-            max_acceleration: 3.0,
+            max_speed: limits.max_speed,
+            max_acceleration: limits.max_acceleration,
             stickiness_s: 0.3,
         }
     }

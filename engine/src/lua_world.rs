@@ -4,22 +4,6 @@ use mlua::{Lua, Table};
 
 use crate::world::World;
 
-/// The game state from our side, as plays read it.
-pub fn game_state_name(command: i8, ours: bool) -> &'static str {
-    let side = |ours_name, theirs_name| if ours { ours_name } else { theirs_name };
-    match command {
-        0 => "halt",
-        1 => "stop",
-        2 | 3 => "running",
-        4 | 5 => side("kickoff_ours", "kickoff_theirs"),
-        6 | 7 => side("penalty_ours", "penalty_theirs"),
-        8 | 9 => side("free_kick_ours", "free_kick_theirs"),
-        10 | 11 => "timeout",
-        12 | 13 => side("ball_placement_ours", "ball_placement_theirs"),
-        _ => "halt",
-    }
-}
-
 fn robot_table(lua: &Lua, r: &crate::tracker::Estimate) -> mlua::Result<Table> {
     let t = lua.create_table()?;
     t.set("id", r.id)?;
@@ -64,10 +48,8 @@ pub fn world_table(lua: &Lua, world: &World) -> mlua::Result<Table> {
     }
     let g = &world.game;
     let game = lua.create_table()?;
-    // Which side a "_YELLOW" / "_BLUE" command favours: even codes are yellow's.
-    let ours = (g.command % 2 == 0) == (world.color.wire() == 0);
-    game.set("state", game_state_name(g.command, ours))?;
-    game.set("command", g.command)?;
+    game.set("state", g.command.game_state(world.color).name())?;
+    game.set("command", g.command.wire())?;
     game.set("our_score", g.our_score)?;
     game.set("their_score", g.their_score)?;
     game.set("our_goalie", g.our_goalie)?;

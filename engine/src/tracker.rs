@@ -30,7 +30,7 @@ impl Default for TrackerConfig {
             angle_noise_rad: 0.01,
             robot_acceleration_noise: 4.0,
             ball_acceleration_noise: 6.0,
-            robot_max_acceleration: 3.0,
+            robot_max_acceleration: vocab::robot::builtin().limits.max_acceleration,
             forget_after_s: 1.0,
         }
     }

@@ -4,50 +4,18 @@
 use std::collections::VecDeque;
 use std::sync::Arc;
 
-pub use field::FieldConfig;
+pub use vocab::{FieldConfig, RefereeCommand, TeamColor};
 
 use msgs::stp::{RefereeState, VisionFrame};
-use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Pose, Vec2};
 use crate::tracker::{BallTracker, Estimate, RobotTracker, SentCommand, TrackerConfig};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum TeamColor {
-    Yellow,
-    Blue,
-}
-
-impl TeamColor {
-    /// `vision_frame.TEAM_YELLOW` / `TEAM_BLUE`, also the index of per-team arrays.
-    pub fn wire(self) -> i8 {
-        match self {
-            TeamColor::Yellow => 0,
-            TeamColor::Blue => 1,
-        }
-    }
-
-    pub fn other(self) -> TeamColor {
-        match self {
-            TeamColor::Yellow => TeamColor::Blue,
-            TeamColor::Blue => TeamColor::Yellow,
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            TeamColor::Yellow => "yellow",
-            TeamColor::Blue => "blue",
-        }
-    }
-}
-
 /// The referee's state from our side.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct GameState {
-    /// `referee_state.command` as sent.
-    pub command: i8,
+    /// The referee's command (a code no command has counts as HALT).
+    pub command: RefereeCommand,
     pub command_counter: i32,
     pub stage: i8,
     pub our_score: i32,
@@ -58,10 +26,26 @@ pub struct GameState {
     pub stage_time_left: f64,
 }
 
+impl Default for GameState {
+    fn default() -> GameState {
+        GameState {
+            command: RefereeCommand::Halt,
+            command_counter: 0,
+            stage: 0,
+            our_score: 0,
+            their_score: 0,
+            our_goalie: 0,
+            their_goalie: 0,
+            designated_position: Vec2::zeros(),
+            stage_time_left: 0.0,
+        }
+    }
+}
+
 impl GameState {
     /// HALT: robots stand still.
     pub fn is_halted(&self) -> bool {
-        self.command == 0
+        self.command == RefereeCommand::Halt
     }
 }
 
@@ -150,7 +134,7 @@ impl WorldModel {
             self.color.other().wire() as usize,
         );
         self.game = GameState {
-            command: referee.command,
+            command: RefereeCommand::from_wire(referee.command).unwrap_or(RefereeCommand::Halt),
             command_counter: referee.command_counter,
             stage: referee.stage,
             our_score: referee.score[us],

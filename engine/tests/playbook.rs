@@ -13,10 +13,14 @@ type Playbook = engine::playbook::Playbook<FakeSpec>;
 use engine::world::{Ball, GameState, TeamColor, World};
 
 fn world(command: i8, ball_x: f64) -> World {
+    world_of(TeamColor::Yellow, command, ball_x)
+}
+
+fn world_of(color: TeamColor, command: i8, ball_x: f64) -> World {
     World {
         time: 1.0,
         frame_number: 100,
-        color: TeamColor::Yellow,
+        color,
         our_side: -1.0,
         ours: Vec::new(),
         theirs: Vec::new(),
@@ -26,7 +30,7 @@ fn world(command: i8, ball_x: f64) -> World {
             seen_at: 1.0,
         }),
         game: GameState {
-            command,
+            command: engine::world::RefereeCommand::from_wire(command).expect("a command"),
             ..GameState::default()
         },
         field: std::sync::Arc::new(engine::world::FieldConfig::division_b()),
@@ -269,4 +273,39 @@ return {
         .expect_err("cyclic")
         .to_string();
     assert!(error.contains("plays/cyclic.lua"), "{error}");
+}
+
+#[test]
+fn plays_see_every_referee_command_as_the_game_state_of_their_colour() {
+    // (wire code, yellow's state, blue's state), as `referee_state.lcm` numbers them.
+    let table = [
+        (0, "halt", "halt"),
+        (1, "stop", "stop"),
+        (2, "running", "running"),
+        (3, "running", "running"),
+        (4, "kickoff_ours", "kickoff_theirs"),
+        (5, "kickoff_theirs", "kickoff_ours"),
+        (6, "penalty_ours", "penalty_theirs"),
+        (7, "penalty_theirs", "penalty_ours"),
+        (8, "free_kick_ours", "free_kick_theirs"),
+        (9, "free_kick_theirs", "free_kick_ours"),
+        (10, "timeout", "timeout"),
+        (11, "timeout", "timeout"),
+        (12, "ball_placement_ours", "ball_placement_theirs"),
+        (13, "ball_placement_theirs", "ball_placement_ours"),
+    ];
+    let lua = mlua::Lua::new();
+    for (code, yellow, blue) in table {
+        for (color, wanted) in [(TeamColor::Yellow, yellow), (TeamColor::Blue, blue)] {
+            let t =
+                engine::lua_world::world_table(&lua, &world_of(color, code, 0.0)).expect("table");
+            let game: mlua::Table = t.get("game").expect("game");
+            assert_eq!(
+                game.get::<String>("state").expect("state"),
+                wanted,
+                "{code} for {color}"
+            );
+            assert_eq!(game.get::<i64>("command").expect("command"), code as i64);
+        }
+    }
 }

@@ -6,7 +6,7 @@ mod support;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use engine::world::TeamColor;
-use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
+use sim::{ModelKind, SimConfig, Simulator};
 
 fn bench(c: &mut Criterion) {
     for skill in [skills::MoveSkill::PdMove, skills::MoveSkill::GpMove] {
@@ -34,8 +34,8 @@ fn bench_with(c: &mut Criterion, move_skill: skills::MoveSkill) {
         blue.on_referee(&referee);
         let y = yellow.on_vision(&frame);
         let b = blue.on_vision(&frame);
-        sim.receive_commands(SimTeam::Yellow, &y.commands);
-        sim.receive_commands(SimTeam::Blue, &b.commands);
+        sim.receive_commands(TeamColor::Yellow, &y.commands);
+        sim.receive_commands(TeamColor::Blue, &b.commands);
         sim.advance();
         frames.push(frame);
         referees.push(referee);

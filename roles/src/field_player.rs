@@ -183,15 +183,15 @@ impl Role<SkillCommand, RoleSpec> for Attacker {
 
 /// An opponent within this of the ball's line blocks it, m.
 const LANE_WIDTH: f64 = 0.15;
-/// The kicker's chip angle (the simulator's and a typical robot's), rad.
-const CHIP_ANGLE: f64 = std::f64::consts::FRAC_PI_4;
 const GRAVITY: f64 = 9.81;
 /// A chip pass lands this share of the way to the receiver and rolls the rest.
 const CHIP_CARRY: f64 = 0.6;
 
 /// Kick speed for a chip whose first bounce is `CHIP_CARRY` of `distance` away, m/s.
 fn chip_speed(distance: f64) -> f64 {
-    (CHIP_CARRY * distance * GRAVITY / (2.0 * CHIP_ANGLE).sin())
+    // The kicker's chip angle (configs/robot.ron).
+    let chip_angle = vocab::robot::builtin().kicker.chip_angle_deg.to_radians();
+    (CHIP_CARRY * distance * GRAVITY / (2.0 * chip_angle).sin())
         .sqrt()
         .clamp(1.0, 6.0)
 }

@@ -14,9 +14,6 @@ use crate::RoleContext;
 const IN_FRONT: f64 = 0.15;
 /// The ball towards our goal faster than this counts as a shot, m/s.
 const SHOT_SPEED: f64 = 0.5;
-/// `referee_state.STOP`, and the speed kept under it (1.5 m/s with a margin).
-const STOP_COMMAND: i8 = 1;
-const STOP_SPEED: f64 = 1.4;
 
 pub struct Goalie;
 
@@ -87,7 +84,7 @@ impl Role<SkillCommand, RoleSpec> for Goalie {
             .ball
             .is_some_and(|b| b.velocity.x * ctx.world.our_side > SHOT_SPEED);
         // In STOP everyone keeps to 1.5 m/s, the goalie too.
-        let stopped = ctx.world.game.command == STOP_COMMAND;
+        let stopped = ctx.world.game.command == vocab::RefereeCommand::Stop;
         let skill = if shot {
             MoveSkill::TrajectoryMove
         } else {
@@ -95,7 +92,7 @@ impl Role<SkillCommand, RoleSpec> for Goalie {
         };
         skill.command(MoveParams {
             target: Goalie::spot(ctx.world),
-            max_speed: stopped.then_some(STOP_SPEED),
+            max_speed: stopped.then_some(vocab::rules::STOP_SPEED_KEPT),
         })
     }
     fn is_goalie(&self) -> bool {

@@ -7,7 +7,7 @@ use engine::world::TeamColor;
 use roles::Team;
 use sim::geometry::Vec2;
 use sim::referee::{NORMAL_START, PREPARE_KICKOFF_BLUE, PREPARE_KICKOFF_YELLOW, STOP};
-use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
+use sim::{ModelKind, SimConfig, Simulator};
 
 use support::team_with;
 
@@ -27,8 +27,8 @@ fn play(sim: &mut Simulator, seconds: f64, mut check: impl FnMut(&Simulator, f64
         blue.on_referee(&referee);
         let y = yellow.on_vision(&frame);
         let b = blue.on_vision(&frame);
-        sim.receive_commands(SimTeam::Yellow, &y.commands);
-        sim.receive_commands(SimTeam::Blue, &b.commands);
+        sim.receive_commands(TeamColor::Yellow, &y.commands);
+        sim.receive_commands(TeamColor::Blue, &b.commands);
         sim.advance();
         if sim.referee.command != command {
             command = sim.referee.command;
@@ -119,9 +119,9 @@ fn kickoff_positions_are_legal_when_play_starts() {
         {
             kickoffs += 1;
             let kicking = if previous == PREPARE_KICKOFF_YELLOW {
-                SimTeam::Yellow
+                TeamColor::Yellow
             } else {
-                SimTeam::Blue
+                TeamColor::Blue
             };
             for r in &sim.world.robots {
                 let side = sim.referee.own_side(r.team);
@@ -170,7 +170,7 @@ fn the_goalie_stops_a_straight_shot() {
             while sim.time() < end {
                 let frame = sim.vision_frame();
                 let out = goalie.on_vision(&frame);
-                sim.receive_commands(SimTeam::Yellow, &out.commands);
+                sim.receive_commands(TeamColor::Yellow, &out.commands);
                 sim.advance();
                 check(sim);
             }
@@ -250,7 +250,7 @@ fn defenders_stand_between_the_ball_and_our_goal() {
         while sim.time() < end {
             let frame = sim.vision_frame();
             let out = team.on_vision(&frame);
-            sim.receive_commands(SimTeam::Yellow, &out.commands);
+            sim.receive_commands(TeamColor::Yellow, &out.commands);
             sim.advance();
         }
         // Yellow defends x = -4.5: both defenders near the line goal-ball, 1.4 m out, 0.6 m apart.
@@ -305,12 +305,12 @@ fn a_blocked_attacker_passes_to_the_open_supporter() {
     while sim.time() < end && !reached_mate {
         let frame = sim.vision_frame();
         let out = team.on_vision(&frame);
-        sim.receive_commands(SimTeam::Yellow, &out.commands);
+        sim.receive_commands(TeamColor::Yellow, &out.commands);
         sim.advance();
         let ball = sim.world.ball.position;
         // Some yellow robot other than the kicker's start took the ball beyond the wall's side.
         reached_mate = sim.world.robots.iter().any(|r| {
-            r.team == SimTeam::Yellow
+            r.team == TeamColor::Yellow
                 && r.id != 0
                 && ball.x > 1.3
                 && ball.y > 0.6
@@ -364,15 +364,15 @@ fn an_attacker_chips_over_an_opponent_in_the_passing_lane() {
     let end = sim.time() + 6.0;
     while sim.time() < end && !received {
         let out = team.on_vision(&sim.vision_frame());
-        sim.receive_commands(SimTeam::Yellow, &out.commands);
+        sim.receive_commands(TeamColor::Yellow, &out.commands);
         sim.advance();
         airborne |= sim.world.ball.z > 0.15;
-        blue_touched |= sim.world.events.last_team() == Some(SimTeam::Blue);
+        blue_touched |= sim.world.events.last_team() == Some(TeamColor::Blue);
         let receiver = sim
             .world
             .robots
             .iter()
-            .find(|r| r.team == SimTeam::Yellow && r.id == 2);
+            .find(|r| r.team == TeamColor::Yellow && r.id == 2);
         received = receiver.is_some_and(|r| (r.position - sim.world.ball.position).norm() < 0.3);
     }
     assert!(airborne, "no chip: the ball never left the ground");

@@ -11,10 +11,10 @@ use sim::referee::{
     BALL_PLACEMENT_YELLOW, DIRECT_FREE_BLUE, FORCE_START, PREPARE_KICKOFF_BLUE,
     PREPARE_PENALTY_BLUE, PREPARE_PENALTY_YELLOW,
 };
-use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
+use sim::{ModelKind, SimConfig, Simulator};
 
 /// A field with the automatic referee off, the command fixed to `command`, the ball at `ball`.
-fn field(command: i8, ball: Vec2) -> (Simulator, Team) {
+fn field(command: vocab::RefereeCommand, ball: Vec2) -> (Simulator, Team) {
     let mut config = SimConfig::builtin().expect("config");
     config.model = ModelKind::Wheels;
     config.realism = config.realism_source.load("realistic").expect("profile");
@@ -23,7 +23,7 @@ fn field(command: i8, ball: Vec2) -> (Simulator, Team) {
     config.robots.blue = 1;
     let mut sim = Simulator::new(config);
     let model = sim.world.model.clone();
-    if let Some(i) = sim.world.robot_index(SimTeam::Blue, 0) {
+    if let Some(i) = sim.world.robot_index(TeamColor::Blue, 0) {
         sim.world.robots[i].teleport(Vec2::new(4.0, 2.8), 0.0, Vec2::zeros(), 0.0, &model);
     }
     sim.referee.command = command;
@@ -43,7 +43,7 @@ fn run(
     while sim.time() < end {
         team.on_referee(&sim.referee_state());
         let out = team.on_vision(&sim.vision_frame());
-        sim.receive_commands(SimTeam::Yellow, &out.commands);
+        sim.receive_commands(TeamColor::Yellow, &out.commands);
         sim.advance();
         check(sim, &out.telemetry.play);
     }
@@ -53,7 +53,7 @@ fn yellow(sim: &Simulator) -> impl Iterator<Item = &sim::robot::Robot> {
     sim.world
         .robots
         .iter()
-        .filter(|r| r.team == SimTeam::Yellow)
+        .filter(|r| r.team == TeamColor::Yellow)
 }
 
 #[test]
@@ -184,7 +184,7 @@ fn an_opponent_first_to_the_ball_in_our_half_brings_the_defence() {
     let ball = Vec2::new(-2.0, 1.0);
     let (mut sim, mut team) = field(FORCE_START, ball);
     let model = sim.world.model.clone();
-    let blue = sim.world.robot_index(SimTeam::Blue, 0).expect("blue 0");
+    let blue = sim.world.robot_index(TeamColor::Blue, 0).expect("blue 0");
     sim.world.robots[blue].teleport(
         ball + Vec2::new(-0.12, 0.0),
         0.0,

@@ -7,7 +7,7 @@ use engine::world::TeamColor;
 use roles::policy_trainer::PolicyTrainerParams;
 use roles::waiter::WaiterParams;
 use roles::{RoleSpec, TeamConfig};
-use sim::{ModelKind, SimConfig, Simulator, Team as SimTeam};
+use sim::{ModelKind, SimConfig, Simulator};
 use skills::{MoveSkill, SkillCommand};
 
 fn waiter(x: f64, y: f64) -> RoleSpec {
@@ -58,7 +58,7 @@ fn waiters_are_assigned_distinct_robots_that_reach_their_spots_and_stay_assigned
                 .map(|r| (r.id, r.role.clone()))
                 .collect(),
         );
-        sim.receive_commands(SimTeam::Yellow, &out.commands);
+        sim.receive_commands(TeamColor::Yellow, &out.commands);
         sim.advance();
     }
     // Each spot has a robot on it; the roles did not change hands after the first second.

@@ -12,7 +12,7 @@ use lcm_rs::Lcm;
 use msgs::channels;
 use msgs::stp::{RobotCommand, TeamCommands, Twist2d, VisionFrame};
 use sim::robot::Command;
-use sim::{ModelKind, NodeOptions, Peer, SimConfig, SimNode, Simulator, Team, WaitFor};
+use sim::{ModelKind, NodeOptions, Peer, SimConfig, SimNode, Simulator, TeamColor, WaitFor};
 
 fn config(model: ModelKind) -> SimConfig {
     let mut config = SimConfig::builtin().expect("built-in config");
@@ -24,12 +24,12 @@ fn config(model: ModelKind) -> SimConfig {
 /// A robot-frame command that chases a point running round a 0.6 m circle about the robot's
 /// kickoff spot (at about 1.3 m/s) while turning: all robots always move, as in a match, and
 /// neighbours brush each other now and then.
-fn chase(sim: &Simulator, team: Team, id: u32, k: usize) -> [f64; 3] {
+fn chase(sim: &Simulator, team: TeamColor, id: u32, k: usize) -> [f64; 3] {
     let Some(i) = sim.world.robot_index(team, id) else {
         return [0.0; 3];
     };
     let robot = &sim.world.robots[i];
-    let side = if team == Team::Blue { 1.0 } else { -1.0 };
+    let side = if team == TeamColor::Blue { 1.0 } else { -1.0 };
     let home = sim::geometry::Vec2::new(
         side * (0.9 + 0.5 * (id % 3) as f64),
         (id as f64 - 2.5) * 0.9,
@@ -59,7 +59,7 @@ fn in_process(c: &mut Criterion) {
             |b| {
                 b.iter(|| {
                     for _ in 0..100 {
-                        for team in Team::BOTH {
+                        for team in TeamColor::BOTH {
                             for id in 0..6 {
                                 let command = Command {
                                     velocity: chase(&sim, team, id, k),
@@ -84,13 +84,13 @@ fn in_process(c: &mut Criterion) {
 /// A team that answers every vision frame for its six robots.
 struct ScriptedTeam {
     lcm: Lcm,
-    team: Team,
+    team: TeamColor,
     vision: lcm_rs::Subscription<lcm_rs::Received<VisionFrame>>,
     answered: Arc<AtomicU64>,
 }
 
 impl ScriptedTeam {
-    fn new(lcm: Lcm, team: Team, answered: Arc<AtomicU64>) -> ScriptedTeam {
+    fn new(lcm: Lcm, team: TeamColor, answered: Arc<AtomicU64>) -> ScriptedTeam {
         let vision = lcm
             .subscribe_message::<VisionFrame>(channels::VISION)
             .expect("subscribe");
@@ -105,8 +105,8 @@ impl ScriptedTeam {
 
     fn answer(&self, frame: &VisionFrame) {
         let channel = match self.team {
-            Team::Yellow => channels::COMMANDS_YELLOW,
-            Team::Blue => channels::COMMANDS_BLUE,
+            TeamColor::Yellow => channels::COMMANDS_YELLOW,
+            TeamColor::Blue => channels::COMMANDS_BLUE,
         };
         let n = frame.frame_number;
         let commands = TeamCommands {
@@ -187,13 +187,13 @@ fn lockstep(url: &str, teams: Teams, frames: u64) -> (Duration, u64) {
     let stop = Arc::new(AtomicBool::new(false));
     let answered = Arc::new(AtomicU64::new(0));
     let options = NodeOptions {
-        wait_for: WaitFor::Teams(Team::BOTH.to_vec()),
+        wait_for: WaitFor::Teams(TeamColor::BOTH.to_vec()),
         max_frames: Some(frames),
         max_sim_time: None,
     };
     let mut threads = Vec::new();
     let mut peers = Vec::new();
-    for team in Team::BOTH {
+    for team in TeamColor::BOTH {
         let lcm = match teams {
             Teams::Nodes => Lcm::new(url).expect("team lcm"),
             _ => sim_lcm.clone(),

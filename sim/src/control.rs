@@ -4,7 +4,7 @@
 use msgs::stp::{RobotTeleport, SimControl};
 use tracing::warn;
 
-use crate::config::{StepMode, Team};
+use crate::config::{StepMode, TeamColor};
 use crate::geometry::Vec2;
 use crate::robot::Robot;
 use crate::simulator::Simulator;
@@ -107,7 +107,7 @@ impl Simulator {
     }
 
     fn check_teleport(&self, t: &RobotTeleport) -> Result<(), String> {
-        if Team::from_wire(t.team).is_none() {
+        if TeamColor::from_wire(t.team).is_none() {
             return Err(format!("unknown team {}", t.team));
         }
         if !(0..=MAX_ROBOT_ID).contains(&t.id) {
@@ -152,7 +152,7 @@ impl Simulator {
             self.reset(seed);
         }
         for t in &control.teleports {
-            let Some(team) = Team::from_wire(t.team) else {
+            let Some(team) = TeamColor::from_wire(t.team) else {
                 continue;
             };
             let id = t.id as u32;

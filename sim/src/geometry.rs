@@ -1,10 +1,8 @@
 //! Field geometry and the robot's shape: a circle with a flat front.
 
-use nalgebra::Vector2;
-
 use crate::config::FieldConfig;
 
-pub type Vec2 = Vector2<f64>;
+pub use vocab::geometry::{wrap_angle, Vec2};
 
 /// A wall segment (goal frames); walls around the field are the axis-aligned box of `Field`.
 #[derive(Debug, Clone, Copy)]
@@ -67,7 +65,7 @@ impl Field {
 
     /// Inside the playing area (the lines belong to it), shrunk by `margin`.
     pub fn in_playing_area(&self, p: Vec2, margin: f64) -> bool {
-        p.x.abs() <= self.half_length - margin && p.y.abs() <= self.half_width - margin
+        self.config.in_playing_area(p.x, p.y, margin)
     }
 
     /// Inside the walls, with room for a body of `radius`.
@@ -78,39 +76,13 @@ impl Field {
     /// Inside the goal on the side of sign `side` (+1: positive x): behind the goal line,
     /// between the posts.
     pub fn in_goal(&self, p: Vec2, side: f64) -> bool {
-        p.x * side > self.half_length
-            && p.x * side <= self.half_length + self.config.goal_depth
-            && p.y.abs() < self.config.goal_width / 2.0
+        self.config.in_goal(p.x, p.y, side)
     }
 
     /// Inside the penalty area on the side of sign `side`, grown by `margin`.
     pub fn in_penalty_area(&self, p: Vec2, side: f64, margin: f64) -> bool {
-        let x = p.x * side;
-        x >= self.half_length - self.config.penalty_area_depth - margin
-            && p.y.abs() <= self.config.penalty_area_width / 2.0 + margin
+        self.config.in_penalty_area(p.x, p.y, side, margin)
     }
-}
-
-/// Wraps an angle to (-pi, pi].
-pub fn wrap_angle(a: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    // Physics steps move the heading by far less than a turn: one add or subtract suffices.
-    if a > -PI && a <= PI {
-        return a;
-    }
-    if a > PI && a <= 3.0 * PI {
-        return a - TAU;
-    }
-    if a <= -PI && a > -3.0 * PI {
-        return a + TAU;
-    }
-    let mut r = a % TAU;
-    if r > PI {
-        r -= TAU;
-    } else if r <= -PI {
-        r += TAU;
-    }
-    r
 }
 
 /// `(sin x, cos x)`, cheaply for the small angles a robot turns in one physics step (the Taylor

@@ -18,7 +18,7 @@ pub mod simulator;
 pub mod wheels;
 pub mod world;
 
-pub use config::{ModelKind, StepMode, Team};
+pub use config::{ModelKind, StepMode, TeamColor};
 pub use load::{ConfigError, SimConfig};
 pub use node::{NodeOptions, Peer, SimNode, WaitFor};
 pub use simulator::{SimStats, Simulator};

@@ -17,7 +17,7 @@ use msgs::channels;
 use msgs::stp::{SimControl, TeamCommands};
 use tracing::{info, warn};
 
-use crate::config::{StepMode, Team};
+use crate::config::{StepMode, TeamColor};
 use crate::simulator::{SimStats, Simulator};
 
 /// A participant stepped on the node's thread (an embedded team, a recorder): `pump` is called
@@ -37,7 +37,7 @@ pub enum WaitFor {
     /// With no team counting, frames follow the wall clock.
     Auto,
     /// Always these teams (matches and tests: deterministic from the first frame).
-    Teams(Vec<Team>),
+    Teams(Vec<TeamColor>),
 }
 
 /// Timeouts in a row after which an automatically detected team is no longer waited for.
@@ -276,7 +276,7 @@ impl SimNode {
     /// Hands received commands to the simulator; marks teams that answered `frame`.
     fn take_commands(&mut self) -> usize {
         let mut taken = 0;
-        for team in Team::BOTH {
+        for team in TeamColor::BOTH {
             let i = team.index();
             while let Some(received) = self.commands[i].try_recv() {
                 taken += 1;
@@ -335,7 +335,7 @@ impl SimNode {
 
     fn note_timeout(&mut self) {
         self.sim.count_lockstep_timeout();
-        for team in Team::BOTH {
+        for team in TeamColor::BOTH {
             let link = &mut self.links[team.index()];
             if link.active && !link.answered {
                 link.timeouts_in_a_row += 1;

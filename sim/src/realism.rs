@@ -162,7 +162,7 @@ impl Realism {
     }
 
     /// Whether the next command of `team` is lost on the way to its robot.
-    pub fn command_lost(&mut self, team: crate::config::Team) -> bool {
+    pub fn command_lost(&mut self, team: crate::config::TeamColor) -> bool {
         let p = self.profile.command_loss_probability;
         p > 0.0 && self.command_rng[team.index()].random::<f64>() < p
     }

@@ -9,26 +9,30 @@
 
 use msgs::stp::RefereeState;
 
-use crate::config::{RefereeConfig, Team};
+use crate::config::{RefereeConfig, TeamColor};
 use crate::geometry::Vec2;
 use crate::world::World;
 
 pub use command::*;
 
-/// The wire values of `referee_state.command` and `stage`.
+/// The referee's commands by their wire names (the values and their codes are
+/// `vocab::RefereeCommand`'s), and the wire values of `referee_state.stage`.
 pub mod command {
-    pub const HALT: i8 = 0;
-    pub const STOP: i8 = 1;
-    pub const NORMAL_START: i8 = 2;
-    pub const FORCE_START: i8 = 3;
-    pub const PREPARE_KICKOFF_YELLOW: i8 = 4;
-    pub const PREPARE_KICKOFF_BLUE: i8 = 5;
-    pub const PREPARE_PENALTY_YELLOW: i8 = 6;
-    pub const PREPARE_PENALTY_BLUE: i8 = 7;
-    pub const DIRECT_FREE_YELLOW: i8 = 8;
-    pub const DIRECT_FREE_BLUE: i8 = 9;
-    pub const BALL_PLACEMENT_YELLOW: i8 = 12;
-    pub const BALL_PLACEMENT_BLUE: i8 = 13;
+    use vocab::RefereeCommand as C;
+    use vocab::TeamColor::{Blue, Yellow};
+
+    pub const HALT: C = C::Halt;
+    pub const STOP: C = C::Stop;
+    pub const NORMAL_START: C = C::NormalStart;
+    pub const FORCE_START: C = C::ForceStart;
+    pub const PREPARE_KICKOFF_YELLOW: C = C::PrepareKickoff(Yellow);
+    pub const PREPARE_KICKOFF_BLUE: C = C::PrepareKickoff(Blue);
+    pub const PREPARE_PENALTY_YELLOW: C = C::PreparePenalty(Yellow);
+    pub const PREPARE_PENALTY_BLUE: C = C::PreparePenalty(Blue);
+    pub const DIRECT_FREE_YELLOW: C = C::DirectFree(Yellow);
+    pub const DIRECT_FREE_BLUE: C = C::DirectFree(Blue);
+    pub const BALL_PLACEMENT_YELLOW: C = C::BallPlacement(Yellow);
+    pub const BALL_PLACEMENT_BLUE: C = C::BallPlacement(Blue);
     pub const STAGE_FIRST_HALF: i8 = 1;
     pub const STAGE_HALF_TIME: i8 = 2;
     pub const STAGE_SECOND_HALF: i8 = 3;
@@ -43,22 +47,22 @@ const RESTART_MARGIN: f64 = 0.2;
 /// What the referee saw in a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GameEvent {
-    Goal { scored_by: Team },
-    BallOut { free_kick_for: Team },
+    Goal { scored_by: TeamColor },
+    BallOut { free_kick_for: TeamColor },
     HalfTime,
     FullTime,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Restart {
-    Kickoff(Team),
-    FreeKick(Team),
+    Kickoff(TeamColor),
+    FreeKick(TeamColor),
 }
 
 #[derive(Debug, Clone)]
 pub struct Referee {
     config: RefereeConfig,
-    pub command: i8,
+    pub command: vocab::RefereeCommand,
     pub command_counter: i32,
     pub stage: i8,
     pub stage_time_left: f64,
@@ -71,7 +75,7 @@ pub struct Referee {
     pending: Restart,
     kick_spot: Vec2,
     /// Kickoff of the second half goes to the team that did not kick off the first.
-    second_half_kickoff: Team,
+    second_half_kickoff: TeamColor,
 }
 
 impl Referee {
@@ -101,15 +105,15 @@ impl Referee {
         &self.config
     }
 
-    fn set(&mut self, command: i8, time: f64) {
+    fn set(&mut self, command: vocab::RefereeCommand, time: f64) {
         self.command = command;
         self.command_counter += 1;
         self.since = time;
     }
 
     /// The sign of the x side that `team` defends.
-    pub fn own_side(&self, team: Team) -> f64 {
-        if (team == Team::Blue) == self.blue_on_positive_half {
+    pub fn own_side(&self, team: TeamColor) -> f64 {
+        if (team == TeamColor::Blue) == self.blue_on_positive_half {
             1.0
         } else {
             -1.0
@@ -148,15 +152,15 @@ impl Referee {
                     match self.pending {
                         Restart::Kickoff(team) => self.set(
                             match team {
-                                Team::Yellow => PREPARE_KICKOFF_YELLOW,
-                                Team::Blue => PREPARE_KICKOFF_BLUE,
+                                TeamColor::Yellow => PREPARE_KICKOFF_YELLOW,
+                                TeamColor::Blue => PREPARE_KICKOFF_BLUE,
                             },
                             time,
                         ),
                         Restart::FreeKick(team) => self.set(
                             match team {
-                                Team::Yellow => DIRECT_FREE_YELLOW,
-                                Team::Blue => DIRECT_FREE_BLUE,
+                                TeamColor::Yellow => DIRECT_FREE_YELLOW,
+                                TeamColor::Blue => DIRECT_FREE_BLUE,
                             },
                             time,
                         ),
@@ -214,10 +218,10 @@ impl Referee {
         let low = ball.z < field.config.goal_height;
         for side in [1.0, -1.0] {
             if low && field.in_goal(ball.position, side) {
-                let defender = if self.own_side(Team::Blue) == side {
-                    Team::Blue
+                let defender = if self.own_side(TeamColor::Blue) == side {
+                    TeamColor::Blue
                 } else {
-                    Team::Yellow
+                    TeamColor::Yellow
                 };
                 let scored_by = defender.other();
                 self.score[scored_by.index()] += 1;
@@ -230,8 +234,8 @@ impl Referee {
             let free_kick_for = world
                 .events
                 .last_team()
-                .map(Team::other)
-                .unwrap_or(Team::Yellow);
+                .map(TeamColor::other)
+                .unwrap_or(TeamColor::Yellow);
             let spot = self.restart_spot(world, ball.position, free_kick_for);
             self.restart(Restart::FreeKick(free_kick_for), spot, time);
             return Some(GameEvent::BallOut { free_kick_for });
@@ -241,7 +245,7 @@ impl Referee {
 
     /// Where the free kick is taken: inside the field near where the ball left, out of both
     /// penalty areas.
-    fn restart_spot(&self, world: &World, exit: Vec2, _team: Team) -> Vec2 {
+    fn restart_spot(&self, world: &World, exit: Vec2, _team: TeamColor) -> Vec2 {
         let field = &world.field;
         let x_limit = field.half_length - RESTART_MARGIN;
         let y_limit = field.half_width - RESTART_MARGIN;
@@ -263,7 +267,7 @@ impl Referee {
         RefereeState {
             frame_number,
             sim_time: time,
-            command: self.command,
+            command: self.command.wire(),
             command_counter: self.command_counter,
             stage: self.stage,
             stage_time_left: self.stage_time_left,

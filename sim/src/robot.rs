@@ -1,6 +1,6 @@
 //! One simulated robot: its state, its current command and the model that moves it.
 
-use crate::config::{ModelKind, RobotConfig, Team};
+use crate::config::{ModelKind, RobotConfig, TeamColor};
 use crate::geometry::{small_angle_sin_cos, wrap_angle, Vec2};
 use crate::ideal::IdealModel;
 use crate::limiter::{clamp_command, ramp, BodyVelocity};
@@ -70,7 +70,7 @@ impl HeadingTrig {
 
 #[derive(Debug, Clone)]
 pub struct Robot {
-    pub team: Team,
+    pub team: TeamColor,
     pub id: u32,
     pub position: Vec2,
     /// Field frame, wrapped to (-pi, pi].
@@ -90,7 +90,7 @@ pub struct Robot {
 }
 
 impl Robot {
-    pub fn new(team: Team, id: u32, position: Vec2, heading: f64) -> Robot {
+    pub fn new(team: TeamColor, id: u32, position: Vec2, heading: f64) -> Robot {
         Robot {
             team,
             id,

@@ -7,7 +7,7 @@ use std::collections::VecDeque;
 use msgs::stp::{RefereeState, TeamCommands, VisionFrame};
 use tracing::{info, warn};
 
-use crate::config::{StepMode, Team};
+use crate::config::{StepMode, TeamColor};
 use crate::geometry::Vec2;
 use crate::load::SimConfig;
 use crate::realism::Realism;
@@ -36,7 +36,7 @@ pub struct SimStats {
 #[derive(Debug, Clone, Copy)]
 struct PendingCommand {
     apply_at: f64,
-    team: Team,
+    team: TeamColor,
     id: u32,
     command: Command,
 }
@@ -156,8 +156,8 @@ impl Simulator {
     /// Accepts a team's commands, as received on its channel. Invalid robot commands are refused
     /// one by one with a logged reason; the rest go to their robots after the command delay (or
     /// are lost, as the realism profile says). Returns how many were accepted.
-    pub fn receive_commands(&mut self, channel_team: Team, message: &TeamCommands) -> usize {
-        if Team::from_wire(message.team) != Some(channel_team) {
+    pub fn receive_commands(&mut self, channel_team: TeamColor, message: &TeamCommands) -> usize {
+        if TeamColor::from_wire(message.team) != Some(channel_team) {
             warn!(
                 "COMMANDS_{}: team field is {}, not {}: message refused",
                 channel_team.name().to_uppercase(),
@@ -201,7 +201,7 @@ impl Simulator {
         accepted
     }
 
-    fn command_problem(&self, team: Team, c: &msgs::stp::RobotCommand) -> Option<String> {
+    fn command_problem(&self, team: TeamColor, c: &msgs::stp::RobotCommand) -> Option<String> {
         if c.id < 0 || self.world.robot_index(team, c.id as u32).is_none() {
             return Some(format!("no {} robot {} on the field", team.name(), c.id));
         }
@@ -243,7 +243,7 @@ impl Simulator {
     }
 
     /// Sets one robot's command directly (in-process users), effective at once.
-    pub fn set_command(&mut self, team: Team, id: u32, command: Command) -> bool {
+    pub fn set_command(&mut self, team: TeamColor, id: u32, command: Command) -> bool {
         match self.world.robot_index(team, id) {
             Some(i) => {
                 let robot = &mut self.world.robots[i];

@@ -2,7 +2,7 @@
 
 use crate::ball::Ball;
 use crate::ball_events::BallEvents;
-use crate::config::{BallConfig, RobotConfig, Team};
+use crate::config::{BallConfig, RobotConfig, TeamColor};
 use crate::contacts::{ball_robot_impulse, ball_walls, resolve_robots};
 use crate::geometry::{rotate, Field, RobotShape, Vec2};
 use crate::load::SimConfig;
@@ -52,8 +52,8 @@ impl World {
             collisions: 0,
         };
         for (team, count) in [
-            (Team::Yellow, config.robots.yellow),
-            (Team::Blue, config.robots.blue),
+            (TeamColor::Yellow, config.robots.yellow),
+            (TeamColor::Blue, config.robots.blue),
         ] {
             for id in 0..count {
                 world.robots.push(Robot::new(team, id, Vec2::zeros(), 0.0));
@@ -71,7 +71,7 @@ impl World {
         let half_width = self.field.half_width;
         let model = self.model.clone();
         for robot in &mut self.robots {
-            let positive = (robot.team == Team::Blue) == blue_on_positive_half;
+            let positive = (robot.team == TeamColor::Blue) == blue_on_positive_half;
             let side = if positive { 1.0 } else { -1.0 };
             let (x, y) = formation_spot(robot.id, half_length, half_width);
             let heading = if positive { std::f64::consts::PI } else { 0.0 };
@@ -87,7 +87,7 @@ impl World {
         self.held = None;
     }
 
-    pub fn robot_index(&self, team: Team, id: u32) -> Option<usize> {
+    pub fn robot_index(&self, team: TeamColor, id: u32) -> Option<usize> {
         self.robots
             .iter()
             .position(|r| r.team == team && r.id == id)
@@ -240,7 +240,7 @@ impl World {
         self.ball.vz = up;
         robot.kicker_ready_at = time + kicker.recharge_s;
         self.kicks += 1;
-        let defends_positive = (robot.team == Team::Blue) == self.blue_on_positive_half;
+        let defends_positive = (robot.team == TeamColor::Blue) == self.blue_on_positive_half;
         let attacked_x = if defends_positive {
             -self.field.half_length
         } else {

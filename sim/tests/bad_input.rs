@@ -4,7 +4,7 @@
 mod support;
 
 use msgs::stp::{RobotCommand, SimControl, TeamCommands, Twist2d};
-use sim::{ModelKind, SimConfig, Team};
+use sim::{ModelKind, SimConfig, TeamColor};
 use support::*;
 
 fn commands(team: i8, list: Vec<RobotCommand>) -> TeamCommands {
@@ -46,10 +46,13 @@ fn bad_robot_commands_are_refused_one_by_one() {
         },
         go(0, 1.0), // the one good command
     ];
-    assert_eq!(sim.receive_commands(Team::Yellow, &commands(0, bad)), 1);
+    assert_eq!(
+        sim.receive_commands(TeamColor::Yellow, &commands(0, bad)),
+        1
+    );
     // Claims to be blue on the yellow channel: all refused.
     assert_eq!(
-        sim.receive_commands(Team::Yellow, &commands(1, vec![go(1, 1.0)])),
+        sim.receive_commands(TeamColor::Yellow, &commands(1, vec![go(1, 1.0)])),
         0
     );
     assert_eq!(sim.stats().commands_rejected, 7);
@@ -57,14 +60,14 @@ fn bad_robot_commands_are_refused_one_by_one() {
     for _ in 0..8 {
         sim.advance();
     }
-    let moving = robot(&sim, Team::Yellow, 0).velocity.x;
-    let still = robot(&sim, Team::Yellow, 1).velocity.norm();
+    let moving = robot(&sim, TeamColor::Yellow, 0).velocity.x;
+    let still = robot(&sim, TeamColor::Yellow, 1).velocity.norm();
     assert!(
         moving > 0.1,
         "the good command was not applied ({moving} m/s)"
     );
     assert!(still < 1e-12, "a refused command moved robot 1");
-    assert!(robot(&sim, Team::Yellow, 1)
+    assert!(robot(&sim, TeamColor::Yellow, 1)
         .position
         .iter()
         .all(|v| v.is_finite()));
@@ -82,16 +85,16 @@ fn bad_control_requests_change_nothing() {
             .map(|r| (r.position, r.heading))
             .collect::<Vec<_>>()
     };
-    let mut outside = teleport(Team::Yellow, 0, 1.0, 1.0, 0.0);
+    let mut outside = teleport(TeamColor::Yellow, 0, 1.0, 1.0, 0.0);
     outside.pose.y = 9.0;
-    let mut nan = teleport(Team::Blue, 0, 1.0, 1.0, 0.0);
+    let mut nan = teleport(TeamColor::Blue, 0, 1.0, 1.0, 0.0);
     nan.pose.theta = f64::NAN;
     let requests = vec![
         // A good teleport and one outside the field: the whole request is refused.
         SimControl {
             request_id: 1,
             num_teleports: 2,
-            teleports: vec![teleport(Team::Blue, 0, 0.5, 0.5, 0.0), outside],
+            teleports: vec![teleport(TeamColor::Blue, 0, 0.5, 0.5, 0.0), outside],
             ..SimControl::default()
         },
         SimControl {
@@ -103,7 +106,7 @@ fn bad_control_requests_change_nothing() {
         SimControl {
             request_id: 3,
             num_teleports: 1,
-            teleports: vec![teleport(Team::Yellow, 99, 0.0, 0.0, 0.0)],
+            teleports: vec![teleport(TeamColor::Yellow, 99, 0.0, 0.0, 0.0)],
             ..SimControl::default()
         },
         SimControl {
@@ -111,7 +114,7 @@ fn bad_control_requests_change_nothing() {
             num_teleports: 1,
             teleports: vec![msgs::stp::RobotTeleport {
                 team: 5,
-                ..teleport(Team::Yellow, 0, 0.0, 0.0, 0.0)
+                ..teleport(TeamColor::Yellow, 0, 0.0, 0.0, 0.0)
             }],
             ..SimControl::default()
         },
@@ -174,12 +177,12 @@ fn bad_control_requests_change_nothing() {
 #[test]
 fn control_errors_name_the_field() {
     let mut sim = simulator(ModelKind::Ideal, 1, 0);
-    let mut outside = teleport(Team::Yellow, 0, 1.0, 1.0, 0.0);
+    let mut outside = teleport(TeamColor::Yellow, 0, 1.0, 1.0, 0.0);
     outside.pose.x = -30.0;
     let request = SimControl {
         request_id: 42,
         num_teleports: 2,
-        teleports: vec![teleport(Team::Yellow, 0, 0.0, 0.0, 0.0), outside],
+        teleports: vec![teleport(TeamColor::Yellow, 0, 0.0, 0.0, 0.0), outside],
         ..SimControl::default()
     };
     let text = sim

@@ -6,7 +6,7 @@ mod support;
 use msgs::stp::SimControl;
 use sim::geometry::Vec2;
 use sim::robot::Command;
-use sim::{ModelKind, Simulator, Team};
+use sim::{ModelKind, Simulator, TeamColor};
 use support::*;
 
 fn assert_no_overlap(sim: &Simulator, context: &str) {
@@ -48,7 +48,7 @@ fn robots_driven_into_each_other_and_the_walls_never_overlap() {
         let mut sim = simulator(model, 6, 6);
         // Everyone drives at full speed towards the same corner, turning.
         for step in 0..600 {
-            for team in Team::BOTH {
+            for team in TeamColor::BOTH {
                 for id in 0..6 {
                     let r = robot(&sim, team, id);
                     let to_corner = Vec2::new(4.0, 2.8) - r.position;
@@ -82,7 +82,7 @@ fn robots_driven_into_each_other_and_the_walls_never_overlap() {
 fn a_ball_shot_among_resting_robots_only_loses_energy() {
     // Ideal robots told to stand still, a fast ball bouncing between them and the walls.
     let mut sim = simulator(ModelKind::Ideal, 6, 6);
-    for team in Team::BOTH {
+    for team in TeamColor::BOTH {
         for id in 0..6 {
             sim.set_command(team, id, Command::default());
         }
@@ -107,7 +107,7 @@ fn a_ball_shot_among_resting_robots_only_loses_energy() {
         );
         energy = now;
         touched_robot |= sim.world.events.last_team().is_some();
-        for team in Team::BOTH {
+        for team in TeamColor::BOTH {
             for id in 0..6 {
                 sim.set_command(team, id, Command::default());
             }
@@ -130,7 +130,7 @@ proptest::proptest! {
             .iter()
             .enumerate()
             .map(|(i, &(x, y, vx, vy))| {
-                let mut r = sim::robot::Robot::new(Team::Yellow, i as u32, Vec2::new(x, y), 0.0);
+                let mut r = sim::robot::Robot::new(TeamColor::Yellow, i as u32, Vec2::new(x, y), 0.0);
                 r.velocity = Vec2::new(vx, vy);
                 r
             })
@@ -172,14 +172,14 @@ fn ball_deceleration_matches_the_config() {
 fn the_kicker_fires_on_the_front_at_the_commanded_speed_capped_by_the_rules() {
     for (asked, expected) in [(4.0, 4.0), (12.0, 6.5)] {
         let mut sim = simulator(ModelKind::Ideal, 1, 0);
-        place(&mut sim, Team::Yellow, 0, 0.0, 0.0, 0.0);
+        place(&mut sim, TeamColor::Yellow, 0, 0.0, 0.0, 0.0);
         let front = sim.config().robot.front_distance + sim.config().ball.radius;
         sim.place_ball(Vec2::new(front + 0.001, 0.0), Vec2::zeros());
         let kick = Command {
             kick_speed: asked,
             ..Command::default()
         };
-        sim.set_command(Team::Yellow, 0, kick);
+        sim.set_command(TeamColor::Yellow, 0, kick);
         sim.advance();
         let v = sim.world.ball.velocity;
         assert!(
@@ -187,14 +187,14 @@ fn the_kicker_fires_on_the_front_at_the_commanded_speed_capped_by_the_rules() {
             "asked {asked}: ball at {v:?}"
         );
         assert!(v.y.abs() < 1e-9);
-        assert_eq!(sim.world.events.last_team(), Some(Team::Yellow));
+        assert_eq!(sim.world.events.last_team(), Some(TeamColor::Yellow));
     }
     // Behind the robot nothing fires.
     let mut sim = simulator(ModelKind::Ideal, 1, 0);
-    place(&mut sim, Team::Yellow, 0, 0.0, 0.0, 0.0);
+    place(&mut sim, TeamColor::Yellow, 0, 0.0, 0.0, 0.0);
     sim.place_ball(Vec2::new(-0.112, 0.0), Vec2::zeros());
     sim.set_command(
-        Team::Yellow,
+        TeamColor::Yellow,
         0,
         Command {
             kick_speed: 5.0,
@@ -208,7 +208,7 @@ fn the_kicker_fires_on_the_front_at_the_commanded_speed_capped_by_the_rules() {
 #[test]
 fn the_dribbler_holds_the_ball_while_the_robot_turns_and_moves() {
     let mut sim = simulator(ModelKind::Wheels, 1, 0);
-    place(&mut sim, Team::Yellow, 0, 0.0, 0.0, 0.0);
+    place(&mut sim, TeamColor::Yellow, 0, 0.0, 0.0, 0.0);
     let front = sim.config().robot.front_distance + sim.config().ball.radius;
     sim.place_ball(Vec2::new(front + 0.001, 0.0), Vec2::zeros());
     let dribble = Command {
@@ -217,9 +217,9 @@ fn the_dribbler_holds_the_ball_while_the_robot_turns_and_moves() {
         ..Command::default()
     };
     for _ in 0..200 {
-        sim.set_command(Team::Yellow, 0, dribble);
+        sim.set_command(TeamColor::Yellow, 0, dribble);
         sim.advance();
-        let r = robot(&sim, Team::Yellow, 0);
+        let r = robot(&sim, TeamColor::Yellow, 0);
         let offset = sim.world.ball.position - r.position;
         let (s, c) = r.heading.sin_cos();
         let ahead = c * offset.x + s * offset.y;
@@ -236,8 +236,8 @@ fn the_dribbler_holds_the_ball_while_the_robot_turns_and_moves() {
         velocity: [-1.0, 0.0, 0.0],
         ..Command::default()
     };
-    run_with(&mut sim, Team::Yellow, 0, back, 50);
+    run_with(&mut sim, TeamColor::Yellow, 0, back, 50);
     assert!(sim.world.held.is_none());
-    let gap = (sim.world.ball.position - robot(&sim, Team::Yellow, 0).position).norm();
+    let gap = (sim.world.ball.position - robot(&sim, TeamColor::Yellow, 0).position).norm();
     assert!(gap > 0.2, "ball followed the robot: {gap} m");
 }

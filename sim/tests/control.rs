@@ -3,7 +3,7 @@
 mod support;
 
 use msgs::stp::SimControl;
-use sim::{ModelKind, Simulator, StepMode, Team};
+use sim::{ModelKind, Simulator, StepMode, TeamColor};
 use support::*;
 
 #[test]
@@ -57,8 +57,8 @@ fn reset_restores_the_start_and_takes_a_new_seed() {
     config.realism = config.realism_source.load("realistic").expect("profile");
     let mut sim = Simulator::new(config);
     let start = sim.vision_frame();
-    run_with(&mut sim, Team::Yellow, 1, drive([2.0, 0.0, 1.0]), 50);
-    assert!(robot(&sim, Team::Yellow, 1).velocity.norm() > 0.5);
+    run_with(&mut sim, TeamColor::Yellow, 1, drive([2.0, 0.0, 1.0]), 50);
+    assert!(robot(&sim, TeamColor::Yellow, 1).velocity.norm() > 0.5);
     let reset = SimControl {
         reset: true,
         reset_seed: 99,
@@ -73,17 +73,17 @@ fn reset_restores_the_start_and_takes_a_new_seed() {
     for (a, b) in start.robots.iter().zip(&after.robots) {
         assert!((a.pose.x - b.pose.x).abs() < 0.01 && (a.pose.y - b.pose.y).abs() < 0.01);
     }
-    assert!(robot(&sim, Team::Yellow, 1).velocity.norm() < 1e-12);
+    assert!(robot(&sim, TeamColor::Yellow, 1).velocity.norm() < 1e-12);
 }
 
 #[test]
 fn teleport_adds_and_removes_robots() {
     let mut sim = simulator(ModelKind::Ideal, 1, 0);
-    let mut remove = teleport(Team::Yellow, 0, 0.0, 0.0, 0.0);
+    let mut remove = teleport(TeamColor::Yellow, 0, 0.0, 0.0, 0.0);
     remove.present = false;
     let control = SimControl {
         num_teleports: 2,
-        teleports: vec![teleport(Team::Blue, 7, 1.0, 2.0, 0.3), remove],
+        teleports: vec![teleport(TeamColor::Blue, 7, 1.0, 2.0, 0.3), remove],
         ..SimControl::default()
     };
     sim.apply_control(&control).expect("valid");
@@ -97,5 +97,5 @@ fn teleport_adds_and_removes_robots() {
         num_commands: 1,
         commands: vec![msgs::stp::RobotCommand::default()],
     };
-    assert_eq!(sim.receive_commands(Team::Yellow, &commands), 0);
+    assert_eq!(sim.receive_commands(TeamColor::Yellow, &commands), 0);
 }

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use lcm_rs::{Lcm, Message};
 use msgs::channels;
 use msgs::stp::{RobotCommand, SimControl, TeamCommands, Twist2d, VisionFrame};
-use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, StepMode, Team, WaitFor};
+use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, StepMode, TeamColor, WaitFor};
 
 type VisionQueue = lcm_rs::Subscription<lcm_rs::Received<VisionFrame>>;
 
@@ -23,7 +23,7 @@ fn vision_queue(lcm: &Lcm) -> VisionQueue {
 }
 
 /// One team's answer to a frame: the same velocity for robots `0..robots`.
-fn command(team: Team, frame: i64, robots: i32, vx: f64, omega: f64) -> TeamCommands {
+fn command(team: TeamColor, frame: i64, robots: i32, vx: f64, omega: f64) -> TeamCommands {
     TeamCommands {
         frame_number: frame,
         team: team.index() as i8,
@@ -44,13 +44,13 @@ fn command(team: Team, frame: i64, robots: i32, vx: f64, omega: f64) -> TeamComm
 fn lockstep_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats) {
     let lcm = Lcm::new("memq://").expect("memq");
     let mut teams = Vec::new();
-    for team in Team::BOTH {
+    for team in TeamColor::BOTH {
         let vision = vision_queue(&lcm);
         let lcm = lcm.clone();
         teams.push(thread::spawn(move || {
             let channel = match team {
-                Team::Yellow => channels::COMMANDS_YELLOW,
-                Team::Blue => channels::COMMANDS_BLUE,
+                TeamColor::Yellow => channels::COMMANDS_YELLOW,
+                TeamColor::Blue => channels::COMMANDS_BLUE,
             };
             let mut seen = Vec::new();
             while let Some(received) = vision.recv_timeout(Duration::from_secs(5)) {
@@ -70,7 +70,7 @@ fn lockstep_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats)
         }));
     }
     let options = NodeOptions {
-        wait_for: WaitFor::Teams(Team::BOTH.to_vec()),
+        wait_for: WaitFor::Teams(TeamColor::BOTH.to_vec()),
         max_frames: Some(frames),
         max_sim_time: None,
     };
@@ -85,7 +85,7 @@ fn lockstep_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats)
 /// The same scripted team as a peer on the simulator's thread.
 struct ScriptedPeer {
     lcm: Lcm,
-    team: Team,
+    team: TeamColor,
     vision: VisionQueue,
     seen: std::sync::Arc<std::sync::Mutex<Vec<Vec<u8>>>>,
 }
@@ -93,8 +93,8 @@ struct ScriptedPeer {
 impl sim::Peer for ScriptedPeer {
     fn pump(&mut self) -> Result<(), String> {
         let channel = match self.team {
-            Team::Yellow => channels::COMMANDS_YELLOW,
-            Team::Blue => channels::COMMANDS_BLUE,
+            TeamColor::Yellow => channels::COMMANDS_YELLOW,
+            TeamColor::Blue => channels::COMMANDS_BLUE,
         };
         while let Some(received) = self.vision.try_recv() {
             let frame = received.message;
@@ -120,15 +120,15 @@ impl sim::Peer for ScriptedPeer {
 fn embedded_run(config: SimConfig, frames: u64) -> (Vec<Vec<u8>>, sim::SimStats) {
     let lcm = Lcm::new("memq://").expect("memq");
     let options = NodeOptions {
-        wait_for: WaitFor::Teams(Team::BOTH.to_vec()),
+        wait_for: WaitFor::Teams(TeamColor::BOTH.to_vec()),
         max_frames: Some(frames),
         max_sim_time: None,
     };
     let mut node = SimNode::new(Simulator::new(config), lcm.clone(), options).expect("node");
     let yellow_seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
-    for team in Team::BOTH {
+    for team in TeamColor::BOTH {
         let vision = vision_queue(&lcm);
-        let seen = if team == Team::Yellow {
+        let seen = if team == TeamColor::Yellow {
             yellow_seen.clone()
         } else {
             std::sync::Arc::new(std::sync::Mutex::new(Vec::new()))
@@ -230,7 +230,7 @@ fn in_realtime_a_robot_without_fresh_commands_brakes_to_a_stop() {
         if started.elapsed() < Duration::from_millis(600) {
             lcm.publish_message(
                 channels::COMMANDS_YELLOW,
-                &command(Team::Yellow, frame.frame_number, 1, 1.5, 0.0),
+                &command(TeamColor::Yellow, frame.frame_number, 1, 1.5, 0.0),
             )
             .expect("publish");
             last_command_at = frame.send_time;
@@ -282,13 +282,13 @@ fn sim_control_over_lcm_teleports_pauses_and_refuses_bad_requests() {
     let good = SimControl {
         request_id: 1,
         num_teleports: 1,
-        teleports: vec![support::teleport(Team::Yellow, 1, 2.0, -1.0, 0.5)],
+        teleports: vec![support::teleport(TeamColor::Yellow, 1, 2.0, -1.0, 0.5)],
         ..SimControl::default()
     };
     let outside = SimControl {
         request_id: 2,
         num_teleports: 1,
-        teleports: vec![support::teleport(Team::Yellow, 0, 40.0, 0.0, 0.0)],
+        teleports: vec![support::teleport(TeamColor::Yellow, 0, 40.0, 0.0, 0.0)],
         ..SimControl::default()
     };
     let unknown_profile = SimControl {

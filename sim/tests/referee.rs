@@ -5,7 +5,7 @@ mod support;
 
 use msgs::stp::SimControl;
 use sim::referee::*;
-use sim::{ModelKind, SimConfig, Simulator, Team};
+use sim::{ModelKind, SimConfig, Simulator, TeamColor};
 use support::*;
 
 fn refereed(yellow: u32, blue: u32) -> Simulator {
@@ -15,7 +15,7 @@ fn refereed(yellow: u32, blue: u32) -> Simulator {
 }
 
 /// Runs until the referee's command is `command`, at most `seconds`.
-fn run_until_command(sim: &mut Simulator, command: i8, seconds: f64) -> f64 {
+fn run_until_command(sim: &mut Simulator, command: vocab::RefereeCommand, seconds: f64) -> f64 {
     let start = sim.time();
     while sim.referee.command != command {
         assert!(
@@ -69,7 +69,7 @@ fn a_goal_counts_for_the_attacker_and_the_conceding_team_kicks_off() {
     let events = sim.take_events();
     assert!(events.iter().any(|(_, e)| *e
         == GameEvent::Goal {
-            scored_by: Team::Yellow
+            scored_by: TeamColor::Yellow
         }));
     run_until_command(&mut sim, PREPARE_KICKOFF_BLUE, 3.0);
     // The simulator put the ball back on the centre spot.
@@ -84,7 +84,7 @@ fn a_ball_touched_out_by_yellow_is_a_free_kick_for_blue_placed_inside() {
     // Yellow 0 kicks the ball over the touch line.
     place(
         &mut sim,
-        Team::Yellow,
+        TeamColor::Yellow,
         0,
         1.0,
         2.0,
@@ -92,7 +92,7 @@ fn a_ball_touched_out_by_yellow_is_a_free_kick_for_blue_placed_inside() {
     );
     shoot(&mut sim, [1.0, 2.0 + 0.0945 + 0.001], [0.0, 0.0]);
     sim.set_command(
-        Team::Yellow,
+        TeamColor::Yellow,
         0,
         sim::robot::Command {
             kick_speed: 3.0,
@@ -100,10 +100,10 @@ fn a_ball_touched_out_by_yellow_is_a_free_kick_for_blue_placed_inside() {
         },
     );
     run_until_command(&mut sim, STOP, 3.0);
-    assert_eq!(sim.world.events.last_team(), Some(Team::Yellow));
+    assert_eq!(sim.world.events.last_team(), Some(TeamColor::Yellow));
     assert!(sim.take_events().iter().any(|(_, e)| *e
         == GameEvent::BallOut {
-            free_kick_for: Team::Blue
+            free_kick_for: TeamColor::Blue
         }));
     let spot = sim.referee.designated_position;
     let half_width = sim.config().field.width / 2.0;
@@ -133,7 +133,7 @@ fn halves_end_in_halt_and_the_second_half_swaps_sides() {
     assert_eq!(sim.referee.stage, STAGE_SECOND_HALF);
     assert!(!sim.referee.blue_on_positive_half);
     // Blue's goalie now stands in front of the negative goal; blue kicks off.
-    let goalie = robot(&sim, Team::Blue, 0);
+    let goalie = robot(&sim, TeamColor::Blue, 0);
     assert!(goalie.position.x < -3.0);
     run_until_command(&mut sim, PREPARE_KICKOFF_BLUE, 3.0);
     run_until_command(&mut sim, HALT, 10.0);

@@ -3,10 +3,10 @@
 
 mod support;
 
-use sim::{ModelKind, Team};
+use sim::{ModelKind, TeamColor};
 use support::*;
 
-const Y: Team = Team::Yellow;
+const Y: TeamColor = TeamColor::Yellow;
 
 #[test]
 fn ideal_robot_settles_at_the_commanded_velocity() {

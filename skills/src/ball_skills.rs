@@ -13,7 +13,9 @@ use crate::pd_move::wrong;
 use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
 
 /// Centre of the robot to the ball's centre when it touches the front, m.
-pub(crate) const FRONT_TO_BALL: f64 = 0.073 + 0.0215;
+pub(crate) fn front_to_ball() -> f64 {
+    vocab::robot::builtin().front_to_ball(vocab::ball::builtin().radius)
+}
 
 pub(crate) fn mover() -> TrajectoryMove {
     TrajectoryMove::new(MoveParams::to(Pose::default()), TrajectoryLimits::default())
@@ -100,19 +102,19 @@ impl Skill<SkillCommand> for GetBall {
             ctx.robot.pose.theta.cos(),
             ctx.robot.pose.theta.sin(),
         ));
-        let on_front = relative.norm() < FRONT_TO_BALL + 0.003
-            && local_ahead > FRONT_TO_BALL - 0.01
+        let on_front = relative.norm() < front_to_ball() + 0.003
+            && local_ahead > front_to_ball() - 0.01
             && (ball.velocity - ctx.robot.velocity).norm() < 0.2;
         self.holding_for = if on_front { self.holding_for + 1 } else { 0 };
         let held = self.holding_for >= HELD_FRAMES;
         let aligned = wrap_angle(heading - ctx.robot.pose.theta).abs() < 0.1;
         // Behind the ball, then slowly onto it.
         let close =
-            (position - (ball.position - direction * FRONT_TO_BALL)).norm() < 0.12 && aligned;
+            (position - (ball.position - direction * front_to_ball())).norm() < 0.12 && aligned;
         let at = if close {
-            ball.position - direction * (FRONT_TO_BALL - 0.005)
+            ball.position - direction * (front_to_ball() - 0.005)
         } else {
-            ball.position - direction * (FRONT_TO_BALL + 0.1)
+            ball.position - direction * (front_to_ball() + 0.1)
         };
         let mut out = steer(&mut self.mover, ctx, at, heading, close.then_some(0.5));
         out.dribbler = if close || on_front { 1.0 } else { 0.0 };
@@ -169,7 +171,14 @@ impl Skill<SkillCommand> for Intercept {
                 let travelled = speed * t - 0.5 * BALL_DECELERATION * t * t;
                 let point = ball.position + direction * travelled;
                 target = point;
-                let robot_time = time_to_reach(position, ctx.robot.velocity, point, 3.0, 3.0);
+                let limits = &vocab::robot::builtin().limits;
+                let robot_time = time_to_reach(
+                    position,
+                    ctx.robot.velocity,
+                    point,
+                    limits.max_speed,
+                    limits.max_acceleration,
+                );
                 if robot_time <= t || t >= stop_time {
                     break;
                 }
@@ -182,7 +191,7 @@ impl Skill<SkillCommand> for Intercept {
             ctx.robot.pose.theta
         };
         let mut out = steer(&mut self.mover, ctx, target, theta, None);
-        let touching = (ball.position - position).norm() < FRONT_TO_BALL + 0.03;
+        let touching = (ball.position - position).norm() < front_to_ball() + 0.03;
         out.status = if touching || (speed < 0.05 && (target - position).norm() < 0.1) {
             SkillStatus::Succeeded
         } else {

@@ -75,10 +75,7 @@ impl Skill<SkillCommand> for Velocity {
     }
 }
 
-/// STOP's speed limit with a margin, m/s.
-pub const STOP_SPEED: f64 = 1.4;
-/// STOP's distance from the ball with a margin (robot centre to ball), m.
-pub const STOP_BALL_DISTANCE: f64 = 0.6;
+use vocab::rules::{STOP_BALL_DISTANCE_KEPT, STOP_SPEED_KEPT};
 
 pub struct Stop {
     params: MoveParams,
@@ -131,12 +128,12 @@ impl Skill<SkillCommand> for Stop {
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let mut target = self.params.target;
         if let Some(ball) = ctx.world.ball {
-            target = outside_circle(target, ball.position, STOP_BALL_DISTANCE);
+            target = outside_circle(target, ball.position, STOP_BALL_DISTANCE_KEPT);
         }
         let speed = self
             .params
             .max_speed
-            .map_or(STOP_SPEED, |m| m.min(STOP_SPEED));
+            .map_or(STOP_SPEED_KEPT, |m| m.min(STOP_SPEED_KEPT));
         self.inner.set_move(MoveParams {
             target,
             max_speed: Some(speed),

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::command::SkillCommand;
 use crate::pd_move::wrong;
 
-use crate::ball_skills::{GetBall, GetBallParams, FRONT_TO_BALL};
+use crate::ball_skills::{front_to_ball, GetBall, GetBallParams};
 use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -94,7 +94,7 @@ impl Skill<SkillCommand> for Dribble {
         };
         let to = Vec2::new(self.params.to.0, self.params.to.1);
         let position = ctx.robot.pose.position();
-        let gap = (ball.position - position).norm() - FRONT_TO_BALL;
+        let gap = (ball.position - position).norm() - front_to_ball();
         let placed = (ball.position - to).norm() < PLACED;
         if placed && self.phase != Phase::Leaving && ball.velocity.norm() < 0.2 {
             self.phase = Phase::Leaving;
@@ -118,7 +118,7 @@ impl Skill<SkillCommand> for Dribble {
                 }
                 // The robot's centre where the ball on its front is at the destination.
                 let forward = Vec2::new(heading.cos(), heading.sin());
-                let at = to - forward * FRONT_TO_BALL;
+                let at = to - forward * front_to_ball();
                 self.carry.set_move(MoveParams::to(Pose {
                     x: at.x,
                     y: at.y,

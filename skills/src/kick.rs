@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::command::SkillCommand;
 use crate::pd_move::wrong;
 
+use crate::ball_skills::front_to_ball;
 use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -16,7 +17,7 @@ use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
 pub struct KickParams {
     /// Where the ball should go, field frame.
     pub target: (f64, f64),
-    /// m/s (the rules cap it at 6.5).
+    /// m/s (capped at the rules' `MAX_KICK_SPEED` and the kicker's own).
     #[serde(default = "default_speed")]
     pub speed: f64,
     #[serde(default)]
@@ -27,8 +28,6 @@ fn default_speed() -> f64 {
     5.0
 }
 
-/// Centre of the robot to the ball's centre when it touches the front, m.
-const FRONT_TO_BALL: f64 = 0.073 + 0.0215;
 /// Where the approach waits behind the ball, beyond touching, m.
 const BEHIND: f64 = 0.08;
 /// Aligned enough to go for the ball: across the line, m, and heading, rad.
@@ -92,8 +91,8 @@ impl Skill<SkillCommand> for Kick {
         let along = relative.dot(&direction);
         let across = (relative - direction * along).norm();
         let heading_error = wrap_angle(heading - ctx.robot.pose.theta);
-        let lined_up = along < -FRONT_TO_BALL + 0.02
-            && along > -(FRONT_TO_BALL + BEHIND + 0.1)
+        let lined_up = along < -front_to_ball() + 0.02
+            && along > -(front_to_ball() + BEHIND + 0.1)
             && across < ALIGNED_M
             && heading_error.abs() < ALIGNED_RAD;
         if lined_up {
@@ -105,15 +104,18 @@ impl Skill<SkillCommand> for Kick {
             self.kicked = true;
             return SkillOutput {
                 velocity: [local.x, local.y, heading_error * 4.0],
-                kick_speed: self.params.speed.clamp(0.0, 6.5),
+                kick_speed: self.params.speed.clamp(
+                    0.0,
+                    vocab::rules::MAX_KICK_SPEED.min(vocab::robot::builtin().kicker.max_speed),
+                ),
                 chip: self.params.chip,
                 dribbler: 0.0,
                 status: SkillStatus::Running,
             };
         }
         // Behind the ball; from in front of it, first out to the side so as not to push it.
-        let behind = ball.position - direction * (FRONT_TO_BALL + BEHIND);
-        let waypoint = if along > -FRONT_TO_BALL && across < 0.25 {
+        let behind = ball.position - direction * (front_to_ball() + BEHIND);
+        let waypoint = if along > -front_to_ball() && across < 0.25 {
             let normal = Vec2::new(-direction.y, direction.x);
             let side = if relative.dot(&normal) >= 0.0 {
                 1.0

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::command::SkillCommand;
 use crate::pd_move::wrong;
 
-/// The limits the plan respects (the robot's own: `configs/robot.ron`).
+/// The limits the plan respects (from the robot's: `configs/robot.ron`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectoryLimits {
@@ -27,12 +27,29 @@ pub struct TrajectoryLimits {
 }
 
 impl Default for TrajectoryLimits {
+    /// Within the built-in robot's limits (`configs/robot.ron`), `pd_move`'s tolerances.
     fn default() -> Self {
+        TrajectoryLimits::of(vocab::robot::builtin())
+    }
+}
+
+/// The share of the firmware's turn rate and angular acceleration a plan uses: the heading plan
+/// keeps a reserve for the tracking term, which corrects the heading on top of it (10 rad/s
+/// and 60 rad/s^2 give 8 and 40, the limits the move skills and the seeded games were tuned
+/// and measured with; planning to the full limits changes those games, see docs).
+const TURN_RATE_SHARE: f64 = 0.8;
+const TURN_ACCELERATION_SHARE: f64 = 2.0 / 3.0;
+
+impl TrajectoryLimits {
+    /// The limits a plan for `robot` keeps to (its firmware's speed and acceleration, a share of
+    /// its turn limits), with the settling tolerances every move skill uses.
+    pub fn of(robot: &vocab::RobotConfig) -> TrajectoryLimits {
+        let l = &robot.limits;
         TrajectoryLimits {
-            max_speed: 3.0,
-            max_acceleration: 3.0,
-            max_angular_speed: 8.0,
-            max_angular_acceleration: 40.0,
+            max_speed: l.max_speed,
+            max_acceleration: l.max_acceleration,
+            max_angular_speed: l.max_angular_speed * TURN_RATE_SHARE,
+            max_angular_acceleration: l.max_angular_acceleration * TURN_ACCELERATION_SHARE,
             position_tolerance: 0.02,
             angle_tolerance: 0.035,
             settle_speed: 0.1,

@@ -80,7 +80,7 @@ fn first_command(store: &PolicyStore, extra: &str) -> [f64; 3] {
     let world: World = WorldModel::new(
         TeamColor::Yellow,
         Default::default(),
-        field::FieldConfig::division_b(),
+        vocab::FieldConfig::division_b(),
     )
     .on_vision(&msgs::stp::VisionFrame::default());
     let robot = Estimate {

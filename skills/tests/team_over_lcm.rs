@@ -9,7 +9,7 @@ use engine::world::TeamColor;
 use lcm_rs::Lcm;
 use msgs::channels;
 use msgs::stp::{SkillRequest, Telemetry};
-use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, Team as SimTeam, WaitFor};
+use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, WaitFor};
 
 /// A team without roles: only skill requests drive it.
 #[derive(Debug, Clone, PartialEq, serde::Deserialize)]
@@ -77,7 +77,7 @@ fn a_skill_request_drives_a_robot_to_its_target_and_a_release_stops_it() {
     telemetry.set_queue_capacity(0);
     let run = |frames: u64, sim: Simulator| {
         let options = NodeOptions {
-            wait_for: WaitFor::Teams(vec![SimTeam::Yellow]),
+            wait_for: WaitFor::Teams(vec![TeamColor::Yellow]),
             max_frames: Some(frames),
             max_sim_time: None,
         };
@@ -100,7 +100,7 @@ fn a_skill_request_drives_a_robot_to_its_target_and_a_release_stops_it() {
     }
     let sim = run(500, Simulator::new(config));
     let truth = |sim: &Simulator, id: u32| {
-        let i = sim.world.robot_index(SimTeam::Yellow, id).expect("robot");
+        let i = sim.world.robot_index(TeamColor::Yellow, id).expect("robot");
         sim.world.robots[i].clone()
     };
     let moved = truth(&sim, 1);

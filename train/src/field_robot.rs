@@ -6,7 +6,7 @@ use engine::geometry::Pose;
 use engine::tracker::{Estimate, TrackerConfig};
 use engine::world::{TeamColor, World, WorldModel};
 use msgs::stp::{RobotCommand, RobotTeleport, SimControl, TeamCommands, Twist2d};
-use sim::{ModelKind, Simulator, Team};
+use sim::{ModelKind, Simulator};
 
 use crate::TrainError;
 
@@ -102,7 +102,7 @@ impl FieldRobot {
                 ..RobotCommand::default()
             }],
         };
-        self.sim.receive_commands(Team::Yellow, &commands);
+        self.sim.receive_commands(TeamColor::Yellow, &commands);
         self.model.record_command(self.sim.time(), 0, command);
         self.sim.advance();
     }

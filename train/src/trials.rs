@@ -64,7 +64,8 @@ pub struct MoveResult {
     pub distance_m: f64,
     /// `None`: not reached within the limit.
     pub time_s: Option<f64>,
-    /// Time-optimal at 3 m/s and 3 m/s^2 (the robot's firmware limits), rest to rest.
+    /// Time-optimal within the robot's firmware limits (`configs/robot.ron`: 3 m/s, 3 m/s^2),
+    /// rest to rest.
     pub bound_s: f64,
     pub final_offset_m: f64,
     pub final_angle_rad: f64,
@@ -230,7 +231,10 @@ fn one_move(
         target: (target.x, target.y, target.theta),
         distance_m: (goal - from).norm(),
         time_s: reached,
-        bound_s: time_to_reach(from, Vec2::zeros(), goal, 3.0, 3.0),
+        bound_s: {
+            let l = &vocab::robot::builtin().limits;
+            time_to_reach(from, Vec2::zeros(), goal, l.max_speed, l.max_acceleration)
+        },
         final_offset_m: (Vec2::new(truth.x, truth.y) - goal).norm(),
         final_angle_rad: wrap_angle(truth.theta - target.theta).abs(),
         overshoot_m: overshoot.max(0.0),

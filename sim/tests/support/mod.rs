@@ -4,7 +4,7 @@
 use msgs::stp::{Pose2d, RobotTeleport, SimControl, Twist2d};
 use sim::geometry::Vec2;
 use sim::robot::Command;
-use sim::{ModelKind, SimConfig, Simulator, Team};
+use sim::{ModelKind, SimConfig, Simulator, TeamColor};
 
 /// The built-in config with `model`, the given robot counts, referee off, realism none.
 pub fn config(model: ModelKind, yellow: u32, blue: u32) -> SimConfig {
@@ -20,7 +20,7 @@ pub fn simulator(model: ModelKind, yellow: u32, blue: u32) -> Simulator {
     Simulator::new(config(model, yellow, blue))
 }
 
-pub fn teleport(team: Team, id: i32, x: f64, y: f64, theta: f64) -> RobotTeleport {
+pub fn teleport(team: TeamColor, id: i32, x: f64, y: f64, theta: f64) -> RobotTeleport {
     RobotTeleport {
         team: team.index() as i8,
         id,
@@ -31,7 +31,7 @@ pub fn teleport(team: Team, id: i32, x: f64, y: f64, theta: f64) -> RobotTelepor
 }
 
 /// Puts one robot at a pose, at rest.
-pub fn place(sim: &mut Simulator, team: Team, id: u32, x: f64, y: f64, theta: f64) {
+pub fn place(sim: &mut Simulator, team: TeamColor, id: u32, x: f64, y: f64, theta: f64) {
     let control = SimControl {
         num_teleports: 1,
         teleports: vec![teleport(team, id as i32, x, y, theta)],
@@ -49,14 +49,14 @@ pub fn drive(velocity: [f64; 3]) -> Command {
 }
 
 /// Runs `periods` control periods, renewing `command` for the robot every period.
-pub fn run_with(sim: &mut Simulator, team: Team, id: u32, command: Command, periods: usize) {
+pub fn run_with(sim: &mut Simulator, team: TeamColor, id: u32, command: Command, periods: usize) {
     for _ in 0..periods {
         sim.set_command(team, id, command);
         sim.advance();
     }
 }
 
-pub fn robot(sim: &Simulator, team: Team, id: u32) -> &sim::robot::Robot {
+pub fn robot(sim: &Simulator, team: TeamColor, id: u32) -> &sim::robot::Robot {
     let i = sim.world.robot_index(team, id).expect("robot on the field");
     &sim.world.robots[i]
 }

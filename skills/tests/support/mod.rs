@@ -7,7 +7,7 @@ use engine::skill::{Command, SkillContext, SkillStatus};
 use engine::tracker::TrackerConfig;
 use engine::world::{TeamColor, WorldModel};
 use msgs::stp::{RobotCommand, TeamCommands, Twist2d};
-use sim::{ModelKind, SimConfig, Simulator, Team};
+use sim::{ModelKind, SimConfig, Simulator};
 
 /// A simulator with yellow 0 at `start`, the referee off.
 pub fn field(model: ModelKind, realism: &str, start: Pose) -> Simulator {
@@ -95,7 +95,7 @@ pub fn drive_command(
                 dribbler: out.dribbler as f32,
             }],
         };
-        sim.receive_commands(Team::Yellow, &commands);
+        sim.receive_commands(TeamColor::Yellow, &commands);
         world_model.record_command(world.time, 0, out.velocity);
         sim.advance();
         if after(sim, &out.status) {

@@ -1,5 +1,5 @@
 //! The SSL field: its dimensions as configured (`configs/field_div_b.ron`, `field_div_a.ron`)
-//! and the geometry both the simulator and the AI need. Field frame: origin at the centre, x
+//! and the predicates both the simulator and the AI need. Field frame: origin at the centre, x
 //! along the long axis.
 
 use serde::{Deserialize, Serialize};
@@ -40,7 +40,7 @@ impl FieldConfig {
         ron::from_str(BUILTIN_DIV_A).unwrap_or_else(|_| FieldConfig::fallback_b())
     }
 
-    /// The Division B numbers of ssl.md, should the compiled-in file ever fail to parse (a test
+    /// The rules' Division B numbers (docs/ssl.md), should the compiled-in file ever fail to parse (a test
     /// checks it does not).
     fn fallback_b() -> FieldConfig {
         FieldConfig {
@@ -77,9 +77,54 @@ impl FieldConfig {
             && y.abs() <= self.penalty_area_width / 2.0 + margin
     }
 
-    /// Inside the playing area, shrunk by `margin`.
+    /// Inside the playing area (the lines belong to it), shrunk by `margin`.
     pub fn in_playing_area(&self, x: f64, y: f64, margin: f64) -> bool {
         x.abs() <= self.half_length() - margin && y.abs() <= self.half_width() - margin
+    }
+
+    /// Inside the goal on the side of sign `side`: behind the goal line, between the posts.
+    pub fn in_goal(&self, x: f64, y: f64, side: f64) -> bool {
+        x * side > self.half_length()
+            && x * side <= self.half_length() + self.goal_depth
+            && y.abs() < self.goal_width / 2.0
+    }
+
+    /// A field config from RON text, `name` (a file) in the error.
+    pub fn from_ron(name: &str, text: &str) -> Result<FieldConfig, String> {
+        let field: FieldConfig = ron::from_str(text).map_err(|e| format!("{name}:{e}"))?;
+        field.check().map_err(|e| format!("{name}: {e}"))?;
+        Ok(field)
+    }
+
+    /// Every size positive and finite, the areas inside the field.
+    pub fn check(&self) -> Result<(), String> {
+        let sizes = [
+            ("length", self.length),
+            ("width", self.width),
+            ("goal_width", self.goal_width),
+            ("goal_depth", self.goal_depth),
+            ("penalty_area_depth", self.penalty_area_depth),
+            ("penalty_area_width", self.penalty_area_width),
+            ("center_circle_radius", self.center_circle_radius),
+        ];
+        for (name, v) in sizes {
+            if !(v.is_finite() && v > 0.0 && v < 100.0) {
+                return Err(format!("{name} must be positive and finite, is {v}"));
+            }
+        }
+        if !(self.boundary_width.is_finite() && self.boundary_width >= 0.0) {
+            return Err(format!(
+                "boundary_width must be >= 0, is {}",
+                self.boundary_width
+            ));
+        }
+        if self.penalty_area_width >= self.width || self.goal_width >= self.width {
+            return Err("the penalty area and the goal must be narrower than the field".into());
+        }
+        if 2.0 * self.penalty_area_depth >= self.length {
+            return Err("the penalty areas must not meet".into());
+        }
+        Ok(())
     }
 }
 

@@ -1,0 +1,20 @@
+//! The shared vocabulary of the simulator and the AI: one place for every fact both use. Team
+//! colour; the referee's commands with what each means for each team (one table); geometry (SI
+//! units, field frame with the origin at the centre and x along the long axis, robot frame x
+//! forward, angles counter-clockwise in (-pi, pi]); the field and its predicates; the robot
+//! (`configs/robot.ron`) and the ball (`configs/ball.ron`); the rules' numbers.
+
+pub mod ball;
+pub mod field;
+pub mod geometry;
+pub mod referee;
+pub mod robot;
+pub mod rules;
+pub mod team;
+
+pub use ball::BallConfig;
+pub use field::FieldConfig;
+pub use geometry::{to_field_frame, to_robot_frame, wrap_angle, Pose, Vec2};
+pub use referee::{GameState, RefereeCommand};
+pub use robot::RobotConfig;
+pub use team::TeamColor;

@@ -1,0 +1,22 @@
+//! The rules' numbers (SSL rules, as summarised in `docs/ssl.md`), and the margins the AI keeps
+//! inside them. Everything that checks or obeys a rule reads it here.
+
+/// In STOP no robot may move faster than this, m/s.
+pub const STOP_MAX_SPEED: f64 = 1.5;
+/// In STOP (and for the defending team at a free kick) robots keep this far from the ball, m.
+pub const STOP_BALL_DISTANCE: f64 = 0.5;
+/// The fastest legal kick, m/s.
+pub const MAX_KICK_SPEED: f64 = 6.5;
+/// A robot's largest diameter, m.
+pub const MAX_ROBOT_DIAMETER: f64 = 0.18;
+/// The grace a team has after STOP to slow down (the game controller's), s: speed checks start
+/// after it.
+pub const STOP_BRAKING_GRACE_S: f64 = 1.0;
+
+/// What the AI keeps under the STOP speed: a margin for the tracker's noise and the robot's
+/// tracking error, m/s.
+pub const STOP_SPEED_MARGIN: f64 = 0.1;
+/// The speed the AI moves at in STOP, m/s.
+pub const STOP_SPEED_KEPT: f64 = STOP_MAX_SPEED - STOP_SPEED_MARGIN;
+/// The distance from the ball the AI keeps in STOP (robot centre to ball centre), m.
+pub const STOP_BALL_DISTANCE_KEPT: f64 = STOP_BALL_DISTANCE + 0.1;
