@@ -1,5 +1,5 @@
 -- Training gp_move over LCM (the paper's section 5.2 loop): a simulated field in lockstep whose
--- team runs plays/train.lua (policy_trainer on every robot); each iteration collects samples on
+-- team runs plays/training/train.lua (policy_trainer on every robot); each iteration collects samples on
 -- SAMPLES, runs REPS, writes the policy file, announces it on POLICY (the team reloads it and
 -- explores with it), and evaluates it on rollouts independent of the training data.
 --

@@ -41,18 +41,24 @@ pub struct AiArgs {
     /// What a robot with nothing to do runs (a skill without parameters: halt, intercept).
     #[arg(long, default_value = "halt", value_parser = idle_command)]
     pub idle_skill: SkillCommand,
-    /// The move skill the roles use: pd_move, trajectory_move or gp_move.
-    #[arg(long, default_value = "pd_move")]
-    pub move_skill: MoveSkill,
-    /// A folder of Lua plays; without it the robots only follow skill requests.
+    /// A team file (`configs/team_default.ron`: playbook, move skill, policy, field); the
+    /// flags below override what it says.
+    #[arg(long)]
+    pub config: Option<std::path::PathBuf>,
+    /// The move skill the roles use: pd_move (default), trajectory_move or gp_move.
+    #[arg(long)]
+    pub move_skill: Option<MoveSkill>,
+    /// A folder of Lua plays; without it (and without --config) the robots only follow skill
+    /// requests.
     #[arg(long)]
     pub plays: Option<std::path::PathBuf>,
     /// Reload a play file when it changes.
     #[arg(long)]
     pub watch: bool,
-    /// gp_move's policy file (a `POLICY` announcement replaces it while running).
-    #[arg(long, default_value = skills::policy_store::DEFAULT_POLICY)]
-    pub policy: std::path::PathBuf,
+    /// gp_move's policy file (default: the shipped policy, built in); a `POLICY` announcement
+    /// replaces it while running.
+    #[arg(long)]
+    pub policy: Option<std::path::PathBuf>,
 }
 
 /// The policy store of a team: `policy` is gp_move's default file, parsed now when the team
@@ -70,11 +76,31 @@ pub fn team_policy_store(
 }
 
 pub fn run_ai(args: &AiArgs) -> Result<()> {
-    let config = roles::TeamConfig::new(args.team.into(), args.idle_skill.clone(), args.move_skill);
-    let store = team_policy_store(args.move_skill, Some(args.policy.clone()));
-    let playbook = match &args.plays {
-        Some(dir) => {
-            let playbook = roles::Playbook::load_dir(dir)?;
+    let setup = match &args.config {
+        Some(path) => Some(roles::team_file::read(path).map_err(anyhow::Error::msg)?),
+        None => None,
+    };
+    let move_skill = args
+        .move_skill
+        .or(setup.as_ref().map(|s| s.move_skill))
+        .unwrap_or(MoveSkill::PdMove);
+    let mut config = roles::TeamConfig::new(args.team.into(), args.idle_skill.clone(), move_skill);
+    if let Some(field) = setup.as_ref().and_then(|s| s.field.clone()) {
+        config.field = field;
+    }
+    let policy = args
+        .policy
+        .clone()
+        .or(setup.as_ref().and_then(|s| s.policy.clone()));
+    let store = team_policy_store(move_skill, policy);
+    let plays = match (&args.plays, &setup) {
+        (Some(dir), _) => Some(roles::team_file::Plays::Folder(dir.clone())),
+        (None, Some(setup)) => Some(setup.plays.clone()),
+        (None, None) => None,
+    };
+    let playbook = match plays {
+        Some(plays) => {
+            let playbook = plays.load()?;
             eprintln!("stp ai: plays {}", playbook.play_names().join(", "));
             Some(playbook)
         }

@@ -1,5 +1,5 @@
 //! The LCM path of training: a simulated field (lockstep over `memq://` or any URL) with one
-//! team whose robots run `plays/train.lua` (the `policy_trainer` role). Samples come back on
+//! team whose robots run the training playbook (`plays/training/train.lua`: the `policy_trainer` role). Samples come back on
 //! `SAMPLES`; a new policy goes to the team as a `POLICY` announcement, which its `gp_move` /
 //! `policy_trainer` store reloads after checking the file's checksum. The field persists
 //! between collections, as a real training session would.
@@ -25,11 +25,12 @@ pub struct FieldSettings {
     pub model: ModelKind,
     pub realism: String,
     pub seed: u64,
-    pub plays: PathBuf,
+    /// The training playbook's folder; the built-in one (`plays/training`) when None.
+    pub plays: Option<PathBuf>,
     /// The policy the trainers explore with (until an announcement names another).
     pub policy: Option<PathBuf>,
-    /// Strings handed to the play as `world.vars` besides `mode = "train"`.
-    pub vars: Vec<(String, String)>,
+    /// Numbers handed to the play as `world.vars` besides `seed`.
+    pub vars: Vec<(String, f64)>,
 }
 
 /// What one collection brought.
@@ -111,14 +112,14 @@ impl TrainingField {
             skills::SkillCommand::halt(),
             skills::MoveSkill::PdMove,
         );
-        team_config.vars.insert("mode".into(), "train".into());
-        team_config
-            .vars
-            .insert("seed".into(), settings.seed.to_string());
+        team_config.vars.insert("seed".into(), settings.seed as f64);
         for (k, v) in &settings.vars {
-            team_config.vars.insert(k.clone(), v.clone());
+            team_config.vars.insert(k.clone(), *v);
         }
-        let playbook = roles::Playbook::load_dir(&settings.plays)?;
+        let playbook = match &settings.plays {
+            Some(dir) => roles::Playbook::load_dir(dir)?,
+            None => roles::Playbook::from_sources(&roles::team_file::builtin_training_plays())?,
+        };
         let samples = roles::policy_trainer::publish_samples(lcm.clone());
         let team = roles::build::team(team_config, Some(playbook), &store, samples)?;
         let team_node = roles::build::node(team, &store, lcm.clone())?;
@@ -286,7 +287,7 @@ mod tests {
             model: ModelKind::Ideal,
             realism: "none".into(),
             seed: 3,
-            plays: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../plays")),
+            plays: None,
             policy: None,
             vars: vec![],
         };

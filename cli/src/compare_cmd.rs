@@ -4,7 +4,7 @@
 //! team on `pd_move` and the other on `gp_move` (the same playbook), the colours swapped, over
 //! several seeds.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Args;
@@ -23,8 +23,8 @@ pub struct CompareArgs {
     /// Draws the pairs (keep it apart from the training and evaluation seeds).
     #[arg(long, default_value_t = 7)]
     pub seed: u64,
-    /// gp_move's policy file.
-    #[arg(long, default_value = skills::policy_store::DEFAULT_POLICY)]
+    /// gp_move's policy file (default: the shipped policy, built in).
+    #[arg(long, default_value = skills::policy_store::BUILTIN_POLICY, hide_default_value = true)]
     pub policy: PathBuf,
     /// The skills, comma separated.
     #[arg(
@@ -56,7 +56,8 @@ pub const PROFILES: [(&str, ModelKind, &str); 2] = [
 ];
 
 pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
-    if !args.policy.exists() && args.skills.contains(&skills::MoveSkill::GpMove) {
+    let builtin = args.policy == Path::new(skills::policy_store::BUILTIN_POLICY);
+    if !builtin && !args.policy.exists() && args.skills.contains(&skills::MoveSkill::GpMove) {
         anyhow::bail!(
             "{}: no policy file (train one with `stp train`, or pass --policy)",
             args.policy.display()

@@ -10,10 +10,9 @@ use clap::Args;
 use engine::arrivals::ArrivalSummary;
 use engine::world::TeamColor;
 use roles::TeamNode;
-use serde::Deserialize;
 use sim::referee::GameEvent;
 use sim::{NodeOptions, SimNode, Simulator, WaitFor};
-use skills::{MoveSkill, SkillCommand};
+use skills::SkillCommand;
 
 use crate::ai::team_policy_store;
 use crate::sim_cmd::{ModeArg, ModelArg, SimArgs};
@@ -44,29 +43,18 @@ pub struct MatchArgs {
     pub url: String,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TeamFile {
-    plays: String,
-    move_skill: MoveSkill,
-    /// gp_move's policy file, relative to the team file (default: `policies/move.ron` in the
-    /// working directory).
-    #[serde(default)]
-    policy: Option<String>,
-}
-
-/// A team config file, its paths resolved against the file's folder.
-pub struct TeamSetup {
-    pub plays: PathBuf,
-    pub move_skill: MoveSkill,
-    pub policy: Option<PathBuf>,
-}
-
-fn team_node(path: &Path, color: TeamColor, lcm: &lcm_rs::Lcm) -> Result<TeamNode> {
-    let setup = read_team(path)?;
-    let config = roles::TeamConfig::new(color, SkillCommand::halt(), setup.move_skill);
-    let store = team_policy_store(setup.move_skill, setup.policy);
-    let playbook = roles::Playbook::load_dir(&setup.plays)?;
+/// A team node for `color` from its team file, on `field` unless the file names its own.
+fn team_node(
+    path: &Path,
+    color: TeamColor,
+    lcm: &lcm_rs::Lcm,
+    field: &vocab::FieldConfig,
+) -> Result<TeamNode> {
+    let setup = roles::team_file::read(path).map_err(anyhow::Error::msg)?;
+    let mut config = roles::TeamConfig::new(color, SkillCommand::halt(), setup.move_skill);
+    config.field = setup.field.clone().unwrap_or_else(|| field.clone());
+    let store = team_policy_store(setup.move_skill, setup.policy.clone());
+    let playbook = setup.plays.load()?;
     let samples = roles::policy_trainer::publish_samples(lcm.clone());
     let team = roles::build::team(config, Some(playbook), &store, samples)?;
     Ok(roles::build::node(team, &store, lcm.clone())?)
@@ -150,23 +138,12 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
     let exe = std::env::current_exe().context("finding the stp program")?;
     let mut ais = Vec::new();
     for (color, path) in [("yellow", &args.yellow), ("blue", &args.blue)] {
-        let setup = read_team(path)?;
+        // Refused here, before any process starts, when the file is bad.
+        roles::team_file::read(path).map_err(anyhow::Error::msg)?;
         let mut command = std::process::Command::new(&exe);
         command
-            .args([
-                "ai",
-                "--team",
-                color,
-                "--url",
-                &args.url,
-                "--move-skill",
-                setup.move_skill.name(),
-                "--plays",
-            ])
-            .arg(&setup.plays);
-        if let Some(policy) = &setup.policy {
-            command.arg("--policy").arg(policy);
-        }
+            .args(["ai", "--team", color, "--url", &args.url, "--config"])
+            .arg(path);
         let mut child = command
             .stderr(std::process::Stdio::piped())
             .spawn()
@@ -253,19 +230,6 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
     }))
 }
 
-/// A team config's plays folder and policy (resolved) and move skill.
-pub fn read_team(path: &Path) -> Result<TeamSetup> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
-    let file: TeamFile =
-        ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", path.display()))?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    Ok(TeamSetup {
-        plays: dir.join(&file.plays),
-        move_skill: file.move_skill,
-        policy: file.policy.map(|p| dir.join(p)),
-    })
-}
-
 /// Plays one match and returns its report; `progress` shows a bar on a terminal.
 pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
     if !(args.minutes > 0.0 && args.minutes <= 60.0) {
@@ -289,8 +253,9 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
     config.referee.half_duration_s = half;
     config.referee.half_time_s = 2.0;
     let lcm = lcm_rs::Lcm::new("memq://")?;
-    let yellow = team_node(&args.yellow, TeamColor::Yellow, &lcm).context("yellow team")?;
-    let blue = team_node(&args.blue, TeamColor::Blue, &lcm).context("blue team")?;
+    let field = config.field.clone();
+    let yellow = team_node(&args.yellow, TeamColor::Yellow, &lcm, &field).context("yellow team")?;
+    let blue = team_node(&args.blue, TeamColor::Blue, &lcm, &field).context("blue team")?;
     let options = NodeOptions {
         wait_for: WaitFor::Teams(vec![TeamColor::Yellow, TeamColor::Blue]),
         max_sim_time: Some(2.0 * half + config.referee.half_time_s + 0.5),

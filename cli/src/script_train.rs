@@ -219,7 +219,7 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
             let mut vars = Vec::new();
             for key in ["reset_probability", "sample_period_s", "exploration"] {
                 if let Some(v) = t.get::<Option<f64>>(key)? {
-                    vars.push((key.to_string(), v.to_string()));
+                    vars.push((key.to_string(), v));
                 }
             }
             let settings = FieldSettings {
@@ -232,9 +232,7 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                     .get::<Option<String>>("realism")?
                     .unwrap_or_else(|| "realistic".into()),
                 seed: t.get::<Option<u64>>("seed")?.unwrap_or(1),
-                plays: t
-                    .get::<Option<String>>("plays")?
-                    .map_or_else(|| PathBuf::from("plays"), PathBuf::from),
+                plays: t.get::<Option<String>>("plays")?.map(PathBuf::from),
                 policy: t.get::<Option<String>>("policy")?.map(PathBuf::from),
                 vars,
             };
@@ -316,7 +314,7 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                 moves: t.get::<Option<usize>>("moves")?.unwrap_or(200),
                 seed: t.get::<Option<u64>>("seed")?.unwrap_or(7),
                 policy: t.get::<Option<String>>("policy")?.map_or_else(
-                    || PathBuf::from(skills::policy_store::DEFAULT_POLICY),
+                    || PathBuf::from(skills::policy_store::BUILTIN_POLICY),
                     PathBuf::from,
                 ),
                 skills: skills::MoveSkill::ALL.to_vec(),

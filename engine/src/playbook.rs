@@ -64,8 +64,8 @@ pub struct Playbook<R> {
     instructions: Arc<AtomicU64>,
     limit: u64,
     errors: u64,
-    /// `world.vars`: strings from the team's config.
-    vars: std::collections::BTreeMap<String, String>,
+    /// `world.vars`: numbers from the team's config.
+    vars: std::collections::BTreeMap<String, f64>,
     roles: std::marker::PhantomData<fn() -> R>,
 }
 
@@ -118,8 +118,8 @@ impl<R: RoleSpec> Playbook<R> {
         Ok(book)
     }
 
-    /// What plays read as `world.vars` (a table of strings).
-    pub fn set_vars(&mut self, vars: std::collections::BTreeMap<String, String>) {
+    /// What plays read as `world.vars` (a table of numbers).
+    pub fn set_vars(&mut self, vars: std::collections::BTreeMap<String, f64>) {
         self.vars = vars;
     }
 
@@ -246,7 +246,7 @@ impl<R: RoleSpec> Playbook<R> {
         let table = world_table(&self.lua, world).map_err(lua_error)?;
         let vars = self.lua.create_table().map_err(lua_error)?;
         for (k, v) in &self.vars {
-            vars.set(k.as_str(), v.as_str()).map_err(lua_error)?;
+            vars.set(k.as_str(), *v).map_err(lua_error)?;
         }
         table.set("vars", vars).map_err(lua_error)?;
         // The current play goes on while it applies and is not done, unless a play of higher

@@ -33,8 +33,8 @@ pub struct TeamConfig<C: Command> {
     /// The move skill every role moves with.
     pub move_skill: C::MoveSkill,
     pub field: crate::world::FieldConfig,
-    /// Strings the plays read as `world.vars` (e.g. `mode = "train"` for the training play).
-    pub vars: BTreeMap<String, String>,
+    /// Numbers the plays read as `world.vars` (the training field's settings).
+    pub vars: BTreeMap<String, f64>,
 }
 
 impl<C: Command> TeamConfig<C> {

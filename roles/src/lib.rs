@@ -8,6 +8,7 @@ pub mod field_player;
 pub mod goalie;
 pub mod policy_trainer;
 pub mod spec;
+pub mod team_file;
 pub mod waiter;
 
 use std::sync::Arc;

@@ -13,8 +13,10 @@ use learn::MultiGpPolicy;
 use msgs::stp::PolicyAnnouncement;
 use tracing::{info, warn};
 
-/// Where `gp_move` looks when its parameters name no file.
-pub const DEFAULT_POLICY: &str = "policies/move.ron";
+/// The shipped policy (`policies/move.ron` as compiled in): what `gp_move` drives with when
+/// neither its parameters nor its team name a file, from any working directory.
+pub const BUILTIN_POLICY: &str = "policies/move.ron (built in)";
+const BUILTIN_POLICY_TEXT: &str = include_str!("../../policies/move.ron");
 
 #[derive(Debug, Clone)]
 struct Entry {
@@ -41,14 +43,19 @@ pub struct PolicyStore {
 /// A loaded policy and its generation, or why there is none.
 pub type Lookup = (Result<Arc<MultiGpPolicy>, String>, u64);
 
-/// Reads a policy file for this state layout, with its checksum.
+/// Reads a policy file for this state layout (`BUILTIN_POLICY`: the compiled-in text), with
+/// its checksum.
 fn read_with_checksum(path: &Path) -> Result<(Arc<MultiGpPolicy>, String), String> {
     let expected = Expected {
         state_names: Some(&STATE_NAMES),
         action_names: Some(&ACTION_NAMES),
     };
-    policy_file::load_with_checksum(path, &expected)
-        .map(|(policy, sum)| (Arc::new(policy), sum))
+    let read = if path == Path::new(BUILTIN_POLICY) {
+        policy_file::parse_with_checksum(BUILTIN_POLICY_TEXT, BUILTIN_POLICY, &expected)
+    } else {
+        policy_file::load_with_checksum(path, &expected)
+    };
+    read.map(|(policy, sum)| (Arc::new(policy), sum))
         .map_err(|e| e.to_string())
 }
 
@@ -57,7 +64,7 @@ fn read(path: &Path) -> Result<Arc<MultiGpPolicy>, String> {
 }
 
 impl PolicyStore {
-    /// A store whose default file is `default_path` (`DEFAULT_POLICY` when None).
+    /// A store whose default file is `default_path` (the built-in policy when None).
     pub fn new(default_path: Option<PathBuf>) -> PolicyStore {
         let store = PolicyStore::default();
         if let Ok(mut inner) = store.inner.lock() {
@@ -93,7 +100,7 @@ impl PolicyStore {
             (None, None) if inner.awaiting_announcement => {
                 return (Err("no policy announced yet".into()), 0);
             }
-            (None, None) => PathBuf::from(DEFAULT_POLICY),
+            (None, None) => PathBuf::from(BUILTIN_POLICY),
         };
         if let Some(e) = inner.entries.get(&path) {
             return (e.loaded.clone(), e.generation);

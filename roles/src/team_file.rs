@@ -1,0 +1,224 @@
+//! The team file (`configs/team_*.ron`): a team's playbook, move skill, policy and field, its
+//! paths relative to the file. The shipped files, the playbook and the policy are built into the
+//! program, so a team runs from any working directory: a shipped file's name that is not found
+//! on disk is the built-in file, whose playbook and policy are the built-in ones.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use skills::MoveSkill;
+use vocab::FieldConfig;
+
+use crate::Playbook;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TeamFile {
+    /// A folder of Lua plays; the built-in playbook when not given.
+    #[serde(default)]
+    plays: Option<String>,
+    /// The move skill every role moves with.
+    move_skill: MoveSkill,
+    /// gp_move's policy file; the built-in policy when not given.
+    #[serde(default)]
+    policy: Option<String>,
+    /// A field config (`field_div_*.ron`); the field the team is given (the simulator's in `stp
+    /// match`, Division B otherwise) when not given.
+    #[serde(default)]
+    field: Option<String>,
+}
+
+/// Where a team's plays come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Plays {
+    Folder(PathBuf),
+    /// The shipped playbook, compiled in.
+    Builtin,
+}
+
+/// A team file read and its paths resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TeamSetup {
+    /// The file, or the built-in one's name.
+    pub source: String,
+    pub plays: Plays,
+    pub move_skill: MoveSkill,
+    /// None: the built-in policy.
+    pub policy: Option<PathBuf>,
+    pub field: Option<FieldConfig>,
+}
+
+const BUILTIN_TEAMS: [(&str, &str); 2] = [
+    (
+        "team_default.ron",
+        include_str!("../../configs/team_default.ron"),
+    ),
+    ("team_gp.ron", include_str!("../../configs/team_gp.ron")),
+];
+
+/// The shipped playbook: every play of `plays/`, as compiled in.
+const BUILTIN_PLAYS: [(&str, &str); 12] = [
+    (
+        "ball_placement_ours.lua",
+        include_str!("../../plays/ball_placement_ours.lua"),
+    ),
+    ("defense.lua", include_str!("../../plays/defense.lua")),
+    ("formation.lua", include_str!("../../plays/formation.lua")),
+    (
+        "free_kick_ours.lua",
+        include_str!("../../plays/free_kick_ours.lua"),
+    ),
+    (
+        "free_kick_theirs.lua",
+        include_str!("../../plays/free_kick_theirs.lua"),
+    ),
+    ("halt.lua", include_str!("../../plays/halt.lua")),
+    (
+        "kickoff_ours.lua",
+        include_str!("../../plays/kickoff_ours.lua"),
+    ),
+    (
+        "kickoff_theirs.lua",
+        include_str!("../../plays/kickoff_theirs.lua"),
+    ),
+    ("offense.lua", include_str!("../../plays/offense.lua")),
+    (
+        "penalty_ours.lua",
+        include_str!("../../plays/penalty_ours.lua"),
+    ),
+    (
+        "penalty_theirs.lua",
+        include_str!("../../plays/penalty_theirs.lua"),
+    ),
+    ("stop.lua", include_str!("../../plays/stop.lua")),
+];
+
+/// The shipped playbook's sources, named `plays/<file> (built in)` in errors.
+pub fn builtin_plays() -> Vec<(PathBuf, String)> {
+    BUILTIN_PLAYS
+        .iter()
+        .map(|(name, text)| {
+            (
+                PathBuf::from(format!("plays/{name} (built in)")),
+                text.to_string(),
+            )
+        })
+        .collect()
+}
+
+/// The training field's playbook (`plays/training`), as compiled in.
+pub fn builtin_training_plays() -> Vec<(PathBuf, String)> {
+    vec![(
+        PathBuf::from("plays/training/train.lua (built in)"),
+        include_str!("../../plays/training/train.lua").to_string(),
+    )]
+}
+
+impl Plays {
+    pub fn load(&self) -> Result<Playbook, engine::playbook::PlayError> {
+        match self {
+            Plays::Folder(dir) => Playbook::load_dir(dir),
+            Plays::Builtin => Playbook::from_sources(&builtin_plays()),
+        }
+    }
+}
+
+/// Reads a team file; a shipped file's name not found on disk is the built-in file.
+pub fn read(path: &Path) -> Result<TeamSetup, String> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => {
+            let dir = path.parent().unwrap_or(Path::new("."));
+            parse(&path.display().to_string(), &text, Some(dir))
+        }
+        Err(e) => {
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            match BUILTIN_TEAMS.iter().find(|(n, _)| *n == name) {
+                Some((n, text)) => parse(&format!("configs/{n} (built in)"), text, None),
+                None => Err(format!("{}: {e}", path.display())),
+            }
+        }
+    }
+}
+
+/// A team file's text; `dir` resolves its paths (None: the built-in file, whose playbook and
+/// policy are the built-in ones).
+fn parse(source: &str, text: &str, dir: Option<&Path>) -> Result<TeamSetup, String> {
+    // A bare value is taken for `Some` (`plays: "../plays"`, as the files have always said).
+    let file: TeamFile = ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str(text)
+        .map_err(|e| format!("{source}:{e}"))?;
+    let field = match (&file.field, dir) {
+        (Some(name), Some(dir)) => {
+            let path = dir.join(name);
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("{source}: field {}: {e}", path.display()))?;
+            Some(FieldConfig::from_ron(&path.display().to_string(), &text)?)
+        }
+        (Some(name), None) => Err(format!(
+            "{source}: field {name}: a built-in team names none"
+        ))?,
+        (None, _) => None,
+    };
+    Ok(TeamSetup {
+        source: source.to_string(),
+        plays: match (&file.plays, dir) {
+            (Some(p), Some(dir)) => Plays::Folder(dir.join(p)),
+            _ => Plays::Builtin,
+        },
+        move_skill: file.move_skill,
+        policy: match (&file.policy, dir) {
+            (Some(p), Some(dir)) => Some(dir.join(p)),
+            _ => None,
+        },
+        field,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_team_files_are_built_in_with_the_built_in_playbook_and_policy() {
+        let setup = read(Path::new("/nowhere/configs/team_gp.ron")).expect("built in");
+        assert_eq!(setup.plays, Plays::Builtin);
+        assert_eq!(setup.policy, None);
+        assert_eq!(setup.move_skill, MoveSkill::GpMove);
+        assert!(setup.source.contains("built in"));
+        let book = setup.plays.load().expect("the built-in playbook loads");
+        assert!(book.play_names().contains(&"offense"));
+        // As many plays as the folder has, training aside.
+        let on_disk = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../plays"))
+            .expect("plays")
+            .filter_map(|e| e.ok())
+            .filter(|e| e.path().extension().is_some_and(|x| x == "lua"))
+            .count();
+        assert_eq!(on_disk, BUILTIN_PLAYS.len());
+    }
+
+    #[test]
+    fn a_team_file_resolves_its_paths_and_refuses_what_it_does_not_know() {
+        let dir = std::env::temp_dir().join(format!("stp-team-file-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let file = dir.join("team.ron");
+        std::fs::write(
+            &file,
+            "(plays: \"p\", move_skill: \"trajectory_move\", policy: \"x.ron\")",
+        )
+        .expect("write");
+        let setup = read(&file).expect("reads");
+        assert_eq!(setup.plays, Plays::Folder(dir.join("p")));
+        assert_eq!(setup.policy, Some(dir.join("x.ron")));
+        std::fs::write(&file, "(move_skill: \"trajectory_mov\")").expect("write");
+        let e = read(&file).expect_err("unknown move skill");
+        assert!(
+            e.contains("team.ron:1:") && e.contains("trajectory_mov"),
+            "{e}"
+        );
+        std::fs::write(&file, "(move_skill: \"pd_move\", robots: 3)").expect("write");
+        assert!(read(&file).expect_err("unknown field").contains("robots"));
+        let _ = std::fs::remove_dir_all(&dir);
+        assert!(read(Path::new("/nowhere/team_mine.ron")).is_err());
+    }
+}
