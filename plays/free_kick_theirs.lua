@@ -1,6 +1,8 @@
 -- Their free kick: a wall of two robots on the line from the ball to our goal, the required
 -- distance from the ball, the goalie and two defenders behind it, one robot marking the most
 -- advanced opponent in our half.
+local team = require("stp.team")
+
 return {
   name = "free_kick_theirs",
   priority = 45,
@@ -8,12 +10,11 @@ return {
     return world.game.state == "free_kick_theirs" and world.ball ~= nil
   end,
   roles = function(world)
-    local side = world.our_side
     local ball = world.ball
-    local gx = side * world.field.length / 2
+    local gx = team.our_goal(world).x
     local dx, dy = gx - ball.x, -ball.y
     local d = math.sqrt(dx * dx + dy * dy)
-    if d < 1e-6 then dx, dy, d = side, 0.0, 1.0 end
+    if d < 1e-6 then dx, dy, d = -team.forward(world), 0.0, 1.0 end
     local ux, uy = dx / d, dy / d
     -- 0.5 m from the ball by the rules, plus a robot radius and some margin.
     local wall = 0.75
@@ -38,7 +39,7 @@ return {
       local md = math.max(math.sqrt(mx * mx + my * my), 1e-6)
       marker = { at = { x = mark.x + mx / md * 0.4, y = mark.y + my / md * 0.4, theta = face }, skill = "stop" }
     else
-      marker = { at = { x = side * 1.5, y = 0.0, theta = face }, skill = "stop" }
+      marker = { at = { x = team.x(world, -1.5), y = 0.0, theta = face }, skill = "stop" }
     end
     return {
       { role = "goalie" },

@@ -1,5 +1,7 @@
 -- Their penalty: the goalie on our goal line, everyone else at least 1 m behind the ball from
 -- the kicker's side (further from our goal than the ball), until the ball is in play.
+local team = require("stp.team")
+
 return {
   name = "penalty_theirs",
   priority = 45,
@@ -7,10 +9,9 @@ return {
     return world.game.state == "penalty_theirs" and world.ball ~= nil
   end,
   roles = function(world)
-    local side = world.our_side
-    local facing = side > 0 and math.pi or 0.0
-    local behind = world.ball.x - side * 1.3
-    local function at(y) return { at = { x = behind, y = y, theta = facing }, skill = "stop" } end
+    -- Team frame: 1.3 m behind the ball from the kicker's side (towards the goal we attack).
+    local behind = team.x(world, world.ball.x) + 1.3
+    local function at(y) return { at = team.at(world, behind, y), skill = "stop" } end
     return {
       { role = "goalie" },
       { role = "waiter", params = at(1.0) },

@@ -279,6 +279,13 @@ fn stp_ai_plays_the_lua_formation_on_stp_sim() {
         plays.path().join("formation.lua"),
     )
     .expect("copy");
+    // With the helper module it requires.
+    std::fs::create_dir(plays.path().join("lib")).expect("mkdir");
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../plays/lib/formation.lua"),
+        plays.path().join("lib/formation.lua"),
+    )
+    .expect("copy");
     let mut ai = stp()
         .args(["ai", "--team", "yellow", "--url", &url, "--plays"])
         .arg(plays.path())

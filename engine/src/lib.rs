@@ -4,6 +4,7 @@
 pub mod arrivals;
 pub mod assign;
 pub mod geometry;
+pub mod lua_modules;
 pub mod lua_world;
 pub mod node;
 pub mod playbook;

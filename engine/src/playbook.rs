@@ -6,6 +6,7 @@
 //!   priority = 10,                               -- higher wins among applicable plays
 //!   applicable = function(world) return world.game.state == "running" end,
 //!   done = function(world) return false end,     -- optional
+//!   enter = function(world) phase = "pass" end,  -- optional: when the play is chosen
 //!   roles = function(world)                      -- in priority order
 //!     return { { role = "goalie" }, { role = "waiter", params = { at = { x = -2, y = 0, theta = 0 } } } }
 //!   end,
@@ -17,7 +18,9 @@
 //! refused there, naming the play's file and line.
 //!
 //! Each frame the playbook keeps the current play while it is applicable and not done, else takes
-//! the applicable play of highest priority, and asks it for its roles. A Lua error (syntax, run
+//! the applicable play of highest priority (calling its `enter`), and asks it for its roles. A
+//! play keeps state between frames in its file's locals (the file runs once), reset in `enter`;
+//! it can `require` helper modules (see `lua_modules`). A Lua error (syntax, run
 //! time, a bad return value, or more than the instruction limit in one frame) is reported with
 //! file and line and the frame keeps the last good roles, so a team never stops on a broken play.
 //! `reload_changed` picks up edited files (a broken edit keeps the old version).
@@ -30,6 +33,7 @@ use std::time::SystemTime;
 use mlua::{Function, HookTriggers, Lua, LuaSerdeExt, Table, Value as LuaValue, VmState};
 use tracing::warn;
 
+use crate::lua_modules::Modules;
 use crate::lua_world::world_table;
 use crate::role::RoleSpec;
 use crate::world::World;
@@ -74,16 +78,24 @@ fn lua_error(e: mlua::Error) -> PlayError {
 }
 
 impl<R: RoleSpec> Playbook<R> {
-    /// Every `*.lua` file of `dir`, in name order.
+    /// Every `*.lua` file of `dir` as a play, in name order, and every `*.lua` of `dir/lib` as a
+    /// helper module the plays can `require`.
     pub fn load_dir(dir: &Path) -> Result<Playbook<R>, PlayError> {
-        let entries = std::fs::read_dir(dir).map_err(|e| PlayError::File {
-            path: dir.display().to_string(),
-            detail: e.to_string(),
-        })?;
-        let mut paths: Vec<PathBuf> = entries
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "lua"))
-            .collect();
+        let lua_files = |dir: &Path| -> Result<Vec<PathBuf>, PlayError> {
+            let entries = std::fs::read_dir(dir).map_err(|e| PlayError::File {
+                path: dir.display().to_string(),
+                detail: e.to_string(),
+            })?;
+            Ok(entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "lua"))
+                .collect())
+        };
+        let mut paths = lua_files(dir)?;
+        let lib = dir.join("lib");
+        if lib.is_dir() {
+            paths.extend(lua_files(&lib)?);
+        }
         paths.sort();
         let mut sources = Vec::new();
         for path in paths {
@@ -96,9 +108,15 @@ impl<R: RoleSpec> Playbook<R> {
         Playbook::from_sources(&sources)
     }
 
-    /// Plays from `(path, source)` pairs (the path names them in errors).
+    /// Plays from `(path, source)` pairs (the path names them in errors); a source whose path
+    /// is in a folder `lib` is a helper module (`require("lib.<name>")`), not a play.
     pub fn from_sources(sources: &[(PathBuf, String)]) -> Result<Playbook<R>, PlayError> {
         let lua = Lua::new();
+        let mut modules = Modules::builtin();
+        for (path, source) in sources.iter().filter(|(p, _)| Modules::is_lib(p)) {
+            modules.add_lib(path, source.clone());
+        }
+        modules.install(&lua).map_err(lua_error)?;
         let instructions = Arc::new(AtomicU64::new(0));
         let mut book = Playbook {
             lua,
@@ -111,7 +129,7 @@ impl<R: RoleSpec> Playbook<R> {
             roles: std::marker::PhantomData,
         };
         book.install_hook().map_err(lua_error)?;
-        for (path, source) in sources {
+        for (path, source) in sources.iter().filter(|(p, _)| !Modules::is_lib(p)) {
             let play = book.compile(path, source)?;
             book.plays.push(play);
         }
@@ -277,6 +295,18 @@ impl<R: RoleSpec> Playbook<R> {
         }
         if best.is_some() {
             self.current = best;
+            // A play that keeps state between frames starts it afresh here.
+            if let Some(i) = best {
+                let play: Table = self
+                    .lua
+                    .registry_value(&self.plays[i].table)
+                    .map_err(lua_error)?;
+                if let Some(enter) = play.get::<Option<Function>>("enter").map_err(lua_error)? {
+                    enter.call::<()>(table.clone()).map_err(|e| {
+                        PlayError::Lua(format!("{}: enter(): {e}", self.plays[i].path.display()))
+                    })?;
+                }
+            }
         } else if !keep {
             self.current = None;
         }

@@ -319,15 +319,18 @@ impl Role<SkillCommand, RoleSpec> for Supporter {
             if ball.position.y * self.side > SIDE_HYSTERESIS {
                 self.side = -self.side;
             }
-            let to_me = ctx.robot.pose.position() - ball.position;
-            let speed = ball.velocity.norm();
-            if speed > 0.5
-                && to_me.norm() > 0.2
-                && ball.velocity.dot(&to_me) / (speed * to_me.norm()) > 0.9
-            {
+            if ball_coming(ctx.robot.pose.position(), &ball) {
                 return SkillCommand::Intercept(NoParams {});
             }
         }
         ctx.move_skill.to(self.spot(ctx.world))
     }
+}
+
+/// Whether `ball` is rolling at `at` (a pass on its way): faster than 0.5 m/s, more than 0.2 m
+/// off, within about 25 degrees of the line to it.
+pub fn ball_coming(at: Vec2, ball: &engine::world::Ball) -> bool {
+    let to_me = at - ball.position;
+    let speed = ball.velocity.norm();
+    speed > 0.5 && to_me.norm() > 0.2 && ball.velocity.dot(&to_me) / (speed * to_me.norm()) > 0.9
 }

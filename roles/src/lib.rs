@@ -1,11 +1,12 @@
 //! Role plugins: `goalie`, `defender`, `attacker`, `supporter`, `waiter`, `ball_placer`,
-//! `policy_trainer`. Their specs are one enum, [`RoleSpec`]; `registry_with` makes a registry of
+//! `policy_trainer`, `kicker`, `receiver`. Their specs are one enum, [`RoleSpec`]; `registry_with` makes a registry of
 //! their factories under the names the specs carry.
 
 pub mod ball_placer;
 pub mod build;
 pub mod field_player;
 pub mod goalie;
+pub mod passing;
 pub mod policy_trainer;
 pub mod spec;
 pub mod team_file;
@@ -50,6 +51,8 @@ pub fn registry_with(
     registry.register("attacker", Arc::new(field_player::Attacker::factory));
     registry.register("supporter", Arc::new(field_player::Supporter::factory));
     registry.register("ball_placer", Arc::new(ball_placer::BallPlacer::factory));
+    registry.register("kicker", Arc::new(passing::Kicker::factory));
+    registry.register("receiver", Arc::new(passing::Receiver::factory));
     registry
 }
 

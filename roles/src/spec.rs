@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use skills::NoParams;
 
 use crate::field_player::DefenderParams;
+use crate::passing::{KickerParams, ReceiverParams};
 use crate::policy_trainer::PolicyTrainerParams;
 use crate::waiter::WaiterParams;
 
@@ -24,6 +25,8 @@ pub enum RoleSpec {
     Waiter(WaiterParams),
     BallPlacer(NoParams),
     PolicyTrainer(PolicyTrainerParams),
+    Kicker(KickerParams),
+    Receiver(ReceiverParams),
 }
 
 const NAMES: &[&str] = &[
@@ -34,6 +37,8 @@ const NAMES: &[&str] = &[
     "waiter",
     "ball_placer",
     "policy_trainer",
+    "kicker",
+    "receiver",
 ];
 
 impl engine::role::RoleSpec for RoleSpec {
@@ -46,6 +51,8 @@ impl engine::role::RoleSpec for RoleSpec {
             RoleSpec::Waiter(_) => "waiter",
             RoleSpec::BallPlacer(_) => "ball_placer",
             RoleSpec::PolicyTrainer(_) => "policy_trainer",
+            RoleSpec::Kicker(_) => "kicker",
+            RoleSpec::Receiver(_) => "receiver",
         }
     }
 

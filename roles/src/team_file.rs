@@ -56,8 +56,13 @@ const BUILTIN_TEAMS: [(&str, &str); 2] = [
     ("team_gp.ron", include_str!("../../configs/team_gp.ron")),
 ];
 
-/// The shipped playbook: every play of `plays/`, as compiled in.
-const BUILTIN_PLAYS: [(&str, &str); 12] = [
+/// The shipped playbook: every play of `plays/` and its helper modules (`plays/lib`), as
+/// compiled in.
+const BUILTIN_PLAYS: [(&str, &str); 13] = [
+    (
+        "lib/formation.lua",
+        include_str!("../../plays/lib/formation.lua"),
+    ),
     (
         "ball_placement_ours.lua",
         include_str!("../../plays/ball_placement_ours.lua"),
@@ -188,13 +193,16 @@ mod tests {
         assert!(setup.source.contains("built in"));
         let book = setup.plays.load().expect("the built-in playbook loads");
         assert!(book.play_names().contains(&"offense"));
-        // As many plays as the folder has, training aside.
-        let on_disk = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../plays"))
-            .expect("plays")
-            .filter_map(|e| e.ok())
-            .filter(|e| e.path().extension().is_some_and(|x| x == "lua"))
-            .count();
-        assert_eq!(on_disk, BUILTIN_PLAYS.len());
+        // As many plays and modules as the folder has (training and examples aside).
+        let lua_in = |dir: &str| {
+            std::fs::read_dir(format!("{}/../plays/{dir}", env!("CARGO_MANIFEST_DIR")))
+                .expect("plays")
+                .filter_map(|e| e.ok())
+                .filter(|e| e.path().extension().is_some_and(|x| x == "lua"))
+                .count()
+        };
+        assert_eq!(lua_in("") + lua_in("lib"), BUILTIN_PLAYS.len());
+        assert_eq!(book.play_names().len(), lua_in(""));
     }
 
     #[test]
