@@ -192,7 +192,7 @@ mod tests {
 
     #[test]
     fn rest_to_rest_matches_the_closed_form() {
-        // ssl.md: 3 m/s and 3 m/s^2: 1 m in 1.15 s, 4 m in 2.33 s.
+        // docs/ssl.md: 3 m/s and 3 m/s^2: 1 m in 1.15 s, 4 m in 2.33 s.
         assert!((time_1d(1.0, 0.0, 3.0, 3.0) - 2.0 * (1.0f64 / 3.0).sqrt()).abs() < 1e-12);
         assert!((time_1d(4.0, 0.0, 3.0, 3.0) - (4.0 / 3.0 + 1.0)).abs() < 1e-12);
         assert!((time_1d(-4.0, 0.0, 3.0, 3.0) - 7.0 / 3.0).abs() < 1e-12);

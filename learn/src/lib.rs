@@ -31,3 +31,4 @@ pub use iteration::{
     reps_iteration, IterationConfig, IterationOutput, Samples, SupportMethod, Weighting,
 };
 pub mod presets;
+pub mod rollout;

@@ -7,7 +7,7 @@
 //! `g = eta epsilon + eta log(1/n sum_i exp(delta_i / eta)) + rho alpha^T K_cc alpha`
 //!
 //! evaluated with the largest `delta` taken out of the exponentials. The last term is the
-//! regulariser of reps-notes.md: without it (and with as many centres as samples) `g` is
+//! regulariser of docs/reps.md: without it (and with as many centres as samples) `g` is
 //! unbounded below. `g` is jointly convex in `(eta, alpha)`, so a damped Newton method with the
 //! analytic Hessian and a backtracking line search that keeps `eta` positive converges from
 //! `(1, 0)`. Rewards are standardised first (mean 0, deviation 1): the weights do not change, `eta`

@@ -25,7 +25,7 @@ pub fn type_named(name: &str) -> Option<&'static TypeInfo> {
     ALL_TYPES.iter().find(|t| t.name == name)
 }
 
-/// Channel names of the system (design.md, "How data flows").
+/// Channel names of the system (docs/design.md, "How data flows").
 pub mod channels {
     pub const VISION: &str = "VISION";
     pub const REFEREE: &str = "REFEREE";

@@ -1,9 +1,8 @@
-//! `policy_trainer` (section 5.2): sends its robot to random targets and records what the
-//! current move policy does. Every sample period it completes the last sample (s, a, r, s'),
-//! starts a new rollout with the reset probability, and picks the next action: the policy's
-//! mean plus its exploration noise, or, before any policy exists, the PD law plus Gaussian
-//! noise. The action is held for the period (the `velocity` skill). Near the field border the
-//! robot is driven back to the centre with `pd_move` and the rollout starts again there.
+//! `policy_trainer` (section 5.2): a thin role around the sampler the in-process fast path
+//! uses too (`learn::rollout`): random targets, the reset probability, the return from the
+//! border, the sample being completed. Its actions: the policy's mean plus its exploration
+//! noise, or, before any policy exists, the PD law plus Gaussian noise, held for the sample
+//! period (the `velocity` skill); back to the centre with the PD law, as the fast path.
 //! Batches of samples go to the sink the role factory was given (a team over LCM publishes
 //! them on `SAMPLES`).
 
@@ -12,9 +11,9 @@ use std::sync::Arc;
 
 use engine::geometry::{Pose, Vec2};
 use engine::role::{Role, RoleError};
-use engine::skill::MoveParams;
 use engine::world::World;
-use learn::presets::{random_target, MoveReward};
+use learn::presets::MoveReward;
+use learn::rollout::{within_return, Next, RolloutSample, RolloutSampler, SamplingSettings};
 use msgs::stp::LearningSamples;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
@@ -24,7 +23,7 @@ use skills::basic::VelocityParams;
 use skills::gp_move::move_state;
 use skills::pd_move::{pd_law, PdGains};
 use skills::policy_store::{CurrentPolicy, PolicyStore};
-use skills::{MoveSkill, SkillCommand};
+use skills::SkillCommand;
 
 use crate::spec::{wrong, RoleSpec};
 use crate::RoleContext;
@@ -99,31 +98,29 @@ mod defaults {
     }
 }
 
-/// The sample being taken: its state, action, target and rollout.
-#[derive(Debug, Clone, Copy)]
-struct Pending {
-    state: [f64; 6],
-    action: [f64; 3],
-    mean: [f64; 3],
-    target: Pose,
-    rollout: i32,
-    start: bool,
-}
-
 pub struct PolicyTrainer {
     params: PolicyTrainerParams,
     policy: CurrentPolicy,
     rng: Option<Pcg64Mcg>,
-    target: Option<Pose>,
-    rollout: i32,
-    rollout_fresh: bool,
+    /// Made at the first frame, when the field's size is known.
+    sampler: Option<RolloutSampler>,
     returning: bool,
     next_sample_at: f64,
-    pending: Option<Pending>,
     action: [f64; 3],
     buffer: LearningSamples,
     sink: SampleSink,
     gains: PdGains,
+}
+
+impl PolicyTrainerParams {
+    fn sampling(&self) -> SamplingSettings {
+        SamplingSettings {
+            sample_period_s: self.sample_period_s,
+            reset_probability: self.reset_probability,
+            target_distance: self.target_distance,
+            border_margin: self.border_margin,
+        }
+    }
 }
 
 impl PolicyTrainer {
@@ -143,12 +140,9 @@ impl PolicyTrainer {
                 ),
                 params: params.clone(),
                 rng: None,
-                target: None,
-                rollout: 0,
-                rollout_fresh: true,
+                sampler: None,
                 returning: false,
                 next_sample_at: f64::NEG_INFINITY,
-                pending: None,
                 action: [0.0; 3],
                 buffer: LearningSamples::default(),
                 sink: sink.clone(),
@@ -157,35 +151,7 @@ impl PolicyTrainer {
         }
     }
 
-    /// The exploring action at `state` and the mean it explores around: the policy's, or the
-    /// noisy PD law without one.
-    fn act(&mut self, state: &[f64; 6]) -> ([f64; 3], [f64; 3]) {
-        let rng = self.rng.get_or_insert_with(|| Pcg64Mcg::seed_from_u64(0));
-        let (mut a, mut mean) = ([0.0; 3], [0.0; 3]);
-        match self.policy.get() {
-            Ok(evaluator) => evaluator.sample_scaled_with_mean(
-                state,
-                rng,
-                self.params.exploration,
-                &mut a,
-                &mut mean,
-            ),
-            Err(_) => {
-                mean = pd_law(&self.gains, state);
-                a = mean;
-                let noise = self.params.initial_noise;
-                for (value, std) in a.iter_mut().zip([noise.0, noise.1, noise.2]) {
-                    if let Ok(n) = Normal::new(0.0, std) {
-                        *value += n.sample(rng);
-                    }
-                }
-            }
-        }
-        (a, mean)
-    }
-
-    fn record(&mut self, p: Pending, next_state: [f64; 6], source: String, version: i64) {
-        let reward = self.params.reward.unwrap_or_default();
+    fn record(&mut self, s: RolloutSample, source: String, version: i64) {
         let b = &mut self.buffer;
         if b.num_samples == 0 {
             b.source = source;
@@ -194,13 +160,13 @@ impl PolicyTrainer {
             b.action_dim = 3;
             b.policy_version = version;
         }
-        b.states.push(p.state.to_vec());
-        b.actions.push(p.action.to_vec());
-        b.mean_actions.push(p.mean.to_vec());
-        b.rewards.push(reward.reward(&next_state, &p.action));
-        b.next_states.push(next_state.to_vec());
-        b.rollout_id.push(p.rollout);
-        b.rollout_start.push(p.start);
+        b.states.push(s.state.to_vec());
+        b.actions.push(s.action.to_vec());
+        b.mean_actions.push(s.mean.to_vec());
+        b.rewards.push(s.reward);
+        b.next_states.push(s.next_state.to_vec());
+        b.rollout_id.push(s.rollout as i32);
+        b.rollout_start.push(s.start);
         b.num_samples += 1;
         if b.num_samples as usize >= self.params.batch {
             (self.sink)(std::mem::take(&mut self.buffer));
@@ -208,30 +174,56 @@ impl PolicyTrainer {
     }
 }
 
+/// The exploring action at `state` and the mean it explores around: the policy's, or the noisy
+/// PD law without one.
+fn act(
+    policy: &mut CurrentPolicy,
+    params: &PolicyTrainerParams,
+    gains: &PdGains,
+    state: &[f64; 6],
+    rng: &mut Pcg64Mcg,
+) -> ([f64; 3], [f64; 3]) {
+    let (mut a, mut mean) = ([0.0; 3], [0.0; 3]);
+    match policy.get() {
+        Ok(evaluator) => {
+            evaluator.sample_scaled_with_mean(state, rng, params.exploration, &mut a, &mut mean)
+        }
+        Err(_) => {
+            mean = pd_law(gains, state);
+            a = mean;
+            let noise = params.initial_noise;
+            for (value, std) in a.iter_mut().zip([noise.0, noise.1, noise.2]) {
+                if let Ok(n) = Normal::new(0.0, std) {
+                    *value += n.sample(rng);
+                }
+            }
+        }
+    }
+    (a, mean)
+}
+
 fn check(p: &PolicyTrainerParams) -> Result<(), RoleError> {
-    let bad = |detail: &str| RoleError::Params {
+    let bad = |detail: String| RoleError::Params {
         role: "policy_trainer".into(),
-        detail: detail.into(),
+        detail,
     };
-    if !(p.sample_period_s > 0.0 && p.sample_period_s <= 1.0) {
-        return Err(bad("sample_period_s must lie in (0, 1]"));
-    }
-    if !(0.0..=1.0).contains(&p.reset_probability) {
-        return Err(bad("reset_probability must lie in [0, 1]"));
-    }
-    if !(p.target_distance.0 >= 0.0 && p.target_distance.0 < p.target_distance.1) {
-        return Err(bad(
-            "target_distance must be (min, max) with 0 <= min < max",
-        ));
-    }
+    p.sampling().check().map_err(bad)?;
     if p.batch == 0 || p.batch > 10_000 {
-        return Err(bad("batch must lie in [1, 10000]"));
+        return Err(bad("batch must lie in [1, 10000]".into()));
     }
     Ok(())
 }
 
-fn state_of(ctx: &RoleContext<'_>, target: Pose) -> [f64; 6] {
-    move_state(ctx.robot, target)
+/// The robot's state of eq. 1 towards the centre of the field.
+fn to_centre(ctx: &RoleContext<'_>) -> [f64; 6] {
+    move_state(
+        ctx.robot,
+        Pose {
+            x: 0.0,
+            y: 0.0,
+            theta: ctx.robot.pose.theta,
+        },
+    )
 }
 
 impl Role<SkillCommand, RoleSpec> for PolicyTrainer {
@@ -245,6 +237,9 @@ impl Role<SkillCommand, RoleSpec> for PolicyTrainer {
         };
         check(p)?;
         self.policy.set_path(p.policy.as_ref().map(PathBuf::from));
+        if p.sampling() != self.params.sampling() {
+            self.sampler = None;
+        }
         self.params = p.clone();
         Ok(())
     }
@@ -255,75 +250,58 @@ impl Role<SkillCommand, RoleSpec> for PolicyTrainer {
 
     fn decide(&mut self, ctx: &RoleContext<'_>) -> SkillCommand {
         let seed = self.params.seed ^ (ctx.robot.id as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        self.rng
+        let rng = self
+            .rng
             .get_or_insert_with(|| Pcg64Mcg::seed_from_u64(seed));
-        let field = &ctx.world.field;
-        let half = (field.length / 2.0, field.width / 2.0);
-        let p = ctx.robot.pose.position();
-        let inside = p.x.abs() < half.0 - self.params.border_margin
-            && p.y.abs() < half.1 - self.params.border_margin;
-        if !inside && !self.returning {
-            self.returning = true;
-            self.pending = None;
-            self.target = None;
-        }
+        let velocity = |v: [f64; 3]| {
+            SkillCommand::Velocity(VelocityParams {
+                vx: v[0],
+                vy: v[1],
+                omega: v[2],
+            })
+        };
         if self.returning {
-            if p.norm() < 0.3 {
-                self.returning = false;
-            } else {
-                return MoveSkill::PdMove.command(MoveParams::to(Pose {
-                    x: 0.0,
-                    y: 0.0,
-                    theta: ctx.robot.pose.theta,
-                }));
+            let state = to_centre(ctx);
+            if !within_return(&state) {
+                return velocity(pd_law(&self.gains, &state));
             }
+            // There: stand this frame, sample from the next.
+            self.returning = false;
+            self.next_sample_at = f64::NEG_INFINITY;
+            return velocity([0.0; 3]);
         }
         let now = ctx.world.time;
         if now + 1e-9 >= self.next_sample_at {
             self.next_sample_at = now + self.params.sample_period_s;
-            let version = self.policy.version();
-            if let Some(pending) = self.pending.take() {
-                let next_state = state_of(ctx, pending.target);
+            let field = &ctx.world.field;
+            let sampler = self.sampler.get_or_insert_with(|| {
+                RolloutSampler::new(
+                    self.params.sampling(),
+                    self.params.reward.unwrap_or_default(),
+                    (field.length / 2.0, field.width / 2.0),
+                )
+            });
+            let r = ctx.robot;
+            let (policy, params, gains) = (&mut self.policy, &self.params, &self.gains);
+            let (done, next) = sampler.step(
+                [r.pose.x, r.pose.y, r.pose.theta],
+                [r.velocity.x, r.velocity.y, r.angular],
+                rng,
+                |state, rng| act(policy, params, gains, state, rng),
+            );
+            if let Some(sample) = done {
                 let source = format!("{}/{}", ctx.world.color.name(), ctx.robot.id);
-                self.record(pending, next_state, source, version);
-                let rng = self
-                    .rng
-                    .get_or_insert_with(|| Pcg64Mcg::seed_from_u64(seed));
-                if rand::RngExt::random::<f64>(rng) < self.params.reset_probability {
-                    self.target = None;
+                let version = self.policy.version();
+                self.record(sample, source, version);
+            }
+            match next {
+                Next::Act(action) => self.action = action,
+                Next::ReturnToCentre => {
+                    self.returning = true;
+                    return velocity(pd_law(&self.gains, &to_centre(ctx)));
                 }
             }
-            let target = match self.target {
-                Some(t) => t,
-                None => {
-                    let rng = self
-                        .rng
-                        .get_or_insert_with(|| Pcg64Mcg::seed_from_u64(seed));
-                    let [x, y, theta] =
-                        random_target(rng, (p.x, p.y), self.params.target_distance, half, 0.5);
-                    self.rollout += 1;
-                    self.rollout_fresh = true;
-                    let t = Pose { x, y, theta };
-                    self.target = Some(t);
-                    t
-                }
-            };
-            let state = state_of(ctx, target);
-            let (action, mean) = self.act(&state);
-            self.action = action;
-            self.pending = Some(Pending {
-                state,
-                action,
-                mean,
-                target,
-                rollout: self.rollout,
-                start: std::mem::replace(&mut self.rollout_fresh, false),
-            });
         }
-        SkillCommand::Velocity(VelocityParams {
-            vx: self.action[0],
-            vy: self.action[1],
-            omega: self.action[2],
-        })
+        velocity(self.action)
     }
 }

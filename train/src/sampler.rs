@@ -1,43 +1,21 @@
-//! Collecting learning samples (section 5.2): the robot is sent to random targets; at every
-//! sample step a new rollout starts with the reset probability; a robot near the field border is
-//! driven back to the centre with `pd_move` and the rollout starts again there. One sample is
-//! (s, a, r, s') over one sample period, the action held for that period.
+//! Collecting learning samples in process (section 5.2), the fast path: one robot on its own
+//! simulated field, driven through the sampler the `policy_trainer` role uses too
+//! (`learn::rollout`); near the border it is driven back to the centre with the PD law. One
+//! sample is (s, a, r, s') over one sample period, the action held for that period.
 
 use engine::geometry::{Pose, Vec2};
 use faer::Mat;
 use learn::presets::MoveReward;
+use learn::rollout::{Next, RolloutSample, RolloutSampler};
 use learn::{Samples, SharedEvaluator};
-use rand::{Rng, RngExt};
+use rand::Rng;
 use rand_distr::{Distribution, Normal};
-use serde::{Deserialize, Serialize};
 use skills::pd_move::PdGains;
 
 use crate::field_robot::FieldRobot;
 use crate::TrainError;
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SamplingSettings {
-    /// Time between s and s'; the action is held for it, s.
-    pub sample_period_s: f64,
-    /// Chance per sample step that a new rollout (a new target) starts.
-    pub reset_probability: f64,
-    /// New targets lie this far from the robot, m (uniform).
-    pub target_distance: (f64, f64),
-    /// Closer than this to the field's edge sends the robot back to the centre, m.
-    pub border_margin: f64,
-}
-
-impl Default for SamplingSettings {
-    fn default() -> Self {
-        SamplingSettings {
-            sample_period_s: 0.04,
-            reset_probability: 0.02,
-            target_distance: (0.05, 4.0),
-            border_margin: 0.3,
-        }
-    }
-}
+pub use learn::rollout::{SampleStats, SamplingSettings};
 
 /// What picks the action while sampling.
 pub enum Behaviour<'a> {
@@ -91,17 +69,6 @@ fn add_noise<R: Rng>(mut a: [f64; 3], noise: &[f64; 3], rng: &mut R) -> [f64; 3]
     a
 }
 
-/// What happened while sampling.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct SampleStats {
-    pub samples: usize,
-    pub rollouts: usize,
-    pub border_returns: usize,
-    /// Samples with a non-finite entry, dropped.
-    pub dropped_non_finite: usize,
-    pub mean_reward: f64,
-}
-
 /// A random target `distance` range away from `from`, inside the field by `margin`.
 pub fn random_target<R: Rng>(
     rng: &mut R,
@@ -117,7 +84,7 @@ pub fn random_target<R: Rng>(
 
 use skills::gp_move::move_state as state_of;
 
-/// Drives back to the centre with the PD law (not recorded).
+/// Drives back to the centre with the PD law (not recorded), as `policy_trainer` does.
 fn return_to_centre(field: &mut FieldRobot, gains: &PdGains) {
     let centre = Pose::default();
     for _ in 0..2000 {
@@ -126,7 +93,7 @@ fn return_to_centre(field: &mut FieldRobot, gains: &PdGains) {
             continue;
         };
         let state = state_of(&robot, centre);
-        if state[0].hypot(state[1]) < 0.3 {
+        if learn::rollout::within_return(&state) {
             field.step([0.0; 3]);
             return;
         }
@@ -134,18 +101,7 @@ fn return_to_centre(field: &mut FieldRobot, gains: &PdGains) {
     }
 }
 
-/// A sample waiting for its s': s, a, the behaviour's mean action at s, and the target.
-struct Pending {
-    state: [f64; 6],
-    action: [f64; 3],
-    mean: [f64; 3],
-    goal: Pose,
-}
-
-/// One sample: s, a, r, s', and the behaviour's mean action at s.
-type Row = ([f64; 6], [f64; 3], f64, [f64; 6], [f64; 3]);
-
-/// Collects `count` samples.
+/// Collects `count` samples with the sampler both paths share (`learn::rollout`).
 pub fn collect<R: Rng>(
     field: &mut FieldRobot,
     behaviour: &mut Behaviour<'_>,
@@ -162,11 +118,8 @@ pub fn collect<R: Rng>(
         (f.length / 2.0, f.width / 2.0)
     };
     let gains = PdGains::builtin();
-    let mut rows: Vec<Row> = Vec::with_capacity(count);
-    let mut stats = SampleStats::default();
-    let mut target: Option<Pose> = None;
-    // The last period's sample: its s' is the next observation.
-    let mut pending: Option<Pending> = None;
+    let mut sampler = RolloutSampler::new(settings.clone(), *reward, half);
+    let mut rows: Vec<RolloutSample> = Vec::with_capacity(count);
     let mut guard = 0usize;
     while rows.len() < count {
         guard += 1;
@@ -176,74 +129,35 @@ pub fn collect<R: Rng>(
             ));
         }
         let Some(robot) = field.observe() else {
-            pending = None;
+            sampler.interrupt();
             field.step([0.0; 3]);
             continue;
         };
-        if let Some(Pending {
-            state,
-            action,
-            mean,
-            goal,
-        }) = pending.take()
-        {
-            let next_state = state_of(&robot, goal);
-            let r = reward.reward(&next_state, &action);
-            let finite = state
-                .iter()
-                .chain(next_state.iter())
-                .chain(action.iter())
-                .all(|v| v.is_finite())
-                && r.is_finite();
-            if finite {
-                rows.push((state, action, r, next_state, mean));
-            } else {
-                stats.dropped_non_finite += 1;
-            }
-            if rng.random::<f64>() < settings.reset_probability {
-                target = None;
+        let pose = [robot.pose.x, robot.pose.y, robot.pose.theta];
+        let velocity = [robot.velocity.x, robot.velocity.y, robot.angular];
+        let (done, next) =
+            sampler.step(pose, velocity, rng, |state, rng| behaviour.act(state, rng));
+        rows.extend(done);
+        match next {
+            Next::ReturnToCentre => return_to_centre(field, &gains),
+            Next::Act(action) => {
+                field.step(action);
+                for _ in 1..hold {
+                    field.observe();
+                    field.step(action);
+                }
             }
         }
-        let position = robot.pose.position();
-        let inside = position.x.abs() < half.0 - settings.border_margin
-            && position.y.abs() < half.1 - settings.border_margin;
-        if !inside {
-            stats.border_returns += 1;
-            return_to_centre(field, &gains);
-            target = None;
-            continue;
-        }
-        let goal = match target {
-            Some(t) => t,
-            None => {
-                stats.rollouts += 1;
-                let t = random_target(rng, position, settings.target_distance, half, 0.5);
-                target = Some(t);
-                t
-            }
-        };
-        let state = state_of(&robot, goal);
-        let (action, mean) = behaviour.act(&state, rng);
-        field.step(action);
-        for _ in 1..hold {
-            field.observe();
-            field.step(action);
-        }
-        pending = Some(Pending {
-            state,
-            action,
-            mean,
-            goal,
-        });
     }
     let n = rows.len();
     let samples = Samples {
-        states: Mat::from_fn(n, 6, |i, j| rows[i].0[j]),
-        actions: Mat::from_fn(n, 3, |i, j| rows[i].1[j]),
-        rewards: rows.iter().map(|r| r.2).collect(),
-        next_states: Mat::from_fn(n, 6, |i, j| rows[i].3[j]),
-        behaviour_means: Some(Mat::from_fn(n, 3, |i, j| rows[i].4[j])),
+        states: Mat::from_fn(n, 6, |i, j| rows[i].state[j]),
+        actions: Mat::from_fn(n, 3, |i, j| rows[i].action[j]),
+        rewards: rows.iter().map(|r| r.reward).collect(),
+        next_states: Mat::from_fn(n, 6, |i, j| rows[i].next_state[j]),
+        behaviour_means: Some(Mat::from_fn(n, 3, |i, j| rows[i].mean[j])),
     };
+    let mut stats = sampler.stats();
     stats.samples = n;
     stats.mean_reward = samples.rewards.iter().sum::<f64>() / n.max(1) as f64;
     Ok((samples, stats))
