@@ -49,13 +49,18 @@ for _, c in ipairs(configs) do
   local rewards, lambdas, offsets = {}, {}, {}
   for k = 0, iterations do rewards[k], lambdas[k] = {}, {} end
   for seed = 1, seeds do
-    local log, prior = stp.train{
-      model = "ideal", realism = "none", base = "none", seed = seed,
-      iterations = iterations, squash = c.squash, linear = c.linear,
-      samples = 1500, keep_batches = 2, rollouts = 50,
-      first_batch = "prior", initial_noise = { 1.0, 1.0, 2.0 }, scale_bounds = false,
-      weighting = c.weighting or "advantage", exploration = { start = 2.0, decay = 1.0, min = 2.0 },
-    }
+    -- configs/train.ron with the paper's setting, in its own field names.
+    local cfg = stp.config()
+    cfg.model, cfg.realism, cfg.seed, cfg.iterations = "ideal", "none", seed, iterations
+    cfg.learner.base, cfg.law_search = "none", nil  -- the law search belongs to the braking base
+    cfg.learner.squash = c.squash or nil            -- false: the plain squared exponential
+    cfg.learner.linear = c.linear
+    cfg.learner.scale_bounds = nil                   -- the kernel's fixed scale, as in the paper
+    cfg.learner.weighting = c.weighting or "advantage"
+    cfg.samples_per_iteration, cfg.keep_batches, cfg.evaluation.rollouts = 1500, 2, 50
+    cfg.first_batch, cfg.initial_noise = "prior", { 1.0, 1.0, 2.0 }
+    cfg.exploration = { start = 2.0, decay = 1.0, min = 2.0 }
+    local log, prior = stp.train{ config = cfg }
     rewards[0][#rewards[0] + 1] = prior.mean_return
     for k, line in ipairs(log) do
       rewards[k][#rewards[k] + 1] = line.eval_return
@@ -94,10 +99,14 @@ stp.plot{ path = out .. "/fig12_lambda", title = "lambda of the vx policy over i
   x_label = "iteration", y_label = "lambda", series = lambda_series }
 
 -- Figs. 7-8: one REPS iteration on a batch from the noisy PD law.
-local samples = stp.sample{ model = "ideal", realism = "none", seed = 1, count = 1500 }
+local sample_cfg = stp.config()
+sample_cfg.model, sample_cfg.realism, sample_cfg.seed = "ideal", "none", 1
+local samples = stp.sample{ config = sample_cfg, count = 1500 }
 for i, linear in ipairs({ false, true }) do
-  local policy, report = stp.reps(samples, { model = "ideal", base = "none", squash = 1.0, linear = linear,
-    scale_bounds = false })
+  local cfg = stp.config()
+  cfg.model, cfg.learner.base, cfg.law_search = "ideal", "none", nil
+  cfg.learner.squash, cfg.learner.linear, cfg.learner.scale_bounds = 1.0, linear, nil
+  local policy, report = stp.reps(samples, { config = cfg })
   stp.plot_policy{ policy = policy, samples = samples, weights = report.weights, action = 1,
     path = out .. "/fig" .. (6 + i) .. "_policy_surface",
     title = "vx over (dx, vx), squashed kernel" .. (linear and " + linear part" or "") }

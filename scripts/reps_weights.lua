@@ -12,12 +12,16 @@ local count = tonumber(stp.args[3] or "2000")
 local period = tonumber(stp.args[4] or "0.1")
 local realism = model == "ideal" and "none" or "realistic"
 
-local samples = stp.sample{ model = model, realism = realism, seed = seed, count = count,
-  sample_period = period }
-local _, report = stp.reps(samples, { model = model, realism = realism, base = "none",
-  sample_period = period })
-local _, advantage = stp.reps(samples, { model = model, realism = realism, base = "none",
-  sample_period = period, weighting = "advantage" })
+-- configs/train.ron (its field names) with this run's field and sample period; the GPs learn
+-- the actions (no base law, so no law search).
+local cfg = stp.config()
+cfg.model, cfg.realism, cfg.seed = model, realism, seed
+cfg.sampling.sample_period_s = period
+cfg.learner.base, cfg.law_search = "none", nil
+local samples = stp.sample{ config = cfg, count = count }
+local _, report = stp.reps(samples, { config = cfg })
+cfg.learner.weighting = "advantage"
+local _, advantage = stp.reps(samples, { config = cfg })
 
 -- The PD law of configs/pd.ron (what the noise was added to).
 local kp, kd, vmax = 3.0, 0.3, 2.2

@@ -19,17 +19,21 @@ local log_path = out:gsub("%.ron$", "") .. "-log.json"
 -- the policy's deviation halved for exploration.
 local field = stp.training_field{ robots = 3, model = "wheels", realism = "realistic", seed = 1,
   sample_period_s = 0.1, reset_probability = 0.05, exploration = 0.5 }
-local pd = stp.evaluate{ rollouts = rollouts }
+-- The evaluation of configs/train.ron (its field names), with the rollouts asked for.
+local config = stp.config()
+config.evaluation.rollouts = rollouts
+if weighting ~= nil then config.learner.weighting = weighting end
+local pd = stp.evaluate{ config = config }
 print(string.format("pd_move: return %.2f, mean offset %.4f m, median time %s s",
   pd.mean_return, pd.mean_offset_m, tostring(pd.median_time_s)))
 
 local log = {}
 for k = 0, iterations - 1 do
   local samples, stats = field:collect(per_iteration)
-  local policy, report = stp.reps(samples, { iteration = k, weighting = weighting })
+  local policy, report = stp.reps(samples, { config = config, iteration = k })
   policy:save(out)
   field:announce(out, k + 1)
-  local e = stp.evaluate{ policy = out, rollouts = rollouts }
+  local e = stp.evaluate{ policy = out, config = config }
   log[#log + 1] = {
     iteration = k, samples = stats.samples, dropped_batches = stats.dropped_batches,
     batch_mean_reward = stats.mean_reward, eta = report.eta, kl = report.kl,

@@ -4,21 +4,19 @@
 //!   reset_probability=, sample_period_s=, exploration= }`: a simulated field over LCM whose team trains;
 //!   `field:collect(n [, max_sim_s])` returns samples and a stats table,
 //!   `field:announce(path, version)` sends a new policy file to the team on `POLICY`;
-//! - `stp.reps(samples, { config=, iteration=, seed= })`: one REPS iteration; returns a policy
-//!   (`policy:save(path)`) and a report (`eta`, `kl`, `converged`, `lambda`, `weights`). Every
-//!   function taking `config=` also takes overrides: `model realism seed iterations rollouts
-//!   seconds samples keep_batches sample_period epsilon squash (false or a width) linear
-//!   weighting ("joint" or "advantage") scale_bounds (false or { min, max }) base ("none", "pd" or "braking") first_batch ("prior"
-//!   or "pd") initial_noise ({ vx, vy, omega }) exploration ({ start, decay, min }) law_search (false: none; another base than
-//!   "braking" drops it too)`;
-//! - `stp.evaluate{ policy=, config=, model=, realism=, rollouts=, seconds=, seed= }`: the
-//!   evaluation of section 5.3 (no `policy`: `pd_move`), a table;
-//! - `stp.train{ config=, out=, iterations=, seed= }`: the whole fast-path training
+//! - `stp.config([path])`: a training config as a table with `configs/train.ron`'s field names
+//!   (default: `configs/train.ron`, or the built-in copy); a script changes it and hands it back
+//!   as `config=` (a file name works too), read with serde: an unknown field is refused;
+//! - `stp.reps(samples, { config=, iteration= })`: one REPS iteration; returns a policy
+//!   (`policy:save(path)`) and a report (`eta`, `kl`, `converged`, `lambda`, `weights`);
+//! - `stp.evaluate{ policy=, config= }`: the evaluation of section 5.3 (no `policy`:
+//!   `pd_move`), a table;
+//! - `stp.train{ config=, out= }`: the whole fast-path training
 //!   (`stp train`): the per-iteration log as a list of tables, and the evaluation of the mean
 //!   the first batch explored around (where learning started);
 //! - `stp.compare{ moves=, seed=, policy=, skills={...}, matches=, minutes= }`: what
 //!   `stp compare` does, the report as a table;
-//! - `stp.sample{ policy=, count=, config=, model=, realism=, seed=, exploration= }`: samples
+//! - `stp.sample{ policy=, count=, config=, exploration= }`: samples
 //!   from the in-process field (no policy: the noisy PD law), with stats;
 //! - `stp.plot{ kind = "lines" | "bars", path=, title=, x_label=, y_label=, series= }`:
 //!   a figure as `path.png` and `path.svg` (series: `{ name=, x={...}, y={...}, err={...} }`;
@@ -48,97 +46,65 @@ fn model(name: Option<String>, default: sim::ModelKind) -> mlua::Result<sim::Mod
     }
 }
 
-/// `configs/train.ron` (or the file named) with a table's overrides.
-fn train_config(t: &Table) -> mlua::Result<TrainConfig> {
-    let path: String = t
-        .get::<Option<String>>("config")?
-        .unwrap_or_else(|| "configs/train.ron".into());
-    let mut c = TrainConfig::load(std::path::Path::new(&path)).map_err(runtime)?;
-    c.model = model(t.get("model")?, c.model)?;
-    if let Some(r) = t.get::<Option<String>>("realism")? {
-        c.realism = r;
+/// A training config as a script gives it: `config` is a table with `configs/train.ron`'s field
+/// names (from `stp.config`, changed by the script; an unknown or misspelt field is refused), or
+/// the path of a RON file; without it `configs/train.ron`, or the built-in copy when there is
+/// none in the working directory.
+fn train_config(lua: &Lua, t: &Table) -> mlua::Result<TrainConfig> {
+    match t.get::<Value>("config")? {
+        Value::Table(table) => {
+            let c: TrainConfig = lua
+                .from_value(Value::Table(table))
+                .map_err(|e| runtime(format!("config: {e}")))?;
+            c.check().map_err(|e| runtime(format!("config: {e}")))?;
+            Ok(c)
+        }
+        Value::String(path) => {
+            let path = path.to_str()?.to_string();
+            TrainConfig::load(std::path::Path::new(&path)).map_err(runtime)
+        }
+        Value::Nil => default_train_config(),
+        other => Err(runtime(format!(
+            "config: a table (stp.config()) or a file name, not a {}",
+            other.type_name()
+        ))),
     }
-    if let Some(s) = t.get::<Option<u64>>("seed")? {
-        c.seed = s;
-    }
-    if let Some(n) = t.get::<Option<u32>>("iterations")? {
-        c.iterations = n;
-    }
-    if let Some(n) = t.get::<Option<usize>>("rollouts")? {
-        c.evaluation.rollouts = n;
-    }
-    if let Some(s) = t.get::<Option<f64>>("seconds")? {
-        c.evaluation.seconds = s;
-    }
-    if let Some(n) = t.get::<Option<usize>>("samples")? {
-        c.samples_per_iteration = n;
-    }
-    if let Some(n) = t.get::<Option<usize>>("keep_batches")? {
-        c.keep_batches = n;
-    }
-    if let Some(p) = t.get::<Option<f64>>("sample_period")? {
-        c.sampling.sample_period_s = p;
-    }
-    match t.get::<Option<String>>("first_batch")?.as_deref() {
-        None => {}
-        Some("prior") => c.first_batch = train::config::FirstBatch::Prior,
-        Some("pd") => c.first_batch = train::config::FirstBatch::Pd,
-        Some(other) => return Err(runtime(format!("first_batch {other:?} (prior or pd)"))),
-    }
-    if let Some(noise) = t.get::<Option<Vec<f64>>>("initial_noise")? {
-        match noise[..] {
-            [x, y, w] => c.initial_noise = [x, y, w],
-            _ => return Err(runtime("initial_noise: three deviations (vx, vy, omega)")),
+}
+
+/// Refuses a key of `t` not in `known` (the old overrides: the config's fields go in `config`).
+fn only(t: &Table, function: &str, known: &[&str]) -> mlua::Result<()> {
+    for pair in t.pairs::<Value, Value>() {
+        let (key, _) = pair?;
+        let name = key.to_string()?;
+        if !known.contains(&name.as_str()) {
+            return Err(runtime(format!(
+                "{function}: unknown key {name:?} (known: {}; the training settings go in \
+                 `config`, a table from stp.config())",
+                known.join(", ")
+            )));
         }
     }
-    if let Some(x) = t.get::<Option<Table>>("exploration")? {
-        let e = &mut c.exploration;
-        e.start = x.get::<Option<f64>>("start")?.unwrap_or(e.start);
-        e.decay = x.get::<Option<f64>>("decay")?.unwrap_or(e.decay);
-        e.min = x.get::<Option<f64>>("min")?.unwrap_or(e.min);
+    Ok(())
+}
+
+/// `configs/train.ron` in the working directory, else the built-in one.
+fn default_train_config() -> mlua::Result<TrainConfig> {
+    let path = std::path::Path::new("configs/train.ron");
+    if path.exists() {
+        TrainConfig::load(path).map_err(runtime)
+    } else {
+        TrainConfig::builtin().map_err(runtime)
     }
-    match t.get::<Option<String>>("weighting")?.as_deref() {
-        None => {}
-        Some("joint") => c.learner.weighting = learn::Weighting::Joint,
-        Some("advantage") => c.learner.weighting = learn::Weighting::Advantage,
-        Some(other) => return Err(runtime(format!("weighting {other:?} (joint or advantage)"))),
-    }
-    if let Some(e) = t.get::<Option<f64>>("epsilon")? {
-        c.learner.epsilon = e;
-    }
-    // The learner: squash = false (plain squared exponential) or a width in m; linear; base.
-    match t.get::<Value>("squash")? {
-        Value::Boolean(false) => c.learner.squash = None,
-        Value::Number(w) => c.learner.squash = Some(w),
-        Value::Integer(w) => c.learner.squash = Some(w as f64),
-        _ => {}
-    }
-    // scale_bounds = false (the kernel's fixed scale, as in the paper) or { min, max }.
-    match t.get::<Value>("scale_bounds")? {
-        Value::Boolean(false) => c.learner.scale_bounds = None,
-        Value::Table(b) => c.learner.scale_bounds = Some((b.get(1)?, b.get(2)?)),
-        Value::Nil => {}
-        _ => return Err(runtime("scale_bounds: false or { min, max }")),
-    }
-    if let Some(l) = t.get::<Option<bool>>("linear")? {
-        c.learner.linear = l;
-    }
-    match t.get::<Option<String>>("base")?.as_deref() {
-        None => {}
-        Some("none") => c.learner.base = train::config::BaseChoice::None,
-        Some("pd") => c.learner.base = train::config::BaseChoice::Pd,
-        Some("braking") => c.learner.base = train::config::BaseChoice::Braking,
-        Some(other) => return Err(runtime(format!("base {other:?} (none, pd or braking)"))),
-    }
-    // The law search belongs to the braking base: another base given here drops it, as does
-    // law_search = false.
-    if c.learner.base != train::config::BaseChoice::Braking
-        || t.get::<Value>("law_search")? == Value::Boolean(false)
-    {
-        c.law_search = None;
-    }
-    c.check().map_err(|e| runtime(format!("{path}: {e}")))?;
-    Ok(c)
+}
+
+/// What `stp.config` gives: a config as a table, `None` as an absent field.
+fn config_table(lua: &Lua, config: &TrainConfig) -> mlua::Result<Value> {
+    lua.to_value_with(
+        config,
+        mlua::SerializeOptions::new()
+            .serialize_none_to_null(false)
+            .serialize_unit_to_null(false),
+    )
 }
 
 struct LuaSamples(learn::Samples);
@@ -210,6 +176,16 @@ impl UserData for LuaField {
 
 pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
     stp.set(
+        "config",
+        lua.create_function(|lua, path: Option<String>| {
+            let config = match path {
+                Some(p) => TrainConfig::load(std::path::Path::new(&p)).map_err(runtime)?,
+                None => default_train_config()?,
+            };
+            config_table(lua, &config)
+        })?,
+    )?;
+    stp.set(
         "training_field",
         lua.create_function(|_, t: Option<Table>| {
             let t = match t {
@@ -245,7 +221,8 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
         "reps",
         lua.create_function(|lua, (samples, t): (mlua::AnyUserData, Option<Table>)| {
             let t = t.unwrap_or(lua.create_table()?);
-            let config = train_config(&t)?;
+            only(&t, "stp.reps", &["config", "iteration"])?;
+            let config = train_config(lua, &t)?;
             let iteration: u32 = t.get::<Option<u32>>("iteration")?.unwrap_or(0);
             let samples = samples.borrow::<LuaSamples>()?;
             let out = learn::reps_iteration(
@@ -274,7 +251,8 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
         "evaluate",
         lua.create_function(|lua, t: Option<Table>| {
             let t = t.unwrap_or(lua.create_table()?);
-            let config = train_config(&t)?;
+            only(&t, "stp.evaluate", &["config", "policy"])?;
+            let config = train_config(lua, &t)?;
             let policy = match t.get::<Option<String>>("policy")? {
                 Some(path) => Some(Arc::new(
                     learn::policy_file::load(
@@ -294,7 +272,8 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
         "train",
         lua.create_function(|lua, t: Option<Table>| {
             let t = t.unwrap_or(lua.create_table()?);
-            let config = train_config(&t)?;
+            only(&t, "stp.train", &["config", "out"])?;
+            let config = train_config(lua, &t)?;
             let outcome = train::run::train(&config, "stp.train (a script)", |_| {}, |_| {})
                 .map_err(runtime)?;
             if let Some(out) = t.get::<Option<String>>("out")? {
@@ -340,7 +319,12 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
         "sample",
         lua.create_function(|lua, t: Option<Table>| {
             let t = t.unwrap_or(lua.create_table()?);
-            let config = train_config(&t)?;
+            only(
+                &t,
+                "stp.sample",
+                &["config", "count", "policy", "exploration"],
+            )?;
+            let config = train_config(lua, &t)?;
             let count: usize = t
                 .get::<Option<usize>>("count")?
                 .unwrap_or(config.samples_per_iteration);

@@ -211,17 +211,43 @@ stp.plot{{ kind = "bars", path = {bars:?}, y_label = "m", series = {{ {{ name = 
 
 #[test]
 fn lua_training_from_scratch_runs_on_the_shipped_config() {
-    // The paper's setting (base "none") on configs/train.ron, whose law search belongs to its
-    // braking base: the override drops the search instead of refusing the config.
+    // The paper's setting (base "none") on configs/train.ron read as a table with its own
+    // field names; its law search belongs to its braking base, so the script drops it.
     let dir = tempfile::tempdir().expect("dir");
     let script = dir.path().join("scratch.lua");
     std::fs::write(
         &script,
-        r#"local log = stp.train{ model = "ideal", realism = "none", base = "none", iterations = 1,
-  samples = 200, rollouts = 2, first_batch = "prior", initial_noise = { 1.0, 1.0, 2.0 },
-  scale_bounds = false, exploration = { start = 1.0, decay = 1.0 } }
+        r#"local c = stp.config()
+c.model, c.realism, c.iterations, c.samples_per_iteration = "ideal", "none", 1, 200
+c.learner.base, c.law_search, c.learner.scale_bounds = "none", nil, nil
+c.evaluation.rollouts, c.first_batch, c.initial_noise = 2, "prior", { 1.0, 1.0, 2.0 }
+c.exploration.start, c.exploration.decay = 1.0, 1.0
+local log = stp.train{ config = c }
 assert(#log == 1 and log[1].eval_return < 0)"#,
     )
     .expect("script");
     succeeds(stp().arg("run").arg(&script));
+}
+
+#[test]
+fn a_misspelt_training_setting_from_lua_is_refused_naming_it() {
+    let dir = tempfile::tempdir().expect("dir");
+    for (body, wanted) in [
+        (
+            "local c = stp.config()\nc.learner.bse = 'none'\nstp.train{ config = c }\n",
+            "bse",
+        ),
+        ("stp.train{ iterations = 1 }\n", "iterations"),
+        (
+            "local c = stp.config()\nc.sampling.sample_period_s = -1\nstp.evaluate{ config = c }\n",
+            "sample_period_s",
+        ),
+    ] {
+        let script = dir.path().join("bad.lua");
+        std::fs::write(&script, body).expect("script");
+        let out = stp().arg("run").arg(&script).output().expect("runs");
+        assert_eq!(out.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(wanted) && err.contains("bad.lua"), "{err}");
+    }
 }

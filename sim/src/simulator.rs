@@ -341,6 +341,32 @@ impl Simulator {
         self.referee.message(self.frame_number - 1, self.time)
     }
 
+    /// Puts robot `id` of `team` at `pose` at rest, as a `SIM_CONTROL` teleport would (checked
+    /// the same way: a pose off the field or a robot that is not there is refused).
+    pub fn teleport(
+        &mut self,
+        team: crate::config::TeamColor,
+        id: u32,
+        pose: vocab::Pose,
+    ) -> Result<(), crate::control::ControlError> {
+        let teleport = msgs::stp::RobotTeleport {
+            team: team.wire(),
+            id: id as i32,
+            present: true,
+            pose: msgs::stp::Pose2d {
+                x: pose.x,
+                y: pose.y,
+                theta: pose.theta,
+            },
+            velocity: msgs::stp::Twist2d::default(),
+        };
+        self.apply_control(&msgs::stp::SimControl {
+            num_teleports: 1,
+            teleports: vec![teleport],
+            ..Default::default()
+        })
+    }
+
     /// Moves the ball (in-process users; `SIM_CONTROL` goes through `apply_control`).
     pub fn place_ball(&mut self, position: Vec2, velocity: Vec2) {
         self.world.place_ball(position);

@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use engine::geometry::{Pose, Vec2};
+use engine::geometry::Pose;
 use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use learn::presets::robot_frame_state;
 use learn::SharedEvaluator;
@@ -33,11 +33,6 @@ pub struct GpMoveParams {
     #[serde(default)]
     pub seed: u64,
 }
-
-/// Settled: the same tolerances as `pd_move`'s (2 cm, 2 degrees, 0.1 m/s).
-const POSITION_TOLERANCE: f64 = 0.02;
-const ANGLE_TOLERANCE: f64 = 0.035;
-const SETTLE_SPEED: f64 = 0.1;
 
 pub struct GpMove {
     params: GpMoveParams,
@@ -144,9 +139,7 @@ impl Skill<SkillCommand> for GpMove {
                 action[1] *= limit / speed;
             }
         }
-        let settled = Vec2::new(state[0], state[1]).norm() < POSITION_TOLERANCE
-            && state[2].abs() < ANGLE_TOLERANCE
-            && ctx.robot.velocity.norm() < SETTLE_SPEED;
+        let settled = crate::settle::Tolerances::default().settled(ctx.robot, target);
         SkillOutput::drive(
             action,
             if settled {

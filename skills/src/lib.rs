@@ -11,6 +11,7 @@ pub mod gp_move;
 pub mod kick;
 pub mod pd_move;
 pub mod policy_store;
+pub mod settle;
 pub mod trajectory_move;
 
 use std::sync::Arc;

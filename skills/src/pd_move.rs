@@ -203,9 +203,12 @@ impl Skill<SkillCommand> for PdMove {
             g.max_angular_acceleration * ctx.dt,
         );
         self.last = command;
-        let settled = offset.norm() < g.position_tolerance
-            && angle.abs() < g.angle_tolerance
-            && ctx.robot.velocity.norm() < g.settle_speed;
+        let settled = crate::settle::Tolerances {
+            position: g.position_tolerance,
+            angle: g.angle_tolerance,
+            speed: g.settle_speed,
+        }
+        .settled(ctx.robot, target);
         SkillOutput::drive(
             command,
             if settled {

@@ -217,10 +217,12 @@ impl Skill<SkillCommand> for TrajectoryMove {
         let omega = (omega_ahead + heading_error * TRACKING_GAIN)
             .clamp(-l.max_angular_speed, l.max_angular_speed);
         let local = to_robot_frame(v, pose.theta);
-        let angle = wrap_angle(target.theta - pose.theta);
-        let settled = (goal - position).norm() < l.position_tolerance
-            && angle.abs() < l.angle_tolerance
-            && ctx.robot.velocity.norm() < l.settle_speed;
+        let settled = crate::settle::Tolerances {
+            position: l.position_tolerance,
+            angle: l.angle_tolerance,
+            speed: l.settle_speed,
+        }
+        .settled(ctx.robot, target);
         SkillOutput::drive(
             [local.x, local.y, omega],
             if settled {

@@ -208,7 +208,20 @@ impl Default for TrainConfig {
     }
 }
 
+const BUILTIN_TRAIN: &str = include_str!("../../configs/train.ron");
+
 impl TrainConfig {
+    /// `configs/train.ron` as compiled in (a test checks it parses and passes `check`).
+    pub fn builtin() -> Result<TrainConfig, TrainError> {
+        let bad = |detail: String| TrainError::Config {
+            path: "configs/train.ron (built in)".into(),
+            detail,
+        };
+        let config: TrainConfig = ron::from_str(BUILTIN_TRAIN).map_err(|e| bad(e.to_string()))?;
+        config.check().map_err(bad)?;
+        Ok(config)
+    }
+
     /// Reads a RON file; errors name the file, line and column.
     pub fn load(path: &Path) -> Result<TrainConfig, TrainError> {
         let text = std::fs::read_to_string(path).map_err(|e| TrainError::Config {

@@ -5,7 +5,7 @@
 use engine::geometry::Pose;
 use engine::tracker::{Estimate, TrackerConfig};
 use engine::world::{TeamColor, World, WorldModel};
-use msgs::stp::{RobotCommand, RobotTeleport, SimControl, TeamCommands, Twist2d};
+use msgs::stp::{RobotCommand, TeamCommands, Twist2d};
 use sim::{ModelKind, Simulator};
 
 use crate::TrainError;
@@ -46,23 +46,8 @@ impl FieldRobot {
 
     /// Puts the robot at `pose` at rest (the tracker starts again too).
     pub fn teleport(&mut self, pose: Pose) -> Result<(), TrainError> {
-        let control = SimControl {
-            num_teleports: 1,
-            teleports: vec![RobotTeleport {
-                team: 0,
-                id: 0,
-                present: true,
-                pose: msgs::stp::Pose2d {
-                    x: pose.x,
-                    y: pose.y,
-                    theta: pose.theta,
-                },
-                velocity: Twist2d::default(),
-            }],
-            ..SimControl::default()
-        };
         self.sim
-            .apply_control(&control)
+            .teleport(TeamColor::Yellow, 0, pose)
             .map_err(|e| TrainError::Sim(e.to_string()))?;
         let field = self.sim.config().field.clone();
         self.model = WorldModel::new(TeamColor::Yellow, TrackerConfig::default(), field);

@@ -18,22 +18,7 @@ pub fn field(model: ModelKind, realism: &str, start: Pose) -> Simulator {
     config.referee.enabled = false;
     config.realism = config.realism_source.load(realism).expect("profile");
     let mut sim = Simulator::new(config);
-    let teleport = msgs::stp::SimControl {
-        num_teleports: 1,
-        teleports: vec![msgs::stp::RobotTeleport {
-            team: 0,
-            id: 0,
-            present: true,
-            pose: msgs::stp::Pose2d {
-                x: start.x,
-                y: start.y,
-                theta: start.theta,
-            },
-            velocity: Twist2d::default(),
-        }],
-        ..Default::default()
-    };
-    sim.apply_control(&teleport).expect("teleport");
+    sim.teleport(TeamColor::Yellow, 0, start).expect("teleport");
     sim
 }
 
