@@ -55,6 +55,10 @@ pub struct AiArgs {
     /// Reload a play file when it changes.
     #[arg(long)]
     pub watch: bool,
+    /// When the standard input closes, stop and write the team's time-to-position figures here
+    /// as JSON (how `stp match --url udpm://...` ends its teams).
+    #[arg(long)]
+    pub report: Option<std::path::PathBuf>,
     /// gp_move's policy file (default: the shipped policy, built in); a `POLICY` announcement
     /// replaces it while running.
     #[arg(long)]
@@ -120,7 +124,19 @@ pub fn run_ai(args: &AiArgs) -> Result<()> {
     if args.watch {
         node.set_watch(std::time::Duration::from_millis(500));
     }
+    if args.report.is_some() {
+        let stop = stop.clone();
+        std::thread::spawn(move || {
+            // Whatever arrives on the input is ignored; its end is the signal.
+            let _ = std::io::copy(&mut std::io::stdin().lock(), &mut std::io::sink());
+            stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        });
+    }
     node.run(&stop)?;
+    if let Some(path) = &args.report {
+        let text = serde_json::to_string_pretty(&node.team().arrivals())?;
+        std::fs::write(path, text).with_context(|| format!("{}", path.display()))?;
+    }
     Ok(())
 }
 

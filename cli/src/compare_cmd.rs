@@ -102,7 +102,7 @@ pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
             (&args.gp_team, &args.pd_team),
             (&args.pd_team, &args.gp_team),
         ] {
-            let report = play(
+            let report = serde_json::to_value(play(
                 &MatchArgs {
                     yellow: yellow.clone(),
                     blue: blue.clone(),
@@ -114,7 +114,7 @@ pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
                     url: "memq://".into(),
                 },
                 false,
-            )?;
+            )?)?;
             let side = |team: &str, config: &PathBuf| {
                 let skill = if config == &args.gp_team {
                     "gp_move"

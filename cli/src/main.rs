@@ -6,6 +6,7 @@ mod compare_cmd;
 mod describe;
 mod log_show;
 mod match_cmd;
+mod match_report;
 mod plots;
 mod script;
 mod script_train;

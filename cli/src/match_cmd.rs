@@ -10,11 +10,12 @@ use clap::Args;
 use engine::arrivals::ArrivalSummary;
 use engine::world::TeamColor;
 use roles::TeamNode;
-use sim::referee::GameEvent;
+use sim::watch::MatchWatch;
 use sim::{NodeOptions, SimNode, Simulator, WaitFor};
 use skills::SkillCommand;
 
 use crate::ai::team_policy_store;
+use crate::match_report::{MatchReport, Setup, SimSummary};
 use crate::sim_cmd::{ModeArg, ModelArg, SimArgs};
 
 #[derive(Debug, Args)]
@@ -87,7 +88,7 @@ pub fn run(args: &MatchArgs) -> Result<()> {
     } else {
         play_as_nodes(args)?
     };
-    print!("{}", summary_table(&report));
+    print!("{}", report.table());
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&report)?;
         std::fs::write(path, text).with_context(|| format!("{}", path.display()))?;
@@ -96,54 +97,24 @@ pub fn run(args: &MatchArgs) -> Result<()> {
     Ok(())
 }
 
-/// The report as a few lines for the terminal: one row per team, then the match's figures.
-pub fn summary_table(report: &serde_json::Value) -> String {
-    let cell = |v: &serde_json::Value| match v {
-        serde_json::Value::Null => "-".to_string(),
-        serde_json::Value::Number(n) if n.is_f64() => format!("{:.2}", n.as_f64().unwrap_or(0.0)),
-        other => other.to_string(),
-    };
-    let mut out = format!(
-        "{:<8}{:>7}{:>7}{:>8}{:>7}{:>12}{:>16}{:>12}\n",
-        "team", "score", "shots", "passes", "kicks", "possession", "to position s", "STOP fast"
-    );
-    for team in ["yellow", "blue"] {
-        let t = &report[team];
-        out += &format!(
-            "{:<8}{:>7}{:>7}{:>8}{:>7}{:>12}{:>16}{:>12}\n",
-            team,
-            cell(&t["score"]),
-            cell(&t["shots"]),
-            cell(&t["passes"]),
-            cell(&t["kicks"]),
-            cell(&t["possession_share"]),
-            cell(&t["time_to_position"]["mean_time_to_position_s"]),
-            cell(&t["stop_speed_violation_robot_frames"]),
-        );
-    }
-    out += &format!(
-        "{:.1} simulated minutes in {:.1} s wall; {} balls out, {} robot collisions, {} frames, {} lockstep timeouts\n",
-        report["sim_seconds"].as_f64().unwrap_or(0.0) / 60.0,
-        report["wall_seconds"].as_f64().unwrap_or(0.0),
-        report["balls_out"],
-        report["robot_collisions"],
-        report["frames"],
-        report["lockstep_timeouts"]
-    );
-    out
-}
-
 /// The same match as separate processes on `args.url`: `stp sim` and one `stp ai` per team.
-fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
+fn play_as_nodes(args: &MatchArgs) -> Result<MatchReport> {
     let exe = std::env::current_exe().context("finding the stp program")?;
     let mut ais = Vec::new();
     for (color, path) in [("yellow", &args.yellow), ("blue", &args.blue)] {
         // Refused here, before any process starts, when the file is bad.
         roles::team_file::read(path).map_err(anyhow::Error::msg)?;
         let mut command = std::process::Command::new(&exe);
+        let report = std::env::temp_dir().join(format!(
+            "stp-match-{}-{color}-arrivals.json",
+            std::process::id()
+        ));
         command
             .args(["ai", "--team", color, "--url", &args.url, "--config"])
-            .arg(path);
+            .arg(path)
+            .arg("--report")
+            .arg(&report)
+            .stdin(std::process::Stdio::piped());
         let mut child = command
             .stderr(std::process::Stdio::piped())
             .spawn()
@@ -169,7 +140,7 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
         }
         // Keep reading, so its warnings never block it on a full pipe.
         std::thread::spawn(move || for _ in lines {});
-        ais.push(child);
+        ais.push((child, report));
     }
     let half = args.minutes * 30.0;
     let summary_file = std::env::temp_dir().join(format!("stp-match-{}.json", std::process::id()));
@@ -197,9 +168,19 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
         .stdout(std::process::Stdio::null())
         .status()
         .context("running stp sim");
-    for mut ai in ais {
-        let _ = ai.kill();
-        let _ = ai.wait();
+    // Closing an AI's input ends it: it writes its time-to-position figures and exits.
+    let mut arrivals = [None, None];
+    for (i, (mut ai, report)) in ais.into_iter().enumerate() {
+        drop(ai.stdin.take());
+        let ended = wait_for(&mut ai, std::time::Duration::from_secs(5));
+        if !ended {
+            let _ = ai.kill();
+            let _ = ai.wait();
+        }
+        if let Ok(text) = std::fs::read_to_string(&report) {
+            arrivals[i] = serde_json::from_str(&text).ok();
+        }
+        let _ = std::fs::remove_file(&report);
     }
     if !status?.success() {
         anyhow::bail!("stp sim failed");
@@ -208,30 +189,36 @@ fn play_as_nodes(args: &MatchArgs) -> Result<serde_json::Value> {
     let text = std::fs::read_to_string(&summary_file)
         .with_context(|| format!("{}", summary_file.display()))?;
     let _ = std::fs::remove_file(&summary_file);
-    let s: serde_json::Value = serde_json::from_str(&text)?;
-    Ok(serde_json::json!({
-        "yellow": {"score": s["score"]["yellow"], "kicks": s["kicks"]["yellow"], "shots": s["shots"]["yellow"], "passes": s["passes"]["yellow"], "config": args.yellow.display().to_string()},
-        "blue": {"score": s["score"]["blue"], "kicks": s["kicks"]["blue"], "shots": s["shots"]["blue"], "passes": s["passes"]["blue"], "config": args.blue.display().to_string()},
-        "goals": s["goals"],
-        "balls_out": s["balls_out"],
-        "kicks": s["kicks"]["yellow"].as_u64().unwrap_or(0) + s["kicks"]["blue"].as_u64().unwrap_or(0),
-        "robot_collisions": s["robot_collisions"],
-        "minutes": args.minutes,
-        "seed": args.seed,
-        "model": format!("{:?}", args.model).to_lowercase(),
-        "realism": args.realism,
-        "url": args.url,
-        "sim_seconds": s["sim_seconds"],
-        "wall_seconds": wall,
-        "frames": s["frames"],
-        "lockstep_timeouts": s["lockstep_timeouts"],
-        "commands_rejected": s["commands_rejected"],
-        "version": env!("CARGO_PKG_VERSION"),
-    }))
+    let summary: SimSummary = serde_json::from_str(&text)
+        .with_context(|| format!("{}: the simulator's summary", summary_file.display()))?;
+    Ok(MatchReport::new(&setup(args), &summary, arrivals, wall))
+}
+
+/// Waits up to `limit` for `child` to exit; whether it did.
+fn wait_for(child: &mut std::process::Child, limit: std::time::Duration) -> bool {
+    let started = Instant::now();
+    while started.elapsed() < limit {
+        if let Ok(Some(_)) = child.try_wait() {
+            return true;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    false
+}
+
+fn setup(args: &MatchArgs) -> Setup<'_> {
+    Setup {
+        configs: [&args.yellow, &args.blue],
+        minutes: args.minutes,
+        seed: args.seed,
+        model: format!("{:?}", args.model).to_lowercase(),
+        realism: args.realism.clone(),
+        url: args.url.clone(),
+    }
 }
 
 /// Plays one match and returns its report; `progress` shows a bar on a terminal.
-pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
+pub fn play(args: &MatchArgs, progress: bool) -> Result<MatchReport> {
     if !(args.minutes > 0.0 && args.minutes <= 60.0) {
         anyhow::bail!("--minutes must lie in (0, 60], is {}", args.minutes);
     }
@@ -279,29 +266,11 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} simulated s  {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    // Watched on the truth every frame: STOP speed (after a second to brake, as the rules allow
-    // some grace) and possession
-    // (the team that touched the ball last).
-    let mut stop_since: Option<f64> = None;
-    let mut stop_violations = [0u64; 2];
-    let mut possession = [0u64; 2];
+    // Watched on the truth every frame: STOP speed and possession.
+    let mut watch = MatchWatch::default();
     let started = Instant::now();
     let stats = node.run_with(|sim| {
-        if sim.referee.command == sim::referee::STOP {
-            let since = *stop_since.get_or_insert(sim.time());
-            if sim.time() - since > vocab::rules::STOP_BRAKING_GRACE_S {
-                for r in &sim.world.robots {
-                    if r.velocity.norm() > vocab::rules::STOP_MAX_SPEED {
-                        stop_violations[r.team.index()] += 1;
-                    }
-                }
-            }
-        } else {
-            stop_since = None;
-        }
-        if let Some(team) = sim.world.events.last_team() {
-            possession[team.index()] += 1;
-        }
+        watch.observe(sim);
         if sim.stats().frames % 100 == 0 {
             bar.set_position(sim.time() as u64);
             bar.set_message(format!(
@@ -313,49 +282,7 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<serde_json::Value> {
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     let mut sim = node.into_simulator();
-    let goals: Vec<serde_json::Value> = sim
-        .take_events()
-        .into_iter()
-        .filter_map(|(t, e)| match e {
-            GameEvent::Goal { scored_by } => {
-                Some(serde_json::json!({"time_s": t, "team": scored_by.name()}))
-            }
-            _ => None,
-        })
-        .collect();
-    let score = sim.referee.score;
-    let touched = (possession[0] + possession[1]).max(1) as f64;
-    let events = &sim.world.events;
-    let team_report = |i: usize, config: &Path| {
-        let arrivals = arrivals[i].lock().ok().and_then(|a| a.clone());
-        serde_json::json!({
-            "score": score[i],
-            "kicks": events.kicks_by_team[i],
-            "shots": events.shots_by_team[i],
-            "passes": events.passes_by_team[i],
-            "time_to_position": arrivals,
-            "possession_share": possession[i] as f64 / touched,
-            "stop_speed_violation_robot_frames": stop_violations[i],
-            "config": config.display().to_string(),
-        })
-    };
-    let report = serde_json::json!({
-        "yellow": team_report(0, &args.yellow),
-        "blue": team_report(1, &args.blue),
-        "robot_collisions": sim.world.collisions,
-        "goals": goals,
-        "balls_out": stats.balls_out,
-        "kicks": sim.world.kicks,
-        "minutes": args.minutes,
-        "seed": args.seed,
-        "model": format!("{:?}", args.model).to_lowercase(),
-        "realism": args.realism,
-        "sim_seconds": sim.time(),
-        "wall_seconds": wall,
-        "frames": stats.frames,
-        "lockstep_timeouts": stats.lockstep_timeouts,
-        "commands_rejected": stats.commands_rejected,
-        "version": env!("CARGO_PKG_VERSION"),
-    });
-    Ok(report)
+    let summary = SimSummary::of(&mut sim, &stats, &watch);
+    let arrivals = [0, 1].map(|i| arrivals[i].lock().ok().and_then(|a| a.clone()));
+    Ok(MatchReport::new(&setup(args), &summary, arrivals, wall))
 }

@@ -113,7 +113,8 @@ pub fn run(args: &SimArgs) -> Result<()> {
     };
     let mut node =
         SimNode::new(Simulator::new(config), lcm, options).context("starting the simulator")?;
-    let stats = node.run()?;
+    let mut watch = sim::watch::MatchWatch::default();
+    let stats = node.run_with(|sim| watch.observe(sim))?;
     let referee = &node.simulator().referee;
     println!(
         "{:.2} s simulated, {} frames, score yellow {} : {} blue, {} lockstep timeouts, \
@@ -130,35 +131,8 @@ pub fn run(args: &SimArgs) -> Result<()> {
         stats.controls_rejected
     );
     if let Some(path) = &args.json {
-        let score = referee.score;
         let mut sim = node.into_simulator();
-        let goals: Vec<serde_json::Value> = sim
-            .take_events()
-            .into_iter()
-            .filter_map(|(t, e)| match e {
-                sim::referee::GameEvent::Goal { scored_by } => {
-                    Some(serde_json::json!({"time_s": t, "team": scored_by.name()}))
-                }
-                _ => None,
-            })
-            .collect();
-        let summary = serde_json::json!({
-            "sim_seconds": sim.time(),
-            "frames": stats.frames,
-            "score": {"yellow": score[0], "blue": score[1]},
-            "kicks": {"yellow": sim.world.events.kicks_by_team[0], "blue": sim.world.events.kicks_by_team[1]},
-            "shots": {"yellow": sim.world.events.shots_by_team[0], "blue": sim.world.events.shots_by_team[1]},
-            "passes": {"yellow": sim.world.events.passes_by_team[0], "blue": sim.world.events.passes_by_team[1]},
-            "balls_out": stats.balls_out,
-            "goals": goals,
-            "robot_collisions": sim.world.collisions,
-            "lockstep_timeouts": stats.lockstep_timeouts,
-            "commands_applied": stats.commands_applied,
-            "commands_lost": stats.commands_lost,
-            "commands_rejected": stats.commands_rejected,
-            "controls_applied": stats.controls_applied,
-            "controls_rejected": stats.controls_rejected,
-        });
+        let summary = crate::match_report::SimSummary::of(&mut sim, &stats, &watch);
         std::fs::write(path, serde_json::to_string_pretty(&summary)?)
             .with_context(|| format!("{}", path.display()))?;
     }

@@ -202,6 +202,15 @@ fn the_same_match_as_separate_processes_over_udpm_plays_the_same_game() {
     for team in ["yellow", "blue"] {
         assert_eq!(nodes[team]["score"], embedded[team]["score"]);
         assert_eq!(nodes[team]["kicks"], embedded[team]["kicks"]);
+        // One report for both: possession, STOP speed and the teams' time to position too.
+        for key in [
+            "possession_share",
+            "stop_speed_violation_robot_frames",
+            "time_to_position",
+        ] {
+            assert!(!nodes[team][key].is_null(), "{team} {key} missing: {nodes}");
+            assert_eq!(nodes[team][key], embedded[team][key], "{team} {key}");
+        }
     }
 }
 

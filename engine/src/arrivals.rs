@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::geometry::Vec2;
 
@@ -28,7 +28,7 @@ pub struct Arrivals {
 }
 
 /// What a match report shows.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ArrivalSummary {
     pub moves_completed: usize,
     pub moves_abandoned: u64,

@@ -15,6 +15,7 @@ pub mod realism;
 pub mod referee;
 pub mod robot;
 pub mod simulator;
+pub mod watch;
 pub mod wheels;
 pub mod world;
 

@@ -1,0 +1,199 @@
+//! The report of a match, one type for the embedded match and the match of separate processes:
+//! what the simulator counted on its truth (score, kicks, shots, passes, goals, possession,
+//! STOP speed violations, collisions) and what each team measured (time to position).
+
+use engine::arrivals::ArrivalSummary;
+use serde::{Deserialize, Serialize};
+use sim::referee::GameEvent;
+use sim::watch::MatchWatch;
+use sim::{SimStats, Simulator};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TeamReport {
+    pub score: i32,
+    pub kicks: u64,
+    /// Kicks aimed into the mouth of the goal the team attacks.
+    pub shots: u64,
+    /// Kicks whose next touch is a team-mate's.
+    pub passes: u64,
+    /// From a new move target to within 0.1 m of it, as the team measured it.
+    pub time_to_position: Option<ArrivalSummary>,
+    pub possession_share: f64,
+    pub stop_speed_violation_robot_frames: u64,
+    /// The team file.
+    pub config: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Goal {
+    pub time_s: f64,
+    pub team: String,
+}
+
+/// What the simulator counted (`stp sim --json` writes it; the embedded match reads it off the
+/// simulator it ran).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimSummary {
+    pub sim_seconds: f64,
+    pub frames: u64,
+    /// Yellow, blue.
+    pub score: [i32; 2],
+    pub kicks: [u64; 2],
+    pub shots: [u64; 2],
+    pub passes: [u64; 2],
+    pub goals: Vec<Goal>,
+    pub balls_out: u64,
+    pub robot_collisions: u64,
+    pub lockstep_timeouts: u64,
+    pub commands_applied: u64,
+    pub commands_lost: u64,
+    pub commands_rejected: u64,
+    pub controls_applied: u64,
+    pub controls_rejected: u64,
+    pub watch: MatchWatch,
+}
+
+impl SimSummary {
+    /// The summary of a simulator that has run (its game events are taken).
+    pub fn of(sim: &mut Simulator, stats: &SimStats, watch: &MatchWatch) -> SimSummary {
+        let goals = sim
+            .take_events()
+            .into_iter()
+            .filter_map(|(t, e)| match e {
+                GameEvent::Goal { scored_by } => Some(Goal {
+                    time_s: t,
+                    team: scored_by.name().into(),
+                }),
+                _ => None,
+            })
+            .collect();
+        let events = &sim.world.events;
+        SimSummary {
+            sim_seconds: sim.time(),
+            frames: stats.frames,
+            score: sim.referee.score,
+            kicks: events.kicks_by_team,
+            shots: events.shots_by_team,
+            passes: events.passes_by_team,
+            goals,
+            balls_out: stats.balls_out,
+            robot_collisions: sim.world.collisions,
+            lockstep_timeouts: stats.lockstep_timeouts,
+            commands_applied: stats.commands_applied,
+            commands_lost: stats.commands_lost,
+            commands_rejected: stats.commands_rejected,
+            controls_applied: stats.controls_applied,
+            controls_rejected: stats.controls_rejected,
+            watch: watch.clone(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MatchReport {
+    pub yellow: TeamReport,
+    pub blue: TeamReport,
+    pub robot_collisions: u64,
+    pub goals: Vec<Goal>,
+    pub balls_out: u64,
+    /// Both teams'.
+    pub kicks: u64,
+    pub minutes: f64,
+    pub seed: u64,
+    pub model: String,
+    pub realism: String,
+    /// `memq://`: one process; otherwise the URL the processes met on.
+    pub url: String,
+    pub sim_seconds: f64,
+    pub wall_seconds: f64,
+    pub frames: u64,
+    pub lockstep_timeouts: u64,
+    pub commands_rejected: u64,
+    pub version: String,
+}
+
+/// How a match was set up, for its report.
+pub struct Setup<'a> {
+    pub configs: [&'a std::path::Path; 2],
+    pub minutes: f64,
+    pub seed: u64,
+    pub model: String,
+    pub realism: String,
+    pub url: String,
+}
+
+impl MatchReport {
+    pub fn new(
+        setup: &Setup<'_>,
+        sim: &SimSummary,
+        arrivals: [Option<ArrivalSummary>; 2],
+        wall_seconds: f64,
+    ) -> MatchReport {
+        let [yellow, blue] = arrivals;
+        let team = |i: usize, time_to_position| TeamReport {
+            score: sim.score[i],
+            kicks: sim.kicks[i],
+            shots: sim.shots[i],
+            passes: sim.passes[i],
+            time_to_position,
+            possession_share: sim.watch.possession_share(i),
+            stop_speed_violation_robot_frames: sim.watch.stop_speed_violations[i],
+            config: setup.configs[i].display().to_string(),
+        };
+        MatchReport {
+            yellow: team(0, yellow),
+            blue: team(1, blue),
+            robot_collisions: sim.robot_collisions,
+            goals: sim.goals.clone(),
+            balls_out: sim.balls_out,
+            kicks: sim.kicks[0] + sim.kicks[1],
+            minutes: setup.minutes,
+            seed: setup.seed,
+            model: setup.model.clone(),
+            realism: setup.realism.clone(),
+            url: setup.url.clone(),
+            sim_seconds: sim.sim_seconds,
+            wall_seconds,
+            frames: sim.frames,
+            lockstep_timeouts: sim.lockstep_timeouts,
+            commands_rejected: sim.commands_rejected,
+            version: env!("CARGO_PKG_VERSION").into(),
+        }
+    }
+
+    /// A few lines for the terminal: one row per team, then the match's figures.
+    pub fn table(&self) -> String {
+        let mut out = format!(
+            "{:<8}{:>7}{:>7}{:>8}{:>7}{:>12}{:>16}{:>12}\n",
+            "team", "score", "shots", "passes", "kicks", "possession", "to position s", "STOP fast"
+        );
+        for (name, t) in [("yellow", &self.yellow), ("blue", &self.blue)] {
+            let to_position = t
+                .time_to_position
+                .as_ref()
+                .and_then(|a| a.mean_time_to_position_s)
+                .map_or("-".to_string(), |s| format!("{s:.2}"));
+            out += &format!(
+                "{:<8}{:>7}{:>7}{:>8}{:>7}{:>12.2}{:>16}{:>12}\n",
+                name,
+                t.score,
+                t.shots,
+                t.passes,
+                t.kicks,
+                t.possession_share,
+                to_position,
+                t.stop_speed_violation_robot_frames,
+            );
+        }
+        out += &format!(
+            "{:.1} simulated minutes in {:.1} s wall; {} balls out, {} robot collisions, {} frames, {} lockstep timeouts\n",
+            self.sim_seconds / 60.0,
+            self.wall_seconds,
+            self.balls_out,
+            self.robot_collisions,
+            self.frames,
+            self.lockstep_timeouts
+        );
+        out
+    }
+}
