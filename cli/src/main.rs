@@ -9,6 +9,7 @@ mod match_cmd;
 mod match_report;
 mod plots;
 mod script;
+mod script_config;
 mod script_train;
 mod selfcheck;
 mod sim_cmd;

@@ -26,7 +26,7 @@ use std::time::{Duration, Instant};
 
 use crate::error::{LcmError, UDPM_HINT};
 use crate::ffi;
-use crate::subscription::{HandlerResult, ReceivedRef, SubscriptionStats};
+use crate::handler::{HandlerResult, ReceivedRef, SubscriptionStats};
 
 thread_local! {
     /// True while this thread is inside `lcm_handle` (and so holds `handle_lock`).

@@ -16,6 +16,7 @@ pub mod codec;
 mod dispatcher;
 mod error;
 mod ffi;
+mod handler;
 mod instance;
 pub mod log_file;
 mod message;

@@ -10,6 +10,7 @@ pub mod kernel;
 pub use kernel::{DimKind, Kernel, KernelDim};
 pub mod error;
 pub mod gp;
+mod gp_compact;
 pub mod linear;
 
 pub use error::LearnError;
@@ -32,3 +33,4 @@ pub use iteration::{
 };
 pub mod presets;
 pub mod rollout;
+pub mod samples;

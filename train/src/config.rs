@@ -179,7 +179,7 @@ pub struct TrainConfig {
     /// With `base: braking`: first learn the braking law's parameters by episodic REPS from
     /// `learner.braking` (`crate::law_search`); the GPs then correct the law found.
     #[serde(default)]
-    pub law_search: Option<crate::law_search::LawSearchSettings>,
+    pub law_search: Option<LawSearchSettings>,
     pub evaluation: EvaluationSettings,
 }
 
@@ -320,5 +320,53 @@ impl TrainConfig {
             return Err("evaluation needs rollouts > 0 and seconds > 0".into());
         }
         Ok(())
+    }
+}
+
+/// The search's settings (`law_search` in `configs/train.ron`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LawSearchSettings {
+    pub iterations: u32,
+    /// Candidate laws per iteration.
+    pub candidates: usize,
+    /// Moves each candidate drives (the same for all candidates of an iteration).
+    pub moves: usize,
+    /// The KL bound between the candidates' weights and uniform.
+    pub epsilon: f64,
+    /// Starting deviation of each `ln` parameter (acceleration, gain, angular acceleration).
+    pub start_deviation: f64,
+    /// The deviations never fall below this (so the search keeps looking).
+    pub min_deviation: f64,
+}
+
+impl LawSearchSettings {
+    pub fn check(&self) -> Result<(), String> {
+        if self.iterations == 0 || self.candidates < 4 || self.moves == 0 {
+            return Err("law_search needs iterations >= 1, candidates >= 4 and moves >= 1".into());
+        }
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        let min_ok = self.min_deviation.is_finite() && self.min_deviation >= 0.0;
+        if !(positive(self.epsilon) && positive(self.start_deviation) && min_ok) {
+            return Err(
+                "law_search: epsilon and start_deviation must be positive, min_deviation >= 0"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_built_in_training_config_is_the_file_and_passes_its_checks() {
+        let builtin = super::TrainConfig::builtin().expect("built in");
+        let file = super::TrainConfig::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../configs/train.ron"
+        )))
+        .expect("the file");
+        assert_eq!(builtin, file);
     }
 }

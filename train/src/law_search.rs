@@ -13,44 +13,11 @@ use learn::{BaseController, BrakingBase, BrakingLaw};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use rand_pcg::Pcg64Mcg;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
-use crate::run::{base_only_policy, evaluate_on};
+pub use crate::config::LawSearchSettings;
+use crate::evaluation::{base_only_policy, evaluate_on};
 use crate::{TrainConfig, TrainError};
-
-/// The search's settings (`law_search` in `configs/train.ron`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LawSearchSettings {
-    pub iterations: u32,
-    /// Candidate laws per iteration.
-    pub candidates: usize,
-    /// Moves each candidate drives (the same for all candidates of an iteration).
-    pub moves: usize,
-    /// The KL bound between the candidates' weights and uniform.
-    pub epsilon: f64,
-    /// Starting deviation of each `ln` parameter (acceleration, gain, angular acceleration).
-    pub start_deviation: f64,
-    /// The deviations never fall below this (so the search keeps looking).
-    pub min_deviation: f64,
-}
-
-impl LawSearchSettings {
-    pub fn check(&self) -> Result<(), String> {
-        if self.iterations == 0 || self.candidates < 4 || self.moves == 0 {
-            return Err("law_search needs iterations >= 1, candidates >= 4 and moves >= 1".into());
-        }
-        let positive = |v: f64| v.is_finite() && v > 0.0;
-        let min_ok = self.min_deviation.is_finite() && self.min_deviation >= 0.0;
-        if !(positive(self.epsilon) && positive(self.start_deviation) && min_ok) {
-            return Err(
-                "law_search: epsilon and start_deviation must be positive, min_deviation >= 0"
-                    .into(),
-            );
-        }
-        Ok(())
-    }
-}
 
 /// One line of the search's log.
 #[derive(Debug, Clone, Serialize)]

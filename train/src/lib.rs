@@ -4,6 +4,7 @@
 //! the LCM path (the `policy_trainer` role in a team) produces the same samples.
 
 pub mod config;
+pub mod evaluation;
 pub mod field_robot;
 pub mod law_search;
 pub mod run;

@@ -9,15 +9,17 @@
 use std::collections::BTreeMap;
 
 use msgs::stp::{
-    Pose2d, RefereeState, RobotCommand, RobotTelemetry, SkillRequest, TeamCommands, Telemetry,
-    Twist2d, VisionFrame,
+    Pose2d, RefereeState, RobotCommand, RobotTelemetry, TeamCommands, Telemetry, Twist2d,
+    VisionFrame,
 };
 use tracing::warn;
 
+mod requests;
+mod roles;
+
 use crate::arrivals::{ArrivalSummary, Arrivals};
-use crate::assign::{assign, AssignConfig, RoleSlot};
 use crate::playbook::Playbook;
-use crate::role::{self, LastCommand, Role, RoleContext, RoleError, RoleRegistry, RoleSpec};
+use crate::role::{LastCommand, Role, RoleContext, RoleError, RoleRegistry, RoleSpec};
 use crate::skill::{Command, SkillContext, SkillError, SkillRegistry};
 use crate::slot::Slot;
 use crate::tracker::TrackerConfig;
@@ -182,126 +184,6 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
 
     pub fn on_referee(&mut self, referee: &RefereeState) {
         self.model.on_referee(referee);
-    }
-
-    /// Sets the play: its name and its roles in priority order. A role at the same place with
-    /// the same name keeps running with the new parameters. All or nothing: a role that refuses
-    /// its parameters keeps the old play.
-    pub fn set_roles(&mut self, play: &str, specs: &[R]) -> Result<(), TeamError> {
-        // Check everything first, so a failure changes nothing.
-        for (i, spec) in specs.iter().enumerate() {
-            match self.roles.get(i) {
-                Some(active) if active.spec == *spec => {}
-                Some(active) if active.spec.role_name() == spec.role_name() => {
-                    // A fresh instance takes the parameters or says why not.
-                    role::create(&self.role_registry, spec)?;
-                }
-                _ => {
-                    role::create(&self.role_registry, spec)?;
-                }
-            }
-        }
-        let mut old: Vec<Option<ActiveRole<C, R>>> = std::mem::take(&mut self.roles)
-            .into_iter()
-            .map(Some)
-            .collect();
-        for (i, spec) in specs.iter().enumerate() {
-            let reused = old
-                .get_mut(i)
-                .and_then(|slot| slot.take_if(|r| r.spec.role_name() == spec.role_name()));
-            let active = match reused {
-                Some(mut active) => {
-                    if active.spec != *spec {
-                        active.role.update(spec)?;
-                        active.spec = spec.clone();
-                    }
-                    active
-                }
-                None => ActiveRole {
-                    spec: spec.clone(),
-                    role: role::create(&self.role_registry, spec)?,
-                },
-            };
-            self.roles.push(active);
-        }
-        self.holders.resize(self.roles.len(), None);
-        self.play = play.to_string();
-        Ok(())
-    }
-
-    /// Takes a skill request for one of our robots (requests for the other team are ignored):
-    /// its RON is parsed here, once, and a bad one refused naming the request.
-    pub fn on_skill_request(&mut self, request: &SkillRequest) -> Result<bool, TeamError> {
-        if request.team != self.config.color.wire() {
-            return Ok(false);
-        }
-        let fail = |detail: String| TeamError::Request {
-            request_id: request.request_id,
-            detail,
-        };
-        if request.robot_id < 0 {
-            return Err(fail(format!("robot id {} is negative", request.robot_id)));
-        }
-        let id = request.robot_id as u32;
-        if request.release {
-            if let Some(slot) = self.slots.get_mut(&id) {
-                slot.requested = false;
-            }
-            return Ok(true);
-        }
-        let command =
-            C::parse(&request.skill, &request.parameters).map_err(|e| fail(e.to_string()))?;
-        match self.slots.get_mut(&id) {
-            Some(slot) => slot
-                .ensure(&self.registry, &command)
-                .map_err(|e| fail(e.to_string()))?,
-            None => {
-                let slot = Slot::new(&self.registry, command).map_err(|e| fail(e.to_string()))?;
-                self.slots.insert(id, slot);
-            }
-        }
-        if let Some(slot) = self.slots.get_mut(&id) {
-            slot.requested = true;
-            slot.role = None;
-        }
-        Ok(true)
-    }
-
-    /// Robots to roles for this frame (robots driven by a request take no role).
-    fn assign_roles(&mut self, world: &World) -> BTreeMap<u32, usize> {
-        let available: Vec<_> = world
-            .ours
-            .iter()
-            .filter(|r| !self.slots.get(&r.id).is_some_and(|s| s.requested))
-            .copied()
-            .collect();
-        let wanted: Vec<RoleSlot> = self
-            .roles
-            .iter()
-            .map(|r| RoleSlot {
-                name: r.spec.role_name(),
-                position: r.role.position(world),
-                goalie: r.role.is_goalie(),
-            })
-            .collect();
-        // Last frame's holder at each place keeps its bonus whatever role is there now. Keying
-        // it by the role's name (as `assign` documents) is right, but it changes which robot
-        // crosses the field after a play change, and without obstacle avoidance the seeded
-        // STOP scenario then ends in a collision; it comes with the path planner.
-        let holders = assign(
-            &available,
-            &wanted,
-            Some(world.game.our_goalie),
-            &self.holders,
-            &AssignConfig::default(),
-        );
-        let by_robot = holders
-            .iter()
-            .enumerate()
-            .filter_map(|(r, h)| h.map(|id| (id, r)))
-            .collect();
-        self.holders = holders;
-        by_robot
     }
 
     /// Runs one frame: every robot of ours the tracker knows gets its skill ticked.

@@ -1,0 +1,93 @@
+//! The play's roles: setting them all or nothing, and assigning robots to them each frame.
+
+use std::collections::BTreeMap;
+
+use super::{ActiveRole, Team, TeamError};
+use crate::assign::{assign, AssignConfig, RoleSlot};
+use crate::role::{self, RoleSpec};
+use crate::skill::Command;
+use crate::world::World;
+
+impl<C: Command, R: RoleSpec> Team<C, R> {
+    /// Sets the play: its name and its roles in priority order. A role at the same place with
+    /// the same name keeps running with the new parameters. All or nothing: a role that refuses
+    /// its parameters keeps the old play.
+    pub fn set_roles(&mut self, play: &str, specs: &[R]) -> Result<(), TeamError> {
+        // Check everything first, so a failure changes nothing.
+        for (i, spec) in specs.iter().enumerate() {
+            match self.roles.get(i) {
+                Some(active) if active.spec == *spec => {}
+                Some(active) if active.spec.role_name() == spec.role_name() => {
+                    // A fresh instance takes the parameters or says why not.
+                    role::create(&self.role_registry, spec)?;
+                }
+                _ => {
+                    role::create(&self.role_registry, spec)?;
+                }
+            }
+        }
+        let mut old: Vec<Option<ActiveRole<C, R>>> = std::mem::take(&mut self.roles)
+            .into_iter()
+            .map(Some)
+            .collect();
+        for (i, spec) in specs.iter().enumerate() {
+            let reused = old
+                .get_mut(i)
+                .and_then(|slot| slot.take_if(|r| r.spec.role_name() == spec.role_name()));
+            let active = match reused {
+                Some(mut active) => {
+                    if active.spec != *spec {
+                        active.role.update(spec)?;
+                        active.spec = spec.clone();
+                    }
+                    active
+                }
+                None => ActiveRole {
+                    spec: spec.clone(),
+                    role: role::create(&self.role_registry, spec)?,
+                },
+            };
+            self.roles.push(active);
+        }
+        self.holders.resize(self.roles.len(), None);
+        self.play = play.to_string();
+        Ok(())
+    }
+
+    /// Robots to roles for this frame (robots driven by a request take no role).
+    pub(super) fn assign_roles(&mut self, world: &World) -> BTreeMap<u32, usize> {
+        let available: Vec<_> = world
+            .ours
+            .iter()
+            .filter(|r| !self.slots.get(&r.id).is_some_and(|s| s.requested))
+            .copied()
+            .collect();
+        let wanted: Vec<RoleSlot> = self
+            .roles
+            .iter()
+            .map(|r| RoleSlot {
+                name: r.spec.role_name(),
+                position: r.role.position(world),
+                goalie: r.role.is_goalie(),
+            })
+            .collect();
+        // Last frame's holder at each place keeps its bonus whatever role is there now. Keying
+        // it by the role's name (as `assign` documents) is right, but it changes which robot
+        // crosses the field after a play change, and without obstacle avoidance the seeded
+        // STOP scenario then ends in a collision; it comes with the path planner.
+        let holders = assign(
+            &available,
+            &wanted,
+            Some(world.game.our_goalie),
+            &self.holders,
+            &AssignConfig::default(),
+        );
+        let by_robot = holders
+            .iter()
+            .enumerate()
+            .filter_map(|(r, h)| h.map(|id| (id, r)))
+            .collect();
+        self.holders = holders;
+        by_robot
+    }
+}

@@ -1,0 +1,110 @@
+//! Evaluating a policy (section 5.3): its mean, or `pd_move` without one, drives the
+//! configuration's evaluation moves; and the policies learning is measured against (the base
+//! law alone, the GPs that know nothing). Used by the training loop and the law search.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use engine::geometry::Pose;
+use faer::Mat;
+use learn::iteration::IterationConfig;
+use learn::MultiGpPolicy;
+use skills::gp_move::GpMoveParams;
+use skills::policy_store::PolicyStore;
+use skills::{MoveSkill, SkillCommand};
+
+use crate::config::TrainConfig;
+use crate::trials::{run_trials, TrialSettings, TrialSummary};
+use crate::TrainError;
+
+/// A policy that is its base controller alone: every GP is fitted to a zero correction (one
+/// support point at the zero state), so its mean is the base law exactly. The reference a
+/// residual policy's learning is measured against.
+pub fn base_only_policy(
+    config: &IterationConfig,
+    base: learn::BaseController,
+) -> Result<MultiGpPolicy, TrainError> {
+    zero_correction_policy(config, Some(base))
+}
+
+/// The policy whose GPs know nothing (a zero mean) on `base`, or with None one that stands
+/// still: the mean the first batch explores around with `first_batch: prior`.
+pub fn zero_correction_policy(
+    config: &IterationConfig,
+    base: Option<learn::BaseController>,
+) -> Result<MultiGpPolicy, TrainError> {
+    let ds = config.state_names.len();
+    let inputs = Mat::<f64>::zeros(1, ds);
+    let gps = config
+        .actions
+        .iter()
+        .map(|action| {
+            let data = learn::GpData {
+                inputs: inputs.as_ref(),
+                targets: &[0.0],
+                weights: &[1.0],
+            };
+            learn::WeightedGp::fit(&action.kernel, data, 1.0, None)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(MultiGpPolicy {
+        state_names: config.state_names.clone(),
+        action_names: config.action_names.clone(),
+        action_limits: config.action_limits.clone(),
+        gps,
+        base,
+        support: learn::SupportRecord {
+            method: "none (base law alone)".into(),
+            max_points: 0,
+            from_samples: 0,
+            chosen: 1,
+        },
+        metadata: learn::PolicyMetadata {
+            iteration: 0,
+            seed: 0,
+            samples: 0,
+            mean_reward: 0.0,
+            created_by: "the base controller alone".into(),
+        },
+    })
+}
+
+/// Evaluates `policy`'s mean (or, with None, `pd_move`) on the configuration's evaluation set.
+pub fn evaluate(
+    config: &TrainConfig,
+    policy: Option<Arc<MultiGpPolicy>>,
+) -> Result<TrialSummary, TrainError> {
+    let e = &config.evaluation;
+    evaluate_on(config, policy, e.rollouts, e.seed)
+}
+
+/// As `evaluate` on `count` other moves drawn with `seed` (the evaluation's length, reward and
+/// sample period).
+pub fn evaluate_on(
+    config: &TrainConfig,
+    policy: Option<Arc<MultiGpPolicy>>,
+    count: usize,
+    seed: u64,
+) -> Result<TrialSummary, TrainError> {
+    let store = PolicyStore::default();
+    let registry = skills::registry_with(store.clone());
+    let command = match &policy {
+        Some(_) => SkillCommand::GpMove(GpMoveParams {
+            policy: Some(TRAINING_POLICY.into()),
+            ..GpMoveParams::default()
+        }),
+        None => MoveSkill::PdMove.to(Pose::default()),
+    };
+    let mut settings = TrialSettings::new(command, config.model, &config.realism, count, seed);
+    settings.limit_s = config.evaluation.seconds;
+    settings.full_length = true;
+    settings.reward = config.reward;
+    settings.sample_period_s = config.sampling.sample_period_s;
+    if let Some(policy) = policy {
+        store.insert(Path::new(TRAINING_POLICY), policy);
+    }
+    run_trials(&settings, &registry)
+}
+
+/// The name the policy being evaluated goes by in its store.
+const TRAINING_POLICY: &str = "<training>";
