@@ -127,7 +127,14 @@ pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
                 &settings
                     .get::<Option<String>>("realism")?
                     .unwrap_or_else(|| "none".into()),
-                settings.get::<Option<usize>>("count")?.unwrap_or(20),
+                match settings.get::<Option<usize>>("count")?.unwrap_or(20) {
+                    n @ 1..=100_000 => n,
+                    n => {
+                        return Err(mlua::Error::runtime(format!(
+                            "move_trials: count must lie in [1, 100000], is {n}"
+                        )))
+                    }
+                },
                 settings.get::<Option<u64>>("seed")?.unwrap_or(1),
             );
             trial.limit_s = settings.get::<Option<f64>>("limit_s")?.unwrap_or(8.0);

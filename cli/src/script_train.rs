@@ -268,6 +268,11 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
             let count: usize = t
                 .get::<Option<usize>>("count")?
                 .unwrap_or(config.samples_per_iteration);
+            if !(1..=200_000).contains(&count) {
+                return Err(runtime(format!(
+                    "stp.sample: count must lie in [1, 200000], is {count}"
+                )));
+            }
             let mut field =
                 train::field_robot::FieldRobot::new(config.model, &config.realism, config.seed)
                     .map_err(runtime)?;

@@ -1,12 +1,31 @@
-//! `require` for plays: the helper modules of the play folder's `lib/` (`require("lib.name")`)
-//! and the engine's own (`stp.team`, the team's frame). Nothing else is found: the file and C
-//! searchers are removed, so a play loads no code from the machine it runs on.
+//! The plays' Lua: a sandbox with the base, string, table, math and utf8 libraries only (no
+//! `io`, `os`, `package` or `debug`; no `load`, `loadfile`, `dofile` or `string.dump`, so no
+//! file, command or bytecode is reachable), a memory limit, and a `require` of its own that
+//! finds the helper modules of the play folder's `lib/` (`require("lib.name")`) and the engine's
+//! (`stp.team`, the team's frame), nothing else, and refuses a module that requires itself.
 
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
-use mlua::{Lua, Table, Value};
+use mlua::{Lua, LuaOptions, StdLib, Table, Value};
+
+/// The memory all plays of a team may hold, bytes.
+pub const MEMORY_LIMIT: usize = 64 << 20;
+
+/// A Lua state for plays: the safe libraries, the unsafe globals removed, the memory limit.
+pub fn sandbox() -> mlua::Result<Lua> {
+    let libs = StdLib::STRING | StdLib::TABLE | StdLib::MATH | StdLib::UTF8;
+    let lua = Lua::new_with(libs, LuaOptions::default())?;
+    let globals = lua.globals();
+    for name in ["load", "loadfile", "dofile", "loadstring", "collectgarbage"] {
+        globals.raw_set(name, Value::Nil)?;
+    }
+    let string: Table = globals.get("string")?;
+    string.raw_set("dump", Value::Nil)?;
+    lua.set_memory_limit(MEMORY_LIMIT)?;
+    Ok(lua)
+}
 
 /// The engine's modules: name and source.
 const BUILTIN: [(&str, &str); 1] = [("stp.team", include_str!("lua/team.lua"))];
@@ -45,36 +64,54 @@ impl Modules {
             .is_some_and(|n| n == "lib")
     }
 
-    /// Makes `require` find these modules and nothing else.
+    /// Defines `require`: these modules and nothing else, each run once (its value kept), a
+    /// module that requires itself (directly or not) refused naming the chain.
     pub fn install(self, lua: &Lua) -> mlua::Result<()> {
-        let package: Table = lua.globals().get("package")?;
-        let searchers: Table = package.get("searchers")?;
-        // Keep the preload searcher (package.preload), replace the rest with ours.
-        let preload: Value = searchers.get(1)?;
-        let ours = lua.create_table()?;
-        ours.set(1, preload)?;
         let modules = Arc::new(self.by_name);
-        let search = lua.create_function(move |lua, name: String| match modules.get(&name) {
-            Some((chunk, source)) => {
-                let loader = lua.load(source.as_str()).set_name(format!("@{chunk}"));
-                Ok((
-                    Value::Function(loader.into_function()?),
-                    Value::String(lua.create_string(chunk)?),
-                ))
+        let loaded = lua.create_table()?;
+        let loading: Arc<Mutex<Vec<String>>> = Arc::new(Mutex::new(Vec::new()));
+        let loaded_key = lua.create_registry_value(loaded)?;
+        let require = lua.create_function(move |lua, name: String| {
+            let loaded: Table = lua.registry_value(&loaded_key)?;
+            let done: Value = loaded.raw_get(name.as_str())?;
+            if !done.is_nil() {
+                return Ok(done);
             }
-            None => {
+            let Some((chunk, source)) = modules.get(&name) else {
                 let known: Vec<&str> = modules.keys().map(String::as_str).collect();
-                let why = format!(
-                    "\n\tno module '{name}' in the playbook (lib/*.lua) or the engine (known: {})",
+                return Err(mlua::Error::runtime(format!(
+                    "no module '{name}' in the playbook (lib/*.lua) or the engine (known: {})",
                     known.join(", ")
-                );
-                Ok((Value::String(lua.create_string(why)?), Value::Nil))
+                )));
+            };
+            {
+                let mut chain = loading
+                    .lock()
+                    .map_err(|_| mlua::Error::runtime("require: poisoned"))?;
+                if chain.contains(&name) {
+                    return Err(mlua::Error::runtime(format!(
+                        "require loop: {} -> {name}",
+                        chain.join(" -> ")
+                    )));
+                }
+                chain.push(name.clone());
             }
+            let result = lua
+                .load(source.as_str())
+                .set_name(format!("@{chunk}"))
+                .set_mode(mlua::ChunkMode::Text)
+                .call::<Value>(name.as_str());
+            if let Ok(mut chain) = loading.lock() {
+                chain.retain(|n| n != &name);
+            }
+            let value = match result? {
+                Value::Nil => Value::Boolean(true),
+                v => v,
+            };
+            loaded.raw_set(name.as_str(), value.clone())?;
+            Ok(value)
         })?;
-        ours.set(2, search)?;
-        package.set("searchers", ours)?;
-        package.set("path", "")?;
-        package.set("cpath", "")?;
+        lua.globals().raw_set("require", require)?;
         Ok(())
     }
 }

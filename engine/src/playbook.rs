@@ -38,6 +38,39 @@ use crate::lua_world::world_table;
 use crate::role::RoleSpec;
 use crate::world::World;
 
+/// Roles one play may give (a team has at most 11 robots; more would only cost time).
+pub const MAX_ROLES: usize = 32;
+/// How deep a role entry's tables may nest, and how many values it may hold in all.
+const MAX_DEPTH: usize = 8;
+const MAX_VALUES: usize = 1000;
+
+/// A role entry small enough to read: nested at most `MAX_DEPTH` tables deep, at most
+/// `MAX_VALUES` values (walked without recursion, so a deep table cannot overflow the stack).
+fn check_size(entry: &Table) -> mlua::Result<()> {
+    let mut stack = vec![(entry.clone(), 1usize)];
+    let mut values = 0usize;
+    while let Some((table, depth)) = stack.pop() {
+        for pair in table.pairs::<LuaValue, LuaValue>() {
+            let (_, value) = pair?;
+            values += 1;
+            if values > MAX_VALUES {
+                return Err(mlua::Error::runtime(format!(
+                    "more than {MAX_VALUES} values in one role entry"
+                )));
+            }
+            if let LuaValue::Table(inner) = value {
+                if depth >= MAX_DEPTH {
+                    return Err(mlua::Error::runtime(format!(
+                        "tables nested more than {MAX_DEPTH} deep in one role entry"
+                    )));
+                }
+                stack.push((inner, depth + 1));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Instructions one frame may run in Lua (all plays together).
 pub const DEFAULT_INSTRUCTION_LIMIT: u64 = 2_000_000;
 const HOOK_EVERY: u32 = 1000;
@@ -111,7 +144,7 @@ impl<R: RoleSpec> Playbook<R> {
     /// Plays from `(path, source)` pairs (the path names them in errors); a source whose path
     /// is in a folder `lib` is a helper module (`require("lib.<name>")`), not a play.
     pub fn from_sources(sources: &[(PathBuf, String)]) -> Result<Playbook<R>, PlayError> {
-        let lua = Lua::new();
+        let lua = crate::lua_modules::sandbox().map_err(lua_error)?;
         let mut modules = Modules::builtin();
         for (path, source) in sources.iter().filter(|(p, _)| Modules::is_lib(p)) {
             modules.add_lib(path, source.clone());
@@ -175,6 +208,7 @@ impl<R: RoleSpec> Playbook<R> {
             .lua
             .load(source)
             .set_name(format!("@{name_of_file}"))
+            .set_mode(mlua::ChunkMode::Text)
             .eval()
             .map_err(|e| PlayError::File {
                 path: name_of_file.clone(),
@@ -325,6 +359,12 @@ impl<R: RoleSpec> Playbook<R> {
         let list: Table = roles
             .call(table)
             .map_err(|e| PlayError::Lua(format!("{at}: roles(): {e}")))?;
+        let count = list.raw_len();
+        if count > MAX_ROLES {
+            return Err(PlayError::Lua(format!(
+                "{at}: roles(): {count} roles; a play gives at most {MAX_ROLES}"
+            )));
+        }
         let mut out = Vec::new();
         for (i, entry) in list.sequence_values::<Table>().enumerate() {
             let entry = entry.map_err(|e| PlayError::Lua(format!("{at}: roles(): {e}")))?;
@@ -342,6 +382,7 @@ impl<R: RoleSpec> Playbook<R> {
 
     /// One `{ role = name, params = { ... } }` entry as a spec (no `params`: an empty table).
     fn role_spec(&self, entry: &Table) -> mlua::Result<R> {
+        check_size(entry)?;
         for pair in entry.pairs::<LuaValue, LuaValue>() {
             let (key, _) = pair?;
             let known = matches!(&key, LuaValue::String(k) if k == "role" || k == "params");

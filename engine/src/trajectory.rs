@@ -89,6 +89,19 @@ impl Profile1d {
     }
 
     /// Total time.
+    /// Standing at `at`: no phases.
+    fn at_rest(at: f64) -> Profile1d {
+        Profile1d {
+            start: at,
+            velocity: 0.0,
+            phases: [Phase {
+                duration: 0.0,
+                acceleration: 0.0,
+            }; 5],
+            count: 0,
+        }
+    }
+
     pub fn duration(&self) -> f64 {
         self.phases[..self.count].iter().map(|p| p.duration).sum()
     }
@@ -149,7 +162,8 @@ impl Profile2d {
         // T_x grows with alpha (less of the limits for x), T_y shrinks: bisect on the sign of
         // the difference.
         let (mut lo, mut hi) = (1e-4, std::f64::consts::FRAC_PI_2 - 1e-4);
-        let (mut x, mut y) = make(std::f64::consts::FRAC_PI_4);
+        // Overwritten by the loop's first pass, which always runs.
+        let (mut x, mut y) = (Profile1d::at_rest(start.x), Profile1d::at_rest(start.y));
         for _ in 0..50 {
             let mid = 0.5 * (lo + hi);
             let (px, py) = make(mid);
@@ -180,14 +194,112 @@ impl Profile2d {
     }
 }
 
-/// The time to move from `start` (velocity `v0`) to rest at `target` under vector limits.
+/// The time to move from `start` (velocity `v0`) to rest at `target` under vector limits:
+/// `Profile2d::new(..).duration()` to the bit (a test checks), without building the profiles
+/// (the assignment asks for it 36 times a frame).
 pub fn time_to_reach(start: Vec2, v0: Vec2, target: Vec2, v_max: f64, a_max: f64) -> f64 {
-    Profile2d::new(start, v0, target, v_max, a_max).duration()
+    let durations = |alpha: f64| {
+        let (s, c) = alpha.sin_cos();
+        (
+            duration_1d(start.x, v0.x, target.x, v_max * c, a_max * c),
+            duration_1d(start.y, v0.y, target.y, v_max * s, a_max * s),
+        )
+    };
+    let (mut lo, mut hi) = (1e-4, std::f64::consts::FRAC_PI_2 - 1e-4);
+    let (mut x, mut y) = (0.0, 0.0);
+    for _ in 0..50 {
+        let mid = 0.5 * (lo + hi);
+        let (px, py) = durations(mid);
+        let diff = px - py;
+        x = px;
+        y = py;
+        if diff.abs() < 1e-6 {
+            break;
+        }
+        if diff > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    x.max(y)
+}
+
+/// `Profile1d::new(..).duration()`: the same phases in the same order, summed as they come.
+fn duration_1d(start: f64, v0: f64, target: f64, v_max: f64, a_max: f64) -> f64 {
+    let (v_max, a) = (v_max.max(1e-9), a_max.max(1e-9));
+    let d0 = target - start;
+    let sign = if d0 >= 0.0 { 1.0 } else { -1.0 };
+    let (mut d, mut v) = (d0 * sign, v0 * sign);
+    let mut total = -0.0;
+    let mut push = |duration: f64| {
+        if duration > 0.0 {
+            total += duration;
+        }
+    };
+    if v > v_max {
+        push((v - v_max) / a);
+        d -= (v * v - v_max * v_max) / (2.0 * a);
+        v = v_max;
+    }
+    let stopping = if v > 0.0 { v * v / (2.0 * a) } else { 0.0 };
+    if v < 0.0 || stopping > d {
+        let brake = v.abs() / a;
+        let stopped_at = v * brake - v.signum() * a * brake * brake / 2.0;
+        push(brake);
+        let remaining = d - stopped_at;
+        let r = remaining.abs();
+        let (accel_t, cruise_t) = rest_to_rest_phases(r, v_max, a);
+        push(accel_t);
+        push(cruise_t);
+        push(accel_t);
+    } else {
+        let peak_sq = a * d + v * v / 2.0;
+        if peak_sq.sqrt() <= v_max {
+            let peak = peak_sq.sqrt();
+            push((peak - v) / a);
+            push(peak / a);
+        } else {
+            let d_first = (v_max * v_max - v * v) / (2.0 * a);
+            let d_last = v_max * v_max / (2.0 * a);
+            push((v_max - v) / a);
+            push((d - d_first - d_last).max(0.0) / v_max);
+            push(v_max / a);
+        }
+    }
+    total
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn time_to_reach_is_the_profiles_duration_to_the_bit() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let start = Vec2::new(next(-5.0, 5.0), next(-3.5, 3.5));
+            let target = Vec2::new(next(-5.0, 5.0), next(-3.5, 3.5));
+            let v0 = Vec2::new(next(-4.0, 4.0), next(-4.0, 4.0));
+            let (v_max, a_max) = (next(0.5, 4.0), next(0.5, 6.0));
+            let fast = time_to_reach(start, v0, target, v_max, a_max);
+            let full = Profile2d::new(start, v0, target, v_max, a_max).duration();
+            assert_eq!(
+                fast.to_bits(),
+                full.to_bits(),
+                "{start:?} {v0:?} {target:?}"
+            );
+        }
+        // And the same numbers for moves without motion.
+        let p = Vec2::new(1.0, 2.0);
+        assert_eq!(time_to_reach(p, Vec2::zeros(), p, 3.0, 3.0), 0.0);
+    }
     use proptest::prelude::*;
 
     #[test]

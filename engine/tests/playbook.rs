@@ -309,3 +309,74 @@ fn plays_see_every_referee_command_as_the_game_state_of_their_colour() {
         }
     }
 }
+
+#[test]
+fn plays_run_in_a_sandbox_without_files_commands_or_bytecode() {
+    let play = |body: &str| {
+        format!(
+            "local ok = {body}\nreturn {{ name = 'p', applicable = function(w) return true end, roles = function(w) return {{}} end }}\n"
+        )
+    };
+    // Loading refuses what a play must not reach.
+    for body in [
+        "io.open('/tmp/x', 'w')",
+        "os.execute('true')",
+        "dofile('/etc/hostname')",
+        "loadfile('/etc/hostname')",
+        "load('return 1')",
+        "string.dump(function() end)",
+        "require('os')",
+        "package.loadlib('x', 'y')",
+        "debug.getinfo(1)",
+    ] {
+        let e = book(&[("plays/p.lua", &play(body))])
+            .err()
+            .unwrap_or_else(|| panic!("{body} was allowed"));
+        assert!(e.to_string().contains("plays/p.lua"), "{body}: {e}");
+    }
+    // A module that requires itself is refused naming the loop, not a stack overflow.
+    let looped = book(&[
+        ("plays/lib/a.lua", "return require('lib.b')"),
+        ("plays/lib/b.lua", "return require('lib.a')"),
+        ("plays/p.lua", &play("require('lib.a')")),
+    ])
+    .err()
+    .expect("a loop");
+    assert!(looped.to_string().contains("require loop"), "{looped}");
+    // A module runs once; its value is shared.
+    let shared = book(&[
+        ("plays/lib/count.lua", "n = (n or 0) + 1\nreturn { n = n }"),
+        (
+            "plays/p.lua",
+            &play("require('lib.count').n + require('lib.count').n == 2 or error('ran twice')"),
+        ),
+    ]);
+    assert!(shared.is_ok(), "{:?}", shared.err());
+}
+
+#[test]
+fn deep_huge_or_endless_role_lists_are_refused_not_fatal() {
+    let play = |roles: &str| {
+        format!(
+            "return {{ name = 'p', applicable = function(w) return true end, roles = function(w)\n{roles}\nend }}\n"
+        )
+    };
+    for (roles, wanted) in [
+        (
+            "local d = {} local c = d for i = 1, 100000 do c.at = {} c = c.at end return { { role = 'waiter', params = d } }",
+            "nested",
+        ),
+        (
+            "local t = {} for i = 1, 100000 do t[i] = { role = 'goalie' } end return t",
+            "at most 32",
+        ),
+        (
+            "local tags = {} for i = 1, 5000 do tags[i] = 'x' end return { { role = 'waiter', params = { at = { x = 0, y = 0, theta = 0 }, tags = tags } } }",
+            "values",
+        ),
+    ] {
+        let mut playbook = book(&[("plays/p.lua", &play(roles))]).expect("loads");
+        let e = playbook.select(&world(3, 0.0)).expect_err(wanted).to_string();
+        assert!(e.contains(wanted) && e.contains("plays/p.lua"), "{e}");
+    }
+}

@@ -135,13 +135,16 @@ pub fn read(path: &Path) -> Result<TeamSetup, String> {
             let dir = path.parent().unwrap_or(Path::new("."));
             parse(&path.display().to_string(), &text, Some(dir))
         }
-        Err(e) => {
+        // Only a file that is not there is the built-in one; one that cannot be read is an
+        // error.
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
             let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
             match BUILTIN_TEAMS.iter().find(|(n, _)| *n == name) {
                 Some((n, text)) => parse(&format!("configs/{n} (built in)"), text, None),
                 None => Err(format!("{}: {e}", path.display())),
             }
         }
+        Err(e) => Err(format!("{}: {e}", path.display())),
     }
 }
 

@@ -86,9 +86,9 @@ fn a_missing_module_is_an_error_naming_the_play_and_the_module() {
         text.contains("plays/p.lua") && text.contains("lib.nowhere"),
         "{text}"
     );
-    // The machine's own Lua files are not found: only the playbook's and the engine's modules.
+    // Only the playbook's and the engine's modules are found: not Lua's own libraries either.
     let play = "local x = require('os')\nreturn { name = 'p', applicable = function(w) return true end, roles = function(w) return {} end }\n";
-    assert!(Playbook::from_sources(&[("plays/p.lua".into(), play.into())]).is_ok());
+    assert!(Playbook::from_sources(&[("plays/p.lua".into(), play.into())]).is_err());
     let play = "local x = require('string.nothing')\nreturn { name = 'p', applicable = function(w) return true end, roles = function(w) return {} end }\n";
     assert!(Playbook::from_sources(&[("plays/p.lua".into(), play.into())]).is_err());
 }

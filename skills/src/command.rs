@@ -208,6 +208,128 @@ impl Command for SkillCommand {
     }
 
     fn parse(skill: &str, params: &str) -> Result<SkillCommand, SkillError> {
+        let command = SkillCommand::parse_unchecked(skill, params)?;
+        command.check().map_err(|detail| SkillError::Params {
+            skill: skill.to_string(),
+            detail,
+        })?;
+        Ok(command)
+    }
+}
+
+/// Finite, within `limit` in size.
+fn number(name: &str, v: f64, limit: f64) -> Result<(), String> {
+    if v.is_finite() && v.abs() <= limit {
+        Ok(())
+    } else {
+        Err(format!("{name} must be finite and within {limit}, is {v}"))
+    }
+}
+
+/// Finite and positive.
+fn positive(name: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 && v <= 1e6 {
+        Ok(())
+    } else {
+        Err(format!("{name} must be positive and finite, is {v}"))
+    }
+}
+
+fn pose(name: &str, p: &Pose) -> Result<(), String> {
+    number(&format!("{name}.x"), p.x, 100.0)?;
+    number(&format!("{name}.y"), p.y, 100.0)?;
+    number(&format!("{name}.theta"), p.theta, 1e3)
+}
+
+fn point(name: &str, p: (f64, f64)) -> Result<(), String> {
+    number(&format!("{name}.0"), p.0, 100.0)?;
+    number(&format!("{name}.1"), p.1, 100.0)
+}
+
+fn speed_limit(v: Option<f64>) -> Result<(), String> {
+    v.map_or(Ok(()), |v| positive("max_speed", v))
+}
+
+impl SkillCommand {
+    /// Every number finite and in range: what a command from outside (a request) must be
+    /// before a skill runs it.
+    pub fn check(&self) -> Result<(), String> {
+        match self {
+            SkillCommand::PdMove(p) => {
+                pose("target", &p.target)?;
+                speed_limit(p.max_speed)?;
+                if let Some(g) = &p.gains {
+                    for (name, v) in [
+                        ("gains.kp_xy", g.kp_xy),
+                        ("gains.kd_xy", g.kd_xy),
+                        ("gains.kp_theta", g.kp_theta),
+                        ("gains.kd_theta", g.kd_theta),
+                    ] {
+                        number(name, v, 1e3)?;
+                    }
+                    for (name, v) in [
+                        ("gains.max_speed", g.max_speed),
+                        ("gains.max_acceleration", g.max_acceleration),
+                        ("gains.max_angular_speed", g.max_angular_speed),
+                        ("gains.max_angular_acceleration", g.max_angular_acceleration),
+                        ("gains.position_tolerance", g.position_tolerance),
+                        ("gains.angle_tolerance", g.angle_tolerance),
+                        ("gains.settle_speed", g.settle_speed),
+                    ] {
+                        positive(name, v)?;
+                    }
+                }
+                Ok(())
+            }
+            SkillCommand::TrajectoryMove(p) => {
+                pose("target", &p.target)?;
+                speed_limit(p.max_speed)?;
+                if let Some(l) = &p.limits {
+                    for (name, v) in [
+                        ("limits.max_speed", l.max_speed),
+                        ("limits.max_acceleration", l.max_acceleration),
+                        ("limits.max_angular_speed", l.max_angular_speed),
+                        (
+                            "limits.max_angular_acceleration",
+                            l.max_angular_acceleration,
+                        ),
+                        ("limits.position_tolerance", l.position_tolerance),
+                        ("limits.angle_tolerance", l.angle_tolerance),
+                        ("limits.settle_speed", l.settle_speed),
+                    ] {
+                        positive(name, v)?;
+                    }
+                }
+                Ok(())
+            }
+            SkillCommand::GpMove(p) => {
+                pose("target", &p.target)?;
+                speed_limit(p.max_speed)
+            }
+            SkillCommand::Stop(p) => {
+                pose("target", &p.target)?;
+                speed_limit(p.max_speed)
+            }
+            SkillCommand::Velocity(v) => {
+                number("vx", v.vx, 100.0)?;
+                number("vy", v.vy, 100.0)?;
+                number("omega", v.omega, 1e3)
+            }
+            SkillCommand::Kick(k) => {
+                point("target", k.target)?;
+                number("speed", k.speed, vocab::rules::MAX_KICK_SPEED * 10.0)
+            }
+            SkillCommand::GetBall(g) => point("facing", g.facing),
+            SkillCommand::Dribble(d) => {
+                point("to", d.to)?;
+                positive("max_speed", d.max_speed)
+            }
+            SkillCommand::Halt(_) | SkillCommand::Intercept(_) => Ok(()),
+        }
+    }
+
+    /// A command from a skill name and RON parameters, its numbers not yet checked.
+    fn parse_unchecked(skill: &str, params: &str) -> Result<SkillCommand, SkillError> {
         Ok(match skill {
             "pd_move" => SkillCommand::PdMove(from_ron(skill, params)?),
             "trajectory_move" => SkillCommand::TrajectoryMove(from_ron(skill, params)?),
@@ -287,6 +409,27 @@ mod tests {
         );
         let e = SkillCommand::parse("halt", "(now: true)").expect_err("halt takes nothing");
         assert!(e.to_string().contains("now"), "{e}");
+        // Numbers a skill cannot run with are refused where the request enters.
+        for (name, params, wanted) in [
+            ("pd_move", "(target: (x: NaN, y: 0, theta: 0))", "target.x"),
+            ("velocity", "(vx: 1e308, vy: 0, omega: 0)", "vx"),
+            (
+                "trajectory_move",
+                "(target: (x: 0, y: 0, theta: 0), max_speed: -3)",
+                "max_speed",
+            ),
+            (
+                "pd_move",
+                "(target: (x: 1, y: 0, theta: 0), gains: (kp_xy: 3, kd_xy: 0.3, kp_theta: 6, \
+                 kd_theta: 0.1, max_speed: 2.2, max_acceleration: 2.55, max_angular_speed: -1, \
+                 max_angular_acceleration: 30, position_tolerance: 0.02, angle_tolerance: 0.035, \
+                 settle_speed: 0.1))",
+                "gains.max_angular_speed",
+            ),
+        ] {
+            let e = SkillCommand::parse(name, params).expect_err(params);
+            assert!(e.to_string().contains(wanted), "{e}");
+        }
         assert!("gp_mov".parse::<MoveSkill>().is_err());
         let file: MoveSkill = ron::from_str("\"trajectory_move\"").expect("a string");
         assert_eq!(file, MoveSkill::TrajectoryMove);

@@ -314,10 +314,15 @@ impl TrainConfig {
             return Err("learner.lambda_bounds must be (min, max) with 0 < min < max".into());
         }
         if self.evaluation.rollouts == 0
+            || self.evaluation.rollouts > 100_000
             || self.evaluation.seconds.is_nan()
             || self.evaluation.seconds <= 0.0
+            || self.evaluation.seconds > 600.0
         {
-            return Err("evaluation needs rollouts > 0 and seconds > 0".into());
+            return Err("evaluation needs rollouts in [1, 100000] and seconds in (0, 600]".into());
+        }
+        if self.iterations > 10_000 || self.keep_batches == 0 || self.keep_batches > 100 {
+            return Err("iterations must be at most 10000, keep_batches in [1, 100]".into());
         }
         Ok(())
     }
@@ -344,6 +349,11 @@ impl LawSearchSettings {
     pub fn check(&self) -> Result<(), String> {
         if self.iterations == 0 || self.candidates < 4 || self.moves == 0 {
             return Err("law_search needs iterations >= 1, candidates >= 4 and moves >= 1".into());
+        }
+        if self.iterations > 1000 || self.candidates > 10_000 || self.moves > 100_000 {
+            return Err(
+                "law_search allows at most 1000 iterations, 10000 candidates, 100000 moves".into(),
+            );
         }
         let positive = |v: f64| v.is_finite() && v > 0.0;
         let min_ok = self.min_deviation.is_finite() && self.min_deviation >= 0.0;
