@@ -62,6 +62,11 @@ pub trait RoleSpec: Clone + PartialEq + Debug + Send + Sync + DeserializeOwned +
     fn role_name(&self) -> &'static str;
     /// Every name `role_name` can give: a team checks its registry has them all.
     fn role_names() -> &'static [&'static str];
+    /// Whether the parameters can be played (finite numbers, say); a play giving a spec that
+    /// is not is refused as a whole, naming the role.
+    fn check(&self) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 pub trait Role<C: Command, R>: Send {

@@ -59,6 +59,37 @@ impl engine::role::RoleSpec for RoleSpec {
     fn role_names() -> &'static [&'static str] {
         NAMES
     }
+
+    fn check(&self) -> Result<(), String> {
+        let on_field = |name: &str, v: f64| {
+            if v.is_finite() && v.abs() <= 100.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} must be finite and within 100 m, is {v}"))
+            }
+        };
+        match self {
+            RoleSpec::Defender(p) => on_field("offset", p.offset),
+            RoleSpec::Waiter(p) => {
+                on_field("at.x", p.at.x)?;
+                on_field("at.y", p.at.y)?;
+                on_field("at.theta", p.at.theta)
+            }
+            RoleSpec::Kicker(p) => {
+                on_field("target.0", p.target.0)?;
+                on_field("target.1", p.target.1)
+            }
+            RoleSpec::Receiver(p) => {
+                on_field("at.0", p.at.0)?;
+                on_field("at.1", p.at.1)
+            }
+            RoleSpec::Goalie(_)
+            | RoleSpec::Attacker(_)
+            | RoleSpec::Supporter(_)
+            | RoleSpec::BallPlacer(_)
+            | RoleSpec::PolicyTrainer(_) => Ok(()),
+        }
+    }
 }
 
 /// The error of a role handed another role's spec.

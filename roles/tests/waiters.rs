@@ -79,3 +79,22 @@ fn waiters_are_assigned_distinct_robots_that_reach_their_spots_and_stay_assigned
     assert_eq!(last.iter().filter(|(_, role)| role == "waiter").count(), 3);
     assert_eq!(last.iter().filter(|(_, role)| role == "idle").count(), 1);
 }
+
+#[test]
+fn a_role_with_a_number_it_cannot_play_is_refused_naming_it() {
+    let config = TeamConfig::new(TeamColor::Yellow, SkillCommand::halt(), MoveSkill::PdMove);
+    let mut team = roles::build::team(
+        config,
+        None,
+        &skills::policy_store::PolicyStore::default(),
+        roles::policy_trainer::discard_samples(),
+    )
+    .expect("team");
+    for bad in [waiter(f64::NAN, 0.0), waiter(0.0, 1e308)] {
+        let e = team.set_roles("bad", &[bad]).expect_err("refused");
+        assert!(
+            e.to_string().contains("waiter") && e.to_string().contains("at."),
+            "{e}"
+        );
+    }
+}

@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 
 use super::{ActiveRole, Team, TeamError};
 use crate::assign::{assign, AssignConfig, RoleSlot};
-use crate::role::{self, RoleSpec};
+use crate::role::{self, RoleError, RoleSpec};
 use crate::skill::Command;
 use crate::world::World;
 
@@ -14,6 +14,12 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
     /// its parameters keeps the old play.
     pub fn set_roles(&mut self, play: &str, specs: &[R]) -> Result<(), TeamError> {
         // Check everything first, so a failure changes nothing.
+        for spec in specs {
+            spec.check().map_err(|detail| RoleError::Params {
+                role: spec.role_name().to_string(),
+                detail,
+            })?;
+        }
         for (i, spec) in specs.iter().enumerate() {
             match self.roles.get(i) {
                 Some(active) if active.spec == *spec => {}
