@@ -8,10 +8,13 @@ use clap::Args;
 use train::run::{train, IterationLog};
 use train::TrainConfig;
 
+/// The shipped training config (built in too).
+const DEFAULT_CONFIG: &str = "configs/train.ron";
+
 #[derive(Debug, Args)]
 pub struct TrainArgs {
     /// Training settings (RON).
-    #[arg(long, default_value = "configs/train.ron")]
+    #[arg(long, default_value = DEFAULT_CONFIG)]
     pub config: PathBuf,
     /// Where the best policy goes.
     #[arg(long, default_value = "policies/move.ron")]
@@ -57,7 +60,13 @@ pub fn csv_line(l: &IterationLog) -> String {
 }
 
 pub fn run(args: &TrainArgs) -> Result<()> {
-    let mut config = TrainConfig::load(&args.config)?;
+    // The shipped config when its default name is not found here (any working directory).
+    let builtin = !args.config.exists() && args.config == std::path::Path::new(DEFAULT_CONFIG);
+    let mut config = if builtin {
+        TrainConfig::builtin()?
+    } else {
+        TrainConfig::load(&args.config)?
+    };
     if let Some(n) = args.iterations {
         config.iterations = n;
     }

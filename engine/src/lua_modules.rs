@@ -1,6 +1,6 @@
 //! The plays' Lua: a sandbox with the base, string, table, math and utf8 libraries only (no
 //! `io`, `os`, `package` or `debug`; no `load`, `loadfile`, `dofile` or `string.dump`, so no
-//! file, command or bytecode is reachable), a memory limit, and a `require` of its own that
+//! file, command or bytecode is reachable), and a `require` of its own that
 //! finds the helper modules of the play folder's `lib/` (`require("lib.name")`) and the engine's
 //! (`stp.team`, the team's frame), nothing else, and refuses a module that requires itself.
 
@@ -13,7 +13,9 @@ use mlua::{Lua, LuaOptions, StdLib, Table, Value};
 /// The memory all plays of a team may hold, bytes.
 pub const MEMORY_LIMIT: usize = 64 << 20;
 
-/// A Lua state for plays: the safe libraries, the unsafe globals removed, the memory limit.
+/// A Lua state for plays: the safe libraries, the unsafe globals removed. (The memory limit
+/// is checked by the playbook's instruction hook: mlua's own limit costs a third of a match's
+/// instructions.)
 pub fn sandbox() -> mlua::Result<Lua> {
     let libs = StdLib::STRING | StdLib::TABLE | StdLib::MATH | StdLib::UTF8;
     let lua = Lua::new_with(libs, LuaOptions::default())?;
@@ -23,7 +25,6 @@ pub fn sandbox() -> mlua::Result<Lua> {
     }
     let string: Table = globals.get("string")?;
     string.raw_set("dump", Value::Nil)?;
-    lua.set_memory_limit(MEMORY_LIMIT)?;
     Ok(lua)
 }
 

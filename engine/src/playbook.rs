@@ -33,7 +33,7 @@ use std::time::SystemTime;
 use mlua::{Function, HookTriggers, Lua, LuaSerdeExt, Table, Value as LuaValue, VmState};
 use tracing::warn;
 
-use crate::lua_modules::Modules;
+use crate::lua_modules::{Modules, MEMORY_LIMIT};
 use crate::lua_world::world_table;
 use crate::role::RoleSpec;
 use crate::world::World;
@@ -43,33 +43,6 @@ pub const MAX_ROLES: usize = 32;
 /// How deep a role entry's tables may nest, and how many values it may hold in all.
 const MAX_DEPTH: usize = 8;
 const MAX_VALUES: usize = 1000;
-
-/// A role entry small enough to read: nested at most `MAX_DEPTH` tables deep, at most
-/// `MAX_VALUES` values (walked without recursion, so a deep table cannot overflow the stack).
-fn check_size(entry: &Table) -> mlua::Result<()> {
-    let mut stack = vec![(entry.clone(), 1usize)];
-    let mut values = 0usize;
-    while let Some((table, depth)) = stack.pop() {
-        for pair in table.pairs::<LuaValue, LuaValue>() {
-            let (_, value) = pair?;
-            values += 1;
-            if values > MAX_VALUES {
-                return Err(mlua::Error::runtime(format!(
-                    "more than {MAX_VALUES} values in one role entry"
-                )));
-            }
-            if let LuaValue::Table(inner) = value {
-                if depth >= MAX_DEPTH {
-                    return Err(mlua::Error::runtime(format!(
-                        "tables nested more than {MAX_DEPTH} deep in one role entry"
-                    )));
-                }
-                stack.push((inner, depth + 1));
-            }
-        }
-    }
-    Ok(())
-}
 
 /// Instructions one frame may run in Lua (all plays together).
 pub const DEFAULT_INSTRUCTION_LIMIT: u64 = 2_000_000;
@@ -103,6 +76,8 @@ pub struct Playbook<R> {
     errors: u64,
     /// `world.vars`: numbers from the team's config.
     vars: std::collections::BTreeMap<String, f64>,
+    /// `lua/entry_check.lua`: a role entry's keys, depth and size.
+    entry_check: mlua::RegistryKey,
     roles: std::marker::PhantomData<fn() -> R>,
 }
 
@@ -150,6 +125,12 @@ impl<R: RoleSpec> Playbook<R> {
             modules.add_lib(path, source.clone());
         }
         modules.install(&lua).map_err(lua_error)?;
+        let check: Function = lua
+            .load(include_str!("lua/entry_check.lua"))
+            .set_name("@entry_check.lua (built in)")
+            .call((MAX_DEPTH, MAX_VALUES))
+            .map_err(lua_error)?;
+        let entry_check = lua.create_registry_value(check).map_err(lua_error)?;
         let instructions = Arc::new(AtomicU64::new(0));
         let mut book = Playbook {
             lua,
@@ -159,6 +140,7 @@ impl<R: RoleSpec> Playbook<R> {
             limit: DEFAULT_INSTRUCTION_LIMIT,
             errors: 0,
             vars: Default::default(),
+            entry_check,
             roles: std::marker::PhantomData,
         };
         book.install_hook().map_err(lua_error)?;
@@ -188,13 +170,22 @@ impl<R: RoleSpec> Playbook<R> {
         let limit = self.limit;
         self.lua.set_hook(
             HookTriggers::new().every_nth_instruction(HOOK_EVERY),
-            move |_, _| {
+            move |lua, _| {
                 let used =
                     counter.fetch_add(HOOK_EVERY as u64, Ordering::Relaxed) + HOOK_EVERY as u64;
                 if used > limit {
                     return Err(mlua::Error::runtime(format!(
                         "more than {limit} Lua instructions in one frame (an endless loop?)"
                     )));
+                }
+                if lua.used_memory() > MEMORY_LIMIT {
+                    lua.gc_collect()?;
+                    if lua.used_memory() > MEMORY_LIMIT {
+                        return Err(mlua::Error::runtime(format!(
+                            "the plays hold more than {} MB",
+                            MEMORY_LIMIT >> 20
+                        )));
+                    }
                 }
                 Ok(VmState::Continue)
             },
@@ -382,17 +373,9 @@ impl<R: RoleSpec> Playbook<R> {
 
     /// One `{ role = name, params = { ... } }` entry as a spec (no `params`: an empty table).
     fn role_spec(&self, entry: &Table) -> mlua::Result<R> {
-        check_size(entry)?;
-        for pair in entry.pairs::<LuaValue, LuaValue>() {
-            let (key, _) = pair?;
-            let known = matches!(&key, LuaValue::String(k) if k == "role" || k == "params");
-            if !known {
-                return Err(mlua::Error::runtime(format!(
-                    "unknown key {} (an entry has `role` and `params`)",
-                    key.to_string()
-                        .unwrap_or_else(|_| key.type_name().to_string())
-                )));
-            }
+        let check: Function = self.lua.registry_value(&self.entry_check)?;
+        if let Some(why) = check.call::<Option<String>>(entry.clone())? {
+            return Err(mlua::Error::runtime(why));
         }
         if entry.get::<LuaValue>("params")?.is_nil() {
             entry.set("params", self.lua.create_table()?)?;
