@@ -263,42 +263,30 @@ fn match_and_compare_run_from_any_directory_with_the_built_in_teams_plays_and_po
         c.current_dir(dir.path());
         c
     };
-    let out = stp_elsewhere()
-        .args([
-            "match",
-            "--minutes",
-            "0.2",
-            "--yellow",
-            "configs/team_gp.ron",
-        ])
-        .args(["--json", "m.json"])
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    support::succeeds(
+        stp_elsewhere()
+            .args([
+                "match",
+                "--minutes",
+                "0.2",
+                "--yellow",
+                "configs/team_gp.ron",
+            ])
+            .args(["--json", "m.json"]),
     );
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("m.json")).expect("report"))
             .expect("json");
     assert!(report["frames"].as_u64().expect("frames") > 1000);
-    let out = stp_elsewhere()
-        .args([
-            "compare",
-            "--moves",
-            "2",
-            "--matches",
-            "0",
-            "--skills",
-            "gp_move",
-        ])
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let compare = [
+        "compare",
+        "--moves",
+        "2",
+        "--matches",
+        "0",
+        "--skills",
+        "gp_move",
+    ];
+    let out = support::succeeds(stp_elsewhere().args(compare));
     assert!(String::from_utf8_lossy(&out.stdout).contains("gp_move"));
 }

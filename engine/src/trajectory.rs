@@ -89,19 +89,6 @@ impl Profile1d {
     }
 
     /// Total time.
-    /// Standing at `at`: no phases.
-    fn at_rest(at: f64) -> Profile1d {
-        Profile1d {
-            start: at,
-            velocity: 0.0,
-            phases: [Phase {
-                duration: 0.0,
-                acceleration: 0.0,
-            }; 5],
-            count: 0,
-        }
-    }
-
     pub fn duration(&self) -> f64 {
         self.phases[..self.count].iter().map(|p| p.duration).sum()
     }
@@ -161,24 +148,7 @@ impl Profile2d {
         };
         // T_x grows with alpha (less of the limits for x), T_y shrinks: bisect on the sign of
         // the difference.
-        let (mut lo, mut hi) = (1e-4, std::f64::consts::FRAC_PI_2 - 1e-4);
-        // Overwritten by the loop's first pass, which always runs.
-        let (mut x, mut y) = (Profile1d::at_rest(start.x), Profile1d::at_rest(start.y));
-        for _ in 0..50 {
-            let mid = 0.5 * (lo + hi);
-            let (px, py) = make(mid);
-            let diff = px.duration() - py.duration();
-            x = px;
-            y = py;
-            if diff.abs() < 1e-6 {
-                break;
-            }
-            if diff > 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
+        let (x, y) = synchronise(make, Profile1d::duration);
         Profile2d { x, y }
     }
 
@@ -205,14 +175,19 @@ pub fn time_to_reach(start: Vec2, v0: Vec2, target: Vec2, v_max: f64, a_max: f64
             duration_1d(start.y, v0.y, target.y, v_max * s, a_max * s),
         )
     };
+    let (x, y) = synchronise(durations, |d: &f64| *d);
+    x.max(y)
+}
+
+/// The split of the limits between the axes (the angle `alpha`: cos for x, sin for y) at which
+/// both axes take as long, by bisection: `make(alpha)` gives the two axes' plans, `duration` a
+/// plan's time. At most 50 halvings, done within a microsecond.
+fn synchronise<T>(make: impl Fn(f64) -> (T, T), duration: impl Fn(&T) -> f64) -> (T, T) {
     let (mut lo, mut hi) = (1e-4, std::f64::consts::FRAC_PI_2 - 1e-4);
-    let (mut x, mut y) = (0.0, 0.0);
-    for _ in 0..50 {
-        let mid = 0.5 * (lo + hi);
-        let (px, py) = durations(mid);
-        let diff = px - py;
-        x = px;
-        y = py;
+    let mut mid = 0.5 * (lo + hi);
+    let mut best = make(mid);
+    for _ in 1..50 {
+        let diff = duration(&best.0) - duration(&best.1);
         if diff.abs() < 1e-6 {
             break;
         }
@@ -221,8 +196,10 @@ pub fn time_to_reach(start: Vec2, v0: Vec2, target: Vec2, v_max: f64, a_max: f64
         } else {
             lo = mid;
         }
+        mid = 0.5 * (lo + hi);
+        best = make(mid);
     }
-    x.max(y)
+    best
 }
 
 /// `Profile1d::new(..).duration()`: the same phases in the same order, summed as they come.

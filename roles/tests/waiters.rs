@@ -17,6 +17,18 @@ fn waiter(x: f64, y: f64) -> RoleSpec {
     })
 }
 
+/// A yellow team moving with `pd_move`, no playbook.
+fn pd_team() -> roles::Team {
+    let config = TeamConfig::new(TeamColor::Yellow, SkillCommand::halt(), MoveSkill::PdMove);
+    roles::build::team(
+        config,
+        None,
+        &skills::policy_store::PolicyStore::default(),
+        roles::policy_trainer::discard_samples(),
+    )
+    .expect("team")
+}
+
 #[test]
 fn waiters_are_assigned_distinct_robots_that_reach_their_spots_and_stay_assigned() {
     let mut config = SimConfig::builtin().expect("config");
@@ -25,14 +37,7 @@ fn waiters_are_assigned_distinct_robots_that_reach_their_spots_and_stay_assigned
     config.robots.blue = 0;
     config.referee.enabled = false;
     let mut sim = Simulator::new(config);
-    let config = TeamConfig::new(TeamColor::Yellow, SkillCommand::halt(), MoveSkill::PdMove);
-    let mut team = roles::build::team(
-        config,
-        None,
-        &skills::policy_store::PolicyStore::default(),
-        roles::policy_trainer::discard_samples(),
-    )
-    .expect("team");
+    let mut team = pd_team();
     let spots = [(-1.0, 1.5), (-1.0, -1.5), (-2.5, 0.0)];
     let play: Vec<_> = spots.iter().map(|&(x, y)| waiter(x, y)).collect();
     team.set_roles("waiters", &play).expect("play");
@@ -82,14 +87,7 @@ fn waiters_are_assigned_distinct_robots_that_reach_their_spots_and_stay_assigned
 
 #[test]
 fn a_role_with_a_number_it_cannot_play_is_refused_naming_it() {
-    let config = TeamConfig::new(TeamColor::Yellow, SkillCommand::halt(), MoveSkill::PdMove);
-    let mut team = roles::build::team(
-        config,
-        None,
-        &skills::policy_store::PolicyStore::default(),
-        roles::policy_trainer::discard_samples(),
-    )
-    .expect("team");
+    let mut team = pd_team();
     for bad in [waiter(f64::NAN, 0.0), waiter(0.0, 1e308)] {
         let e = team.set_roles("bad", &[bad]).expect_err("refused");
         assert!(
