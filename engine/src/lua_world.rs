@@ -4,16 +4,19 @@ use mlua::{Lua, Table};
 
 use crate::world::World;
 
+// Every table here is new and has no metatable: `raw_set` is `set` without the metamethod
+// lookup, which costs as much again.
+
 fn robot_table(lua: &Lua, r: &crate::tracker::Estimate) -> mlua::Result<Table> {
-    let t = lua.create_table()?;
-    t.set("id", r.id)?;
-    t.set("x", r.pose.x)?;
-    t.set("y", r.pose.y)?;
-    t.set("theta", r.pose.theta)?;
-    t.set("vx", r.velocity.x)?;
-    t.set("vy", r.velocity.y)?;
-    t.set("omega", r.angular)?;
-    t.set("visible", r.visible)?;
+    let t = lua.create_table_with_capacity(0, 8)?;
+    t.raw_set("id", r.id)?;
+    t.raw_set("x", r.pose.x)?;
+    t.raw_set("y", r.pose.y)?;
+    t.raw_set("theta", r.pose.theta)?;
+    t.raw_set("vx", r.velocity.x)?;
+    t.raw_set("vy", r.velocity.y)?;
+    t.raw_set("omega", r.angular)?;
+    t.raw_set("visible", r.visible)?;
     Ok(t)
 }
 
@@ -23,50 +26,50 @@ fn robot_table(lua: &Lua, r: &crate::tracker::Estimate) -> mlua::Result<Table> {
 /// `time_left`), `field` (`length width goal_width penalty_area_depth penalty_area_width
 /// center_circle_radius`, m).
 pub fn world_table(lua: &Lua, world: &World) -> mlua::Result<Table> {
-    let t = lua.create_table()?;
-    t.set("time", world.time)?;
-    t.set("frame", world.frame_number)?;
-    t.set("color", world.color.name())?;
-    t.set("our_side", world.our_side)?;
-    let ours = lua.create_table()?;
+    let t = lua.create_table_with_capacity(0, 10)?;
+    t.raw_set("time", world.time)?;
+    t.raw_set("frame", world.frame_number)?;
+    t.raw_set("color", world.color.name())?;
+    t.raw_set("our_side", world.our_side)?;
+    let ours = lua.create_table_with_capacity(world.ours.len(), 0)?;
     for (i, r) in world.ours.iter().enumerate() {
-        ours.set(i + 1, robot_table(lua, r)?)?;
+        ours.raw_set(i + 1, robot_table(lua, r)?)?;
     }
-    t.set("ours", ours)?;
-    let theirs = lua.create_table()?;
+    t.raw_set("ours", ours)?;
+    let theirs = lua.create_table_with_capacity(world.theirs.len(), 0)?;
     for (i, r) in world.theirs.iter().enumerate() {
-        theirs.set(i + 1, robot_table(lua, r)?)?;
+        theirs.raw_set(i + 1, robot_table(lua, r)?)?;
     }
-    t.set("theirs", theirs)?;
+    t.raw_set("theirs", theirs)?;
     if let Some(b) = &world.ball {
-        let ball = lua.create_table()?;
-        ball.set("x", b.position.x)?;
-        ball.set("y", b.position.y)?;
-        ball.set("vx", b.velocity.x)?;
-        ball.set("vy", b.velocity.y)?;
-        t.set("ball", ball)?;
+        let ball = lua.create_table_with_capacity(0, 4)?;
+        ball.raw_set("x", b.position.x)?;
+        ball.raw_set("y", b.position.y)?;
+        ball.raw_set("vx", b.velocity.x)?;
+        ball.raw_set("vy", b.velocity.y)?;
+        t.raw_set("ball", ball)?;
     }
     let g = &world.game;
-    let game = lua.create_table()?;
-    game.set("state", g.command.game_state(world.color).name())?;
-    game.set("command", g.command.wire())?;
-    game.set("our_score", g.our_score)?;
-    game.set("their_score", g.their_score)?;
-    game.set("our_goalie", g.our_goalie)?;
-    let designated = lua.create_table()?;
-    designated.set("x", g.designated_position.x)?;
-    designated.set("y", g.designated_position.y)?;
-    game.set("designated", designated)?;
-    game.set("time_left", g.stage_time_left)?;
-    t.set("game", game)?;
+    let game = lua.create_table_with_capacity(0, 7)?;
+    game.raw_set("state", g.command.game_state(world.color).name())?;
+    game.raw_set("command", g.command.wire())?;
+    game.raw_set("our_score", g.our_score)?;
+    game.raw_set("their_score", g.their_score)?;
+    game.raw_set("our_goalie", g.our_goalie)?;
+    let designated = lua.create_table_with_capacity(0, 2)?;
+    designated.raw_set("x", g.designated_position.x)?;
+    designated.raw_set("y", g.designated_position.y)?;
+    game.raw_set("designated", designated)?;
+    game.raw_set("time_left", g.stage_time_left)?;
+    t.raw_set("game", game)?;
     let f = &world.field;
-    let field = lua.create_table()?;
-    field.set("length", f.length)?;
-    field.set("width", f.width)?;
-    field.set("goal_width", f.goal_width)?;
-    field.set("penalty_area_depth", f.penalty_area_depth)?;
-    field.set("penalty_area_width", f.penalty_area_width)?;
-    field.set("center_circle_radius", f.center_circle_radius)?;
-    t.set("field", field)?;
+    let field = lua.create_table_with_capacity(0, 6)?;
+    field.raw_set("length", f.length)?;
+    field.raw_set("width", f.width)?;
+    field.raw_set("goal_width", f.goal_width)?;
+    field.raw_set("penalty_area_depth", f.penalty_area_depth)?;
+    field.raw_set("penalty_area_width", f.penalty_area_width)?;
+    field.raw_set("center_circle_radius", f.center_circle_radius)?;
+    t.raw_set("field", field)?;
     Ok(t)
 }

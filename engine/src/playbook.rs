@@ -289,9 +289,9 @@ impl<R: RoleSpec> Playbook<R> {
         let table = world_table(&self.lua, world).map_err(lua_error)?;
         let vars = self.lua.create_table().map_err(lua_error)?;
         for (k, v) in &self.vars {
-            vars.set(k.as_str(), *v).map_err(lua_error)?;
+            vars.raw_set(k.as_str(), *v).map_err(lua_error)?;
         }
-        table.set("vars", vars).map_err(lua_error)?;
+        table.raw_set("vars", vars).map_err(lua_error)?;
         // The current play goes on while it applies and is not done, unless a play of higher
         // priority applies (priorities preempt: a restart interrupts whatever runs).
         let keep = match self.current {
