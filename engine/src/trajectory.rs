@@ -36,59 +36,25 @@ impl Profile1d {
             }; 5],
             count: 0,
         };
-        let (v_max, a) = (v_max.max(1e-9), a_max.max(1e-9));
-        // Work towards +d; `sign` turns the phases back.
-        let d0 = target - start;
-        let sign = if d0 >= 0.0 { 1.0 } else { -1.0 };
-        let (mut d, mut v) = (d0 * sign, v0 * sign);
-        let mut push = |duration: f64, acceleration: f64| {
-            if duration > 0.0 {
-                profile.phases[profile.count] = Phase {
-                    duration,
-                    acceleration: acceleration * sign,
-                };
-                profile.count += 1;
-            }
-        };
-        if v > v_max {
-            // Faster than allowed towards the target: down to the limit first.
-            push((v - v_max) / a, -a);
-            d -= (v * v - v_max * v_max) / (2.0 * a);
-            v = v_max;
-        }
-        let stopping = if v > 0.0 { v * v / (2.0 * a) } else { 0.0 };
-        if v < 0.0 || stopping > d {
-            // Moving away, or too fast to stop in time: brake to rest first, then a rest-to-rest
-            // move from where the robot stopped.
-            let brake = v.abs() / a;
-            let stopped_at = v * brake - v.signum() * a * brake * brake / 2.0;
-            push(brake, -v.signum() * a);
-            let remaining = d - stopped_at;
-            let dir = remaining.signum();
-            let r = remaining.abs();
-            let (accel_t, cruise_t) = rest_to_rest_phases(r, v_max, a);
-            push(accel_t, dir * a);
-            push(cruise_t, 0.0);
-            push(accel_t, -dir * a);
-        } else {
-            // Reachable: accelerate (or slow down to v_max), cruise, decelerate to rest.
-            let peak_sq = a * d + v * v / 2.0;
-            if peak_sq.sqrt() <= v_max {
-                let peak = peak_sq.sqrt();
-                push((peak - v) / a, a);
-                push(peak / a, -a);
-            } else {
-                let d_first = (v_max * v_max - v * v) / (2.0 * a);
-                let d_last = v_max * v_max / (2.0 * a);
-                push((v_max - v) / a, a);
-                push((d - d_first - d_last).max(0.0) / v_max, 0.0);
-                push(v_max / a, -a);
-            }
-        }
+        plan_1d(
+            start,
+            v0,
+            target,
+            v_max,
+            a_max,
+            |sign, duration, acceleration| {
+                if duration > 0.0 {
+                    profile.phases[profile.count] = Phase {
+                        duration,
+                        acceleration: acceleration * sign,
+                    };
+                    profile.count += 1;
+                }
+            },
+        );
         profile
     }
 
-    /// Total time.
     pub fn duration(&self) -> f64 {
         self.phases[..self.count].iter().map(|p| p.duration).sum()
     }
@@ -112,6 +78,59 @@ impl Profile1d {
     /// Where the profile ends.
     pub fn end(&self) -> f64 {
         self.at(f64::INFINITY).0
+    }
+}
+
+/// The phases of the time-optimal 1-D move, in order: `push(sign, duration, acceleration)`
+/// for each (a duration may be zero; the acceleration is towards +d, `sign` turns it back).
+/// `Profile1d::new` keeps them, `duration_1d` sums them: one plan for both.
+fn plan_1d(
+    start: f64,
+    v0: f64,
+    target: f64,
+    v_max: f64,
+    a_max: f64,
+    mut push: impl FnMut(f64, f64, f64),
+) {
+    let (v_max, a) = (v_max.max(1e-9), a_max.max(1e-9));
+    // Work towards +d; `sign` turns the phases back.
+    let d0 = target - start;
+    let sign = if d0 >= 0.0 { 1.0 } else { -1.0 };
+    let (mut d, mut v) = (d0 * sign, v0 * sign);
+    if v > v_max {
+        // Faster than allowed towards the target: down to the limit first.
+        push(sign, (v - v_max) / a, -a);
+        d -= (v * v - v_max * v_max) / (2.0 * a);
+        v = v_max;
+    }
+    let stopping = if v > 0.0 { v * v / (2.0 * a) } else { 0.0 };
+    if v < 0.0 || stopping > d {
+        // Moving away, or too fast to stop in time: brake to rest first, then a rest-to-rest
+        // move from where the robot stopped.
+        let brake = v.abs() / a;
+        let stopped_at = v * brake - v.signum() * a * brake * brake / 2.0;
+        push(sign, brake, -v.signum() * a);
+        let remaining = d - stopped_at;
+        let dir = remaining.signum();
+        let r = remaining.abs();
+        let (accel_t, cruise_t) = rest_to_rest_phases(r, v_max, a);
+        push(sign, accel_t, dir * a);
+        push(sign, cruise_t, 0.0);
+        push(sign, accel_t, -dir * a);
+    } else {
+        // Reachable: accelerate (or slow down to v_max), cruise, decelerate to rest.
+        let peak_sq = a * d + v * v / 2.0;
+        if peak_sq.sqrt() <= v_max {
+            let peak = peak_sq.sqrt();
+            push(sign, (peak - v) / a, a);
+            push(sign, peak / a, -a);
+        } else {
+            let d_first = (v_max * v_max - v * v) / (2.0 * a);
+            let d_last = v_max * v_max / (2.0 * a);
+            push(sign, (v_max - v) / a, a);
+            push(sign, (d - d_first - d_last).max(0.0) / v_max, 0.0);
+            push(sign, v_max / a, -a);
+        }
     }
 }
 
@@ -204,46 +223,12 @@ fn synchronise<T>(make: impl Fn(f64) -> (T, T), duration: impl Fn(&T) -> f64) ->
 
 /// `Profile1d::new(..).duration()`: the same phases in the same order, summed as they come.
 fn duration_1d(start: f64, v0: f64, target: f64, v_max: f64, a_max: f64) -> f64 {
-    let (v_max, a) = (v_max.max(1e-9), a_max.max(1e-9));
-    let d0 = target - start;
-    let sign = if d0 >= 0.0 { 1.0 } else { -1.0 };
-    let (mut d, mut v) = (d0 * sign, v0 * sign);
     let mut total = -0.0;
-    let mut push = |duration: f64| {
+    plan_1d(start, v0, target, v_max, a_max, |_, duration, _| {
         if duration > 0.0 {
             total += duration;
         }
-    };
-    if v > v_max {
-        push((v - v_max) / a);
-        d -= (v * v - v_max * v_max) / (2.0 * a);
-        v = v_max;
-    }
-    let stopping = if v > 0.0 { v * v / (2.0 * a) } else { 0.0 };
-    if v < 0.0 || stopping > d {
-        let brake = v.abs() / a;
-        let stopped_at = v * brake - v.signum() * a * brake * brake / 2.0;
-        push(brake);
-        let remaining = d - stopped_at;
-        let r = remaining.abs();
-        let (accel_t, cruise_t) = rest_to_rest_phases(r, v_max, a);
-        push(accel_t);
-        push(cruise_t);
-        push(accel_t);
-    } else {
-        let peak_sq = a * d + v * v / 2.0;
-        if peak_sq.sqrt() <= v_max {
-            let peak = peak_sq.sqrt();
-            push((peak - v) / a);
-            push(peak / a);
-        } else {
-            let d_first = (v_max * v_max - v * v) / (2.0 * a);
-            let d_last = v_max * v_max / (2.0 * a);
-            push((v_max - v) / a);
-            push((d - d_first - d_last).max(0.0) / v_max);
-            push(v_max / a);
-        }
-    }
+    });
     total
 }
 
