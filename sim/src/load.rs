@@ -228,10 +228,6 @@ impl SimConfig {
             ("control_period_s", self.control_period_s),
             ("lockstep_timeout_s", self.lockstep_timeout_s),
             ("command_timeout_s", self.command_timeout_s),
-            ("field.length", self.field.length),
-            ("field.width", self.field.width),
-            ("field.goal_width", self.field.goal_width),
-            ("field.goal_depth", self.field.goal_depth),
             ("robot.radius", self.robot.radius),
             ("robot.mass", self.robot.mass),
             ("robot.inertia", self.robot.inertia),
@@ -258,6 +254,10 @@ impl SimConfig {
                 return Err(invalid(name, format!("must be positive, is {value}")));
             }
         }
+        // The field's own check (vocab), the one every reader of a field config uses.
+        self.field
+            .check()
+            .map_err(|message| invalid("field", message))?;
         if self.physics_step_s > 0.01 {
             return Err(invalid(
                 "physics_step_s",

@@ -249,3 +249,19 @@ fn config_files_match_the_built_in_copy_and_broken_ones_name_file_and_line() {
         .to_string();
     assert!(error.contains("control_period_s"), "{error}");
 }
+
+#[test]
+fn a_field_the_rules_cannot_have_is_refused_naming_it() {
+    type Change = fn(&mut SimConfig);
+    let changes: [(Change, &str); 3] = [
+        (|c| c.field.length = f64::NAN, "length"),
+        (|c| c.field.goal_width = 0.0, "goal_width"),
+        (|c| c.field.penalty_area_depth = 5.0, "penalty areas"),
+    ];
+    for (change, wanted) in changes {
+        let mut config = SimConfig::builtin().expect("config");
+        change(&mut config);
+        let e = config.check("test.ron").expect_err(wanted).to_string();
+        assert!(e.contains("field") && e.contains(wanted), "{e}");
+    }
+}
