@@ -46,8 +46,7 @@ impl Default for AssignConfig {
 const SCALE: f64 = 1e6;
 
 /// `result[r]` is the robot id given role `r` (in `roles` order), if any. `previous[r]` is last
-/// frame's holder of the role at the same position in the list (the team does not yet check
-/// that the role there kept its name: see `Team::assign_roles`).
+/// frame's holder of role `r` (see [`previous_holders`]), who gets the stickiness bonus.
 pub fn assign(
     robots: &[Estimate],
     roles: &[RoleSlot],
@@ -99,6 +98,22 @@ pub fn assign(
         result[open[row]] = Some(free[column].id);
     }
     result
+}
+
+/// Last frame's holder of each of this frame's roles, matched by name: the k-th role named N
+/// now was held by whoever held the k-th role named N last frame, wherever the two stand in
+/// their lists. So after a play change the bonus follows the role, not its place in the list.
+pub fn previous_holders(last: &[(&str, Option<u32>)], now: &[RoleSlot]) -> Vec<Option<u32>> {
+    now.iter()
+        .enumerate()
+        .map(|(r, role)| {
+            let occurrence = now[..r].iter().filter(|o| o.name == role.name).count();
+            last.iter()
+                .filter(|(name, _)| *name == role.name)
+                .nth(occurrence)
+                .and_then(|(_, holder)| *holder)
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -159,6 +174,30 @@ mod tests {
             &AssignConfig::default(),
         );
         assert_eq!(got, vec![Some(1), Some(0)]);
+    }
+
+    #[test]
+    fn last_frames_holders_are_matched_by_role_name_and_occurrence() {
+        let now = [
+            role("attacker", 0.0, 0.0),
+            role("defender", 0.0, 0.0),
+            role("supporter", 0.0, 0.0),
+            role("defender", 0.0, 0.0),
+        ];
+        let last = [
+            ("defender", Some(4)),
+            ("wall", Some(2)),
+            ("defender", Some(5)),
+            ("attacker", Some(1)),
+            ("defender", Some(3)),
+        ];
+        // The supporter is new: nobody keeps a bonus for it, although robot 2 stood at its
+        // place... in a role of another name.
+        assert_eq!(
+            previous_holders(&last, &now),
+            vec![Some(1), Some(4), None, Some(5)]
+        );
+        assert_eq!(previous_holders(&[], &now), vec![None; 4]);
     }
 
     #[test]

@@ -10,7 +10,7 @@ use engine::geometry::{to_field_frame, Pose, Vec2};
 use engine::team::{Team, TeamConfig};
 use engine::world::TeamColor;
 use msgs::stp::{Pose2d, SkillRequest, Twist2d, VisionFrame, VisionRobot};
-use support::{waiter, Counts, FakeCommand, FakeMove, FakeSpec, Go};
+use support::{marker, waiter, Counts, FakeCommand, FakeMove, FakeSpec, Go};
 
 /// Robots that do exactly what they are told (robot-frame velocity, 10 ms steps).
 struct Field {
@@ -154,6 +154,55 @@ fn a_role_sees_its_skills_status_and_sequences_on_it() {
     assert!(first_hold > 40, "held before arriving: frame {first_hold}");
     assert!(skills[first_hold..].iter().all(|s| s == "hold"));
     assert!((field.at(1) - Vec2::new(0.5, 0.0)).norm() < 0.06);
+}
+
+/// The role each robot holds in the telemetry of one frame.
+fn role_of(robots: &[(i32, String, String)], id: i32) -> &str {
+    robots
+        .iter()
+        .find(|r| r.0 == id)
+        .map(|r| r.1.as_str())
+        .unwrap_or("none")
+}
+
+#[test]
+fn after_a_play_change_the_stickiness_bonus_follows_the_role_name_not_its_place() {
+    let counts = Arc::new(Counts::default());
+    let mut team = self::team(&counts);
+    let mut field = Field::new(&[(1, 0.5, 0.0), (2, -0.5, 0.0)]);
+    team.set_roles("one", &[waiter(1.0, 0.0), marker(-1.0, 0.0)])
+        .expect("play");
+    let robots = field.step(&mut team);
+    assert_eq!(
+        (role_of(&robots, 1), role_of(&robots, 2)),
+        ("waiter", "marker")
+    );
+    // The same two roles in the other order, at spots where robot 2 is a little nearer the
+    // waiter's (a near tie, well within the 0.3 s bonus). Robot 1 held "waiter", so it keeps
+    // it; keyed by place, robot 1 would get the bonus for the marker, now first in the list.
+    team.set_roles("two", &[marker(0.0, 1.0), waiter(-0.1, -1.0)])
+        .expect("play");
+    for _ in 0..200 {
+        let robots = field.step(&mut team);
+        assert_eq!(
+            (role_of(&robots, 1), role_of(&robots, 2)),
+            ("waiter", "marker")
+        );
+    }
+    assert!((field.at(1) - Vec2::new(-0.1, -1.0)).norm() < 0.06);
+    assert!((field.at(2) - Vec2::new(0.0, 1.0)).norm() < 0.06);
+    // With nobody's history (a fresh team), the nearer robot takes the waiter: the tie was
+    // real, and only the bonus decided it.
+    let mut fresh = self::team(&counts);
+    let mut field = Field::new(&[(1, 0.51, 0.0), (2, -0.51, 0.0)]);
+    fresh
+        .set_roles("two", &[marker(0.0, 1.0), waiter(-0.1, -1.0)])
+        .expect("play");
+    let robots = field.step(&mut fresh);
+    assert_eq!(
+        (role_of(&robots, 1), role_of(&robots, 2)),
+        ("marker", "waiter")
+    );
 }
 
 fn request(id: i64, robot: i32, skill: &str, params: &str, release: bool) -> SkillRequest {

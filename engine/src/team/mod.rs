@@ -84,8 +84,8 @@ pub struct Team<C: Command, R: RoleSpec> {
     role_registry: RoleRegistry<C, R>,
     slots: BTreeMap<u32, Slot<C>>,
     roles: Vec<ActiveRole<C, R>>,
-    /// Last frame's holder of each place in the role list.
-    holders: Vec<Option<u32>>,
+    /// Last frame's roles by name, each with its robot.
+    holders: Vec<(&'static str, Option<u32>)>,
     play: String,
     playbook: Option<Playbook<R>>,
     /// The roles last taken from the playbook, and its last error (logged once).

@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 
 use super::{ActiveRole, Team, TeamError};
-use crate::assign::{assign, AssignConfig, RoleSlot};
+use crate::assign::{assign, previous_holders, AssignConfig, RoleSlot};
 use crate::role::{self, RoleError, RoleSpec};
 use crate::skill::Command;
 use crate::world::World;
@@ -55,7 +55,6 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             };
             self.roles.push(active);
         }
-        self.holders.resize(self.roles.len(), None);
         self.play = play.to_string();
         Ok(())
     }
@@ -77,15 +76,12 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                 goalie: r.role.is_goalie(),
             })
             .collect();
-        // Last frame's holder at each place keeps its bonus whatever role is there now. Keying
-        // it by the role's name (as `assign` documents) is right, but it changes which robot
-        // crosses the field after a play change, and without obstacle avoidance the seeded
-        // STOP scenario then ends in a collision; it comes with the path planner.
+        let previous = previous_holders(&self.holders, &wanted);
         let holders = assign(
             &available,
             &wanted,
             Some(world.game.our_goalie),
-            &self.holders,
+            &previous,
             &AssignConfig::default(),
         );
         let by_robot = holders
@@ -93,7 +89,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             .enumerate()
             .filter_map(|(r, h)| h.map(|id| (id, r)))
             .collect();
-        self.holders = holders;
+        self.holders = wanted.iter().map(|r| r.name).zip(holders).collect();
         by_robot
     }
 }
