@@ -41,7 +41,7 @@ pub struct AiArgs {
     /// What a robot with nothing to do runs (a skill without parameters: halt, intercept).
     #[arg(long, default_value = "halt", value_parser = idle_command)]
     pub idle_skill: SkillCommand,
-    /// A team file (`configs/team_default.ron`: playbook, move skill, policy, field); the
+    /// A team file (`configs/team_default.ron`: playbook, move skill, policy, field, robot); the
     /// flags below override what it says.
     #[arg(long)]
     pub config: Option<std::path::PathBuf>,
@@ -84,14 +84,21 @@ pub fn run_ai(args: &AiArgs) -> Result<()> {
         Some(path) => Some(roles::team_file::read(path).map_err(anyhow::Error::msg)?),
         None => None,
     };
-    let move_skill = args
-        .move_skill
-        .or(setup.as_ref().map(|s| s.move_skill))
-        .unwrap_or(MoveSkill::PdMove);
-    let mut config = roles::TeamConfig::new(args.team.into(), args.idle_skill.clone(), move_skill);
-    if let Some(field) = setup.as_ref().and_then(|s| s.field.clone()) {
-        config.field = field;
+    let (color, idle) = (args.team.into(), args.idle_skill.clone());
+    // Without a file: Division B and the built-in robot (what TeamConfig::new gives).
+    let mut config = match &setup {
+        Some(setup) => setup.team_config(
+            color,
+            idle,
+            &vocab::FieldConfig::division_b(),
+            vocab::robot::builtin(),
+        ),
+        None => roles::TeamConfig::new(color, idle, MoveSkill::PdMove),
+    };
+    if let Some(move_skill) = args.move_skill {
+        config.move_skill = move_skill;
     }
+    let move_skill = config.move_skill;
     let policy = args
         .policy
         .clone()

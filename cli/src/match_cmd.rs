@@ -44,16 +44,16 @@ pub struct MatchArgs {
     pub url: String,
 }
 
-/// A team node for `color` from its team file, on `field` unless the file names its own.
+/// A team node for `color` from its team file, on the simulator's field with the simulator's
+/// robot unless the file names its own.
 fn team_node(
     path: &Path,
     color: TeamColor,
     lcm: &lcm_rs::Lcm,
-    field: &vocab::FieldConfig,
+    sim: &sim::SimConfig,
 ) -> Result<TeamNode> {
     let setup = roles::team_file::read(path).map_err(anyhow::Error::msg)?;
-    let mut config = roles::TeamConfig::new(color, SkillCommand::halt(), setup.move_skill);
-    config.field = setup.field.clone().unwrap_or_else(|| field.clone());
+    let config = setup.team_config(color, SkillCommand::halt(), &sim.field, &sim.robot);
     let store = team_policy_store(setup.move_skill, setup.policy.clone());
     let playbook = setup.plays.load()?;
     let samples = roles::policy_trainer::publish_samples(lcm.clone());
@@ -240,9 +240,9 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<MatchReport> {
     config.referee.half_duration_s = half;
     config.referee.half_time_s = 2.0;
     let lcm = lcm_rs::Lcm::new("memq://")?;
-    let field = config.field.clone();
-    let yellow = team_node(&args.yellow, TeamColor::Yellow, &lcm, &field).context("yellow team")?;
-    let blue = team_node(&args.blue, TeamColor::Blue, &lcm, &field).context("blue team")?;
+    let yellow =
+        team_node(&args.yellow, TeamColor::Yellow, &lcm, &config).context("yellow team")?;
+    let blue = team_node(&args.blue, TeamColor::Blue, &lcm, &config).context("blue team")?;
     let options = NodeOptions {
         wait_for: WaitFor::Teams(vec![TeamColor::Yellow, TeamColor::Blue]),
         max_sim_time: Some(2.0 * half + config.referee.half_time_s + 0.5),

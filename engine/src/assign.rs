@@ -31,12 +31,12 @@ pub struct AssignConfig {
     pub stickiness_s: f64,
 }
 
-impl Default for AssignConfig {
-    fn default() -> Self {
-        let limits = &vocab::robot::builtin().limits;
+impl AssignConfig {
+    /// The time estimate within `robot`'s limits, 0.3 s of stickiness.
+    pub fn of(robot: &vocab::RobotConfig) -> AssignConfig {
         AssignConfig {
-            max_speed: limits.max_speed,
-            max_acceleration: limits.max_acceleration,
+            max_speed: robot.limits.max_speed,
+            max_acceleration: robot.limits.max_acceleration,
             stickiness_s: 0.3,
         }
     }
@@ -147,7 +147,13 @@ mod tests {
             role("b", -2.5, 0.0),
             role("c", 0.5, 0.0),
         ];
-        let got = assign(&robots, &roles, None, &[], &AssignConfig::default());
+        let got = assign(
+            &robots,
+            &roles,
+            None,
+            &[],
+            &AssignConfig::of(vocab::robot::builtin()),
+        );
         assert_eq!(got, vec![Some(1), Some(2), Some(0)]);
     }
 
@@ -161,7 +167,7 @@ mod tests {
             &roles,
             None,
             &[Some(0), Some(1)],
-            &AssignConfig::default(),
+            &AssignConfig::of(vocab::robot::builtin()),
         );
         assert_eq!(got, vec![Some(0), Some(1)]);
         // Without the history the nearer robot... either is fine; a clear win flips it.
@@ -171,7 +177,7 @@ mod tests {
             &roles,
             None,
             &[Some(0), Some(1)],
-            &AssignConfig::default(),
+            &AssignConfig::of(vocab::robot::builtin()),
         );
         assert_eq!(got, vec![Some(1), Some(0)]);
     }
@@ -212,7 +218,13 @@ mod tests {
             role("b", 0.2, 0.0),
             role("c", 1.0, 1.0),
         ];
-        let got = assign(&robots, &roles, Some(0), &[], &AssignConfig::default());
+        let got = assign(
+            &robots,
+            &roles,
+            Some(0),
+            &[],
+            &AssignConfig::of(vocab::robot::builtin()),
+        );
         assert_eq!(got, vec![Some(0), Some(3), Some(5), None]);
         let many = [robot(0, 0.0, 0.0), robot(1, 1.0, 0.0), robot(2, 2.0, 0.0)];
         let got = assign(
@@ -220,7 +232,7 @@ mod tests {
             &[role("a", 2.0, 0.1)],
             None,
             &[],
-            &AssignConfig::default(),
+            &AssignConfig::of(vocab::robot::builtin()),
         );
         assert_eq!(got, vec![Some(2)]);
     }

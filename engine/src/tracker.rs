@@ -17,8 +17,6 @@ pub struct TrackerConfig {
     /// White acceleration driving the robot model, m/s^2 (and rad/s^2 for the heading, times 10).
     pub robot_acceleration_noise: f64,
     pub ball_acceleration_noise: f64,
-    /// The robots' acceleration limit, for predicting how they follow commands.
-    pub robot_max_acceleration: f64,
     /// A robot not seen for this long is dropped, s.
     pub forget_after_s: f64,
 }
@@ -30,7 +28,6 @@ impl Default for TrackerConfig {
             angle_noise_rad: 0.01,
             robot_acceleration_noise: 4.0,
             ball_acceleration_noise: 6.0,
-            robot_max_acceleration: vocab::robot::builtin().limits.max_acceleration,
             forget_after_s: 1.0,
         }
     }
@@ -189,26 +186,24 @@ impl RobotTracker {
     }
 
     /// Every robot predicted to `now`. With `commands` (ours), the velocity over the delay
-    /// follows the commands sent since the capture, ramped by the acceleration limit.
-    pub fn estimates(
-        &self,
-        now: f64,
-        commands: Option<&[SentCommand]>,
-        config: &TrackerConfig,
-    ) -> Vec<Estimate> {
+    /// follows the commands sent since the capture, ramped by the robot's acceleration limit.
+    pub fn estimates(&self, now: f64, commands: Option<Following<'_>>) -> Vec<Estimate> {
         self.robots
             .iter()
-            .map(|r| predict(r, now, commands, config))
+            .map(|r| predict(r, now, commands))
             .collect()
     }
 }
 
-fn predict(
-    r: &TrackedRobot,
-    now: f64,
-    commands: Option<&[SentCommand]>,
-    config: &TrackerConfig,
-) -> Estimate {
+/// Our own commands, which our robots follow over the vision delay as fast as their acceleration
+/// limit lets them.
+#[derive(Debug, Clone, Copy)]
+pub struct Following<'a> {
+    pub sent: &'a [SentCommand],
+    pub max_acceleration: f64,
+}
+
+fn predict(r: &TrackedRobot, now: f64, commands: Option<Following<'_>>) -> Estimate {
     let mut position = Vec2::new(r.x.x, r.y.x);
     let mut velocity = Vec2::new(r.x.v, r.y.v);
     let mut heading = r.theta.x;
@@ -216,7 +211,7 @@ fn predict(
     let horizon = (now - r.seen_at).clamp(0.0, 0.5);
     // The command to this robot in force at `t`, looked up without collecting the robot's
     // commands first (this runs for every robot of every frame).
-    let sent = commands.unwrap_or_default();
+    let (sent, a) = commands.map_or((&[][..], 0.0), |c| (c.sent, c.max_acceleration));
     let in_force = |t: f64| {
         sent.iter()
             .rev()
@@ -230,7 +225,6 @@ fn predict(
         // Step through the delay in 5 ms pieces, each following the command then in force.
         let step: f64 = 0.005;
         let mut t = r.seen_at;
-        let a = config.robot_max_acceleration;
         while t < now - 1e-9 {
             let dt = step.min(now - t);
             if let Some(c) = in_force(t) {
@@ -326,7 +320,7 @@ mod tests {
             };
             tracker.update(&[(3, pose, true)], t, &config);
         }
-        let e = tracker.estimates(119.0 / 60.0 + 0.045, None, &config)[0];
+        let e = tracker.estimates(119.0 / 60.0 + 0.045, None)[0];
         assert!(
             (e.velocity.x - 1.5).abs() < 0.05 && (e.velocity.y + 0.5).abs() < 0.05,
             "{e:?}"
@@ -363,8 +357,12 @@ mod tests {
             velocity: [0.0; 3],
         }];
         let now = capture + 0.05;
-        let with = tracker.estimates(now, Some(&stop), &config)[0];
-        let without = tracker.estimates(now, None, &config)[0];
+        let following = Following {
+            sent: &stop,
+            max_acceleration: vocab::robot::builtin().limits.max_acceleration,
+        };
+        let with = tracker.estimates(now, Some(following))[0];
+        let without = tracker.estimates(now, None)[0];
         assert!((with.velocity.x - 1.85).abs() < 0.02, "{with:?}");
         assert!(with.pose.x < without.pose.x);
     }

@@ -4,12 +4,12 @@
 use std::collections::VecDeque;
 use std::sync::Arc;
 
-pub use vocab::{FieldConfig, RefereeCommand, TeamColor};
+pub use vocab::{FieldConfig, RefereeCommand, RobotConfig, TeamColor};
 
 use msgs::stp::{RefereeState, VisionFrame};
 
 use crate::geometry::{Pose, Vec2};
-use crate::tracker::{BallTracker, Estimate, RobotTracker, SentCommand, TrackerConfig};
+use crate::tracker::{BallTracker, Estimate, Following, RobotTracker, SentCommand, TrackerConfig};
 
 /// The referee's state from our side.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,6 +72,8 @@ pub struct World {
     pub ball: Option<Ball>,
     pub game: GameState,
     pub field: Arc<FieldConfig>,
+    /// Our robots' spec: their size, kicker and limits (the team file's robot).
+    pub robot: Arc<RobotConfig>,
 }
 
 impl World {
@@ -106,10 +108,17 @@ pub struct WorldModel {
     sent: VecDeque<SentCommand>,
     last_capture: Option<f64>,
     field: Arc<FieldConfig>,
+    robot: Arc<RobotConfig>,
 }
 
 impl WorldModel {
-    pub fn new(color: TeamColor, config: TrackerConfig, field: FieldConfig) -> WorldModel {
+    /// The world of the `color` team, playing on `field` with robots of spec `robot`.
+    pub fn new(
+        color: TeamColor,
+        config: TrackerConfig,
+        field: FieldConfig,
+        robot: RobotConfig,
+    ) -> WorldModel {
         WorldModel {
             color,
             config,
@@ -121,6 +130,7 @@ impl WorldModel {
             sent: VecDeque::new(),
             last_capture: None,
             field: Arc::new(field),
+            robot: Arc::new(robot),
         }
     }
 
@@ -208,8 +218,14 @@ impl WorldModel {
             frame_number: frame.frame_number,
             color: self.color,
             our_side: if our_positive { 1.0 } else { -1.0 },
-            ours: self.ours.estimates(now, Some(sent), &self.config),
-            theirs: self.theirs.estimates(now, None, &self.config),
+            ours: self.ours.estimates(
+                now,
+                Some(Following {
+                    sent,
+                    max_acceleration: self.robot.limits.max_acceleration,
+                }),
+            ),
+            theirs: self.theirs.estimates(now, None),
             ball: self
                 .ball
                 .estimate(now)
@@ -220,6 +236,7 @@ impl WorldModel {
                 }),
             game: self.game.clone(),
             field: self.field.clone(),
+            robot: self.robot.clone(),
         }
     }
 }

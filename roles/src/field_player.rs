@@ -165,7 +165,7 @@ impl Role<SkillCommand, RoleSpec> for Attacker {
         let (target, speed) = match (mate, ctx.world.ball) {
             (Some(mate), Some(ball)) if chip => {
                 let distance = (mate - ball.position).norm();
-                (mate, chip_speed(distance))
+                (mate, chip_speed(ctx.world, distance))
             }
             (Some(mate), Some(ball)) => {
                 let distance = (mate - ball.position).norm();
@@ -188,9 +188,9 @@ const GRAVITY: f64 = 9.81;
 const CHIP_CARRY: f64 = 0.6;
 
 /// Kick speed for a chip whose first bounce is `CHIP_CARRY` of `distance` away, m/s.
-fn chip_speed(distance: f64) -> f64 {
-    // The kicker's chip angle (configs/robot.ron).
-    let chip_angle = vocab::robot::builtin().kicker.chip_angle_deg.to_radians();
+fn chip_speed(world: &World, distance: f64) -> f64 {
+    // Our kicker's chip angle (the robot's spec).
+    let chip_angle = world.robot.kicker.chip_angle_deg.to_radians();
     (CHIP_CARRY * distance * GRAVITY / (2.0 * chip_angle).sin())
         .sqrt()
         .clamp(1.0, 6.0)

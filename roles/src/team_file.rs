@@ -1,5 +1,5 @@
-//! The team file (`configs/team_*.ron`): a team's playbook, move skill, policy and field, its
-//! paths relative to the file. The shipped files, the playbook and the policy are built into the
+//! The team file (`configs/team_*.ron`): a team's playbook, move skill, policy, field and robot,
+//! its paths relative to the file. The shipped files, the playbook and the policy are built into the
 //! program, so a team runs from any working directory: a shipped file's name that is not found
 //! on disk is the built-in file, whose playbook and policy are the built-in ones.
 
@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 use skills::MoveSkill;
-use vocab::FieldConfig;
+use vocab::{FieldConfig, RobotConfig};
 
 use crate::Playbook;
 
@@ -26,6 +26,11 @@ struct TeamFile {
     /// match`, Division B otherwise) when not given.
     #[serde(default)]
     field: Option<String>,
+    /// A robot config (`robot.ron`): the spec of the team's robots, which its plans,
+    /// assignment, tracker and ball skills read; the robot the team is given (the simulator's
+    /// in `stp match`, the built-in one otherwise) when not given.
+    #[serde(default)]
+    robot: Option<String>,
 }
 
 /// Where a team's plays come from.
@@ -46,6 +51,24 @@ pub struct TeamSetup {
     /// None: the built-in policy.
     pub policy: Option<PathBuf>,
     pub field: Option<FieldConfig>,
+    pub robot: Option<RobotConfig>,
+}
+
+impl TeamSetup {
+    /// The engine's config for this team as `color`, idling with `idle`; the team's field and
+    /// robot, or the ones given when the file names none.
+    pub fn team_config(
+        &self,
+        color: vocab::TeamColor,
+        idle: skills::SkillCommand,
+        field: &FieldConfig,
+        robot: &RobotConfig,
+    ) -> crate::TeamConfig {
+        let mut config = crate::TeamConfig::new(color, idle, self.move_skill);
+        config.field = self.field.clone().unwrap_or_else(|| field.clone());
+        config.robot = self.robot.clone().unwrap_or_else(|| robot.clone());
+        config
+    }
 }
 
 const BUILTIN_TEAMS: [(&str, &str); 2] = [
@@ -156,18 +179,27 @@ fn parse(source: &str, text: &str, dir: Option<&Path>) -> Result<TeamSetup, Stri
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
         .from_str(text)
         .map_err(|e| format!("{source}:{e}"))?;
-    let field = match (&file.field, dir) {
-        (Some(name), Some(dir)) => {
-            let path = dir.join(name);
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| format!("{source}: field {}: {e}", path.display()))?;
-            Some(FieldConfig::from_ron(&path.display().to_string(), &text)?)
+    // A config the file names, read relative to the file and checked by its own type.
+    let named = |what: &str, name: &Option<String>| -> Result<Option<(String, String)>, String> {
+        match (name, dir) {
+            (Some(name), Some(dir)) => {
+                let path = dir.join(name);
+                let text = std::fs::read_to_string(&path)
+                    .map_err(|e| format!("{source}: {what} {}: {e}", path.display()))?;
+                Ok(Some((path.display().to_string(), text)))
+            }
+            (Some(name), None) => Err(format!(
+                "{source}: {what} {name}: a built-in team names none"
+            )),
+            (None, _) => Ok(None),
         }
-        (Some(name), None) => Err(format!(
-            "{source}: field {name}: a built-in team names none"
-        ))?,
-        (None, _) => None,
     };
+    let field = named("field", &file.field)?
+        .map(|(path, text)| FieldConfig::from_ron(&path, &text))
+        .transpose()?;
+    let robot = named("robot", &file.robot)?
+        .map(|(path, text)| RobotConfig::from_ron(&path, &text))
+        .transpose()?;
     Ok(TeamSetup {
         source: source.to_string(),
         plays: match (&file.plays, dir) {
@@ -180,6 +212,7 @@ fn parse(source: &str, text: &str, dir: Option<&Path>) -> Result<TeamSetup, Stri
             _ => None,
         },
         field,
+        robot,
     })
 }
 

@@ -228,24 +228,6 @@ impl SimConfig {
             ("control_period_s", self.control_period_s),
             ("lockstep_timeout_s", self.lockstep_timeout_s),
             ("command_timeout_s", self.command_timeout_s),
-            ("robot.radius", self.robot.radius),
-            ("robot.mass", self.robot.mass),
-            ("robot.inertia", self.robot.inertia),
-            ("robot.limits.max_speed", self.robot.limits.max_speed),
-            (
-                "robot.limits.max_acceleration",
-                self.robot.limits.max_acceleration,
-            ),
-            (
-                "robot.limits.max_deceleration",
-                self.robot.limits.max_deceleration,
-            ),
-            ("robot.wheels.radius", self.robot.wheels.radius),
-            ("robot.wheels.inertia", self.robot.wheels.inertia),
-            (
-                "robot.wheels.no_load_speed",
-                self.robot.wheels.no_load_speed,
-            ),
             ("ball.radius", self.ball.radius),
             ("ball.mass", self.ball.mass),
         ];
@@ -254,10 +236,14 @@ impl SimConfig {
                 return Err(invalid(name, format!("must be positive, is {value}")));
             }
         }
-        // The field's own check (vocab), the one every reader of a field config uses.
+        // The field's and the robot's own checks (vocab), the ones every reader of those
+        // configs uses.
         self.field
             .check()
             .map_err(|message| invalid("field", message))?;
+        self.robot
+            .check()
+            .map_err(|(field, message)| invalid(&format!("robot.{field}"), message))?;
         if self.physics_step_s > 0.01 {
             return Err(invalid(
                 "physics_step_s",
@@ -276,22 +262,6 @@ impl SimConfig {
                     self.control_period_s, self.physics_step_s
                 ),
             ));
-        }
-        let (front, radius) = (self.robot.front_distance, self.robot.radius);
-        if !(front > 0.0 && front < radius) {
-            return Err(invalid(
-                "robot.front_distance",
-                format!("must lie between 0 and the radius {radius}, is {front}"),
-            ));
-        }
-        let damping = self.robot.ideal.damping;
-        for (axis, k) in [("x", damping.0), ("y", damping.1), ("theta", damping.2)] {
-            if !(k > 0.0 && k <= 1.0) {
-                return Err(invalid(
-                    "robot.ideal.damping",
-                    format!("{axis}: must lie in (0, 1], is {k}"),
-                ));
-            }
         }
         let per_team = self.field.robots_per_team.min(16);
         for (team, count) in [("yellow", self.robots.yellow), ("blue", self.robots.blue)] {

@@ -5,20 +5,21 @@
 use engine::geometry::{wrap_angle, Pose, Vec2};
 use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use engine::trajectory::time_to_reach;
+use engine::world::World;
 use serde::{Deserialize, Serialize};
 
 use crate::command::SkillCommand;
 use crate::pd_move::wrong;
 
-use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
+use crate::trajectory_move::{LimitsFrom, TrajectoryMove};
 
-/// Centre of the robot to the ball's centre when it touches the front, m.
-pub(crate) fn front_to_ball() -> f64 {
-    vocab::robot::builtin().front_to_ball(vocab::ball::builtin().radius)
+/// Centre of our robot (the world's spec) to the ball's centre when it touches the front, m.
+pub(crate) fn front_to_ball(world: &World) -> f64 {
+    world.robot.front_to_ball(vocab::ball::builtin().radius)
 }
 
 pub(crate) fn mover() -> TrajectoryMove {
-    TrajectoryMove::new(MoveParams::to(Pose::default()), TrajectoryLimits::default())
+    TrajectoryMove::new(MoveParams::to(Pose::default()), LimitsFrom::Robot)
 }
 
 fn steer(
@@ -102,19 +103,20 @@ impl Skill<SkillCommand> for GetBall {
             ctx.robot.pose.theta.cos(),
             ctx.robot.pose.theta.sin(),
         ));
-        let on_front = relative.norm() < front_to_ball() + 0.003
-            && local_ahead > front_to_ball() - 0.01
+        let on_front = relative.norm() < front_to_ball(ctx.world) + 0.003
+            && local_ahead > front_to_ball(ctx.world) - 0.01
             && (ball.velocity - ctx.robot.velocity).norm() < 0.2;
         self.holding_for = if on_front { self.holding_for + 1 } else { 0 };
         let held = self.holding_for >= HELD_FRAMES;
         let aligned = wrap_angle(heading - ctx.robot.pose.theta).abs() < 0.1;
         // Behind the ball, then slowly onto it.
-        let close =
-            (position - (ball.position - direction * front_to_ball())).norm() < 0.12 && aligned;
+        let close = (position - (ball.position - direction * front_to_ball(ctx.world))).norm()
+            < 0.12
+            && aligned;
         let at = if close {
-            ball.position - direction * (front_to_ball() - 0.005)
+            ball.position - direction * (front_to_ball(ctx.world) - 0.005)
         } else {
-            ball.position - direction * (front_to_ball() + 0.1)
+            ball.position - direction * (front_to_ball(ctx.world) + 0.1)
         };
         let mut out = steer(&mut self.mover, ctx, at, heading, close.then_some(0.5));
         out.dribbler = if close || on_front { 1.0 } else { 0.0 };
@@ -171,7 +173,7 @@ impl Skill<SkillCommand> for Intercept {
                 let travelled = speed * t - 0.5 * BALL_DECELERATION * t * t;
                 let point = ball.position + direction * travelled;
                 target = point;
-                let limits = &vocab::robot::builtin().limits;
+                let limits = &ctx.world.robot.limits;
                 let robot_time = time_to_reach(
                     position,
                     ctx.robot.velocity,
@@ -191,7 +193,7 @@ impl Skill<SkillCommand> for Intercept {
             ctx.robot.pose.theta
         };
         let mut out = steer(&mut self.mover, ctx, target, theta, None);
-        let touching = (ball.position - position).norm() < front_to_ball() + 0.03;
+        let touching = (ball.position - position).norm() < front_to_ball(ctx.world) + 0.03;
         out.status = if touching || (speed < 0.05 && (target - position).norm() < 0.1) {
             SkillStatus::Succeeded
         } else {

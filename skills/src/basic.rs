@@ -7,7 +7,7 @@ use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, Sk
 
 use crate::command::SkillCommand;
 use crate::pd_move::wrong;
-use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
+use crate::trajectory_move::{LimitsFrom, TrajectoryMove};
 
 pub struct Halt;
 
@@ -88,7 +88,7 @@ impl Stop {
             return Err(wrong("stop", command));
         };
         Ok(Box::new(Stop {
-            inner: TrajectoryMove::new(*params, TrajectoryLimits::default()),
+            inner: TrajectoryMove::new(*params, LimitsFrom::Robot),
             params: *params,
         }))
     }

@@ -9,7 +9,7 @@ use crate::command::SkillCommand;
 use crate::pd_move::wrong;
 
 use crate::ball_skills::{front_to_ball, GetBall, GetBallParams};
-use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
+use crate::trajectory_move::{LimitsFrom, TrajectoryMove};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -55,10 +55,9 @@ impl Dribble {
             return Err(wrong("dribble", command));
         };
         let params = params.clone();
-        let limits = TrajectoryLimits {
+        let limits = LimitsFrom::Carrying {
             max_speed: params.max_speed,
             max_acceleration: CARRY_ACCELERATION,
-            ..TrajectoryLimits::default()
         };
         let carry = TrajectoryMove::new(MoveParams::to(Pose::default()), limits);
         Ok(Box::new(Dribble {
@@ -94,7 +93,7 @@ impl Skill<SkillCommand> for Dribble {
         };
         let to = Vec2::new(self.params.to.0, self.params.to.1);
         let position = ctx.robot.pose.position();
-        let gap = (ball.position - position).norm() - front_to_ball();
+        let gap = (ball.position - position).norm() - front_to_ball(ctx.world);
         let placed = (ball.position - to).norm() < PLACED;
         if placed && self.phase != Phase::Leaving && ball.velocity.norm() < 0.2 {
             self.phase = Phase::Leaving;
@@ -118,7 +117,7 @@ impl Skill<SkillCommand> for Dribble {
                 }
                 // The robot's centre where the ball on its front is at the destination.
                 let forward = Vec2::new(heading.cos(), heading.sin());
-                let at = to - forward * front_to_ball();
+                let at = to - forward * front_to_ball(ctx.world);
                 self.carry.set_move(MoveParams::to(Pose {
                     x: at.x,
                     y: at.y,

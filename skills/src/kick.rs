@@ -10,7 +10,7 @@ use crate::command::SkillCommand;
 use crate::pd_move::wrong;
 
 use crate::ball_skills::front_to_ball;
-use crate::trajectory_move::{TrajectoryLimits, TrajectoryMove};
+use crate::trajectory_move::{LimitsFrom, TrajectoryMove};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -49,10 +49,7 @@ impl Kick {
         };
         Ok(Box::new(Kick {
             params: params.clone(),
-            approach: TrajectoryMove::new(
-                MoveParams::to(Pose::default()),
-                TrajectoryLimits::default(),
-            ),
+            approach: TrajectoryMove::new(MoveParams::to(Pose::default()), LimitsFrom::Robot),
             kicked: false,
         }))
     }
@@ -91,8 +88,8 @@ impl Skill<SkillCommand> for Kick {
         let along = relative.dot(&direction);
         let across = (relative - direction * along).norm();
         let heading_error = wrap_angle(heading - ctx.robot.pose.theta);
-        let lined_up = along < -front_to_ball() + 0.02
-            && along > -(front_to_ball() + BEHIND + 0.1)
+        let lined_up = along < -front_to_ball(ctx.world) + 0.02
+            && along > -(front_to_ball(ctx.world) + BEHIND + 0.1)
             && across < ALIGNED_M
             && heading_error.abs() < ALIGNED_RAD;
         if lined_up {
@@ -106,7 +103,7 @@ impl Skill<SkillCommand> for Kick {
                 velocity: [local.x, local.y, heading_error * 4.0],
                 kick_speed: self.params.speed.clamp(
                     0.0,
-                    vocab::rules::MAX_KICK_SPEED.min(vocab::robot::builtin().kicker.max_speed),
+                    vocab::rules::MAX_KICK_SPEED.min(ctx.world.robot.kicker.max_speed),
                 ),
                 chip: self.params.chip,
                 dribbler: 0.0,
@@ -114,8 +111,8 @@ impl Skill<SkillCommand> for Kick {
             };
         }
         // Behind the ball; from in front of it, first out to the side so as not to push it.
-        let behind = ball.position - direction * (front_to_ball() + BEHIND);
-        let waypoint = if along > -front_to_ball() && across < 0.25 {
+        let behind = ball.position - direction * (front_to_ball(ctx.world) + BEHIND);
+        let waypoint = if along > -front_to_ball(ctx.world) && across < 0.25 {
             let normal = Vec2::new(-direction.y, direction.x);
             let side = if relative.dot(&normal) >= 0.0 {
                 1.0

@@ -26,13 +26,6 @@ pub struct TrajectoryLimits {
     pub settle_speed: f64,
 }
 
-impl Default for TrajectoryLimits {
-    /// Within the built-in robot's limits (`configs/robot.ron`), `pd_move`'s tolerances.
-    fn default() -> Self {
-        TrajectoryLimits::of(vocab::robot::builtin())
-    }
-}
-
 /// The share of the firmware's turn rate and angular acceleration a plan uses: the heading plan
 /// keeps a reserve for the tracking term, which corrects the heading on top of it (10 rad/s
 /// and 60 rad/s^2 give 8 and 40, the limits the move skills and the seeded games were tuned
@@ -105,14 +98,45 @@ struct Plan {
     target: Pose,
 }
 
+/// Where a move's limits come from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LimitsFrom {
+    /// The spec of the robot it drives (the world's), as [`TrajectoryLimits::of`] makes them.
+    Robot,
+    /// The robot's, with a lower top speed and acceleration (dribble carries the ball slowly).
+    Carrying {
+        max_speed: f64,
+        max_acceleration: f64,
+    },
+    /// Exactly these (a command that names its limits).
+    Given(TrajectoryLimits),
+}
+
+impl LimitsFrom {
+    fn resolve(&self, robot: &vocab::RobotConfig) -> TrajectoryLimits {
+        match *self {
+            LimitsFrom::Robot => TrajectoryLimits::of(robot),
+            LimitsFrom::Carrying {
+                max_speed,
+                max_acceleration,
+            } => TrajectoryLimits {
+                max_speed,
+                max_acceleration,
+                ..TrajectoryLimits::of(robot)
+            },
+            LimitsFrom::Given(limits) => limits,
+        }
+    }
+}
+
 pub struct TrajectoryMove {
     params: MoveParams,
-    limits: TrajectoryLimits,
+    limits: LimitsFrom,
     plan: Option<Plan>,
 }
 
 impl TrajectoryMove {
-    pub fn new(params: MoveParams, limits: TrajectoryLimits) -> TrajectoryMove {
+    pub fn new(params: MoveParams, limits: LimitsFrom) -> TrajectoryMove {
         TrajectoryMove {
             params,
             limits,
@@ -127,7 +151,7 @@ impl TrajectoryMove {
         let (params, limits) = split(p);
         Ok(Box::new(TrajectoryMove::new(
             params,
-            limits.unwrap_or_default(),
+            limits.map_or(LimitsFrom::Robot, LimitsFrom::Given),
         )))
     }
 
@@ -149,7 +173,7 @@ impl Skill<SkillCommand> for TrajectoryMove {
         };
         // Limits not given keep the ones the skill was made with.
         let (params, limits) = split(p);
-        if let Some(limits) = limits.filter(|l| *l != self.limits) {
+        if let Some(limits) = limits.map(LimitsFrom::Given).filter(|l| *l != self.limits) {
             self.limits = limits;
             self.plan = None;
         }
@@ -158,7 +182,7 @@ impl Skill<SkillCommand> for TrajectoryMove {
     }
 
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
-        let l = self.limits;
+        let l = self.limits.resolve(&ctx.world.robot);
         let pose = ctx.robot.pose;
         let target = self.params.target;
         let speed = self

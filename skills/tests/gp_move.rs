@@ -81,6 +81,7 @@ fn first_command(store: &PolicyStore, extra: &str) -> [f64; 3] {
         TeamColor::Yellow,
         Default::default(),
         vocab::FieldConfig::division_b(),
+        vocab::robot::builtin().clone(),
     )
     .on_vision(&msgs::stp::VisionFrame::default());
     let robot = Estimate {

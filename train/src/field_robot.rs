@@ -18,6 +18,17 @@ pub struct FieldRobot {
     frame_number: i64,
 }
 
+/// The robot's world: the simulator's field, and the simulator's robot as its spec (the harness
+/// knows the robot it drives).
+fn world_model(config: &sim::SimConfig) -> WorldModel {
+    WorldModel::new(
+        TeamColor::Yellow,
+        TrackerConfig::default(),
+        config.field.clone(),
+        config.robot.clone(),
+    )
+}
+
 impl FieldRobot {
     /// A field with one yellow robot (id 0), no referee, the model and realism profile named.
     pub fn new(model: ModelKind, realism: &str, seed: u64) -> Result<FieldRobot, TrainError> {
@@ -31,10 +42,9 @@ impl FieldRobot {
             .load(realism)
             .map_err(|e| TrainError::Sim(e.to_string()))?;
         config.seed = seed;
-        let field = config.field.clone();
         Ok(FieldRobot {
+            model: world_model(&config),
             sim: Simulator::new(config),
-            model: WorldModel::new(TeamColor::Yellow, TrackerConfig::default(), field),
             world: None,
             frame_number: 0,
         })
@@ -49,8 +59,7 @@ impl FieldRobot {
         self.sim
             .teleport(TeamColor::Yellow, 0, pose)
             .map_err(|e| TrainError::Sim(e.to_string()))?;
-        let field = self.sim.config().field.clone();
-        self.model = WorldModel::new(TeamColor::Yellow, TrackerConfig::default(), field);
+        self.model = world_model(self.sim.config());
         self.world = None;
         Ok(())
     }

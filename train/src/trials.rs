@@ -232,7 +232,7 @@ fn one_move(
         distance_m: (goal - from).norm(),
         time_s: reached,
         bound_s: {
-            let l = &vocab::robot::builtin().limits;
+            let l = &field.sim.config().robot.limits;
             time_to_reach(from, Vec2::zeros(), goal, l.max_speed, l.max_acceleration)
         },
         final_offset_m: (Vec2::new(truth.x, truth.y) - goal).norm(),

@@ -82,6 +82,69 @@ impl RobotConfig {
         ron::from_str(BUILTIN_ROBOT).map_err(|e| format!("configs/robot.ron (built in):{e}"))
     }
 
+    /// A robot file's text, checked; `name` (the file) starts every error.
+    pub fn from_ron(name: &str, text: &str) -> Result<RobotConfig, String> {
+        let robot: RobotConfig = ron::from_str(text).map_err(|e| format!("{name}:{e}"))?;
+        robot
+            .check()
+            .map_err(|(field, message)| format!("{name}: {field}: {message}"))?;
+        Ok(robot)
+    }
+
+    /// The values without which neither the physics nor a plan means anything: sizes, masses
+    /// and limits positive and finite, the front inside the radius, the damping shares in
+    /// (0, 1], the chip angle between 0 and 90 degrees. An error names the field.
+    pub fn check(&self) -> Result<(), (&'static str, String)> {
+        let l = &self.limits;
+        let positive = [
+            ("radius", self.radius),
+            ("height", self.height),
+            ("mass", self.mass),
+            ("inertia", self.inertia),
+            ("limits.max_speed", l.max_speed),
+            ("limits.max_acceleration", l.max_acceleration),
+            ("limits.max_deceleration", l.max_deceleration),
+            ("limits.max_angular_speed", l.max_angular_speed),
+            (
+                "limits.max_angular_acceleration",
+                l.max_angular_acceleration,
+            ),
+            ("wheels.radius", self.wheels.radius),
+            ("wheels.inertia", self.wheels.inertia),
+            ("wheels.no_load_speed", self.wheels.no_load_speed),
+            ("kicker.max_speed", self.kicker.max_speed),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((name, format!("must be positive, is {value}")));
+            }
+        }
+        let (front, radius) = (self.front_distance, self.radius);
+        if !(front > 0.0 && front < radius) {
+            return Err((
+                "front_distance",
+                format!("must lie between 0 and the radius {radius}, is {front}"),
+            ));
+        }
+        let damping = self.ideal.damping;
+        for (axis, k) in [("x", damping.0), ("y", damping.1), ("theta", damping.2)] {
+            if !(k > 0.0 && k <= 1.0) {
+                return Err((
+                    "ideal.damping",
+                    format!("{axis}: must lie in (0, 1], is {k}"),
+                ));
+            }
+        }
+        let chip = self.kicker.chip_angle_deg;
+        if !(chip > 0.0 && chip < 90.0) {
+            return Err((
+                "kicker.chip_angle_deg",
+                format!("must lie between 0 and 90, is {chip}"),
+            ));
+        }
+        Ok(())
+    }
+
     /// Centre of the robot to the centre of a ball of `ball_radius` touching its front, m.
     pub fn front_to_ball(&self, ball_radius: f64) -> f64 {
         self.front_distance + ball_radius
@@ -106,5 +169,31 @@ mod tests {
         let r = super::RobotConfig::builtin().expect("parses");
         assert_eq!(r.limits.max_speed, 3.0);
         assert!(r.front_distance < r.radius);
+        assert_eq!(r.check(), Ok(()));
+    }
+
+    #[test]
+    fn a_robot_file_with_a_senseless_value_is_refused_naming_file_and_field() {
+        let text = include_str!("../../configs/robot.ron");
+        for (from, to, field) in [
+            ("max_speed: 3.0", "max_speed: -3.0", "limits.max_speed"),
+            (
+                "chip_angle_deg: 45.0",
+                "chip_angle_deg: 95.0",
+                "kicker.chip_angle_deg",
+            ),
+            (
+                "front_distance: 0.073",
+                "front_distance: 0.5",
+                "front_distance",
+            ),
+        ] {
+            assert!(text.contains(from), "{from}");
+            let e = super::RobotConfig::from_ron("mine.ron", &text.replace(from, to))
+                .expect_err("refused");
+            assert!(e.starts_with("mine.ron: ") && e.contains(field), "{e}");
+        }
+        let e = super::RobotConfig::from_ron("mine.ron", "(radius: 0.09)").expect_err("short");
+        assert!(e.starts_with("mine.ron:1:"), "{e}");
     }
 }

@@ -35,6 +35,8 @@ pub struct TeamConfig<C: Command> {
     /// The move skill every role moves with.
     pub move_skill: C::MoveSkill,
     pub field: crate::world::FieldConfig,
+    /// Our robots' spec (`configs/robot.ron` unless the team file names another).
+    pub robot: crate::world::RobotConfig,
     /// Numbers the plays read as `world.vars` (the training field's settings).
     pub vars: BTreeMap<String, f64>,
 }
@@ -48,6 +50,7 @@ impl<C: Command> TeamConfig<C> {
             idle,
             move_skill,
             field: crate::world::FieldConfig::division_b(),
+            robot: vocab::robot::builtin().clone(),
             vars: BTreeMap::new(),
         }
     }
@@ -110,7 +113,12 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             .map_err(RoleError::from)?;
         crate::skill::create(&registry, &config.idle)?;
         Ok(Team {
-            model: WorldModel::new(config.color, config.tracker, config.field.clone()),
+            model: WorldModel::new(
+                config.color,
+                config.tracker,
+                config.field.clone(),
+                config.robot.clone(),
+            ),
             config,
             registry,
             role_registry,

@@ -82,7 +82,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             &wanted,
             Some(world.game.our_goalie),
             &previous,
-            &AssignConfig::default(),
+            &AssignConfig::of(&world.robot),
         );
         let by_robot = holders
             .iter()

@@ -49,6 +49,7 @@ pub fn drive_command(
         TeamColor::Yellow,
         TrackerConfig::default(),
         sim.config().field.clone(),
+        sim.config().robot.clone(),
     );
     let dt = sim.config().control_period_s;
     let end = sim.time() + seconds;
