@@ -111,17 +111,23 @@ pub(crate) fn wrong(skill: &'static str, command: &SkillCommand) -> SkillError {
 
 /// The PD law on a state of eq. 1 (`dx dy dtheta vx vy omega`, robot frame), the speed clamped
 /// as a vector and the turn rate clamped; no acceleration limit (the robot's firmware ramps).
-/// The trainer's default controller and the base of residual policies.
+/// The trainer's default controller and the base of residual policies; `pd_move` adds its
+/// acceleration limit on top.
 pub fn pd_law(gains: &PdGains, state: &[f64; 6]) -> [f64; 3] {
+    pd_law_within(gains, state, gains.max_speed)
+}
+
+/// [`pd_law`] with the speed clamped to `max_speed` instead of the gains' (a move's own limit).
+pub fn pd_law_within(gains: &PdGains, state: &[f64; 6], max_speed: f64) -> [f64; 3] {
     let mut a = [
         gains.kp_xy * state[0] - gains.kd_xy * state[3],
         gains.kp_xy * state[1] - gains.kd_xy * state[4],
         gains.kp_theta * state[2] - gains.kd_theta * state[5],
     ];
     let speed = a[0].hypot(a[1]);
-    if speed > gains.max_speed {
-        a[0] *= gains.max_speed / speed;
-        a[1] *= gains.max_speed / speed;
+    if speed > max_speed {
+        a[0] *= max_speed / speed;
+        a[1] *= max_speed / speed;
     }
     a[2] = a[2].clamp(-gains.max_angular_speed, gains.max_angular_speed);
     a
@@ -181,21 +187,20 @@ impl Skill<SkillCommand> for PdMove {
         let offset = to_robot_frame(Vec2::new(target.x - pose.x, target.y - pose.y), pose.theta);
         let angle = wrap_angle(target.theta - pose.theta);
         let velocity = to_robot_frame(ctx.robot.velocity, pose.theta);
-        let mut wanted = [
-            g.kp_xy * offset.x - g.kd_xy * velocity.x,
-            g.kp_xy * offset.y - g.kd_xy * velocity.y,
-            g.kp_theta * angle - g.kd_theta * ctx.robot.angular,
+        // The state of eq. 1 in the robot frame, as the trainer's law reads it.
+        let state = [
+            offset.x,
+            offset.y,
+            angle,
+            velocity.x,
+            velocity.y,
+            ctx.robot.angular,
         ];
         let max_speed = self
             .params
             .max_speed
             .map_or(g.max_speed, |m| m.min(g.max_speed));
-        let speed = wanted[0].hypot(wanted[1]);
-        if speed > max_speed {
-            wanted[0] *= max_speed / speed;
-            wanted[1] *= max_speed / speed;
-        }
-        wanted[2] = wanted[2].clamp(-g.max_angular_speed, g.max_angular_speed);
+        let wanted = pd_law_within(g, &state, max_speed);
         let command = limit_change(
             self.last,
             wanted,
@@ -217,5 +222,31 @@ impl Skill<SkillCommand> for PdMove {
                 SkillStatus::Running
             },
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The residual policies' linear base made from the gains is the same law as `pd_law`
+    /// (one law, two forms: the learning library knows no skills).
+    #[test]
+    fn the_linear_base_of_the_gains_is_the_pd_law() {
+        let gains = PdGains::builtin();
+        let base = pd_base(&gains, 0.0);
+        let mut out = [0.0; 3];
+        for k in 0..200 {
+            let s = |i: usize| ((k * 7 + i * 13) % 23) as f64 / 5.0 - 2.3;
+            let state = [s(0), s(1), s(2) / 2.0, s(3), s(4), s(5) * 2.0];
+            base.action(&state, &mut out);
+            let law = pd_law(&gains, &state);
+            for i in 0..3 {
+                assert!(
+                    (out[i] - law[i]).abs() < 1e-12,
+                    "state {state:?}: {out:?} vs {law:?}"
+                );
+            }
+        }
     }
 }
