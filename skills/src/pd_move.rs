@@ -27,23 +27,17 @@ pub struct PdGains {
 const BUILTIN_GAINS: &str = include_str!("../../configs/pd.ron");
 
 impl PdGains {
-    /// The gains of `configs/pd.ron` as compiled in.
+    /// The gains of `configs/pd.ron` as compiled in, parsed once (every move without gains of
+    /// its own takes them, every frame).
     pub fn builtin() -> PdGains {
-        // The file is part of the program and checked by a test, so it always parses; if it
-        // ever did not, these conservative values keep the skill usable.
-        ron::from_str(BUILTIN_GAINS).unwrap_or(PdGains {
-            kp_xy: 2.0,
-            kd_xy: 0.2,
-            kp_theta: 3.0,
-            kd_theta: 0.1,
-            max_speed: 1.5,
-            max_acceleration: 2.0,
-            max_angular_speed: 4.0,
-            max_angular_acceleration: 20.0,
-            position_tolerance: 0.02,
-            angle_tolerance: 0.035,
-            settle_speed: 0.1,
-        })
+        static GAINS: std::sync::OnceLock<PdGains> = std::sync::OnceLock::new();
+        GAINS
+            .get_or_init(|| match ron::from_str(BUILTIN_GAINS) {
+                Ok(gains) => gains,
+                // The file is part of the program; a test proves it parses.
+                Err(e) => panic!("configs/pd.ron (built in): {e}"),
+            })
+            .clone()
     }
 }
 
@@ -228,6 +222,12 @@ impl Skill<SkillCommand> for PdMove {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_built_in_gains_parse() {
+        let parsed: PdGains = ron::from_str(BUILTIN_GAINS).expect("configs/pd.ron parses");
+        assert_eq!(PdGains::builtin(), parsed);
+    }
 
     /// The residual policies' linear base made from the gains is the same law as `pd_law`
     /// (one law, two forms: the learning library knows no skills).
