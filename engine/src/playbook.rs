@@ -78,6 +78,8 @@ pub struct Playbook<R> {
     vars: std::collections::BTreeMap<String, f64>,
     /// `lua/entry_check.lua`: a role entry's keys, depth and size.
     entry_check: mlua::RegistryKey,
+    /// `lua/world.lua`: builds the world table plays read.
+    world_builder: Function,
     roles: std::marker::PhantomData<fn() -> R>,
 }
 
@@ -131,6 +133,7 @@ impl<R: RoleSpec> Playbook<R> {
             .call((MAX_DEPTH, MAX_VALUES))
             .map_err(lua_error)?;
         let entry_check = lua.create_registry_value(check).map_err(lua_error)?;
+        let world_builder = crate::lua_world::builder(&lua).map_err(lua_error)?;
         let instructions = Arc::new(AtomicU64::new(0));
         let mut book = Playbook {
             lua,
@@ -141,6 +144,7 @@ impl<R: RoleSpec> Playbook<R> {
             errors: 0,
             vars: Default::default(),
             entry_check,
+            world_builder,
             roles: std::marker::PhantomData,
         };
         book.install_hook().map_err(lua_error)?;
@@ -286,7 +290,7 @@ impl<R: RoleSpec> Playbook<R> {
     }
 
     fn select_inner(&mut self, world: &World) -> Result<(String, Vec<R>), PlayError> {
-        let table = world_table(&self.lua, world).map_err(lua_error)?;
+        let table = world_table(&self.lua, &self.world_builder, world).map_err(lua_error)?;
         let vars = self.lua.create_table().map_err(lua_error)?;
         for (k, v) in &self.vars {
             vars.raw_set(k.as_str(), *v).map_err(lua_error)?;

@@ -296,10 +296,11 @@ fn plays_see_every_referee_command_as_the_game_state_of_their_colour() {
         (13, "ball_placement_theirs", "ball_placement_ours"),
     ];
     let lua = mlua::Lua::new();
+    let builder = engine::lua_world::builder(&lua).expect("builder");
     for (code, yellow, blue) in table {
         for (color, wanted) in [(TeamColor::Yellow, yellow), (TeamColor::Blue, blue)] {
-            let t =
-                engine::lua_world::world_table(&lua, &world_of(color, code, 0.0)).expect("table");
+            let world = world_of(color, code, 0.0);
+            let t = engine::lua_world::world_table(&lua, &builder, &world).expect("table");
             let game: mlua::Table = t.get("game").expect("game");
             assert_eq!(
                 game.get::<String>("state").expect("state"),
