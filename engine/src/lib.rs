@@ -10,6 +10,7 @@ pub mod node;
 pub mod playbook;
 pub mod registry;
 pub mod role;
+mod role_entry;
 pub mod skill;
 mod slot;
 pub mod team;

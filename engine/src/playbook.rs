@@ -30,7 +30,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::SystemTime;
 
-use mlua::{Function, HookTriggers, Lua, LuaSerdeExt, Table, Value as LuaValue, VmState};
+use mlua::{Function, HookTriggers, Lua, Table, VmState};
 use tracing::warn;
 
 use crate::lua_modules::{Modules, MEMORY_LIMIT};
@@ -77,7 +77,7 @@ pub struct Playbook<R> {
     /// `world.vars`: numbers from the team's config.
     vars: std::collections::BTreeMap<String, f64>,
     /// `lua/entry_check.lua`: a role entry's keys, depth and size.
-    entry_check: mlua::RegistryKey,
+    entry_check: Function,
     /// `lua/world.lua`: builds the world table plays read.
     world_builder: Function,
     roles: std::marker::PhantomData<fn() -> R>,
@@ -132,7 +132,6 @@ impl<R: RoleSpec> Playbook<R> {
             .set_name("@entry_check.lua (built in)")
             .call((MAX_DEPTH, MAX_VALUES))
             .map_err(lua_error)?;
-        let entry_check = lua.create_registry_value(check).map_err(lua_error)?;
         let world_builder = crate::lua_world::builder(&lua).map_err(lua_error)?;
         let instructions = Arc::new(AtomicU64::new(0));
         let mut book = Playbook {
@@ -143,7 +142,7 @@ impl<R: RoleSpec> Playbook<R> {
             limit: DEFAULT_INSTRUCTION_LIMIT,
             errors: 0,
             vars: Default::default(),
-            entry_check,
+            entry_check: check,
             world_builder,
             roles: std::marker::PhantomData,
         };
@@ -377,13 +376,9 @@ impl<R: RoleSpec> Playbook<R> {
 
     /// One `{ role = name, params = { ... } }` entry as a spec (no `params`: an empty table).
     fn role_spec(&self, entry: &Table) -> mlua::Result<R> {
-        let check: Function = self.lua.registry_value(&self.entry_check)?;
-        if let Some(why) = check.call::<Option<String>>(entry.clone())? {
+        if let Some(why) = self.entry_check.call::<Option<String>>(entry.clone())? {
             return Err(mlua::Error::runtime(why));
         }
-        if entry.get::<LuaValue>("params")?.is_nil() {
-            entry.set("params", self.lua.create_table()?)?;
-        }
-        self.lua.from_value(LuaValue::Table(entry.clone()))
+        crate::role_entry::read(&self.lua, entry)
     }
 }
