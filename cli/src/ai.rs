@@ -65,62 +65,33 @@ pub struct AiArgs {
     pub policy: Option<std::path::PathBuf>,
 }
 
-/// The policy store of a team: `policy` is gp_move's default file, parsed now when the team
-/// moves with gp_move (before the game, not in its first frame; a failure is logged and
-/// gp_move drives with pd_move).
-pub fn team_policy_store(
-    move_skill: MoveSkill,
-    policy: Option<std::path::PathBuf>,
-) -> skills::policy_store::PolicyStore {
-    let store = skills::policy_store::PolicyStore::new(policy);
-    if move_skill == MoveSkill::GpMove {
-        let _ = store.preload();
-    }
-    store
-}
-
 pub fn run_ai(args: &AiArgs) -> Result<()> {
-    let setup = match &args.config {
-        Some(path) => Some(roles::team_file::read(path).map_err(anyhow::Error::msg)?),
-        None => None,
+    let mut setup = match &args.config {
+        Some(path) => roles::team_file::read(path).map_err(anyhow::Error::msg)?,
+        None => roles::team_file::TeamSetup::bare(MoveSkill::PdMove),
     };
-    let (color, idle) = (args.team.into(), args.idle_skill.clone());
-    // Without a file: Division B and the built-in robot (what TeamConfig::new gives).
-    let mut config = match &setup {
-        Some(setup) => setup.team_config(
-            color,
-            idle,
-            &vocab::FieldConfig::division_b(),
-            vocab::robot::builtin(),
-        ),
-        None => roles::TeamConfig::new(color, idle, MoveSkill::PdMove),
-    };
+    // The flags override the file.
     if let Some(move_skill) = args.move_skill {
-        config.move_skill = move_skill;
+        setup.move_skill = move_skill;
     }
-    let move_skill = config.move_skill;
-    let policy = args
-        .policy
-        .clone()
-        .or(setup.as_ref().and_then(|s| s.policy.clone()));
-    let store = team_policy_store(move_skill, policy);
-    let plays = match (&args.plays, &setup) {
-        (Some(dir), _) => Some(roles::team_file::Plays::Folder(dir.clone())),
-        (None, Some(setup)) => Some(setup.plays.clone()),
-        (None, None) => None,
-    };
-    let playbook = match plays {
-        Some(plays) => {
-            let playbook = plays.load()?;
-            eprintln!("stp ai: plays {}", playbook.play_names().join(", "));
-            Some(playbook)
-        }
-        None => None,
-    };
+    if let Some(policy) = &args.policy {
+        setup.policy = Some(policy.clone());
+    }
+    if let Some(dir) = &args.plays {
+        setup.plays = Some(roles::team_file::Plays::Folder(dir.clone()));
+    }
+    // Without a file, or a file naming none: Division B and the built-in robot.
+    let config = setup.team_config(
+        args.team.into(),
+        args.idle_skill.clone(),
+        &vocab::FieldConfig::division_b(),
+        vocab::robot::builtin(),
+    );
     let lcm = lcm_rs::Lcm::new(&args.url)?;
-    let samples = roles::policy_trainer::publish_samples(lcm.clone());
-    let team = roles::build::team(config, playbook, &store, samples)?;
-    let mut node = roles::build::node(team, &store, lcm).context("starting the team")?;
+    let mut node = roles::build::team_node(&setup, config, &lcm).context("starting the team")?;
+    if let Some(book) = node.team().playbook() {
+        eprintln!("stp ai: plays {}", book.play_names().join(", "));
+    }
     eprintln!(
         "stp ai: {} team on {} (skills: {})",
         TeamColor::from(args.team).name(),

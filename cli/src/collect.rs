@@ -107,22 +107,23 @@ impl TrainingField {
             Some(path) => PolicyStore::new(Some(path.clone())),
             None => PolicyStore::awaiting_announcement(),
         };
-        let mut team_config = roles::TeamConfig::new(
+        // The training team: the training playbook, the simulator's field and robot.
+        let mut setup = roles::team_file::TeamSetup::bare(skills::MoveSkill::PdMove);
+        setup.plays = Some(match &settings.plays {
+            Some(dir) => roles::team_file::Plays::Folder(dir.clone()),
+            None => roles::team_file::Plays::BuiltinTraining,
+        });
+        let mut team_config = setup.team_config(
             TeamColor::Yellow,
             skills::SkillCommand::halt(),
-            skills::MoveSkill::PdMove,
+            &config.field,
+            &config.robot,
         );
         team_config.vars.insert("seed".into(), settings.seed as f64);
         for (k, v) in &settings.vars {
             team_config.vars.insert(k.clone(), *v);
         }
-        let playbook = match &settings.plays {
-            Some(dir) => roles::Playbook::load_dir(dir)?,
-            None => roles::Playbook::from_sources(&roles::team_file::builtin_training_plays())?,
-        };
-        let samples = roles::policy_trainer::publish_samples(lcm.clone());
-        let team = roles::build::team(team_config, Some(playbook), &store, samples)?;
-        let team_node = roles::build::node(team, &store, lcm.clone())?;
+        let team_node = roles::build::team_node_with_store(&setup, team_config, &store, &lcm)?;
         let samples = lcm.subscribe_message::<LearningSamples>(msgs::channels::SAMPLES)?;
         samples.set_queue_capacity(0);
         let options = NodeOptions {

@@ -14,7 +14,6 @@ use sim::watch::MatchWatch;
 use sim::{NodeOptions, SimNode, Simulator, WaitFor};
 use skills::SkillCommand;
 
-use crate::ai::team_policy_store;
 use crate::match_report::{MatchReport, Setup, SimSummary};
 use crate::sim_cmd::{ModeArg, ModelArg, SimArgs};
 
@@ -54,11 +53,7 @@ fn team_node(
 ) -> Result<TeamNode> {
     let setup = roles::team_file::read(path).map_err(anyhow::Error::msg)?;
     let config = setup.team_config(color, SkillCommand::halt(), &sim.field, &sim.robot);
-    let store = team_policy_store(setup.move_skill, setup.policy.clone());
-    let playbook = setup.plays.load()?;
-    let samples = roles::policy_trainer::publish_samples(lcm.clone());
-    let team = roles::build::team(config, Some(playbook), &store, samples)?;
-    Ok(roles::build::node(team, &store, lcm.clone())?)
+    Ok(roles::build::team_node(&setup, config, lcm)?)
 }
 
 /// A team node stepped on the simulator's thread. The node owns its peers and drops them when

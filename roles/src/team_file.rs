@@ -39,6 +39,8 @@ pub enum Plays {
     Folder(PathBuf),
     /// The shipped playbook, compiled in.
     Builtin,
+    /// The training field's playbook (`plays/training`), compiled in.
+    BuiltinTraining,
 }
 
 /// A team file read and its paths resolved.
@@ -46,7 +48,8 @@ pub enum Plays {
 pub struct TeamSetup {
     /// The file, or the built-in one's name.
     pub source: String,
-    pub plays: Plays,
+    /// None: no playbook (the robots follow skill requests only).
+    pub plays: Option<Plays>,
     pub move_skill: MoveSkill,
     /// None: the built-in policy.
     pub policy: Option<PathBuf>,
@@ -55,6 +58,19 @@ pub struct TeamSetup {
 }
 
 impl TeamSetup {
+    /// A team of no file: `move_skill`, no playbook, the built-in policy, the field and robot
+    /// it is given.
+    pub fn bare(move_skill: MoveSkill) -> TeamSetup {
+        TeamSetup {
+            source: "no team file".into(),
+            plays: None,
+            move_skill,
+            policy: None,
+            field: None,
+            robot: None,
+        }
+    }
+
     /// The engine's config for this team as `color`, idling with `idle`; the team's field and
     /// robot, or the ones given when the file names none.
     pub fn team_config(
@@ -147,6 +163,7 @@ impl Plays {
         match self {
             Plays::Folder(dir) => Playbook::load_dir(dir),
             Plays::Builtin => Playbook::from_sources(&builtin_plays()),
+            Plays::BuiltinTraining => Playbook::from_sources(&builtin_training_plays()),
         }
     }
 }
@@ -202,10 +219,10 @@ fn parse(source: &str, text: &str, dir: Option<&Path>) -> Result<TeamSetup, Stri
         .transpose()?;
     Ok(TeamSetup {
         source: source.to_string(),
-        plays: match (&file.plays, dir) {
+        plays: Some(match (&file.plays, dir) {
             (Some(p), Some(dir)) => Plays::Folder(dir.join(p)),
             _ => Plays::Builtin,
-        },
+        }),
         move_skill: file.move_skill,
         policy: match (&file.policy, dir) {
             (Some(p), Some(dir)) => Some(dir.join(p)),
@@ -223,11 +240,11 @@ mod tests {
     #[test]
     fn the_shipped_team_files_are_built_in_with_the_built_in_playbook_and_policy() {
         let setup = read(Path::new("/nowhere/configs/team_gp.ron")).expect("built in");
-        assert_eq!(setup.plays, Plays::Builtin);
+        assert_eq!(setup.plays, Some(Plays::Builtin));
         assert_eq!(setup.policy, None);
         assert_eq!(setup.move_skill, MoveSkill::GpMove);
         assert!(setup.source.contains("built in"));
-        let book = setup.plays.load().expect("the built-in playbook loads");
+        let book = Plays::Builtin.load().expect("the built-in playbook loads");
         assert!(book.play_names().contains(&"offense"));
         // As many plays and modules as the folder has (training and examples aside).
         let lua_in = |dir: &str| {
@@ -252,7 +269,7 @@ mod tests {
         )
         .expect("write");
         let setup = read(&file).expect("reads");
-        assert_eq!(setup.plays, Plays::Folder(dir.join("p")));
+        assert_eq!(setup.plays, Some(Plays::Folder(dir.join("p"))));
         assert_eq!(setup.policy, Some(dir.join("x.ron")));
         std::fs::write(&file, "(move_skill: \"trajectory_mov\")").expect("write");
         let e = read(&file).expect_err("unknown move skill");

@@ -133,6 +133,11 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
         })
     }
 
+    /// The playbook, if the team plays one.
+    pub fn playbook(&self) -> Option<&Playbook<R>> {
+        self.playbook.as_ref()
+    }
+
     /// Lets the Lua playbook choose the play every frame.
     pub fn set_playbook(&mut self, mut playbook: Playbook<R>) {
         playbook.set_vars(self.config.vars.clone());
