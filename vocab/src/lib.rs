@@ -5,6 +5,7 @@
 //! (`configs/robot.ron`) and the ball (`configs/ball.ron`); the rules' numbers.
 
 pub mod ball;
+pub mod config_file;
 pub mod field;
 pub mod geometry;
 pub mod referee;
@@ -13,6 +14,7 @@ pub mod rules;
 pub mod team;
 
 pub use ball::BallConfig;
+pub use config_file::read_config_file;
 pub use field::FieldConfig;
 pub use geometry::{to_field_frame, to_robot_frame, wrap_angle, Pose, Vec2};
 pub use referee::{GameState, RefereeCommand};
