@@ -7,10 +7,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use lcm_rs::{Lcm, LcmError, Received, Subscription};
+use lcm_rs::{HandleOutcome, Lcm, LcmError, Received, Subscription};
 use msgs::channels;
 use msgs::stp::{PolicyAnnouncement, RefereeState, SkillRequest, VisionFrame};
 use tracing::warn;
+
+use crate::log_gate::{shorten, LogGate};
+use crate::warn_limited;
 
 use crate::role::RoleSpec;
 use crate::skill::Command;
@@ -37,7 +40,32 @@ pub struct TeamNode<C: Command, R: RoleSpec> {
     policies: Subscription<Received<PolicyAnnouncement>>,
     /// Told about every `POLICY` announcement (e.g. `gp_move`'s policy store).
     on_policy: Option<PolicyListener>,
+    counts: NodeCounts,
+    gates: Gates,
 }
+
+/// What the node refused or skipped, since it started.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct NodeCounts {
+    /// Vision frames that failed the frame checks.
+    pub frames_refused: u64,
+    /// Good frames not answered because a newer one was waiting.
+    pub frames_dropped: u64,
+    pub requests_refused: u64,
+    pub policies_refused: u64,
+}
+
+/// Rate limits of the node's repeated warnings.
+struct Gates {
+    frames: LogGate,
+    dropped: LogGate,
+    requests: LogGate,
+    policies: LogGate,
+}
+
+/// The most LCM messages one turn of `run` dispatches before the team answers (a flood must not
+/// keep the team from answering).
+const MAX_MESSAGES_PER_TURN: usize = 10_000;
 
 /// What a team does with a `POLICY` announcement; an error is logged.
 pub type PolicyListener = Box<dyn FnMut(&PolicyAnnouncement) -> Result<(), String> + Send>;
@@ -67,6 +95,13 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
             watch: None,
             policies,
             on_policy: None,
+            counts: NodeCounts::default(),
+            gates: Gates {
+                frames: LogGate::every_few_seconds(),
+                dropped: LogGate::every_few_seconds(),
+                requests: LogGate::every_few_seconds(),
+                policies: LogGate::every_few_seconds(),
+            },
         })
     }
 
@@ -103,8 +138,15 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
         self.frames
     }
 
-    /// Handles every queued message: referee states and requests first, then each vision frame
-    /// in order, answered at once. Returns the number of frames answered.
+    /// What was refused or skipped so far.
+    pub fn counts(&self) -> NodeCounts {
+        self.counts
+    }
+
+    /// Handles every queued message: referee states, policy announcements and requests first,
+    /// then the vision frames: the newest good one is answered, older ones are dropped (a team
+    /// that fell behind acts on the present, not on a backlog), refused ones counted. Returns
+    /// the number of frames answered (0 or 1).
     pub fn pump(&mut self) -> Result<usize, NodeError> {
         for referee in self.referee.drain() {
             self.team.on_referee(&referee.message);
@@ -112,24 +154,45 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
         for announcement in self.policies.drain() {
             if let Some(listener) = self.on_policy.as_mut() {
                 if let Err(e) = listener(&announcement.message) {
-                    warn!("POLICY: {e}");
+                    self.counts.policies_refused += 1;
+                    warn_limited!(self.gates.policies, "POLICY: {}", shorten(&e));
                 }
             }
         }
         for request in self.requests.drain() {
             if let Err(e) = self.team.on_skill_request(&request.message) {
-                warn!("{e}");
+                self.counts.requests_refused += 1;
+                warn_limited!(self.gates.requests, "{}", shorten(&e.to_string()));
             }
         }
+        let frames = self.vision.drain();
         let mut answered = 0;
-        while let Some(frame) = self.vision.try_recv() {
-            let out = self.team.on_vision(&frame.message);
-            self.lcm
-                .publish_message(self.commands_channel, &out.commands)?;
-            self.lcm
-                .publish_message(self.telemetry_channel, &out.telemetry)?;
-            answered += 1;
-            self.frames += 1;
+        for (age, frame) in frames.iter().rev().enumerate() {
+            match self.team.on_vision(&frame.message) {
+                Ok(out) => {
+                    self.lcm
+                        .publish_message(self.commands_channel, &out.commands)?;
+                    self.lcm
+                        .publish_message(self.telemetry_channel, &out.telemetry)?;
+                    answered = 1;
+                    self.frames += 1;
+                    let older = (frames.len() - 1 - age) as u64;
+                    if older > 0 {
+                        self.counts.frames_dropped += older;
+                        warn_limited!(
+                            self.gates.dropped,
+                            "answered VISION frame {} and dropped {older} older frames \
+                             (the team fell behind)",
+                            frame.message.frame_number
+                        );
+                    }
+                    break;
+                }
+                Err(e) => {
+                    self.counts.frames_refused += 1;
+                    warn_limited!(self.gates.frames, "{e}; refused");
+                }
+            }
         }
         Ok(answered)
     }
@@ -137,7 +200,15 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
     /// Dispatches the LCM instance and answers frames until `stop` is set.
     pub fn run(&mut self, stop: &Arc<AtomicBool>) -> Result<(), NodeError> {
         while !stop.load(Ordering::Relaxed) {
-            self.lcm.handle_timeout(Duration::from_millis(50))?;
+            // Everything that has arrived, so that after a stall the newest frame is answered
+            // at once instead of one frame per turn.
+            if self.lcm.handle_timeout(Duration::from_millis(50))? == HandleOutcome::Handled {
+                for _ in 0..MAX_MESSAGES_PER_TURN {
+                    if self.lcm.handle_timeout(Duration::ZERO)? != HandleOutcome::Handled {
+                        break;
+                    }
+                }
+            }
             self.pump()?;
             self.check_plays();
         }

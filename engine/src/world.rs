@@ -8,6 +8,7 @@ pub use vocab::{FieldConfig, RefereeCommand, RobotConfig, TeamColor};
 
 use msgs::stp::{RefereeState, VisionFrame};
 
+use crate::frame_check::{Clock, FrameClock, FrameRefused};
 use crate::geometry::{Pose, Vec2};
 use crate::tracker::{BallTracker, Estimate, Following, RobotTracker, SentCommand, TrackerConfig};
 
@@ -107,6 +108,8 @@ pub struct WorldModel {
     blue_on_positive_half: bool,
     sent: VecDeque<SentCommand>,
     last_capture: Option<f64>,
+    /// The clock rule's state (the accepted frames' captures).
+    clock: FrameClock,
     field: Arc<FieldConfig>,
     robot: Arc<RobotConfig>,
 }
@@ -129,6 +132,7 @@ impl WorldModel {
             blue_on_positive_half: true,
             sent: VecDeque::new(),
             last_capture: None,
+            clock: FrameClock::default(),
             field: Arc::new(field),
             robot: Arc::new(robot),
         }
@@ -172,15 +176,18 @@ impl WorldModel {
         }
     }
 
-    /// Folds in a vision frame and returns the world at the frame's send time.
-    pub fn on_vision(&mut self, frame: &VisionFrame) -> World {
+    /// Folds in a vision frame and returns the world at the frame's send time; a frame that
+    /// fails the checks of [`crate::frame_check`] (its contents, its clock) changes nothing.
+    pub fn on_vision(&mut self, frame: &VisionFrame) -> Result<World, FrameRefused> {
         let capture = frame.sim_time;
-        // Time went back: the field was reset; what we knew is stale.
-        if self.last_capture.is_some_and(|last| capture < last - 0.05) {
+        // A new clock (the field was reset, or the clock jumped and three frames agree): what
+        // we knew is stale.
+        if self.clock.admit(frame)? == Clock::Restarts {
             self.ours.clear();
             self.theirs.clear();
             self.ball.clear();
             self.sent.clear();
+            self.last_capture = None;
         }
         if self.last_capture != Some(capture) {
             let (mut ours, mut theirs) = (Vec::new(), Vec::new());
@@ -213,7 +220,7 @@ impl WorldModel {
         let now = frame.send_time.max(capture);
         let sent: &[SentCommand] = self.sent.make_contiguous();
         let our_positive = (self.color == TeamColor::Blue) == self.blue_on_positive_half;
-        World {
+        Ok(World {
             time: now,
             frame_number: frame.frame_number,
             color: self.color,
@@ -237,6 +244,6 @@ impl WorldModel {
             game: self.game.clone(),
             field: self.field.clone(),
             robot: self.robot.clone(),
-        }
+        })
     }
 }

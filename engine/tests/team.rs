@@ -59,7 +59,7 @@ impl Field {
 
     /// One frame of `team`; returns the telemetry's (id, role, skill) per robot.
     fn step(&mut self, team: &mut Team<FakeCommand, FakeSpec>) -> Vec<(i32, String, String)> {
-        let out = team.on_vision(&self.vision());
+        let out = team.on_vision(&self.vision()).expect("a good frame");
         for c in &out.commands.commands {
             if let Some((_, pose)) = self.robots.iter_mut().find(|(id, _)| *id as i32 == c.id) {
                 let v = to_field_frame(Vec2::new(c.velocity.vx, c.velocity.vy), pose.theta);

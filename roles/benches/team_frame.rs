@@ -32,8 +32,8 @@ fn bench_with(c: &mut Criterion, move_skill: skills::MoveSkill) {
         let referee = sim.referee_state();
         yellow.on_referee(&referee);
         blue.on_referee(&referee);
-        let y = yellow.on_vision(&frame);
-        let b = blue.on_vision(&frame);
+        let y = yellow.on_vision(&frame).expect("a good frame");
+        let b = blue.on_vision(&frame).expect("a good frame");
         sim.receive_commands(TeamColor::Yellow, &y.commands);
         sim.receive_commands(TeamColor::Blue, &b.commands);
         sim.advance();
@@ -52,7 +52,7 @@ fn bench_with(c: &mut Criterion, move_skill: skills::MoveSkill) {
                 team = make_team(TeamColor::Yellow);
             }
             team.on_referee(&referees[i]);
-            team.on_vision(&frames[i])
+            team.on_vision(&frames[i]).expect("a good frame")
         })
     });
     // The 99th percentile, which criterion does not print.
@@ -61,7 +61,7 @@ fn bench_with(c: &mut Criterion, move_skill: skills::MoveSkill) {
     for (frame, referee) in frames.iter().zip(&referees) {
         let started = std::time::Instant::now();
         team.on_referee(referee);
-        criterion::black_box(team.on_vision(frame));
+        criterion::black_box(team.on_vision(frame).expect("a good frame"));
         times.push(started.elapsed().as_secs_f64() * 1e6);
     }
     times.sort_by(f64::total_cmp);

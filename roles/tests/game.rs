@@ -25,8 +25,8 @@ fn play(sim: &mut Simulator, seconds: f64, mut check: impl FnMut(&Simulator, f64
         let referee = sim.referee_state();
         yellow.on_referee(&referee);
         blue.on_referee(&referee);
-        let y = yellow.on_vision(&frame);
-        let b = blue.on_vision(&frame);
+        let y = yellow.on_vision(&frame).expect("a good frame");
+        let b = blue.on_vision(&frame).expect("a good frame");
         sim.receive_commands(TeamColor::Yellow, &y.commands);
         sim.receive_commands(TeamColor::Blue, &b.commands);
         sim.advance();
@@ -169,7 +169,7 @@ fn the_goalie_stops_a_straight_shot() {
             let end = sim.time() + seconds;
             while sim.time() < end {
                 let frame = sim.vision_frame();
-                let out = goalie.on_vision(&frame);
+                let out = goalie.on_vision(&frame).expect("a good frame");
                 sim.receive_commands(TeamColor::Yellow, &out.commands);
                 sim.advance();
                 check(sim);
@@ -249,7 +249,7 @@ fn defenders_stand_between_the_ball_and_our_goal() {
         let end = sim.time() + 4.0;
         while sim.time() < end {
             let frame = sim.vision_frame();
-            let out = team.on_vision(&frame);
+            let out = team.on_vision(&frame).expect("a good frame");
             sim.receive_commands(TeamColor::Yellow, &out.commands);
             sim.advance();
         }
@@ -304,7 +304,7 @@ fn a_blocked_attacker_passes_to_the_open_supporter() {
     let end = sim.time() + 6.0;
     while sim.time() < end && !reached_mate {
         let frame = sim.vision_frame();
-        let out = team.on_vision(&frame);
+        let out = team.on_vision(&frame).expect("a good frame");
         sim.receive_commands(TeamColor::Yellow, &out.commands);
         sim.advance();
         let ball = sim.world.ball.position;
@@ -363,7 +363,7 @@ fn an_attacker_chips_over_an_opponent_in_the_passing_lane() {
     let (mut airborne, mut received, mut blue_touched) = (false, false, false);
     let end = sim.time() + 6.0;
     while sim.time() < end && !received {
-        let out = team.on_vision(&sim.vision_frame());
+        let out = team.on_vision(&sim.vision_frame()).expect("a good frame");
         sim.receive_commands(TeamColor::Yellow, &out.commands);
         sim.advance();
         airborne |= sim.world.ball.z > 0.15;

@@ -51,7 +51,7 @@ fn a_two_phase_play_passes_then_shoots_and_scores() {
     let (mut scored_at, mut receiver_kicked) = (None, false);
     while sim.time() < 20.0 && scored_at.is_none() {
         team.on_referee(&sim.referee_state());
-        let out = team.on_vision(&sim.vision_frame());
+        let out = team.on_vision(&sim.vision_frame()).expect("a good frame");
         // (The first frames see no ball yet: no play applies.)
         if sim.time() > 0.2 {
             assert!(team.play_error().is_none(), "{:?}", team.play_error());

@@ -42,7 +42,7 @@ fn run(
     let end = sim.time() + seconds;
     while sim.time() < end {
         team.on_referee(&sim.referee_state());
-        let out = team.on_vision(&sim.vision_frame());
+        let out = team.on_vision(&sim.vision_frame()).expect("a good frame");
         sim.receive_commands(TeamColor::Yellow, &out.commands);
         sim.advance();
         check(sim, &out.telemetry.play);

@@ -45,7 +45,7 @@ fn fastest_command(config: roles::TeamConfig) -> (f64, f64) {
     team.set_roles("cross", &[waiter]).expect("play");
     let mut fastest: f64 = 0.0;
     for _ in 0..600 {
-        let out = team.on_vision(&sim.vision_frame());
+        let out = team.on_vision(&sim.vision_frame()).expect("a good frame");
         for c in &out.commands.commands {
             fastest = fastest.max(c.velocity.vx.hypot(c.velocity.vy));
         }

@@ -60,7 +60,7 @@ fn role_samples() -> Vec<LearningSamples> {
     team.set_roles("train", &[RoleSpec::PolicyTrainer(params)])
         .expect("play");
     while got.lock().map(|g| g.len()).unwrap_or(0) < SAMPLES && sim.time() < 600.0 {
-        let out = team.on_vision(&sim.vision_frame());
+        let out = team.on_vision(&sim.vision_frame()).expect("a good frame");
         sim.receive_commands(TeamColor::Yellow, &out.commands);
         sim.advance();
     }

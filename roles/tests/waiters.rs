@@ -54,7 +54,7 @@ fn waiters_are_assigned_distinct_robots_that_reach_their_spots_and_stay_assigned
     let mut holders: Vec<Vec<(i32, String)>> = Vec::new();
     for _ in 0..500 {
         let frame = sim.vision_frame();
-        let out = team.on_vision(&frame);
+        let out = team.on_vision(&frame).expect("a good frame");
         assert_eq!(out.telemetry.play, "waiters");
         holders.push(
             out.telemetry

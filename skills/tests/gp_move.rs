@@ -83,7 +83,8 @@ fn first_command(store: &PolicyStore, extra: &str) -> [f64; 3] {
         vocab::FieldConfig::division_b(),
         vocab::robot::builtin().clone(),
     )
-    .on_vision(&msgs::stp::VisionFrame::default());
+    .on_vision(&msgs::stp::VisionFrame::default())
+    .expect("a good frame");
     let robot = Estimate {
         id: 0,
         pose: Pose::default(),

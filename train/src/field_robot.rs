@@ -69,7 +69,12 @@ impl FieldRobot {
     pub fn observe(&mut self) -> Option<Estimate> {
         let frame = self.sim.vision_frame();
         self.frame_number = frame.frame_number;
-        let world = self.model.on_vision(&frame);
+        // The simulator's own frames pass the frame checks; one that did not would leave the
+        // robot unseen for this frame.
+        let Ok(world) = self.model.on_vision(&frame) else {
+            self.world = None;
+            return None;
+        };
         let robot = world.our_robot(0).copied();
         self.world = Some(world);
         robot

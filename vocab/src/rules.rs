@@ -20,3 +20,6 @@ pub const STOP_SPEED_MARGIN: f64 = 0.1;
 pub const STOP_SPEED_KEPT: f64 = STOP_MAX_SPEED - STOP_SPEED_MARGIN;
 /// The distance from the ball the AI keeps in STOP (robot centre to ball centre), m.
 pub const STOP_BALL_DISTANCE_KEPT: f64 = STOP_BALL_DISTANCE + 0.1;
+/// The highest robot id: SSL-Vision's patterns number a team's robots 0-15, so a team fields at
+/// most 16 and a vision frame holds at most 32 robots.
+pub const MAX_ROBOT_ID: u32 = 15;

@@ -18,6 +18,8 @@ mod requests;
 mod roles;
 
 use crate::arrivals::{ArrivalSummary, Arrivals};
+use crate::frame_check::FrameRefused;
+use crate::log_gate::LogGate;
 use crate::playbook::Playbook;
 use crate::role::{LastCommand, Role, RoleContext, RoleError, RoleRegistry, RoleSpec};
 use crate::skill::{Command, SkillContext, SkillError, SkillRegistry};
@@ -95,6 +97,8 @@ pub struct Team<C: Command, R: RoleSpec> {
     applied: Option<(String, Vec<R>)>,
     last_play_error: Option<String>,
     arrivals: Arrivals,
+    /// Skills giving non-finite commands (rate-limited warnings).
+    non_finite: LogGate,
 }
 
 impl<C: Command, R: RoleSpec> Team<C, R> {
@@ -130,7 +134,13 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             applied: None,
             last_play_error: None,
             arrivals: Arrivals::default(),
+            non_finite: LogGate::every_few_seconds(),
         })
+    }
+
+    /// How many robots the team keeps state for (at most one per robot id, 0-15).
+    pub fn robots_kept(&self) -> usize {
+        self.slots.len()
     }
 
     /// The playbook, if the team plays one.
@@ -199,9 +209,11 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
         self.model.on_referee(referee);
     }
 
-    /// Runs one frame: every robot of ours the tracker knows gets its skill ticked.
-    pub fn on_vision(&mut self, frame: &VisionFrame) -> FrameOutput {
-        let world = self.model.on_vision(frame);
+    /// Runs one frame: every robot of ours the tracker knows gets its skill ticked. A frame
+    /// the world model refuses (see [`crate::frame_check`]) changes nothing and is answered
+    /// with nothing.
+    pub fn on_vision(&mut self, frame: &VisionFrame) -> Result<FrameOutput, FrameRefused> {
+        let world = self.model.on_vision(frame)?;
         self.run_playbook(&world);
         let role_of = self.assign_roles(&world);
         let mut commands = Vec::with_capacity(world.ours.len());
@@ -259,7 +271,8 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             let finite = out.velocity.iter().all(|v| v.is_finite());
             let velocity = if finite { out.velocity } else { [0.0; 3] };
             if !finite {
-                warn!(
+                crate::warn_limited!(
+                    self.non_finite,
                     "robot {}: skill {} gave a non-finite command; sent stop",
                     robot.id,
                     slot.skill.name()
@@ -305,7 +318,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             });
         }
         let team = self.config.color.wire();
-        FrameOutput {
+        Ok(FrameOutput {
             commands: TeamCommands {
                 frame_number: frame.frame_number,
                 team,
@@ -321,6 +334,6 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                 robots,
             },
             world,
-        }
+        })
     }
 }

@@ -18,8 +18,13 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             request_id: request.request_id,
             detail,
         };
-        if request.robot_id < 0 {
-            return Err(fail(format!("robot id {} is negative", request.robot_id)));
+        // Robots are 0-15: no request makes the team keep state for another id.
+        let max = vocab::rules::MAX_ROBOT_ID;
+        if !(0..=max as i32).contains(&request.robot_id) {
+            return Err(fail(format!(
+                "robot id {} is not a robot's (0..={max})",
+                request.robot_id
+            )));
         }
         let id = request.robot_id as u32;
         if request.release {

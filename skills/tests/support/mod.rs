@@ -55,7 +55,7 @@ pub fn drive_command(
     let end = sim.time() + seconds;
     while sim.time() < end {
         let frame = sim.vision_frame();
-        let world = world_model.on_vision(&frame);
+        let world = world_model.on_vision(&frame).expect("a good frame");
         let Some(robot) = world.our_robot(0).copied() else {
             sim.advance();
             continue;
