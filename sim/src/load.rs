@@ -240,10 +240,10 @@ impl SimConfig {
         // configs uses.
         self.field
             .check()
-            .map_err(|message| invalid("field", message))?;
+            .map_err(|e| invalid(&format!("field.{}", e.field), e.message))?;
         self.robot
             .check()
-            .map_err(|(field, message)| invalid(&format!("robot.{field}"), message))?;
+            .map_err(|e| invalid(&format!("robot.{}", e.field), e.message))?;
         if self.physics_step_s > 0.01 {
             return Err(invalid(
                 "physics_step_s",

@@ -148,6 +148,110 @@ pub struct RonNumber {
 /// strings are skipped. Meant for tests and error messages; a text it does not understand
 /// gives a shorter list, never a panic.
 pub fn ron_numbers(text: &str) -> Vec<RonNumber> {
+    walk(text).0
+}
+
+/// The field whose value is at `line` and `column` (from 1, as in RON's errors), or the last
+/// one before it.
+pub fn field_at(text: &str, line: usize, column: usize) -> Option<String> {
+    let line_start: usize = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    let column_bytes: usize = text
+        .get(line_start..)
+        .unwrap_or("")
+        .chars()
+        .take_while(|c| *c != '\n')
+        .take(column.saturating_sub(1))
+        .map(char::len_utf8)
+        .sum();
+    let offset = line_start + column_bytes;
+    walk(text)
+        .1
+        .into_iter()
+        .take_while(|(_, at)| *at <= offset)
+        .last()
+        .map(|(field, _)| field)
+}
+
+/// A RON syntax or type error as RON gives it (line and column) with the field it is in:
+/// `22:14-22:15: Expected integer (field robots.yellow)`.
+pub fn describe_ron_error(text: &str, error: &ron::error::SpannedError) -> String {
+    let start = &error.span.start;
+    match field_at(text, start.line, start.col) {
+        Some(field) if !field.is_empty() => format!("{error} (field {field})"),
+        _ => error.to_string(),
+    }
+}
+
+/// A RON text as `T`; an error names `origin` (the file), line, column and field.
+pub fn parse_ron<T: serde::de::DeserializeOwned>(text: &str, origin: &str) -> Result<T, String> {
+    ron::from_str(text).map_err(|e| format!("{origin}:{}", describe_ron_error(text, &e)))
+}
+
+/// The values `senseless_values_accepted` writes in place of each number.
+pub const SENSELESS_VALUES: [&str; 5] = ["NaN", "inf", "-1", "0", "1e300"];
+
+/// For tests of a loader: runs `load(name, text)` on `text` with each of its numbers in turn
+/// replaced by each of `SENSELESS_VALUES`, and lists what went wrong: a case that loaded
+/// though not in `allowed` (field, value), one in `allowed` that was refused, a panic, or an
+/// error that names neither the file `name` nor the field (a tuple's element may be named by
+/// its tuple). Empty: every number of the file is checked.
+pub fn senseless_values_accepted(
+    name: &str,
+    text: &str,
+    allowed: &[(&str, &str)],
+    load: impl Fn(&str, &str) -> Result<(), String>,
+) -> Vec<String> {
+    let mut wrong = Vec::new();
+    if ron_numbers(text).is_empty() {
+        wrong.push(format!("{name}: no numbers found"));
+    }
+    for number in ron_numbers(text) {
+        let field = number.field.as_str();
+        // `damping.0` may be named as `damping`.
+        let parent = match field.rsplit_once('.') {
+            Some((parent, last)) if last.chars().all(|c| c.is_ascii_digit()) => parent,
+            _ => field,
+        };
+        for value in SENSELESS_VALUES {
+            let changed = format!(
+                "{}{value}{}",
+                &text[..number.span.start],
+                &text[number.span.end..]
+            );
+            let result =
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| load(name, &changed)));
+            let is_allowed = allowed.contains(&(field, value));
+            match result {
+                Err(_) => wrong.push(format!("{name}: {field} = {value}: panicked")),
+                Ok(Ok(())) if !is_allowed => {
+                    wrong.push(format!("{name}: {field} = {value}: accepted"))
+                }
+                Ok(Err(e)) if is_allowed => wrong.push(format!(
+                    "{name}: {field} = {value}: listed as allowed but refused: {e}"
+                )),
+                Ok(Err(e)) if !(e.contains(name) && (e.contains(field) || e.contains(parent))) => {
+                    wrong.push(format!(
+                        "{name}: {field} = {value}: the error does not name file and field: {e}"
+                    ))
+                }
+                Ok(_) => {}
+            }
+        }
+    }
+    for (field, value) in allowed {
+        if !ron_numbers(text).iter().any(|n| n.field == *field) {
+            wrong.push(format!("{name}: allowed {field} = {value}: no such number"));
+        }
+    }
+    wrong
+}
+
+/// The numbers of a RON text, and every field name with its path and where it starts.
+fn walk(text: &str) -> (Vec<RonNumber>, Vec<(String, usize)>) {
     struct Frame {
         key: Option<String>,
         index: usize,
@@ -156,6 +260,7 @@ pub fn ron_numbers(text: &str) -> Vec<RonNumber> {
     let bytes = text.as_bytes();
     let mut stack: Vec<Frame> = Vec::new();
     let mut out = Vec::new();
+    let mut keys = Vec::new();
     let mut line = 1;
     let mut i = 0;
     let path = |stack: &[Frame]| -> String {
@@ -261,6 +366,7 @@ pub fn ron_numbers(text: &str) -> Vec<RonNumber> {
                     Some(b':') => {
                         if let Some(top) = stack.last_mut() {
                             top.key = Some(word.to_string());
+                            keys.push((path(&stack), start));
                         }
                     }
                     // `Some(..)`, `braking(..)`: the wrapper's parenthesis adds no level.
@@ -281,7 +387,7 @@ pub fn ron_numbers(text: &str) -> Vec<RonNumber> {
             _ => i += 1,
         }
     }
-    out
+    (out, keys)
 }
 
 #[cfg(test)]
@@ -311,10 +417,32 @@ mod tests {
             .map(|(f, t, l)| (f.to_string(), *t, *l))
             .collect();
         assert_eq!(found, want);
+        assert_eq!(field_at(text, 5, 12).as_deref(), Some("b.c"));
+        assert_eq!(field_at(text, 5, 16).as_deref(), Some("b.d"));
         // Nonsense is no panic.
-        for text in ["", ")))", "((((", "\"", "/*", "a: -", "-.", "Some(", "1e"] {
+        for text in [
+            "", ")))", "((((", "\"", "/*", "a: -", "-.", "Some(", "1e", "é: ü",
+        ] {
             ron_numbers(text);
+            field_at(text, 1, 3);
+            field_at(text, 9, 99);
         }
+    }
+
+    #[test]
+    fn a_parse_error_names_file_line_and_field() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Counts {
+            yellow: u32,
+            blue: u32,
+        }
+        let e =
+            parse_ron::<Counts>("(\n  yellow: 1,\n  blue: NaN,\n)", "sim.ron").expect_err("NaN");
+        assert!(
+            e.starts_with("sim.ron:3:") && e.ends_with("(field blue)"),
+            "{e}"
+        );
     }
 
     #[test]

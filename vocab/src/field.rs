@@ -4,6 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::config_file::{count, parse_ron, positive, within, FieldError};
+
 /// The field: playing area, boundary, goals and penalty areas (`configs/field_div_*.ron`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -91,38 +93,59 @@ impl FieldConfig {
 
     /// A field config from RON text, `name` (a file) in the error.
     pub fn from_ron(name: &str, text: &str) -> Result<FieldConfig, String> {
-        let field: FieldConfig = ron::from_str(text).map_err(|e| format!("{name}:{e}"))?;
+        let field: FieldConfig = parse_ron(text, name)?;
         field.check().map_err(|e| format!("{name}: {e}"))?;
         Ok(field)
     }
 
-    /// Every size positive and finite, the areas inside the field.
-    pub fn check(&self) -> Result<(), String> {
-        let sizes = [
-            ("length", self.length),
-            ("width", self.width),
-            ("goal_width", self.goal_width),
-            ("goal_depth", self.goal_depth),
-            ("penalty_area_depth", self.penalty_area_depth),
-            ("penalty_area_width", self.penalty_area_width),
-            ("center_circle_radius", self.center_circle_radius),
-        ];
-        for (name, v) in sizes {
-            if !(v.is_finite() && v > 0.0 && v < 100.0) {
-                return Err(format!("{name} must be positive and finite, is {v}"));
+    /// Every size finite and in its range (metres: the field at least 2 x 1 and below 100, the
+    /// goal at least 0.2 wide and narrower than the field, at most 2 deep and high, the
+    /// penalty areas inside the field with at least 1 m between them), 1 to 16 robots a team.
+    /// An error names the field.
+    pub fn check(&self) -> Result<(), FieldError> {
+        within("length", self.length, 2.0, 100.0)?;
+        within("width", self.width, 1.0, 100.0)?;
+        within("boundary_width", self.boundary_width, 0.0, 10.0)?;
+        within("goal_width", self.goal_width, 0.2, 100.0)?;
+        positive("goal_depth", self.goal_depth, 2.0)?;
+        positive("goal_height", self.goal_height, 2.0)?;
+        positive("penalty_area_depth", self.penalty_area_depth, 100.0)?;
+        positive("penalty_area_width", self.penalty_area_width, 100.0)?;
+        positive("center_circle_radius", self.center_circle_radius, 100.0)?;
+        count("robots_per_team", self.robots_per_team.into(), 1, 16)?;
+        let narrower = |field: &str, v: f64| {
+            if v < self.width {
+                Ok(())
+            } else {
+                Err(FieldError::new(
+                    field,
+                    format!(
+                        "{v}: the penalty area and the goal must be narrower than the field ({})",
+                        self.width
+                    ),
+                ))
             }
-        }
-        if !(self.boundary_width.is_finite() && self.boundary_width >= 0.0) {
-            return Err(format!(
-                "boundary_width must be >= 0, is {}",
-                self.boundary_width
+        };
+        narrower("penalty_area_width", self.penalty_area_width)?;
+        narrower("goal_width", self.goal_width)?;
+        if self.length - 2.0 * self.penalty_area_depth < 1.0 {
+            return Err(FieldError::new(
+                "penalty_area_depth",
+                format!(
+                    "{}: the penalty areas must leave at least 1 m between them (length {})",
+                    self.penalty_area_depth, self.length
+                ),
             ));
         }
-        if self.penalty_area_width >= self.width || self.goal_width >= self.width {
-            return Err("the penalty area and the goal must be narrower than the field".into());
-        }
-        if 2.0 * self.penalty_area_depth >= self.length {
-            return Err("the penalty areas must not meet".into());
+        if self.center_circle_radius >= self.half_width() {
+            return Err(FieldError::new(
+                "center_circle_radius",
+                format!(
+                    "{}: the centre circle must fit inside the field (half width {})",
+                    self.center_circle_radius,
+                    self.half_width()
+                ),
+            ));
         }
         Ok(())
     }
@@ -139,5 +162,43 @@ mod tests {
         let a: FieldConfig = ron::from_str(BUILTIN_DIV_A).expect("division A parses");
         assert_eq!((a.length, a.width, a.robots_per_team), (12.0, 9.0, 11));
         assert!(b.in_penalty_area(4.2, 0.5, 1.0, 0.0) && !b.in_penalty_area(4.2, 0.5, -1.0, 0.0));
+        assert_eq!((a.check(), b.check()), (Ok(()), Ok(())));
+        assert_eq!(FieldConfig::fallback_b(), b);
+    }
+
+    #[test]
+    fn every_number_of_the_field_files_is_checked() {
+        // A field with its walls on the lines is allowed.
+        let allowed = [("boundary_width", "0")];
+        for (file, text) in [
+            ("field_div_b.ron", BUILTIN_DIV_B),
+            ("field_div_a.ron", BUILTIN_DIV_A),
+        ] {
+            let wrong = crate::config_file::senseless_values_accepted(
+                file,
+                text,
+                &allowed,
+                |name, text| FieldConfig::from_ron(name, text).map(|_| ()),
+            );
+            assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+        }
+    }
+
+    #[test]
+    fn the_field_must_leave_room_for_play() {
+        let b = FieldConfig::division_b();
+        let mut narrow = b.clone();
+        narrow.goal_width = 0.1;
+        assert_eq!(narrow.check().expect_err("narrow").field, "goal_width");
+        let mut deep = b.clone();
+        deep.penalty_area_depth = 4.2;
+        assert!(deep
+            .check()
+            .expect_err("deep")
+            .message
+            .contains("penalty areas"));
+        let mut crowded = b;
+        crowded.robots_per_team = 17;
+        assert_eq!(crowded.check().expect_err("17").field, "robots_per_team");
     }
 }

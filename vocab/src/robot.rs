@@ -4,6 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::config_file::{parse_ron, positive, within, FieldError};
+
 /// Speed and acceleration limits the robot's firmware enforces on every command.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -79,69 +81,95 @@ const BUILTIN_ROBOT: &str = include_str!("../../configs/robot.ron");
 impl RobotConfig {
     /// `configs/robot.ron` as compiled in (a test checks it parses).
     pub fn builtin() -> Result<RobotConfig, String> {
-        ron::from_str(BUILTIN_ROBOT).map_err(|e| format!("configs/robot.ron (built in):{e}"))
+        parse_ron(BUILTIN_ROBOT, "configs/robot.ron (built in)")
     }
 
     /// A robot file's text, checked; `name` (the file) starts every error.
     pub fn from_ron(name: &str, text: &str) -> Result<RobotConfig, String> {
-        let robot: RobotConfig = ron::from_str(text).map_err(|e| format!("{name}:{e}"))?;
-        robot
-            .check()
-            .map_err(|(field, message)| format!("{name}: {field}: {message}"))?;
+        let robot: RobotConfig = parse_ron(text, name)?;
+        robot.check().map_err(|e| format!("{name}: {e}"))?;
         Ok(robot)
     }
 
-    /// The values without which neither the physics nor a plan means anything: sizes, masses
-    /// and limits positive and finite, the front inside the radius, the damping shares in
-    /// (0, 1], the chip angle between 0 and 90 degrees. An error names the field.
-    pub fn check(&self) -> Result<(), (&'static str, String)> {
-        let l = &self.limits;
-        let positive = [
-            ("radius", self.radius),
-            ("height", self.height),
-            ("mass", self.mass),
-            ("inertia", self.inertia),
-            ("limits.max_speed", l.max_speed),
-            ("limits.max_acceleration", l.max_acceleration),
-            ("limits.max_deceleration", l.max_deceleration),
-            ("limits.max_angular_speed", l.max_angular_speed),
-            (
-                "limits.max_angular_acceleration",
-                l.max_angular_acceleration,
-            ),
-            ("wheels.radius", self.wheels.radius),
-            ("wheels.inertia", self.wheels.inertia),
-            ("wheels.no_load_speed", self.wheels.no_load_speed),
-            ("kicker.max_speed", self.kicker.max_speed),
-        ];
-        for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err((name, format!("must be positive, is {value}")));
-            }
-        }
+    /// Every value finite and in its range, without which neither the physics nor a plan
+    /// means anything: sizes, masses, inertias and limits positive and below sane bounds
+    /// (radius at most 1 m, speeds at most 20 m/s, ...), the front inside the radius, the
+    /// damping shares in (0, 1], the wheels' gains and losses 0 or more, the centre of mass
+    /// within the robot's height, the chip angle between 0 and 90 degrees. An error names the
+    /// field.
+    pub fn check(&self) -> Result<(), FieldError> {
+        positive("radius", self.radius, 1.0)?;
+        positive("height", self.height, 2.0)?;
+        positive("mass", self.mass, 100.0)?;
+        positive("inertia", self.inertia, 100.0)?;
         let (front, radius) = (self.front_distance, self.radius);
         if !(front > 0.0 && front < radius) {
-            return Err((
+            return Err(FieldError::new(
                 "front_distance",
                 format!("must lie between 0 and the radius {radius}, is {front}"),
             ));
         }
+        let l = &self.limits;
+        positive("limits.max_speed", l.max_speed, 20.0)?;
+        positive("limits.max_acceleration", l.max_acceleration, 1000.0)?;
+        positive("limits.max_deceleration", l.max_deceleration, 1000.0)?;
+        positive("limits.max_angular_speed", l.max_angular_speed, 1000.0)?;
+        positive(
+            "limits.max_angular_acceleration",
+            l.max_angular_acceleration,
+            10_000.0,
+        )?;
         let damping = self.ideal.damping;
-        for (axis, k) in [("x", damping.0), ("y", damping.1), ("theta", damping.2)] {
-            if !(k > 0.0 && k <= 1.0) {
-                return Err((
-                    "ideal.damping",
-                    format!("{axis}: must lie in (0, 1], is {k}"),
-                ));
-            }
+        for (field, k) in [
+            ("ideal.damping.0", damping.0),
+            ("ideal.damping.1", damping.1),
+            ("ideal.damping.2", damping.2),
+        ] {
+            positive(field, k, 1.0)?;
         }
+        positive("ideal.damping_period_s", self.ideal.damping_period_s, 1.0)?;
+        let w = &self.wheels;
+        for (i, angle) in w.angles_deg.iter().enumerate() {
+            within(&format!("wheels.angles_deg.{i}"), *angle, -360.0, 360.0)?;
+        }
+        positive("wheels.radius", w.radius, 1.0)?;
+        positive("wheels.distance", w.distance, 1.0)?;
+        positive("wheels.inertia", w.inertia, 10.0)?;
+        positive("wheels.no_load_speed", w.no_load_speed, 100_000.0)?;
+        positive("wheels.stall_torque", w.stall_torque, 1000.0)?;
+        positive("wheels.max_torque", w.max_torque, 1000.0)?;
+        within("wheels.velocity_gain", w.velocity_gain, 0.0, 1000.0)?;
+        within("wheels.integral_gain", w.integral_gain, 0.0, 1000.0)?;
+        within(
+            "wheels.feedforward_inertia",
+            w.feedforward_inertia,
+            0.0,
+            10.0,
+        )?;
+        within("wheels.friction", w.friction, 0.0, 10.0)?;
+        within("wheels.viscous", w.viscous, 0.0, 1000.0)?;
+        within("wheels.roller_viscous", w.roller_viscous, 0.0, 1000.0)?;
+        within(
+            "wheels.center_of_mass_height",
+            w.center_of_mass_height,
+            0.0,
+            self.height,
+        )?;
+        positive("kicker.max_speed", self.kicker.max_speed, 20.0)?;
         let chip = self.kicker.chip_angle_deg;
         if !(chip > 0.0 && chip < 90.0) {
-            return Err((
+            return Err(FieldError::new(
                 "kicker.chip_angle_deg",
                 format!("must lie between 0 and 90, is {chip}"),
             ));
         }
+        within("kicker.recharge_s", self.kicker.recharge_s, 0.0, 60.0)?;
+        within(
+            "dribbler.max_grip_acceleration",
+            self.dribbler.max_grip_acceleration,
+            0.0,
+            1000.0,
+        )?;
         Ok(())
     }
 
@@ -195,5 +223,39 @@ mod tests {
         }
         let e = super::RobotConfig::from_ron("mine.ron", "(radius: 0.09)").expect_err("short");
         assert!(e.starts_with("mine.ron:1:"), "{e}");
+    }
+
+    #[test]
+    fn every_number_of_the_robot_file_is_checked() {
+        let mut allowed = vec![
+            // A wheel on the x axis, a controller without one of its terms, a wheel without
+            // friction or losses, the centre of mass on the floor, a kicker that recharges at
+            // once, no dribbler: all meaningful.
+            ("wheels.velocity_gain", "0"),
+            ("wheels.integral_gain", "0"),
+            ("wheels.feedforward_inertia", "0"),
+            ("wheels.friction", "0"),
+            ("wheels.viscous", "0"),
+            ("wheels.roller_viscous", "0"),
+            ("wheels.center_of_mass_height", "0"),
+            ("kicker.recharge_s", "0"),
+            ("dribbler.max_grip_acceleration", "0"),
+        ];
+        for i in [
+            "wheels.angles_deg.0",
+            "wheels.angles_deg.1",
+            "wheels.angles_deg.2",
+            "wheels.angles_deg.3",
+        ] {
+            allowed.push((i, "0"));
+            allowed.push((i, "-1"));
+        }
+        let wrong = crate::config_file::senseless_values_accepted(
+            "robot.ron",
+            super::BUILTIN_ROBOT,
+            &allowed,
+            |name, text| super::RobotConfig::from_ron(name, text).map(|_| ()),
+        );
+        assert!(wrong.is_empty(), "{}", wrong.join("\n"));
     }
 }
