@@ -11,7 +11,18 @@ pub struct DecodeLimits {
     pub max_array_len: usize,
     /// Largest accepted string, in bytes (without the NUL).
     pub max_string_len: usize,
+    /// Most memory, in bytes, that array elements able to take no bytes on the wire may
+    /// occupy in one decode, beyond [`UNBACKED_BYTES_PER_BYTE`] per byte of the message. Such
+    /// elements are the rows of `x[n][m]` when `m` is a size member (it may be 0), or values
+    /// of an empty struct: nothing in the buffer bounds their count, so this does.
+    pub max_unbacked_bytes: usize,
 }
+
+/// How many bytes of memory for elements that take no bytes on the wire each byte of the
+/// message buys, on top of [`DecodeLimits::max_unbacked_bytes`]: a message whose rows are empty
+/// but whose other per-row members are present (a `double` reward per sample) may hold up to
+/// one empty row (a 24-byte `Vec`) per three bytes.
+pub const UNBACKED_BYTES_PER_BYTE: usize = 8;
 
 impl Default for DecodeLimits {
     /// LCM's own ceiling is a 2^28-byte message, so no array can honestly hold more elements than that.
@@ -19,6 +30,7 @@ impl Default for DecodeLimits {
         DecodeLimits {
             max_array_len: 1 << 24,
             max_string_len: 1 << 24,
+            max_unbacked_bytes: 1 << 20,
         }
     }
 }
@@ -38,6 +50,20 @@ pub enum DecodeErrorKind {
     NegativeLength { value: i64 },
     /// An array size member exceeds [`DecodeLimits::max_array_len`].
     LengthOverLimit { value: i64, limit: usize },
+    /// An array claims more elements than the bytes left could hold, at the fewest bytes one
+    /// element takes.
+    LengthOverData {
+        value: i64,
+        min_element_size: usize,
+        available: usize,
+    },
+    /// An array of elements that may take no bytes on the wire claims more elements than the
+    /// decode's allowance for such elements ([`DecodeLimits::max_unbacked_bytes`]) covers.
+    LengthOverUnbackedBudget {
+        value: i64,
+        element_bytes: usize,
+        budget_left: usize,
+    },
     /// A boolean byte other than 0 or 1.
     BadBoolean { value: u8 },
     /// A string length prefix below 1 (it counts the NUL) or over the limit.
@@ -115,6 +141,24 @@ impl fmt::Display for DecodeError {
             DecodeErrorKind::LengthOverLimit { value, limit } => {
                 write!(f, "array length {value} exceeds the limit {limit}")
             }
+            DecodeErrorKind::LengthOverData {
+                value,
+                min_element_size,
+                available,
+            } => write!(
+                f,
+                "array length {value} needs at least {} bytes ({min_element_size} per element), {available} left",
+                (*value as u128) * (*min_element_size as u128)
+            ),
+            DecodeErrorKind::LengthOverUnbackedBudget {
+                value,
+                element_bytes,
+                budget_left,
+            } => write!(
+                f,
+                "array length {value} of elements that take no bytes on the wire would occupy {} bytes of memory, more than the {budget_left} allowed for such elements",
+                (*value as u128) * (*element_bytes as u128)
+            ),
             DecodeErrorKind::BadBoolean { value } => {
                 write!(f, "boolean byte {value} is neither 0 nor 1")
             }
@@ -239,6 +283,8 @@ pub struct Decoder<'a> {
     buf: &'a [u8],
     pos: usize,
     limits: DecodeLimits,
+    /// Bytes of memory that elements taking no bytes on the wire may still occupy.
+    unbacked_budget: usize,
 }
 
 impl<'a> Decoder<'a> {
@@ -247,6 +293,9 @@ impl<'a> Decoder<'a> {
             buf,
             pos: 0,
             limits,
+            unbacked_budget: limits
+                .max_unbacked_bytes
+                .saturating_add(buf.len().saturating_mul(UNBACKED_BYTES_PER_BYTE)),
         }
     }
 
@@ -371,6 +420,52 @@ impl<'a> Decoder<'a> {
         Ok(declared as usize)
     }
 
+    /// Validates a size member read earlier as the element count of an array whose elements
+    /// take at least `min_element_size` bytes on the wire and `size_of::<T>()` in memory, and
+    /// returns it. Beyond [`Decoder::array_len`]'s checks, the count must be backed by the
+    /// bytes left (`count * min_element_size <= remaining`); when elements may take no bytes
+    /// at all, their memory is charged to the decode's allowance instead
+    /// ([`DecodeLimits::max_unbacked_bytes`]). Either way, `Vec::with_capacity(count)` is
+    /// then bounded by the message's length.
+    pub fn array_len_of<T>(
+        &mut self,
+        declared: i64,
+        min_element_size: usize,
+    ) -> Result<usize, DecodeError> {
+        let n = self.array_len(declared)?;
+        let available = self.remaining();
+        // None: the elements may take no bytes on the wire.
+        match available.checked_div(min_element_size) {
+            Some(fits) if n <= fits => Ok(n),
+            Some(_) => Err(DecodeError::new(
+                DecodeErrorKind::LengthOverData {
+                    value: declared,
+                    min_element_size,
+                    available,
+                },
+                self.pos,
+            )),
+            None => {
+                // Zero-sized types still cost a loop turn each; count them as a byte.
+                let element_bytes = std::mem::size_of::<T>().max(1);
+                match n.checked_mul(element_bytes) {
+                    Some(cost) if cost <= self.unbacked_budget => {
+                        self.unbacked_budget -= cost;
+                        Ok(n)
+                    }
+                    _ => Err(DecodeError::new(
+                        DecodeErrorKind::LengthOverUnbackedBudget {
+                            value: declared,
+                            element_bytes,
+                            budget_left: self.unbacked_budget,
+                        },
+                        self.pos,
+                    )),
+                }
+            }
+        }
+    }
+
     /// How many elements to reserve for an array of `len` elements of at least `min_element_size`
     /// bytes each: never more than the bytes left could hold, so a lying size member cannot make
     /// us allocate more than the packet is long.
@@ -398,6 +493,16 @@ impl<'a> Decoder<'a> {
         }
         Ok(())
     }
+}
+
+/// The fewest bytes an element takes whose fixed parts take `base` bytes and which holds, one
+/// inside the other, arrays of the `counts` given by size members already decoded: `base`
+/// times their product, saturating. A negative count counts as 0 here; the inner array's own
+/// decode refuses it.
+pub fn min_encoded_size(base: usize, counts: &[i64]) -> usize {
+    counts.iter().fold(base, |size, &count| {
+        size.saturating_mul(usize::try_from(count.max(0)).unwrap_or(usize::MAX))
+    })
 }
 
 /// Collects exactly `N` decoded elements into an array. Used for fixed-size dimensions, which
@@ -481,6 +586,7 @@ mod tests {
             DecodeLimits {
                 max_array_len: 100,
                 max_string_len: 10,
+                ..Default::default()
             },
         );
         assert!(matches!(
@@ -493,6 +599,55 @@ mod tests {
         ));
         assert_eq!(d.array_len(100).unwrap(), 100);
         assert_eq!(d.capacity_hint(1_000_000, 8), 2);
+    }
+
+    #[test]
+    fn array_lengths_are_backed_by_bytes_or_by_the_allowance() {
+        let bytes = [0u8; 16];
+        let limits = DecodeLimits {
+            max_unbacked_bytes: 1000,
+            ..Default::default()
+        };
+        let mut d = Decoder::new(&bytes, limits);
+        assert!(matches!(
+            d.array_len_of::<f64>(-1, 8).unwrap_err().kind,
+            DecodeErrorKind::NegativeLength { value: -1 }
+        ));
+        assert_eq!(d.array_len_of::<f64>(2, 8).unwrap(), 2);
+        assert_eq!(
+            d.array_len_of::<f64>(3, 8).unwrap_err().kind,
+            DecodeErrorKind::LengthOverData {
+                value: 3,
+                min_element_size: 8,
+                available: 16
+            }
+        );
+        // Elements of no wire size draw on 1000 + 8 * 16 bytes, across the whole decode.
+        assert_eq!(d.array_len_of::<Vec<f64>>(40, 0).unwrap(), 40);
+        assert_eq!(d.array_len_of::<Vec<f64>>(7, 0).unwrap(), 7);
+        let err = d.array_len_of::<Vec<f64>>(1, 0).unwrap_err();
+        assert_eq!(
+            err.kind,
+            DecodeErrorKind::LengthOverUnbackedBudget {
+                value: 1,
+                element_bytes: 24,
+                budget_left: 0
+            }
+        );
+        assert!(err.to_string().contains("array length 1 of elements"));
+        // Zero-sized elements count a byte each.
+        let mut d = Decoder::new(&[], limits);
+        assert_eq!(d.array_len_of::<()>(1000, 0).unwrap(), 1000);
+        assert!(d.array_len_of::<()>(1, 0).is_err());
+    }
+
+    #[test]
+    fn min_encoded_size_multiplies_and_saturates() {
+        assert_eq!(min_encoded_size(8, &[]), 8);
+        assert_eq!(min_encoded_size(8, &[3, 2]), 48);
+        assert_eq!(min_encoded_size(8, &[0, 5]), 0);
+        assert_eq!(min_encoded_size(8, &[-4]), 0);
+        assert_eq!(min_encoded_size(8, &[i64::MAX, i64::MAX]), usize::MAX);
     }
 
     #[test]

@@ -29,13 +29,41 @@ fn every_truncation_is_an_error() {
     let bytes = frame_with_robots(3).encode().unwrap();
     for len in 0..bytes.len() {
         let err = stp::VisionFrame::decode(&bytes[..len]).unwrap_err();
-        assert!(
-            matches!(err.kind, DecodeErrorKind::Truncated { .. }),
-            "len {len}: {err}"
-        );
+        // Cut inside the robots, the bytes left cannot hold three: the array is refused whole.
+        let expected = if len >= NUM_ROBOTS_AT + 4 {
+            matches!(
+                err.kind,
+                DecodeErrorKind::LengthOverData {
+                    value: 3,
+                    min_element_size: 54,
+                    ..
+                }
+            ) && err.field == "robots"
+        } else {
+            matches!(err.kind, DecodeErrorKind::Truncated { .. })
+        };
+        assert!(expected, "len {len}: {err}");
     }
-    let err = stp::VisionFrame::decode(&bytes[..bytes.len() - 1]).unwrap_err();
-    assert_eq!(err.field, "robots[2].velocity.omega");
+
+    // Elements longer than their minimum pass that check, and a cut then names the field
+    // where the bytes ran out.
+    let robot = |id| stp::RobotTelemetry {
+        id,
+        role: "keeper".into(),
+        ..Default::default()
+    };
+    let telemetry = stp::Telemetry {
+        num_robots: 3,
+        robots: vec![robot(0), robot(1), robot(2)],
+        ..Default::default()
+    };
+    let bytes = telemetry.encode().unwrap();
+    let err = stp::Telemetry::decode(&bytes[..bytes.len() - 1]).unwrap_err();
+    assert!(
+        matches!(err.kind, DecodeErrorKind::Truncated { .. }),
+        "{err}"
+    );
+    assert_eq!(err.field, "robots[2].target.theta");
 }
 
 #[test]
@@ -73,8 +101,8 @@ fn negative_and_oversized_lengths() {
         }
     ));
 
-    // Within the limit but far beyond the bytes present: a clean truncation error, and the
-    // reserved capacity is bounded by what the packet could hold (nothing here).
+    // Within the limit but far beyond the bytes present: refused before anything is reserved,
+    // since the bytes left cannot hold that many robots.
     bytes[NUM_ROBOTS_AT..NUM_ROBOTS_AT + 4].copy_from_slice(&i32::MAX.to_be_bytes());
     let err = stp::VisionFrame::decode_with_limits(
         &bytes,
@@ -85,9 +113,10 @@ fn negative_and_oversized_lengths() {
     )
     .unwrap_err();
     assert!(
-        matches!(err.kind, DecodeErrorKind::Truncated { .. }),
+        matches!(err.kind, DecodeErrorKind::LengthOverData { .. }),
         "{err}"
     );
+    assert_eq!(err.field, "robots");
 }
 
 #[test]

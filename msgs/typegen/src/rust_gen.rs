@@ -105,21 +105,37 @@ impl Gen<'_> {
         }
     }
 
-    fn min_elem_size(&self, ty: &MemberType, dims: &[Dim]) -> usize {
-        let count: usize = dims
+    /// An expression for the fewest bytes one element of `ty` with dimensions `dims` takes on
+    /// the wire. Variable dimensions inside an element are sized by members decoded earlier,
+    /// so their current values count: a row of `x[n][m]` takes at least `m` times the leaf.
+    fn min_elem_size_expr(&self, ty: &MemberType, dims: &[Dim]) -> String {
+        let fixed: usize = dims
             .iter()
             .map(|d| match d {
                 Dim::Fixed { size, .. } => *size,
-                Dim::Variable { .. } => 0,
+                Dim::Variable { .. } => 1,
             })
             .product();
-        count
-            * match ty {
-                MemberType::Primitive(p) => p.min_size(),
-                MemberType::Struct(t) => {
-                    self.schema.min_size(self.schema.get(t).expect("validated"))
-                }
-            }
+        let leaf = match ty {
+            MemberType::Primitive(p) => p.min_size(),
+            MemberType::Struct(t) => self.schema.min_size(self.schema.get(t).expect("validated")),
+        };
+        let base = fixed * leaf;
+        let variable: Vec<String> = dims
+            .iter()
+            .filter_map(|d| match d {
+                Dim::Variable { member } => Some(format!("i64::from(m_{member})")),
+                Dim::Fixed { .. } => None,
+            })
+            .collect();
+        if variable.is_empty() || base == 0 {
+            base.to_string()
+        } else {
+            format!(
+                "::lcm_rs::codec::min_encoded_size({base}, &[{}])",
+                variable.join(", ")
+            )
+        }
     }
 
     fn default_expr(&self, ty: &MemberType, dims: &[Dim]) -> String {
@@ -210,11 +226,12 @@ impl Gen<'_> {
                 self.decode_expr(ty, rest)
             ),
             Some((Dim::Variable { member }, rest)) => format!(
-                "{{ let n = r.array_len(i64::from(m_{member}))?; \
-                 let mut items = Vec::with_capacity(r.capacity_hint(n, {min})); \
+                "{{ let n = r.array_len_of::<{elem}>(i64::from(m_{member}), {min})?; \
+                 let mut items = Vec::with_capacity(n); \
                  for i in 0..n {{ items.push((|| -> Result<_, ::lcm_rs::DecodeError> {{ Ok({inner}) }})().map_err(|e| e.at_index(i))?); }} \
                  items }}",
-                min = self.min_elem_size(ty, rest),
+                elem = self.field_type(ty, rest),
+                min = self.min_elem_size_expr(ty, rest),
                 inner = self.decode_expr(ty, rest)
             ),
         }
