@@ -98,7 +98,7 @@ pub fn within(field: &str, value: f64, min: f64, max: f64) -> Result<(), FieldEr
     } else {
         Err(FieldError::new(
             field,
-            format!("must lie in [{min}, {max}], is {value}"),
+            format!("must lie in [{min}, {max}], is {value:?}"),
         ))
     }
 }
@@ -110,7 +110,7 @@ pub fn positive(field: &str, value: f64, max: f64) -> Result<(), FieldError> {
     } else {
         Err(FieldError::new(
             field,
-            format!("must be positive and at most {max}, is {value}"),
+            format!("must be positive and at most {max}, is {value:?}"),
         ))
     }
 }
@@ -127,7 +127,7 @@ pub fn count(field: &str, value: u64, min: u64, max: u64) -> Result<(), FieldErr
     } else {
         Err(FieldError::new(
             field,
-            format!("must lie in [{min}, {max}], is {value}"),
+            format!("must lie in [{min}, {max}], is {value:?}"),
         ))
     }
 }
@@ -484,7 +484,7 @@ mod tests {
         assert!(within("a", 0.5, 0.0, 1.0).is_ok());
         for v in [f64::NAN, f64::INFINITY, -1.0, 1e300] {
             let e = within("a.b", v, 0.0, 1.0).expect_err("out");
-            assert!(e.to_string().starts_with("a.b: ") && e.message.contains(&format!("{v}")));
+            assert!(e.to_string().starts_with("a.b: ") && e.message.contains(&format!("{v:?}")));
         }
         assert!(positive("p", 0.0, 1.0).is_err() && positive("p", 1.0, 1.0).is_ok());
         assert!(count("n", 17, 0, 16).is_err() && count("n", 16, 0, 16).is_ok());

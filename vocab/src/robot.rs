@@ -106,7 +106,7 @@ impl RobotConfig {
         if !(front > 0.0 && front < radius) {
             return Err(FieldError::new(
                 "front_distance",
-                format!("must lie between 0 and the radius {radius}, is {front}"),
+                format!("must lie between 0 and the radius {radius}, is {front:?}"),
             ));
         }
         let l = &self.limits;
@@ -160,7 +160,7 @@ impl RobotConfig {
         if !(chip > 0.0 && chip < 90.0) {
             return Err(FieldError::new(
                 "kicker.chip_angle_deg",
-                format!("must lie between 0 and 90, is {chip}"),
+                format!("must lie between 0 and 90, is {chip:?}"),
             ));
         }
         within("kicker.recharge_s", self.kicker.recharge_s, 0.0, 60.0)?;
