@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
+use vocab::config_file::{count, positive, probability, within, FieldError};
 
 use crate::config::{
     BallConfig, FieldConfig, ModelKind, RealismProfile, RefereeConfig, RobotConfig, RobotCounts,
@@ -42,21 +43,73 @@ const BUILTIN_REALISM: [(&str, &str); 2] = [
     ),
 ];
 
-/// A parsed RON document of type `T`; `origin` names it in errors.
+/// A parsed RON document of type `T`; `origin` names it in errors, with the line, column and
+/// field.
 pub fn parse_ron<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T, ConfigError> {
     ron::from_str(text).map_err(|e| ConfigError::Parse {
         path: origin.to_string(),
-        detail: e.to_string(),
+        detail: vocab::config_file::describe_ron_error(text, &e),
     })
 }
 
-/// Reads and parses one RON file.
+/// Reads and parses one RON file (a regular file of at most `vocab::config_file::
+/// MAX_CONFIG_BYTES`).
 pub fn read_ron<T: DeserializeOwned>(path: &Path) -> Result<T, ConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
+    let text = vocab::read_config_file(path).map_err(|source| ConfigError::Io {
         path: path.display().to_string(),
         source,
     })?;
     parse_ron(&text, &path.display().to_string())
+}
+
+/// A `FieldError` of the file `origin`, the field seen from that file under `prefix`.
+fn invalid_in(origin: &str, prefix: &str, e: FieldError) -> ConfigError {
+    ConfigError::Invalid {
+        path: origin.to_string(),
+        field: format!("{prefix}{}", e.field),
+        message: e.message,
+    }
+}
+
+/// A config file with its own check (the field, the robot, the ball).
+trait Checked: DeserializeOwned {
+    fn check_values(&self) -> Result<(), FieldError>;
+}
+
+impl Checked for FieldConfig {
+    fn check_values(&self) -> Result<(), FieldError> {
+        self.check()
+    }
+}
+
+impl Checked for RobotConfig {
+    fn check_values(&self) -> Result<(), FieldError> {
+        self.check()
+    }
+}
+
+impl Checked for BallConfig {
+    fn check_values(&self) -> Result<(), FieldError> {
+        self.check()
+    }
+}
+
+/// `text` parsed and checked; errors name `origin`.
+fn parsed<T: Checked>(text: &str, origin: &str) -> Result<T, ConfigError> {
+    let value: T = parse_ron(text, origin)?;
+    value
+        .check_values()
+        .map_err(|e| invalid_in(origin, "", e))?;
+    Ok(value)
+}
+
+/// The file at `path` read, parsed and checked; errors name the file.
+fn read_checked<T: Checked>(path: &Path) -> Result<T, ConfigError> {
+    let value: T = read_ron(path)?;
+    value
+        .check_values()
+        .map_err(|e| invalid_in(&path.display().to_string(), "", e))?;
+    Ok(value)
 }
 
 /// Where realism profiles come from: the compiled-in ones or a folder of RON files.
@@ -73,7 +126,7 @@ impl RealismSource {
             && name
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-        let profile: RealismProfile = match self {
+        match self {
             RealismSource::Builtin => {
                 let Some((_, text)) = BUILTIN_REALISM.iter().find(|(n, _)| *n == name) else {
                     return Err(ConfigError::UnknownRealism {
@@ -81,7 +134,10 @@ impl RealismSource {
                         known: BUILTIN_REALISM.map(|(n, _)| n).join(", "),
                     });
                 };
-                parse_ron(text, &format!("realism/{name}.ron (built in)"))?
+                let origin = format!("configs/realism/{name}.ron (built in)");
+                let profile = parse_ron(text, &origin)?;
+                check_realism(&profile, &origin)?;
+                Ok(profile)
             }
             RealismSource::Dir(dir) => {
                 let path = dir.join(format!("{name}.ron"));
@@ -93,11 +149,9 @@ impl RealismSource {
                 }
                 let profile = read_ron(&path)?;
                 check_realism(&profile, &path.display().to_string())?;
-                return Ok(profile);
+                Ok(profile)
             }
-        };
-        check_realism(&profile, name)?;
-        Ok(profile)
+        }
     }
 
     fn known_names(&self) -> Vec<String> {
@@ -150,9 +204,9 @@ impl SimConfig {
             "field_div_a.ron" => BUILTIN_FIELD_A,
             _ => BUILTIN_FIELD_B,
         };
-        let field = parse_ron(field_text, &format!("configs/{} (built in)", file.field))?;
-        let robot = parse_ron(BUILTIN_ROBOT, "configs/robot.ron (built in)")?;
-        let ball = parse_ron(BUILTIN_BALL, "configs/ball.ron (built in)")?;
+        let field = parsed(field_text, &format!("configs/{} (built in)", file.field))?;
+        let robot = parsed(BUILTIN_ROBOT, "configs/robot.ron (built in)")?;
+        let ball = parsed(BUILTIN_BALL, "configs/ball.ron (built in)")?;
         Self::resolve(
             file,
             field,
@@ -167,9 +221,9 @@ impl SimConfig {
     pub fn load(path: &Path) -> Result<SimConfig, ConfigError> {
         let file: SimFile = read_ron(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let field = read_ron(&dir.join(&file.field))?;
-        let robot = read_ron(&dir.join(&file.robot))?;
-        let ball = read_ron(&dir.join(&file.ball))?;
+        let field = read_checked(&dir.join(&file.field))?;
+        let robot = read_checked(&dir.join(&file.robot))?;
+        let ball = read_checked(&dir.join(&file.ball))?;
         let source = RealismSource::Dir(dir.join(&file.realism_dir));
         Self::resolve(
             file,
@@ -216,102 +270,99 @@ impl SimConfig {
         (self.control_period_s / self.physics_step_s).round() as u32
     }
 
-    /// Checks the values that would make the physics meaningless; `origin` names the file.
+    /// Checks every value of the run and of the files it holds (field, robot, ball, realism
+    /// profile); `origin` names the file, and the field is named as seen from it
+    /// (`robot.limits.max_speed`). Times: the physics step in [0.00001, 0.01] s, the control
+    /// period a whole number of at most 1000 physics steps and at most 1 s, the lockstep timeout
+    /// in (0, 3600] s, the command timeout in (0, 60] s, a half in (0, 3600] s, half time in [0,
+    /// 3600] s, the referee's other times in [0, 600] s; robots per team at most what the field
+    /// allows.
     pub fn check(&self, origin: &str) -> Result<(), ConfigError> {
-        let invalid = |field: &str, message: String| ConfigError::Invalid {
-            path: origin.to_string(),
-            field: field.to_string(),
-            message,
-        };
-        let positive = [
-            ("physics_step_s", self.physics_step_s),
-            ("control_period_s", self.control_period_s),
-            ("lockstep_timeout_s", self.lockstep_timeout_s),
-            ("command_timeout_s", self.command_timeout_s),
-            ("ball.radius", self.ball.radius),
-            ("ball.mass", self.ball.mass),
-        ];
-        for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(invalid(name, format!("must be positive, is {value}")));
-            }
-        }
-        // The field's and the robot's own checks (vocab), the ones every reader of those
-        // configs uses.
-        self.field
-            .check()
-            .map_err(|e| invalid(&format!("field.{}", e.field), e.message))?;
-        self.robot
-            .check()
-            .map_err(|e| invalid(&format!("robot.{}", e.field), e.message))?;
-        if self.physics_step_s > 0.01 {
-            return Err(invalid(
-                "physics_step_s",
-                format!(
-                    "{} s is too coarse for the contacts (at most 0.01)",
-                    self.physics_step_s
-                ),
-            ));
-        }
+        let invalid = |e: FieldError| invalid_in(origin, "", e);
+        within("physics_step_s", self.physics_step_s, 1e-5, 0.01)
+            .map_err(|e| {
+                FieldError::new(
+                    e.field,
+                    format!("{} (coarser steps break the contacts)", e.message),
+                )
+            })
+            .map_err(invalid)?;
+        positive("control_period_s", self.control_period_s, 1.0).map_err(invalid)?;
         let ratio = self.control_period_s / self.physics_step_s;
-        if (ratio - ratio.round()).abs() > 1e-6 || ratio.round() < 1.0 {
-            return Err(invalid(
+        if (ratio - ratio.round()).abs() > 1e-6 || ratio.round() < 1.0 || ratio.round() > 1000.0 {
+            return Err(invalid(FieldError::new(
                 "control_period_s",
                 format!(
-                    "must be a whole number of physics steps ({} / {} = {ratio})",
+                    "must be a whole number of physics steps, at most 1000 ({} / {} = {ratio})",
                     self.control_period_s, self.physics_step_s
                 ),
-            ));
+            )));
         }
-        let per_team = self.field.robots_per_team.min(16);
-        for (team, count) in [("yellow", self.robots.yellow), ("blue", self.robots.blue)] {
-            if count > per_team {
-                return Err(invalid(
-                    &format!("robots.{team}"),
-                    format!("{count} robots, the field allows {per_team}"),
-                ));
-            }
+        positive("lockstep_timeout_s", self.lockstep_timeout_s, 3600.0).map_err(invalid)?;
+        positive("command_timeout_s", self.command_timeout_s, 60.0).map_err(invalid)?;
+        check_referee(&self.referee).map_err(|e| invalid(e.under("referee")))?;
+        // The field's, the robot's and the ball's own checks (vocab), the ones every reader of
+        // those configs uses.
+        self.field.check().map_err(|e| invalid(e.under("field")))?;
+        self.robot.check().map_err(|e| invalid(e.under("robot")))?;
+        self.ball.check().map_err(|e| invalid(e.under("ball")))?;
+        check_realism(
+            &self.realism,
+            &format!("{origin}: realism {:?}", self.realism_name),
+        )?;
+        let per_team = self.field.robots_per_team;
+        for (team, n) in [("yellow", self.robots.yellow), ("blue", self.robots.blue)] {
+            count(&format!("robots.{team}"), n.into(), 0, per_team.into()).map_err(|e| {
+                invalid(FieldError::new(
+                    e.field,
+                    format!("{n} robots, the field allows {per_team}"),
+                ))
+            })?;
         }
         Ok(())
     }
 }
 
-/// Checks a realism profile's values; `origin` names it in errors.
+/// The referee's times: a half in (0, 3600] s, half time in [0, 3600] s, the others in
+/// [0, 600] s.
+fn check_referee(r: &RefereeConfig) -> Result<(), FieldError> {
+    positive("half_duration_s", r.half_duration_s, 3600.0)?;
+    within("half_time_s", r.half_time_s, 0.0, 3600.0)?;
+    within("stop_s", r.stop_s, 0.0, 600.0)?;
+    within("prepare_kickoff_s", r.prepare_kickoff_s, 0.0, 600.0)?;
+    within("free_kick_timeout_s", r.free_kick_timeout_s, 0.0, 600.0)?;
+    Ok(())
+}
+
+/// Checks a realism profile's values; `origin` names it in errors. The camera rate is 0 (a
+/// capture in every frame) or in [1, 1000] Hz; delays in [0, 1] s; noise deviations finite, at
+/// most 1 m, pi rad, 10 m/s; probabilities in [0, 1].
 pub fn check_realism(profile: &RealismProfile, origin: &str) -> Result<(), ConfigError> {
-    let invalid = |field: &str, message: String| ConfigError::Invalid {
-        path: origin.to_string(),
-        field: field.to_string(),
-        message,
-    };
-    let non_negative = [
-        ("camera_rate_hz", profile.camera_rate_hz),
-        ("vision_delay_s", profile.vision_delay_s),
-        ("command_delay_s", profile.command_delay_s),
-        ("position_noise_m", profile.position_noise_m),
-        ("angle_noise_rad", profile.angle_noise_rad),
-        ("velocity_noise_mps", profile.velocity_noise_mps),
-        ("ball_noise_m", profile.ball_noise_m),
-    ];
-    for (name, value) in non_negative {
-        if !(value.is_finite() && value >= 0.0) {
-            return Err(invalid(name, format!("must be 0 or more, is {value}")));
-        }
+    realism_values(profile).map_err(|e| invalid_in(origin, "", e))
+}
+
+fn realism_values(p: &RealismProfile) -> Result<(), FieldError> {
+    if p.camera_rate_hz != 0.0 {
+        within("camera_rate_hz", p.camera_rate_hz, 1.0, 1000.0).map_err(|e| {
+            FieldError::new(
+                e.field,
+                format!("{} (or 0: a capture in every frame)", e.message),
+            )
+        })?;
     }
-    let probabilities = [
-        ("command_loss_probability", profile.command_loss_probability),
-        ("robot_miss_probability", profile.robot_miss_probability),
-        ("ball_miss_probability", profile.ball_miss_probability),
-    ];
-    for (name, value) in probabilities {
-        if !(0.0..=1.0).contains(&value) {
-            return Err(invalid(name, format!("must lie in [0, 1], is {value}")));
-        }
-    }
-    if profile.vision_delay_s > 1.0 || profile.command_delay_s > 1.0 {
-        return Err(invalid(
-            "vision_delay_s",
-            "delays above 1 s are not supported".into(),
-        ));
-    }
+    within("vision_delay_s", p.vision_delay_s, 0.0, 1.0)?;
+    within("command_delay_s", p.command_delay_s, 0.0, 1.0)?;
+    within("position_noise_m", p.position_noise_m, 0.0, 1.0)?;
+    within(
+        "angle_noise_rad",
+        p.angle_noise_rad,
+        0.0,
+        std::f64::consts::PI,
+    )?;
+    within("velocity_noise_mps", p.velocity_noise_mps, 0.0, 10.0)?;
+    within("ball_noise_m", p.ball_noise_m, 0.0, 1.0)?;
+    probability("command_loss_probability", p.command_loss_probability)?;
+    probability("robot_miss_probability", p.robot_miss_probability)?;
+    probability("ball_miss_probability", p.ball_miss_probability)?;
     Ok(())
 }

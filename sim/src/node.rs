@@ -81,6 +81,22 @@ pub enum NodeError {
     },
 }
 
+/// The longest the node waits for anything (the bound `SimConfig::check` puts on the lockstep
+/// timeout).
+const MAX_WAIT: Duration = Duration::from_secs(3600);
+
+/// A configured number of seconds as a wait: the checks keep it in (0, 3600] s; a value they
+/// did not see (NaN, negative, huge) is no panic but at most `MAX_WAIT`.
+fn wait_of(seconds: f64) -> Duration {
+    Duration::try_from_secs_f64(seconds)
+        .unwrap_or(if seconds > 0.0 {
+            MAX_WAIT
+        } else {
+            Duration::ZERO
+        })
+        .min(MAX_WAIT)
+}
+
 /// Per-team lockstep bookkeeping.
 #[derive(Debug, Clone, Copy, Default)]
 struct TeamLink {
@@ -306,13 +322,13 @@ impl SimNode {
         self.publish_frame()?;
         self.pump_peers()?;
         let started = Instant::now();
-        let timeout = Duration::from_secs_f64(self.sim.config().lockstep_timeout_s);
+        let timeout = wait_of(self.sim.config().lockstep_timeout_s);
         let any_active = self.links.iter().any(|l| l.active);
         // No team to wait for: pace frames on the wall clock instead of racing.
         let budget = if any_active {
             timeout
         } else {
-            Duration::from_secs_f64(self.sim.config().control_period_s)
+            wait_of(self.sim.config().control_period_s)
         };
         loop {
             self.take_commands();
@@ -368,7 +384,9 @@ impl SimNode {
         self.sim.wall_epoch_us = now_us - ((sim_origin + elapsed) * 1e6) as i64;
         let period = self.sim.config().control_period_s;
         let next = sim_origin + ((self.sim.time() - sim_origin) / period).round() * period + period;
-        let due = origin + Duration::from_secs_f64((next - sim_origin).max(0.0));
+        let due = origin
+            .checked_add(Duration::try_from_secs_f64(next - sim_origin).unwrap_or(Duration::ZERO))
+            .unwrap_or(origin);
         loop {
             self.take_commands();
             let now = Instant::now();
@@ -381,5 +399,21 @@ impl SimNode {
         self.sim.advance();
         self.publish_frame()?;
         self.pump_peers()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::time::Duration;
+
+    #[test]
+    fn a_wait_of_any_number_of_seconds_is_no_panic() {
+        assert_eq!(super::wait_of(0.25), Duration::from_millis(250));
+        for s in [f64::NAN, -1.0, 0.0, f64::NEG_INFINITY] {
+            assert_eq!(super::wait_of(s), Duration::ZERO, "{s}");
+        }
+        for s in [1e300, f64::INFINITY, 1e6] {
+            assert_eq!(super::wait_of(s), super::MAX_WAIT, "{s}");
+        }
     }
 }
