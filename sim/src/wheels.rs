@@ -121,8 +121,11 @@ impl WheelsModel {
     fn torque_range(&self, w: f64) -> (f64, f64) {
         let c = &self.config;
         let ratio = w * self.inv_no_load_speed;
-        let upper = (c.stall_torque * (1.0 - ratio)).min(c.max_torque);
-        let lower = (-c.stall_torque * (1.0 + ratio)).max(-c.max_torque);
+        // Both ends inside the current limit: beyond the no-load speed (a robot teleported or
+        // pushed faster than its motors drive) the motor line alone would give an empty range.
+        let limit = c.max_torque;
+        let upper = (c.stall_torque * (1.0 - ratio)).max(-limit).min(limit);
+        let lower = (-c.stall_torque * (1.0 + ratio)).max(-limit).min(limit);
         (upper, lower)
     }
 
@@ -166,7 +169,8 @@ impl WheelsModel {
             let wanted = c.velocity_gain * error * implicit
                 + c.integral_gain * state.error_integral[i]
                 + feedforward;
-            torque[i] = wanted.clamp(lower, upper);
+            // Not `clamp`, which panics on NaN bounds.
+            torque[i] = wanted.max(lower).min(upper);
             // Anti-windup: the integral only grows while the motor is not saturated.
             if wanted == torque[i] || wanted.signum() != error.signum() {
                 state.error_integral[i] += error * dt;

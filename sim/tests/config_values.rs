@@ -226,3 +226,38 @@ fn a_config_path_that_is_no_regular_file_is_refused_without_blocking() {
     assert!(e.contains("big.ron") && e.contains("at most"), "{e}");
     assert!(started.elapsed() < std::time::Duration::from_secs(5));
 }
+
+#[test]
+fn a_robot_teleported_faster_than_its_motors_drive_is_no_panic() {
+    // 25 m/s is within the teleport check (10 times the robot's top speed) but beyond the
+    // wheels' no-load speed: the motor's torque range was empty and `f64::clamp` panicked.
+    use msgs::stp::{Pose2d, RobotTeleport, SimControl, Twist2d};
+    let mut config = SimConfig::builtin().expect("valid");
+    config.model = sim::ModelKind::Wheels;
+    config.referee.enabled = false;
+    let mut sim = Simulator::new(config);
+    let control = SimControl {
+        num_teleports: 1,
+        teleports: vec![RobotTeleport {
+            team: 0,
+            id: 0,
+            present: true,
+            pose: Pose2d {
+                x: -4.0,
+                y: 0.0,
+                theta: 0.0,
+            },
+            velocity: Twist2d {
+                vx: 25.0,
+                vy: 0.0,
+                omega: 50.0,
+            },
+        }],
+        ..SimControl::default()
+    };
+    sim.apply_control(&control).expect("applied");
+    for _ in 0..50 {
+        sim.advance();
+    }
+    assert!(sim.world.robots[0].velocity.norm() < 25.0);
+}
