@@ -170,7 +170,7 @@ impl Plays {
 
 /// Reads a team file; a shipped file's name not found on disk is the built-in file.
 pub fn read(path: &Path) -> Result<TeamSetup, String> {
-    match std::fs::read_to_string(path) {
+    match vocab::read_config_file(path) {
         Ok(text) => {
             let dir = path.parent().unwrap_or(Path::new("."));
             parse(&path.display().to_string(), &text, Some(dir))
@@ -201,7 +201,7 @@ fn parse(source: &str, text: &str, dir: Option<&Path>) -> Result<TeamSetup, Stri
         match (name, dir) {
             (Some(name), Some(dir)) => {
                 let path = dir.join(name);
-                let text = std::fs::read_to_string(&path)
+                let text = vocab::read_config_file(&path)
                     .map_err(|e| format!("{source}: {what} {}: {e}", path.display()))?;
                 Ok(Some((path.display().to_string(), text)))
             }
