@@ -63,6 +63,10 @@ pub struct AiArgs {
     /// replaces it while running.
     #[arg(long)]
     pub policy: Option<std::path::PathBuf>,
+    /// A folder `POLICY` announcements may name files in (repeatable); the policy file's own
+    /// folder always is one. Announced files elsewhere are refused.
+    #[arg(long = "policy-dir")]
+    pub policy_dirs: Vec<std::path::PathBuf>,
 }
 
 pub fn run_ai(args: &AiArgs) -> Result<()> {
@@ -77,6 +81,7 @@ pub fn run_ai(args: &AiArgs) -> Result<()> {
     if let Some(policy) = &args.policy {
         setup.policy = Some(policy.clone());
     }
+    setup.policy_dirs.extend(args.policy_dirs.iter().cloned());
     if let Some(dir) = &args.plays {
         setup.plays = Some(roles::team_file::Plays::Folder(dir.clone()));
     }

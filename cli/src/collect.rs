@@ -59,6 +59,8 @@ impl sim::Peer for Embedded {
 pub struct TrainingField {
     lcm: Lcm,
     node: SimNode,
+    /// The training team's policy store (the field announces its new policies to it directly).
+    store: PolicyStore,
     samples: Subscription<Received<LearningSamples>>,
     dropped_batches: usize,
     dropped_samples: usize,
@@ -136,6 +138,7 @@ impl TrainingField {
         Ok(TrainingField {
             lcm,
             node,
+            store,
             samples,
             dropped_batches: 0,
             dropped_samples: 0,
@@ -215,20 +218,25 @@ impl TrainingField {
         Ok((out, stats))
     }
 
-    /// Announces the policy file at `path` on `POLICY` and lets the team take it in.
+    /// Announces the policy file at `path` on `POLICY` and lets the team take it in: the
+    /// field's own team takes it at once, from the folder the field wrote it to (so the run
+    /// stays deterministic), other listeners from the message.
     pub fn announce(&mut self, path: &Path, version: i64) -> Result<()> {
         let (_, checksum) =
             learn::policy_file::load_with_checksum(path, &learn::policy_file::Expected::default())
                 .with_context(|| format!("announcing {}", path.display()))?;
-        self.lcm.publish_message(
-            msgs::channels::POLICY,
-            &PolicyAnnouncement {
-                version,
-                skill: "gp_move".into(),
-                path: path.display().to_string(),
-                checksum,
-            },
-        )?;
+        let message = PolicyAnnouncement {
+            version,
+            skill: "gp_move".into(),
+            path: path.display().to_string(),
+            checksum,
+        };
+        let folder = path.parent().unwrap_or(Path::new("."));
+        self.store
+            .allow_folder(folder)
+            .map_err(anyhow::Error::msg)?;
+        self.store.announce(&message).map_err(anyhow::Error::msg)?;
+        self.lcm.publish_message(msgs::channels::POLICY, &message)?;
         // The team reads it at its next pump: one frame.
         let stop = self.node.stop_flag();
         stop.store(false, Ordering::Relaxed);

@@ -53,7 +53,7 @@ fn frame(n: i64, x: f64) -> VisionFrame {
 fn bad_time_and_crowded_frames_are_refused_and_the_next_good_ones_answered() {
     let mut team = team();
     let mut n = 0;
-    let mut good = |team: &mut Team<FakeCommand, FakeSpec>, n: &mut i64| {
+    let good = |team: &mut Team<FakeCommand, FakeSpec>, n: &mut i64| {
         *n += 1;
         let out = team
             .on_vision(&frame(*n, 0.0))

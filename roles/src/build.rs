@@ -20,6 +20,8 @@ pub enum BuildError {
     Team(#[from] TeamError),
     #[error(transparent)]
     Node(#[from] NodeError),
+    #[error("{0}")]
+    PolicyFolder(String),
 }
 
 /// The store a team's `gp_move` reads `policy` (None: the built-in policy) through; loaded
@@ -41,6 +43,9 @@ pub fn team_node(
     lcm: &lcm_rs::Lcm,
 ) -> Result<TeamNode<SkillCommand, RoleSpec>, BuildError> {
     let store = policy_store(config.move_skill, setup.policy.clone());
+    for dir in &setup.policy_dirs {
+        store.allow_folder(dir).map_err(BuildError::PolicyFolder)?;
+    }
     team_node_with_store(setup, config, &store, lcm)
 }
 
@@ -84,6 +89,6 @@ pub fn node(
 ) -> Result<TeamNode<SkillCommand, RoleSpec>, NodeError> {
     let mut node = TeamNode::new(team, lcm)?;
     let store = store.clone();
-    node.set_policy_listener(Box::new(move |m| store.announce(m)));
+    node.set_policy_listener(Box::new(move |m| store.announce_in_background(m)));
     Ok(node)
 }

@@ -55,6 +55,9 @@ pub struct TeamSetup {
     pub policy: Option<PathBuf>,
     pub field: Option<FieldConfig>,
     pub robot: Option<RobotConfig>,
+    /// Folders `POLICY` announcements may name files in, besides the policy file's own
+    /// (`stp ai --policy-dir`).
+    pub policy_dirs: Vec<PathBuf>,
 }
 
 impl TeamSetup {
@@ -68,6 +71,7 @@ impl TeamSetup {
             policy: None,
             field: None,
             robot: None,
+            policy_dirs: Vec::new(),
         }
     }
 
@@ -230,6 +234,7 @@ fn parse(source: &str, text: &str, dir: Option<&Path>) -> Result<TeamSetup, Stri
         },
         field,
         robot,
+        policy_dirs: Vec::new(),
     })
 }
 

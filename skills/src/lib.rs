@@ -10,6 +10,7 @@ pub mod dribble;
 pub mod gp_move;
 pub mod kick;
 pub mod pd_move;
+pub mod policy_files;
 pub mod policy_store;
 pub mod settle;
 pub mod trajectory_move;

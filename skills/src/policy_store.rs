@@ -1,13 +1,16 @@
 //! The learned move policies a process has loaded, shared by every `gp_move` skill: a file is
 //! read once (not per robot or per skill), reloaded when a new version is announced on
 //! `POLICY`, and a file that cannot be used is remembered with its error so that the skills
-//! fall back to `pd_move` without reading it again every frame.
+//! fall back to `pd_move` without reading it again every frame. Announced files come only from
+//! the team's policy folders and are read off the control loop (`crate::policy_files`).
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use learn::policy_file::{self, Expected};
+
+use crate::policy_files::PolicyFolders;
 use learn::presets::{ACTION_NAMES, STATE_NAMES};
 use learn::MultiGpPolicy;
 use msgs::stp::PolicyAnnouncement;
@@ -21,6 +24,8 @@ const BUILTIN_POLICY_TEXT: &str = include_str!("../../policies/move.ron");
 #[derive(Debug, Clone)]
 struct Entry {
     loaded: Result<Arc<MultiGpPolicy>, String>,
+    /// The checksum of the file it was read from (an announcement of the same is no news).
+    checksum: Option<String>,
     /// Bumped on every (re)load, so skills notice a new policy.
     generation: u64,
 }
@@ -32,6 +37,11 @@ struct Inner {
     awaiting_announcement: bool,
     entries: HashMap<PathBuf, Entry>,
     next_generation: u64,
+    /// Where announced files may come from.
+    folders: PolicyFolders,
+    /// A background load is running; the newest announcement that came meanwhile.
+    loading: bool,
+    pending: Option<PolicyAnnouncement>,
 }
 
 /// Cheap to clone; every clone sees the same policies.
@@ -52,11 +62,11 @@ fn read_with_checksum(path: &Path) -> Result<(Arc<MultiGpPolicy>, String), Strin
     };
     let read = if path == Path::new(BUILTIN_POLICY) {
         policy_file::parse_with_checksum(BUILTIN_POLICY_TEXT, BUILTIN_POLICY, &expected)
+            .map_err(|e| e.to_string())
     } else {
-        policy_file::load_with_checksum(path, &expected)
+        crate::policy_files::read(path, &expected)
     };
     read.map(|(policy, sum)| (Arc::new(policy), sum))
-        .map_err(|e| e.to_string())
 }
 
 fn read(path: &Path) -> Result<Arc<MultiGpPolicy>, String> {
@@ -64,13 +74,26 @@ fn read(path: &Path) -> Result<Arc<MultiGpPolicy>, String> {
 }
 
 impl PolicyStore {
-    /// A store whose default file is `default_path` (the built-in policy when None).
+    /// A store whose default file is `default_path` (the built-in policy when None); that
+    /// file's folder is a policy folder.
     pub fn new(default_path: Option<PathBuf>) -> PolicyStore {
         let store = PolicyStore::default();
         if let Ok(mut inner) = store.inner.lock() {
+            if let Some(dir) = default_path.as_deref().and_then(Path::parent) {
+                // A folder that does not exist yet holds no file to announce.
+                let _ = inner.folders.allow(dir);
+            }
             inner.default_path = default_path;
         }
         store
+    }
+
+    /// Lets announcements name files in `dir` too.
+    pub fn allow_folder(&self, dir: &Path) -> Result<(), String> {
+        match self.inner.lock() {
+            Ok(mut inner) => inner.folders.allow(dir),
+            Err(_) => Err("policy store poisoned".into()),
+        }
     }
 
     /// Loads the default file now (a 500-point policy takes ~0.15 s to parse), so that the
@@ -123,11 +146,25 @@ impl PolicyStore {
 
     /// Records what loading `path` gave, under a new generation.
     fn install(inner: &mut Inner, path: &Path, loaded: Result<Arc<MultiGpPolicy>, String>) {
+        Self::install_checked(inner, path, loaded, None);
+    }
+
+    fn install_checked(
+        inner: &mut Inner,
+        path: &Path,
+        loaded: Result<Arc<MultiGpPolicy>, String>,
+        checksum: Option<String>,
+    ) {
         inner.next_generation += 1;
         let generation = inner.next_generation;
-        inner
-            .entries
-            .insert(path.to_path_buf(), Entry { loaded, generation });
+        inner.entries.insert(
+            path.to_path_buf(),
+            Entry {
+                loaded,
+                checksum,
+                generation,
+            },
+        );
     }
 
     /// Reads `path` again (after a new file was written there). A file that fails now keeps
@@ -149,14 +186,23 @@ impl PolicyStore {
         result
     }
 
-    /// A `POLICY` announcement: reloads the file it names when it is for `gp_move`, after
-    /// checking that the file on disk is the one announced (its checksum), and makes it the
-    /// default, so every `gp_move` (and trainer) that names no file drives with it from now.
+    /// A `POLICY` announcement, now: reloads the file it names when it is for `gp_move` and
+    /// lies in a policy folder, after checking that the file on disk is the one announced (its
+    /// checksum), and makes it the default, so every `gp_move` (and trainer) that names no file
+    /// drives with it from now. The same file with the same checksum again is no news.
     pub fn announce(&self, message: &PolicyAnnouncement) -> Result<(), String> {
         if message.skill != "gp_move" {
             return Ok(());
         }
-        let path = PathBuf::from(&message.path);
+        let path = self.admit(message)?;
+        if let Ok(inner) = self.inner.lock() {
+            let current = inner.entries.get(&path);
+            if inner.default_path.as_ref() == Some(&path)
+                && current.is_some_and(|e| e.checksum.as_deref() == Some(&message.checksum))
+            {
+                return Ok(());
+            }
+        }
         // One read: the file's checksum is verified while it loads.
         let (on_disk, checksum) = read_with_checksum(&path)?;
         if checksum != message.checksum {
@@ -168,7 +214,7 @@ impl PolicyStore {
             ));
         }
         if let Ok(mut inner) = self.inner.lock() {
-            Self::install(&mut inner, &path, Ok(on_disk));
+            Self::install_checked(&mut inner, &path, Ok(on_disk), Some(checksum));
             inner.default_path = Some(path.clone());
         }
         info!(
@@ -177,6 +223,74 @@ impl PolicyStore {
             path.display()
         );
         Ok(())
+    }
+}
+
+impl PolicyStore {
+    /// The announced file's canonical path, if it may be read (see `crate::policy_files`).
+    fn admit(&self, message: &PolicyAnnouncement) -> Result<PathBuf, String> {
+        let folders = match self.inner.lock() {
+            Ok(inner) => inner.folders.clone(),
+            Err(_) => return Err("policy store poisoned".into()),
+        };
+        folders
+            .admit(&message.path)
+            .map_err(|e| format!("POLICY version {}: {e}", message.version))
+    }
+
+    /// A `POLICY` announcement from outside: a file outside the policy folders (or not a
+    /// regular file, or too big) is refused at once; a good one is read and checked on a
+    /// thread of its own, so the team keeps driving with the policy it has meanwhile. While one
+    /// loads, only the newest announcement that comes is kept for next.
+    pub fn announce_in_background(&self, message: &PolicyAnnouncement) -> Result<(), String> {
+        if message.skill != "gp_move" {
+            return Ok(());
+        }
+        self.admit(message)?;
+        let Ok(mut inner) = self.inner.lock() else {
+            return Err("policy store poisoned".into());
+        };
+        if inner.loading {
+            inner.pending = Some(message.clone());
+            return Ok(());
+        }
+        inner.loading = true;
+        drop(inner);
+        let store = self.clone();
+        let first = message.clone();
+        let spawned = std::thread::Builder::new()
+            .name("policy-loader".into())
+            .spawn(move || {
+                let mut next = Some(first);
+                while let Some(message) = next {
+                    if let Err(e) = store.announce(&message) {
+                        warn!("{}", e.chars().take(300).collect::<String>());
+                    }
+                    next = match store.inner.lock() {
+                        Ok(mut inner) => {
+                            let pending = inner.pending.take();
+                            inner.loading = pending.is_some();
+                            pending
+                        }
+                        Err(_) => None,
+                    };
+                }
+            });
+        if let Err(e) = spawned {
+            if let Ok(mut inner) = self.inner.lock() {
+                inner.loading = false;
+            }
+            return Err(format!("POLICY: cannot start the loader: {e}"));
+        }
+        Ok(())
+    }
+
+    /// Waits until no announced file is loading (tests, and callers that must know the policy
+    /// in use).
+    pub fn wait_for_loads(&self) {
+        while self.inner.lock().is_ok_and(|inner| inner.loading) {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
     }
 }
 

@@ -200,6 +200,17 @@ fn a_store_awaiting_an_announcement_has_no_policy_until_one_comes() {
     let store = PolicyStore::awaiting_announcement();
     let error = store.get(None).0.expect_err("nothing yet");
     assert!(error.contains("no policy announced"), "{error}");
+    // Announcements are taken from the store's policy folders only.
+    let checksum = learn::policy_file::save(&policy(0.0), &path).expect("save");
+    let message = PolicyAnnouncement {
+        version: 1,
+        skill: "gp_move".into(),
+        path: path.display().to_string(),
+        checksum,
+    };
+    let e = store.announce(&message).expect_err("no folder");
+    assert!(e.contains("no policy folder"), "{e}");
+    store.allow_folder(dir.path()).expect("folder");
     save_and_announce(&store, &policy(0.0), &path);
     assert!(store.get(None).0.is_ok());
 }
