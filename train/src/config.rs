@@ -5,6 +5,7 @@ use std::path::Path;
 use learn::presets::MoveReward;
 use serde::{Deserialize, Serialize};
 use sim::ModelKind;
+use vocab::config_file::{count, positive, probability, within, FieldError};
 
 use crate::sampler::SamplingSettings;
 use crate::TrainError;
@@ -213,119 +214,146 @@ const BUILTIN_TRAIN: &str = include_str!("../../configs/train.ron");
 impl TrainConfig {
     /// `configs/train.ron` as compiled in (a test checks it parses and passes `check`).
     pub fn builtin() -> Result<TrainConfig, TrainError> {
+        Self::from_ron("configs/train.ron (built in)", BUILTIN_TRAIN)
+    }
+
+    /// Reads a RON file (a regular file of at most `vocab::config_file::MAX_CONFIG_BYTES`);
+    /// errors name the file and the field, and for syntax errors the line and column.
+    pub fn load(path: &Path) -> Result<TrainConfig, TrainError> {
+        let text = vocab::read_config_file(path).map_err(|e| TrainError::Config {
+            path: path.display().to_string(),
+            detail: e.to_string(),
+        })?;
+        Self::from_ron(&path.display().to_string(), &text)
+    }
+
+    /// A training config's text, checked; `origin` (the file) names it in errors.
+    pub fn from_ron(origin: &str, text: &str) -> Result<TrainConfig, TrainError> {
         let bad = |detail: String| TrainError::Config {
-            path: "configs/train.ron (built in)".into(),
+            path: origin.to_string(),
             detail,
         };
-        let config: TrainConfig = ron::from_str(BUILTIN_TRAIN).map_err(|e| bad(e.to_string()))?;
+        let config: TrainConfig = ron::from_str(text)
+            .map_err(|e| bad(vocab::config_file::describe_ron_error(text, &e)))?;
         config.check().map_err(bad)?;
         Ok(config)
     }
 
-    /// Reads a RON file; errors name the file, line and column.
-    pub fn load(path: &Path) -> Result<TrainConfig, TrainError> {
-        let text = std::fs::read_to_string(path).map_err(|e| TrainError::Config {
-            path: path.display().to_string(),
-            detail: e.to_string(),
-        })?;
-        let config: TrainConfig = ron::from_str(&text).map_err(|e| TrainError::Config {
-            path: path.display().to_string(),
-            detail: e.to_string(),
-        })?;
-        config.check().map_err(|detail| TrainError::Config {
-            path: path.display().to_string(),
-            detail,
-        })?;
-        Ok(config)
+    /// Every value in its range; the error (`field: what is wrong`) names the field as written
+    /// in `configs/train.ron` (`learner.lambda_bounds.0`).
+    pub fn check(&self) -> Result<(), String> {
+        self.check_values().map_err(|e| e.to_string())
     }
 
-    pub fn check(&self) -> Result<(), String> {
+    fn check_values(&self) -> Result<(), FieldError> {
+        count("iterations", self.iterations.into(), 1, 10_000)?;
+        count(
+            "samples_per_iteration",
+            self.samples_per_iteration as u64,
+            50,
+            20_000,
+        )?;
+        count("keep_batches", self.keep_batches as u64, 1, 100)?;
         let s = &self.sampling;
-        if !(s.sample_period_s > 0.0 && s.sample_period_s <= 1.0) {
-            return Err(format!(
-                "sampling.sample_period_s must lie in (0, 1], is {}",
-                s.sample_period_s
-            ));
-        }
-        if !(0.0..=1.0).contains(&s.reset_probability) {
-            return Err(format!(
-                "sampling.reset_probability must lie in [0, 1], is {}",
-                s.reset_probability
-            ));
-        }
-        if !(s.target_distance.0 >= 0.0 && s.target_distance.0 < s.target_distance.1) {
-            return Err("sampling.target_distance must be (min, max) with 0 <= min < max".into());
-        }
-        if self.samples_per_iteration < 50 || self.samples_per_iteration > 20_000 {
-            return Err(format!(
-                "samples_per_iteration must lie in [50, 20000], is {}",
-                self.samples_per_iteration
-            ));
-        }
-        if self.keep_batches == 0 {
-            return Err("keep_batches must be at least 1".into());
-        }
-        if self
-            .initial_noise
-            .iter()
-            .any(|n| !(n.is_finite() && *n >= 0.0))
-        {
-            return Err("initial_noise must be three deviations >= 0".into());
+        positive("sampling.sample_period_s", s.sample_period_s, 1.0)?;
+        probability("sampling.reset_probability", s.reset_probability)?;
+        interval(
+            "sampling.target_distance",
+            s.target_distance,
+            0.0,
+            20.0,
+            true,
+        )?;
+        // The training field is 9 x 6 m: a margin of more than 2 m leaves no room to move.
+        within("sampling.border_margin", s.border_margin, 0.0, 2.0)?;
+        for (i, n) in self.initial_noise.iter().enumerate() {
+            within(&format!("initial_noise.{i}"), *n, 0.0, 100.0)?;
         }
         let x = &self.exploration;
-        if !(x.start >= 0.0 && x.decay > 0.0 && x.decay <= 1.0 && x.min >= 0.0) {
-            return Err("exploration needs start >= 0, 0 < decay <= 1, min >= 0".into());
-        }
+        within("exploration.start", x.start, 0.0, 100.0)?;
+        positive("exploration.decay", x.decay, 1.0)?;
+        within("exploration.min", x.min, 0.0, 100.0)?;
+        let r = &self.reward;
+        within("reward.position", r.position, 0.0, 1000.0)?;
+        within("reward.angle", r.angle, 0.0, 1000.0)?;
+        within("reward.effort", r.effort, 0.0, 1000.0)?;
+        within("reward.eps", r.eps, 0.0, 10.0)?;
+        within("reward.outside", r.outside, 0.0, 1000.0)?;
         let l = &self.learner;
-        if l.support_points == 0 || l.value_centres == 0 {
-            return Err("learner.support_points and learner.value_centres must be positive".into());
+        if let Some(squash) = l.squash {
+            positive("learner.squash", squash, 100.0)?;
         }
-        if l.support_points >= learn::gp::MAX_SUPPORT {
-            // One more point may be the anchor at zero; a policy file holds at most MAX_SUPPORT.
-            return Err(format!(
-                "learner.support_points must be below {} (what a policy file may hold)",
-                learn::gp::MAX_SUPPORT
-            ));
-        }
-        if l.epsilon.is_nan() || l.epsilon <= 0.0 {
-            return Err(format!(
-                "learner.epsilon must be positive, is {}",
-                l.epsilon
-            ));
-        }
-        if !(l.fade_radius.is_finite() && l.fade_radius >= 0.0) {
-            return Err("learner.fade_radius must be >= 0".into());
-        }
-        if let Some((low, high)) = l.scale_bounds {
-            if !(low > 0.0 && low < high && high.is_finite()) {
-                return Err("learner.scale_bounds must be (min, max) with 0 < min < max".into());
-            }
+        // One more point may be the anchor at zero; a policy file holds at most MAX_SUPPORT.
+        count(
+            "learner.support_points",
+            l.support_points as u64,
+            1,
+            learn::gp::MAX_SUPPORT as u64 - 1,
+        )?;
+        let b = &l.braking;
+        positive("learner.braking.acceleration", b.acceleration, 100.0)?;
+        positive("learner.braking.gain", b.gain, 1000.0)?;
+        positive("learner.braking.max_speed", b.max_speed, 20.0)?;
+        positive(
+            "learner.braking.angular_acceleration",
+            b.angular_acceleration,
+            1000.0,
+        )?;
+        positive("learner.braking.angular_gain", b.angular_gain, 1000.0)?;
+        positive("learner.braking.max_angular", b.max_angular, 1000.0)?;
+        within("learner.fade_radius", l.fade_radius, 0.0, 10.0)?;
+        positive("learner.epsilon", l.epsilon, 100.0)?;
+        count("learner.value_centres", l.value_centres as u64, 1, 10_000)?;
+        interval("learner.lambda_bounds", l.lambda_bounds, 0.0, 1e6, false)?;
+        positive("learner.bandwidth_factor", l.bandwidth_factor, 1000.0)?;
+        if let Some(bounds) = l.scale_bounds {
+            interval("learner.scale_bounds", bounds, 0.0, 1e6, false)?;
         }
         if let Some(base) = base_controller(l) {
-            base.check(6, 3).map_err(|e| format!("learner: {e}"))?;
+            base.check(6, 3)
+                .map_err(|e| FieldError::new("learner.base", e))?;
         }
         if let Some(search) = &self.law_search {
             if l.base != BaseChoice::Braking {
-                return Err("law_search needs learner.base: braking".into());
+                return Err(FieldError::new(
+                    "law_search",
+                    "law_search needs learner.base: braking",
+                ));
             }
-            search.check()?;
+            search.check_values().map_err(|e| e.under("law_search"))?;
         }
-        if !(l.lambda_bounds.0 > 0.0 && l.lambda_bounds.0 < l.lambda_bounds.1) {
-            return Err("learner.lambda_bounds must be (min, max) with 0 < min < max".into());
-        }
-        if self.evaluation.rollouts == 0
-            || self.evaluation.rollouts > 100_000
-            || self.evaluation.seconds.is_nan()
-            || self.evaluation.seconds <= 0.0
-            || self.evaluation.seconds > 600.0
-        {
-            return Err("evaluation needs rollouts in [1, 100000] and seconds in (0, 600]".into());
-        }
-        if self.iterations > 10_000 || self.keep_batches == 0 || self.keep_batches > 100 {
-            return Err("iterations must be at most 10000, keep_batches in [1, 100]".into());
-        }
+        let e = &self.evaluation;
+        count("evaluation.rollouts", e.rollouts as u64, 1, 100_000)?;
+        positive("evaluation.seconds", e.seconds, 600.0)?;
         Ok(())
     }
+}
+
+/// An interval `(low, high)` with `low < high`, both finite in `[min, max]` (with `low_zero`
+/// false, `low` above `min`); the error names the element (`field.0`, `field.1`).
+fn interval(
+    field: &str,
+    (low, high): (f64, f64),
+    min: f64,
+    max: f64,
+    low_zero: bool,
+) -> Result<(), FieldError> {
+    let low_field = format!("{field}.0");
+    within(&low_field, low, min, max)?;
+    if !low_zero && low == min {
+        return Err(FieldError::new(
+            low_field,
+            format!("must be above {min}, is {low:?}"),
+        ));
+    }
+    within(&format!("{field}.1"), high, min, max)?;
+    if low >= high {
+        return Err(FieldError::new(
+            format!("{field}.1"),
+            format!("(min, max) needs min < max, is ({low:?}, {high:?})"),
+        ));
+    }
+    Ok(())
 }
 
 /// The search's settings (`law_search` in `configs/train.ron`).
@@ -346,23 +374,18 @@ pub struct LawSearchSettings {
 }
 
 impl LawSearchSettings {
+    /// Every setting in its range; the error names the setting.
     pub fn check(&self) -> Result<(), String> {
-        if self.iterations == 0 || self.candidates < 4 || self.moves == 0 {
-            return Err("law_search needs iterations >= 1, candidates >= 4 and moves >= 1".into());
-        }
-        if self.iterations > 1000 || self.candidates > 10_000 || self.moves > 100_000 {
-            return Err(
-                "law_search allows at most 1000 iterations, 10000 candidates, 100000 moves".into(),
-            );
-        }
-        let positive = |v: f64| v.is_finite() && v > 0.0;
-        let min_ok = self.min_deviation.is_finite() && self.min_deviation >= 0.0;
-        if !(positive(self.epsilon) && positive(self.start_deviation) && min_ok) {
-            return Err(
-                "law_search: epsilon and start_deviation must be positive, min_deviation >= 0"
-                    .into(),
-            );
-        }
+        self.check_values().map_err(|e| format!("law_search.{e}"))
+    }
+
+    fn check_values(&self) -> Result<(), FieldError> {
+        count("iterations", self.iterations.into(), 1, 1000)?;
+        count("candidates", self.candidates as u64, 4, 10_000)?;
+        count("moves", self.moves as u64, 1, 100_000)?;
+        positive("epsilon", self.epsilon, 100.0)?;
+        positive("start_deviation", self.start_deviation, 10.0)?;
+        within("min_deviation", self.min_deviation, 0.0, 10.0)?;
         Ok(())
     }
 }
