@@ -27,11 +27,38 @@ pub const DEFAULT_URL: &str = "udpm://239.255.76.67:7667?ttl=0";
     version,
     about = "Skills-Tactics-Plays game AI for RoboCup SSL: the simulated field and the tools for the LCM wire",
     long_about = "Skills-Tactics-Plays game AI for RoboCup SSL.\n\n\
-        Logging goes to stderr and is set with RUST_LOG (e.g. RUST_LOG=debug)."
+        Logging goes to stderr and is set with RUST_LOG (e.g. RUST_LOG=debug); colours only on a \
+        terminal and never with NO_COLOR set; --log-format json writes one JSON object per line."
 )]
 struct Cli {
+    /// How log lines are written: text (for people) or json (one object per line, for machines).
+    #[arg(long, global = true, value_enum, default_value = "text")]
+    log_format: LogFormat,
     #[command(subcommand)]
     command: Command,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum LogFormat {
+    Text,
+    Json,
+}
+
+/// Logging to stderr at RUST_LOG's level (warn by default); ANSI colours only when stderr is a
+/// terminal and NO_COLOR is not set.
+fn init_logging(format: LogFormat) {
+    use std::io::IsTerminal;
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
+    let colour = std::io::stderr().is_terminal()
+        && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+    let builder = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr);
+    match format {
+        LogFormat::Text => builder.with_ansi(colour).init(),
+        LogFormat::Json => builder.json().with_ansi(false).init(),
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -68,13 +95,6 @@ enum LogCommand {
 }
 
 fn main() {
-    tracing_subscriber::fmt()
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env()
-                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
-        )
-        .with_writer(std::io::stderr)
-        .init();
     // A bad argument (an unknown move skill, say) exits 1 like every other error; help and
     // version exit 0.
     let cli = match Cli::try_parse() {
@@ -84,6 +104,7 @@ fn main() {
             std::process::exit(if e.use_stderr() { 1 } else { 0 });
         }
     };
+    init_logging(cli.log_format);
     let result = match &cli.command {
         Command::Spy(args) => spy::run(args),
         Command::Log {

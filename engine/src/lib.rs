@@ -5,7 +5,6 @@ pub mod arrivals;
 pub mod assign;
 pub mod frame_check;
 pub mod geometry;
-pub mod log_gate;
 pub mod lua_modules;
 pub mod lua_world;
 pub mod node;

@@ -12,8 +12,8 @@ use msgs::channels;
 use msgs::stp::{PolicyAnnouncement, RefereeState, SkillRequest, VisionFrame};
 use tracing::warn;
 
-use crate::log_gate::{shorten, LogGate};
-use crate::warn_limited;
+use vocab::log_gate::{shorten, LogGate};
+use vocab::warn_limited;
 
 use crate::role::RoleSpec;
 use crate::skill::Command;

@@ -2,7 +2,6 @@
 //! checked as a whole first; one bad part refuses all of it, so nothing changes half-way.
 
 use msgs::stp::{RobotTeleport, SimControl};
-use tracing::warn;
 
 use crate::config::{StepMode, TeamColor};
 use crate::geometry::Vec2;
@@ -37,7 +36,7 @@ impl Simulator {
                 Ok(())
             }
             Err(e) => {
-                warn!("{e}: refused");
+                vocab::warn_limited!(self.gates.controls, "{e}: refused");
                 self.count_rejected_control();
                 Err(e)
             }

@@ -103,6 +103,8 @@ struct TeamLink {
     active: bool,
     timeouts_in_a_row: u32,
     answered: bool,
+    /// Rate limit of its timeout warnings.
+    timeouts_logged: vocab::log_gate::LogGate,
 }
 
 pub struct SimNode {
@@ -355,7 +357,8 @@ impl SimNode {
             let link = &mut self.links[team.index()];
             if link.active && !link.answered {
                 link.timeouts_in_a_row += 1;
-                warn!(
+                vocab::warn_limited!(
+                    link.timeouts_logged,
                     "lockstep: {} team did not answer frame {} in time",
                     team.name(),
                     self.sim.next_frame_number() - 1

@@ -5,7 +5,7 @@
 use std::collections::VecDeque;
 
 use msgs::stp::{RefereeState, TeamCommands, VisionFrame};
-use tracing::{info, warn};
+use tracing::info;
 
 use crate::config::{StepMode, TeamColor};
 use crate::geometry::Vec2;
@@ -14,6 +14,7 @@ use crate::realism::Realism;
 use crate::referee::{GameEvent, Referee};
 use crate::robot::Command;
 use crate::world::World;
+use vocab::log_gate::LogGate;
 
 /// Counters of what happened, for reports and tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -61,6 +62,24 @@ pub struct Simulator {
     pending: VecDeque<PendingCommand>,
     events: VecDeque<(f64, GameEvent)>,
     stats: SimStats,
+    /// Rate limits of the refusal warnings (a team sending NaN every frame is one line every
+    /// few seconds, not one per robot and frame).
+    pub(crate) gates: Gates,
+}
+
+#[derive(Debug, Clone)]
+pub(crate) struct Gates {
+    pub(crate) commands: LogGate,
+    pub(crate) controls: LogGate,
+}
+
+impl Default for Gates {
+    fn default() -> Self {
+        Gates {
+            commands: LogGate::every_few_seconds(),
+            controls: LogGate::every_few_seconds(),
+        }
+    }
 }
 
 impl Simulator {
@@ -84,6 +103,7 @@ impl Simulator {
             pending: VecDeque::new(),
             events: VecDeque::new(),
             stats: SimStats::default(),
+            gates: Gates::default(),
         };
         sim.realism.clear(0.0);
         sim
@@ -158,7 +178,8 @@ impl Simulator {
     /// are lost, as the realism profile says). Returns how many were accepted.
     pub fn receive_commands(&mut self, channel_team: TeamColor, message: &TeamCommands) -> usize {
         if TeamColor::from_wire(message.team) != Some(channel_team) {
-            warn!(
+            vocab::warn_limited!(
+                self.gates.commands,
                 "COMMANDS_{}: team field is {}, not {}: message refused",
                 channel_team.name().to_uppercase(),
                 message.team,
@@ -171,7 +192,8 @@ impl Simulator {
         for c in &message.commands {
             let reason = self.command_problem(channel_team, c);
             if let Some(reason) = reason {
-                warn!(
+                vocab::warn_limited!(
+                    self.gates.commands,
                     "COMMANDS_{}: frame {}: robot {}: {reason}: command refused",
                     channel_team.name().to_uppercase(),
                     message.frame_number,

@@ -2,12 +2,14 @@
 //! colour; the referee's commands with what each means for each team (one table); geometry (SI
 //! units, field frame with the origin at the centre and x along the long axis, robot frame x
 //! forward, angles counter-clockwise in (-pi, pi]); the field and its predicates; the robot
-//! (`configs/robot.ron`) and the ball (`configs/ball.ron`); the rules' numbers.
+//! (`configs/robot.ron`) and the ball (`configs/ball.ron`); the rules' numbers; and the
+//! rate limit of repeated warnings both log through.
 
 pub mod ball;
 pub mod config_file;
 pub mod field;
 pub mod geometry;
+pub mod log_gate;
 pub mod referee;
 pub mod robot;
 pub mod rules;

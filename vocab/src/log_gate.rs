@@ -21,7 +21,7 @@ pub fn shorten(text: &str) -> std::borrow::Cow<'_, str> {
 }
 
 /// One kind of repeated warning.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 pub struct LogGate {
     period: Duration,
     last: Option<Instant>,
@@ -38,6 +38,12 @@ pub enum Logged {
     Again { suppressed: u64 },
     /// Not now (counted).
     Quiet,
+}
+
+impl Default for LogGate {
+    fn default() -> Self {
+        LogGate::every_few_seconds()
+    }
 }
 
 impl LogGate {

@@ -19,13 +19,13 @@ mod roles;
 
 use crate::arrivals::{ArrivalSummary, Arrivals};
 use crate::frame_check::FrameRefused;
-use crate::log_gate::LogGate;
 use crate::playbook::Playbook;
 use crate::role::{LastCommand, Role, RoleContext, RoleError, RoleRegistry, RoleSpec};
 use crate::skill::{Command, SkillContext, SkillError, SkillRegistry};
 use crate::slot::Slot;
 use crate::tracker::TrackerConfig;
 use crate::world::{TeamColor, World, WorldModel};
+use vocab::log_gate::LogGate;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct TeamConfig<C: Command> {
@@ -271,7 +271,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             let finite = out.velocity.iter().all(|v| v.is_finite());
             let velocity = if finite { out.velocity } else { [0.0; 3] };
             if !finite {
-                crate::warn_limited!(
+                vocab::warn_limited!(
                     self.non_finite,
                     "robot {}: skill {} gave a non-finite command; sent stop",
                     robot.id,
