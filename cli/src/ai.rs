@@ -104,6 +104,7 @@ pub fn run_ai(args: &AiArgs) -> Result<()> {
         SkillCommand::skill_names().join(", ")
     );
     let stop = Arc::new(AtomicBool::new(false));
+    crate::interrupt::forward_to(stop.clone());
     if args.watch {
         node.set_watch(std::time::Duration::from_millis(500));
     }

@@ -4,6 +4,7 @@ mod ai;
 mod collect;
 mod compare_cmd;
 mod describe;
+mod interrupt;
 mod log_show;
 mod match_cmd;
 mod match_report;
@@ -105,6 +106,7 @@ fn main() {
         }
     };
     init_logging(cli.log_format);
+    interrupt::install();
     let result = match &cli.command {
         Command::Spy(args) => spy::run(args),
         Command::Log {

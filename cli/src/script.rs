@@ -22,9 +22,42 @@ use crate::sim_cmd::ModelArg;
 pub struct RunArgs {
     /// The Lua script.
     pub script: PathBuf,
+    /// Stop the script after this many seconds of wall time (its Lua code; a match or a
+    /// training it started finishes first).
+    #[arg(long)]
+    pub timeout: Option<f64>,
     /// Passed to the script as `stp.args`.
     #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
     pub args: Vec<String>,
+}
+
+/// Ends the script's Lua code at `deadline` or on Ctrl-C, checked every 10,000 instructions.
+fn install_limits(lua: &mlua::Lua, timeout: Option<f64>) -> Result<()> {
+    let deadline = match timeout {
+        Some(s) if s.is_finite() && s > 0.0 => Some(
+            std::time::Instant::now()
+                + std::time::Duration::try_from_secs_f64(s)
+                    .map_err(|e| anyhow::anyhow!("--timeout {s}: {e}"))?,
+        ),
+        Some(s) => anyhow::bail!("--timeout {s}: must be a positive number of seconds"),
+        None => None,
+    };
+    lua.set_hook(
+        mlua::HookTriggers::new().every_nth_instruction(10_000),
+        move |_, _| {
+            if crate::interrupt::requested() {
+                return Err(mlua::Error::runtime("interrupted (Ctrl-C)"));
+            }
+            if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                return Err(mlua::Error::runtime(format!(
+                    "stopped after the --timeout of {} s",
+                    timeout.unwrap_or_default()
+                )));
+            }
+            Ok(mlua::VmState::Continue)
+        },
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))
 }
 
 fn match_args(table: Option<Table>) -> mlua::Result<MatchArgs> {
@@ -170,6 +203,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let source = std::fs::read_to_string(&args.script)
         .with_context(|| format!("{}", args.script.display()))?;
     let lua = host(&args.args).map_err(|e| anyhow::anyhow!("{e}"))?;
+    install_limits(&lua, args.timeout)?;
     let name = display(&args.script);
     lua.load(&source)
         .set_name(format!("@{name}"))

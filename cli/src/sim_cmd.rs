@@ -114,6 +114,8 @@ pub fn run(args: &SimArgs) -> Result<()> {
     let mut node =
         SimNode::new(Simulator::new(config), lcm, options).context("starting the simulator")?;
     let mut watch = sim::watch::MatchWatch::default();
+    // Ctrl-C ends the run after the current frame; the summary is printed as after any end.
+    crate::interrupt::forward_to(node.stop_flag());
     let stats = node.run_with(|sim| watch.observe(sim))?;
     let referee = &node.simulator().referee;
     println!(
