@@ -75,5 +75,8 @@ fn a_law_search_without_the_braking_base_is_refused() {
     assert!(e.contains("law_search needs learner.base: braking"), "{e}");
     config.learner.base = BaseChoice::Braking;
     let e = config.check().expect_err("three candidates");
-    assert!(e.contains("law_search.candidates") && e.contains("is 3"), "{e}");
+    assert!(
+        e.contains("law_search.candidates") && e.contains("is 3"),
+        "{e}"
+    );
 }
