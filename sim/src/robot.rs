@@ -166,7 +166,9 @@ impl Model {
     }
 
     /// One physics step of one robot: the limiter, then the model. A command older than
-    /// `command_timeout` counts as "stop".
+    /// `command_timeout` is the firmware's emergency stop, as on real SSL robots when their
+    /// radio goes quiet: the setpoint drops to zero at once (no ramp), and the motors brake as
+    /// hard as their controllers and the carpet allow.
     pub fn step(
         &self,
         robot: &mut Robot,
@@ -176,12 +178,12 @@ impl Model {
         dt: f64,
     ) {
         let fresh = time - robot.command_time <= command_timeout;
-        let wanted = if fresh {
-            clamp_command(robot.command.velocity, &config.limits)
+        if fresh {
+            let wanted = clamp_command(robot.command.velocity, &config.limits);
+            ramp(&mut robot.setpoint, wanted, &config.limits, dt);
         } else {
-            [0.0; 3]
-        };
-        ramp(&mut robot.setpoint, wanted, &config.limits, dt);
+            robot.setpoint = [0.0; 3];
+        }
         let setpoint = robot.setpoint;
         let trig = robot.heading_sin_cos();
         let before = robot.heading;

@@ -167,3 +167,31 @@ fn both_models_keep_to_the_rotation_limits() {
         }
     }
 }
+
+/// Seconds from the last command of a robot at 1.3 m/s until it is at rest (below 2 cm/s).
+fn stop_after_commands_end(model: ModelKind) -> f64 {
+    let mut sim = simulator(model, 1, 0);
+    place(&mut sim, Y, 0, -3.0, 0.0, 0.0);
+    run_with(&mut sim, Y, 0, drive([1.3, 0.0, 0.0]), 200);
+    assert!((speed(robot(&sim, Y, 0).velocity) - 1.3).abs() < 0.05);
+    let quiet_from = sim.time();
+    while speed(robot(&sim, Y, 0).velocity) > 0.02 {
+        sim.advance();
+        assert!(sim.time() - quiet_from < 3.0, "still moving");
+    }
+    sim.time() - quiet_from
+}
+
+#[test]
+fn when_commands_stop_the_robot_stops_at_once_after_the_command_timeout() {
+    // Real SSL firmware stops its motors when the radio goes quiet; the robot does not ramp
+    // down at its command deceleration (1.3 m/s at 2.5-3 m/s^2 took 0.64 s with the 0.1 s
+    // timeout).
+    for model in [ModelKind::Ideal, ModelKind::Wheels] {
+        let t = stop_after_commands_end(model);
+        assert!(
+            t < 0.5,
+            "{model:?}: at rest {t:.2} s after the last command"
+        );
+    }
+}
