@@ -23,7 +23,7 @@ pub struct SpyArgs {
     #[arg(long)]
     pub count: Option<u64>,
     /// Stop after this many seconds.
-    #[arg(long)]
+    #[arg(long, value_parser = non_negative_seconds)]
     pub seconds: Option<f64>,
 }
 
@@ -38,13 +38,16 @@ pub fn run(args: &SpyArgs) -> anyhow::Result<()> {
         "spy: listening on {} for `{}`",
         args.url, args.channel_regex
     );
-    let deadline = args
-        .seconds
-        .map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0)));
+    // A time too far to add to the clock (inf) is no deadline.
+    let deadline = args.seconds.and_then(|s| {
+        Duration::try_from_secs_f64(s)
+            .ok()
+            .and_then(|d| Instant::now().checked_add(d))
+    });
     let mut shown = 0u64;
     let stdout = std::io::stdout();
     while args.count.is_none_or(|c| shown < c) {
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if deadline.is_some_and(|d| Instant::now() >= d) || crate::interrupt::requested() {
             break;
         }
         let Some(msg) = sub.recv_timeout(Duration::from_millis(100)) else {
@@ -63,4 +66,13 @@ pub fn run(args: &SpyArgs) -> anyhow::Result<()> {
         eprintln!("spy: {} messages dropped (output too slow)", stats.dropped);
     }
     Ok(())
+}
+
+/// A number of seconds: not negative, not NaN (inf: no limit).
+fn non_negative_seconds(text: &str) -> Result<f64, String> {
+    let s: f64 = text.parse().map_err(|e| format!("{e}"))?;
+    if s.is_nan() || s < 0.0 {
+        return Err(format!("{text}: must be a number of seconds, 0 or more"));
+    }
+    Ok(s)
 }
