@@ -30,7 +30,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::SystemTime;
 
-use mlua::{Function, HookTriggers, Lua, Table, VmState};
+use mlua::{Function, HookTriggers, Lua, Table, Value as LuaValue, VmState};
 use tracing::warn;
 
 use crate::lua_modules::{Modules, MEMORY_LIMIT};
@@ -80,6 +80,10 @@ pub struct Playbook<R> {
     entry_check: Function,
     /// `lua/world.lua`: builds the world table plays read.
     world_builder: Function,
+    /// The folder the plays came from (for plays added while running), and the new files that
+    /// failed, with the modification time they failed at (reported once per version).
+    dir: Option<PathBuf>,
+    failed_new: std::collections::BTreeMap<PathBuf, Option<SystemTime>>,
     roles: std::marker::PhantomData<fn() -> R>,
 }
 
@@ -115,7 +119,9 @@ impl<R: RoleSpec> Playbook<R> {
             })?;
             sources.push((path, text));
         }
-        Playbook::from_sources(&sources)
+        let mut book = Playbook::from_sources(&sources)?;
+        book.dir = Some(dir.to_path_buf());
+        Ok(book)
     }
 
     /// Plays from `(path, source)` pairs (the path names them in errors); a source whose path
@@ -144,6 +150,8 @@ impl<R: RoleSpec> Playbook<R> {
             vars: Default::default(),
             entry_check: check,
             world_builder,
+            dir: None,
+            failed_new: Default::default(),
             roles: std::marker::PhantomData,
         };
         book.install_hook().map_err(lua_error)?;
@@ -219,11 +227,24 @@ impl<R: RoleSpec> Playbook<R> {
         let _: Function = table
             .get("roles")
             .map_err(|_| missing("roles (a function)"))?;
-        let priority: i64 = table
-            .get::<Option<i64>>("priority")
-            .ok()
-            .flatten()
-            .unwrap_or(0);
+        // An integer, or none (0); a fraction, NaN or a string is refused, not read as 0.
+        let priority: i64 = match table.get::<LuaValue>("priority").map_err(lua_error)? {
+            LuaValue::Nil => 0,
+            LuaValue::Integer(p) => p,
+            LuaValue::Number(p) if p.fract() == 0.0 && p.abs() < 1e15 => p as i64,
+            other => {
+                return Err(PlayError::File {
+                    path: name_of_file.clone(),
+                    detail: format!(
+                        "priority must be an integer, is {}",
+                        match other {
+                            LuaValue::Number(p) => p.to_string(),
+                            v => v.type_name().to_string(),
+                        }
+                    ),
+                })
+            }
+        };
         let table = self.lua.create_registry_value(table).map_err(lua_error)?;
         Ok(Play {
             name,
@@ -243,17 +264,37 @@ impl<R: RoleSpec> Playbook<R> {
         self.errors
     }
 
-    /// Reloads every play file whose modification time changed. A file that fails keeps its old
-    /// version; the errors are returned.
+    /// Reloads every play file whose modification time changed, drops the plays whose file
+    /// was deleted and loads the play files added to the folder. A file that fails keeps its
+    /// old version (a new one stays out); the errors are returned, each once.
     pub fn reload_changed(&mut self) -> Vec<PlayError> {
         let mut errors = Vec::new();
+        // Deleted: the play leaves the playbook (said once).
+        let mut i = 0;
+        while i < self.plays.len() {
+            if self.plays[i].path.exists() {
+                i += 1;
+                continue;
+            }
+            let gone = self.plays.remove(i);
+            errors.push(PlayError::File {
+                path: gone.path.display().to_string(),
+                detail: format!("deleted; play {} removed", gone.name),
+            });
+            self.current = match self.current {
+                Some(c) if c == i => None,
+                Some(c) if c > i => Some(c - 1),
+                other => other,
+            };
+        }
+        errors.extend(self.load_added());
         for i in 0..self.plays.len() {
             let path = self.plays[i].path.clone();
             let modified = std::fs::metadata(&path).and_then(|m| m.modified()).ok();
             if modified == self.plays[i].modified {
                 continue;
             }
-            match std::fs::read_to_string(&path) {
+            match vocab::read_config_file(&path) {
                 Ok(source) => match self.compile(&path, &source) {
                     Ok(play) => self.plays[i] = play,
                     Err(e) => {
@@ -265,6 +306,47 @@ impl<R: RoleSpec> Playbook<R> {
                     path: path.display().to_string(),
                     detail: e.to_string(),
                 }),
+            }
+        }
+        errors
+    }
+
+    /// Plays added to the folder since it was loaded (helper modules in `lib/` are read at
+    /// start only).
+    fn load_added(&mut self) -> Vec<PlayError> {
+        let Some(dir) = self.dir.clone() else {
+            return Vec::new();
+        };
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            return Vec::new();
+        };
+        let mut added: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "lua"))
+            .filter(|p| !self.plays.iter().any(|play| &play.path == p))
+            .collect();
+        added.sort();
+        let mut errors = Vec::new();
+        for path in added {
+            let modified = std::fs::metadata(&path).and_then(|m| m.modified()).ok();
+            if self.failed_new.get(&path) == Some(&modified) {
+                continue;
+            }
+            let loaded = vocab::read_config_file(&path)
+                .map_err(|e| PlayError::File {
+                    path: path.display().to_string(),
+                    detail: e.to_string(),
+                })
+                .and_then(|source| self.compile(&path, &source));
+            match loaded {
+                Ok(play) => {
+                    self.failed_new.remove(&path);
+                    self.plays.push(play);
+                }
+                Err(e) => {
+                    self.failed_new.insert(path, modified);
+                    errors.push(e);
+                }
             }
         }
         errors

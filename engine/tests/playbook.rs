@@ -126,6 +126,21 @@ fn a_syntax_error_names_file_and_line() {
         missing.to_string().contains("plays/empty.lua")
             && missing.to_string().contains("applicable")
     );
+    // A priority that is not an integer is refused, not taken for 0.
+    for bad in ["0/0", "1.5", "'high'", "math.huge"] {
+        let play = format!(
+            "return {{ name = 'p', priority = {bad}, applicable = function() return true end, \
+             roles = function() return {{}} end }}"
+        );
+        let e = book(&[("plays/p.lua", &play)]).err().expect("refused");
+        assert!(
+            e.to_string().contains("plays/p.lua") && e.to_string().contains("priority"),
+            "{bad}: {e}"
+        );
+    }
+    let play = "return { name = 'p', priority = 3.0, applicable = function() return true end, \
+                roles = function() return {} end }";
+    assert!(book(&[("plays/p.lua", play)]).is_ok());
 }
 
 #[test]
@@ -207,6 +222,36 @@ fn an_edited_play_is_reloaded_and_a_broken_edit_keeps_the_old_version() {
             .len(),
         2
     );
+}
+
+#[test]
+fn a_play_added_while_running_is_loaded_and_a_deleted_one_removed_each_said_once() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("offense.lua"), OFFENSE).expect("write");
+    let mut playbook = Playbook::load_dir(dir.path()).expect("loads");
+    assert_eq!(playbook.play_names(), ["offense"]);
+    std::fs::write(dir.path().join("defense.lua"), DEFENSE).expect("write");
+    assert!(playbook.reload_changed().is_empty());
+    assert_eq!(playbook.play_names(), ["offense", "defense"]);
+    // The defense applies (priority 5, ball in our half) now that it is there.
+    assert_eq!(
+        playbook.select(&world(3, -1.0)).expect("selects").0,
+        "defense"
+    );
+    std::fs::remove_file(dir.path().join("defense.lua")).expect("remove");
+    let errors = playbook.reload_changed();
+    assert_eq!(errors.len(), 1);
+    assert!(errors[0].to_string().contains("deleted"), "{}", errors[0]);
+    assert!(playbook.reload_changed().is_empty(), "said once");
+    assert_eq!(
+        playbook.select(&world(3, -1.0)).expect("selects").0,
+        "offense"
+    );
+    // A broken new file: one error, then quiet until it changes.
+    std::fs::write(dir.path().join("broken.lua"), "return {").expect("write");
+    assert_eq!(playbook.reload_changed().len(), 1);
+    assert!(playbook.reload_changed().is_empty());
+    assert_eq!(playbook.play_names(), ["offense"]);
 }
 
 #[test]
