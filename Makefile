@@ -2,6 +2,7 @@
 #              (policies/move.ron) compared with pd_move and the time-optimal move
 # make test  - what CI runs: setup, the whole test suite, fmt and clippy
 # make bench - criterion benchmarks
+# make soak  - not CI: simulator and two AIs for 30 minutes of real time, memory sampled (SOAK_MINUTES)
 # make setup - system packages and the Python LCM client used by the interop tests
 
 SHELL := /bin/bash
@@ -10,7 +11,7 @@ VENV := .venv
 PY_LCM := lcm==1.5.3
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: setup test demo bench fmt clippy
+.PHONY: setup test demo bench soak fmt clippy
 
 setup:
 	@missing=""; for p in $(APT_PACKAGES); do \
@@ -39,3 +40,8 @@ demo: setup
 
 bench: setup
 	cargo bench --workspace
+
+SOAK_MINUTES ?= 30
+soak: setup
+	cargo build --release -p stp-cli
+	python3 tests/soak.py --minutes $(SOAK_MINUTES) --json target/soak.json
