@@ -1,6 +1,8 @@
 //! The bounded queue between the dispatching thread and a subscription's reader. Unlike
 //! `std::sync::mpsc`, its capacity can change while it is in use, mirroring LCM's own
-//! per-subscription capacity; a full queue drops the newest message, as LCM does.
+//! per-subscription capacity; a full queue drops the newest message, as LCM does, or, when
+//! asked to keep the newest (a reader that only wants the present, such as a team's vision),
+//! the oldest.
 
 use std::collections::VecDeque;
 use std::sync::{Condvar, Mutex, MutexGuard};
@@ -15,6 +17,8 @@ struct State<T> {
     items: VecDeque<T>,
     /// 0 means unbounded.
     capacity: usize,
+    /// A full queue drops its oldest item instead of the new one.
+    keep_newest: bool,
 }
 
 impl<T> Queue<T> {
@@ -23,6 +27,7 @@ impl<T> Queue<T> {
             state: Mutex::new(State {
                 items: VecDeque::new(),
                 capacity,
+                keep_newest: false,
             }),
             ready: Condvar::new(),
         }
@@ -34,16 +39,21 @@ impl<T> Queue<T> {
         self.state.lock().unwrap_or_else(|p| p.into_inner())
     }
 
-    /// Appends an item; returns false (and drops the item) when the queue is full.
+    /// Appends an item; returns false when the queue was full and an item was dropped (the new
+    /// one, or the oldest when the queue keeps the newest).
     pub(crate) fn push(&self, item: T) -> bool {
         let mut state = self.lock();
-        if state.capacity != 0 && state.items.len() >= state.capacity {
+        let full = state.capacity != 0 && state.items.len() >= state.capacity;
+        if full && !state.keep_newest {
             return false;
+        }
+        if full {
+            state.items.pop_front();
         }
         state.items.push_back(item);
         drop(state);
         self.ready.notify_one();
-        true
+        !full
     }
 
     pub(crate) fn try_pop(&self) -> Option<T> {
@@ -72,6 +82,16 @@ impl<T> Queue<T> {
         self.lock().capacity = capacity;
     }
 
+    /// Bounds the queue at `capacity` (at least 1), dropping the oldest item when full.
+    pub(crate) fn keep_newest(&self, capacity: usize) {
+        let mut state = self.lock();
+        state.capacity = capacity.max(1);
+        state.keep_newest = true;
+        while state.items.len() > state.capacity {
+            state.items.pop_front();
+        }
+    }
+
     pub(crate) fn len(&self) -> usize {
         self.lock().items.len()
     }
@@ -93,6 +113,21 @@ mod tests {
         assert_eq!(q.try_pop(), Some(2));
         assert_eq!(q.try_pop(), Some(4));
         assert_eq!(q.pop_timeout(Duration::from_millis(5)), None);
+    }
+
+    #[test]
+    fn a_queue_that_keeps_the_newest_drops_the_oldest() {
+        let q = Queue::new(0);
+        q.keep_newest(3);
+        for i in 1..=3 {
+            assert!(q.push(i));
+        }
+        assert!(!q.push(4), "a drop is reported");
+        assert!(!q.push(5));
+        assert_eq!(
+            std::iter::from_fn(|| q.try_pop()).collect::<Vec<_>>(),
+            [3, 4, 5]
+        );
     }
 
     #[test]

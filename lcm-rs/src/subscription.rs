@@ -104,6 +104,14 @@ impl<T: Send + 'static> Subscription<T> {
         self.lcm.set_lcm_queue_capacity(self.id, capacity);
     }
 
+    /// Keeps at most `capacity` messages waiting, the newest: when full, the oldest is dropped
+    /// (counted as dropped). For readers that act on the present only, such as a team's vision.
+    /// LCM's own queue for the subscription is unbounded then, so it drops nothing new.
+    pub fn keep_newest(&self, capacity: usize) {
+        self.queue.keep_newest(capacity);
+        self.lcm.set_lcm_queue_capacity(self.id, 0);
+    }
+
     pub fn stats(&self) -> StatsSnapshot {
         self.stats.snapshot()
     }
