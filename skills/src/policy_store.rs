@@ -21,6 +21,9 @@ use tracing::{info, warn};
 pub const BUILTIN_POLICY: &str = "policies/move.ron (built in)";
 const BUILTIN_POLICY_TEXT: &str = include_str!("../../policies/move.ron");
 
+/// The most files a store remembers (loaded or failed).
+const MAX_ENTRIES: usize = 64;
+
 #[derive(Debug, Clone)]
 struct Entry {
     loaded: Result<Arc<MultiGpPolicy>, String>,
@@ -42,6 +45,8 @@ struct Inner {
     /// A background load is running; the newest announcement that came meanwhile.
     loading: bool,
     pending: Option<PolicyAnnouncement>,
+    /// Rate limit of the fallback warnings (each new path that fails is one).
+    fallback_logged: vocab::log_gate::LogGate,
 }
 
 /// Cheap to clone; every clone sees the same policies.
@@ -130,7 +135,11 @@ impl PolicyStore {
         }
         let loaded = read(&path);
         if let Err(e) = &loaded {
-            warn!("gp_move: {e}; falling back to pd_move");
+            vocab::warn_limited!(
+                inner.fallback_logged,
+                "gp_move: {}; falling back to pd_move",
+                vocab::log_gate::shorten(e)
+            );
         }
         Self::install(&mut inner, &path, loaded.clone());
         (loaded, inner.next_generation)
@@ -155,6 +164,20 @@ impl PolicyStore {
         loaded: Result<Arc<MultiGpPolicy>, String>,
         checksum: Option<String>,
     ) {
+        // Paths come from outside (skill requests, announcements): the store keeps at most
+        // MAX_ENTRIES, forgetting failures first, then the oldest that is not the default.
+        if !inner.entries.contains_key(path) && inner.entries.len() >= MAX_ENTRIES {
+            let default = inner.default_path.clone();
+            let victim = inner
+                .entries
+                .iter()
+                .filter(|(p, _)| Some(*p) != default.as_ref())
+                .min_by_key(|(_, e)| (e.loaded.is_ok(), e.generation))
+                .map(|(p, _)| p.clone());
+            if let Some(victim) = victim {
+                inner.entries.remove(&victim);
+            }
+        }
         inner.next_generation += 1;
         let generation = inner.next_generation;
         inner.entries.insert(
@@ -342,5 +365,27 @@ impl CurrentPolicy {
         self.evaluator
             .as_ref()
             .map_or(0, |(_, e)| e.policy().metadata.iteration as i64 + 1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_store_remembers_a_bounded_number_of_files_keeping_the_default() {
+        let store = PolicyStore::new(None);
+        assert!(store.get(None).0.is_ok(), "the built-in policy");
+        for k in 0..10_000 {
+            let missing = PathBuf::from(format!("/nonexistent/policy-{k}.ron"));
+            assert!(store.get(Some(&missing)).0.is_err());
+        }
+        let inner = store.inner.lock().expect("lock");
+        assert!(
+            inner.entries.len() <= MAX_ENTRIES,
+            "{}",
+            inner.entries.len()
+        );
+        assert!(inner.entries.contains_key(Path::new(BUILTIN_POLICY)));
     }
 }
