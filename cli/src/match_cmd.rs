@@ -229,6 +229,7 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<MatchReport> {
         no_referee: false,
         half_seconds: None,
         json: None,
+        retransmit_ms: 20,
     };
     let mut config = crate::sim_cmd::load_config(&sim_args)?;
     let half = args.minutes * 30.0;

@@ -55,6 +55,10 @@ pub struct SimArgs {
     /// Write the run's summary here as JSON when it stops.
     #[arg(long)]
     pub json: Option<std::path::PathBuf>,
+    /// Lockstep: send a frame again when a waited-for team has not answered it within this
+    /// many milliseconds (a lost packet), repeatedly until the lockstep timeout; 0: never.
+    #[arg(long, default_value_t = 20)]
+    pub retransmit_ms: u64,
 }
 
 pub fn load_config(args: &SimArgs) -> Result<SimConfig> {
@@ -113,6 +117,7 @@ pub fn run(args: &SimArgs) -> Result<()> {
     };
     let mut node =
         SimNode::new(Simulator::new(config), lcm, options).context("starting the simulator")?;
+    node.set_retransmit_after(Some(std::time::Duration::from_millis(args.retransmit_ms)));
     let mut watch = sim::watch::MatchWatch::default();
     // Ctrl-C ends the run after the current frame; the summary is printed as after any end.
     crate::interrupt::forward_to(node.stop_flag());

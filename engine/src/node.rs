@@ -2,6 +2,11 @@
 //! `COMMANDS_<TEAM>` and reports on `TELEMETRY_<TEAM>`. `pump` handles what has arrived (for a
 //! node stepped by someone else, e.g. on the simulator's thread); `run` dispatches its own LCM
 //! instance until stopped.
+//!
+//! Over a lossy network the simulator sends a frame again when its answer does not come (see
+//! `sim::node`): the node remembers its last answer and sends it again, unchanged, for a copy of
+//! the frame it answered, without running the team a second time (that would change the team's
+//! state); a copy of an older frame arriving late is dropped.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -9,12 +14,15 @@ use std::time::Duration;
 
 use lcm_rs::{HandleOutcome, Lcm, LcmError, Received, Subscription};
 use msgs::channels;
-use msgs::stp::{PolicyAnnouncement, RefereeState, SkillRequest, VisionFrame};
+use msgs::stp::{
+    PolicyAnnouncement, RefereeState, SkillRequest, TeamCommands, Telemetry, VisionFrame,
+};
 use tracing::warn;
 
 use vocab::log_gate::{shorten, LogGate};
 use vocab::warn_limited;
 
+use crate::frame_check::RESET_BACK_S;
 use crate::role::RoleSpec;
 use crate::skill::Command;
 use crate::team::Team;
@@ -42,6 +50,30 @@ pub struct TeamNode<C: Command, R: RoleSpec> {
     on_policy: Option<PolicyListener>,
     counts: NodeCounts,
     gates: Gates,
+    /// The last frame answered and the answer sent, to send again for a copy of that frame.
+    last_answer: Option<LastAnswer>,
+    /// The last frame refused: a copy of it is refused without checking it again (a
+    /// retransmitted frame from far ahead must not confirm its own clock jump).
+    last_refused: Option<VisionFrame>,
+}
+
+/// A frame and what the node answered to it.
+struct LastAnswer {
+    frame: VisionFrame,
+    commands: TeamCommands,
+    telemetry: Telemetry,
+}
+
+/// What a received frame is, against the frames already handled.
+enum Seen {
+    /// Not seen before: run the team on it.
+    New,
+    /// A copy of the frame answered last: send the same answer again.
+    Answered,
+    /// A copy of the frame refused last.
+    Refused,
+    /// Older than the frame answered last, on the same clock (a late copy, not a reset).
+    Late,
 }
 
 /// What the node refused or skipped, since it started.
@@ -49,8 +81,11 @@ pub struct TeamNode<C: Command, R: RoleSpec> {
 pub struct NodeCounts {
     /// Vision frames that failed the frame checks.
     pub frames_refused: u64,
-    /// Good frames not answered because a newer one was waiting.
+    /// Good frames not answered because a newer one was waiting, or because they came after
+    /// a newer one was answered (late copies).
     pub frames_dropped: u64,
+    /// Copies of the frame answered last, answered again with the same commands.
+    pub answers_resent: u64,
     pub requests_refused: u64,
     pub policies_refused: u64,
 }
@@ -102,6 +137,8 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                 requests: LogGate::every_few_seconds(),
                 policies: LogGate::every_few_seconds(),
             },
+            last_answer: None,
+            last_refused: None,
         })
     }
 
@@ -145,8 +182,9 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
 
     /// Handles every queued message: referee states, policy announcements and requests first,
     /// then the vision frames: the newest good one is answered, older ones are dropped (a team
-    /// that fell behind acts on the present, not on a backlog), refused ones counted. Returns
-    /// the number of frames answered (0 or 1).
+    /// that fell behind acts on the present, not on a backlog), refused ones counted. A copy of
+    /// the frame answered last is answered again with the same commands (when no new frame
+    /// came), a copy of an older frame dropped. Returns the number of frames answered (0 or 1).
     pub fn pump(&mut self) -> Result<usize, NodeError> {
         for referee in self.referee.drain() {
             self.team.on_referee(&referee.message);
@@ -167,13 +205,34 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
         }
         let frames = self.vision.drain();
         let mut answered = 0;
+        let mut resend = false;
         for (age, frame) in frames.iter().rev().enumerate() {
+            match self.seen(&frame.message) {
+                Seen::New => {}
+                Seen::Answered => {
+                    resend = true;
+                    continue;
+                }
+                Seen::Refused => {
+                    self.counts.frames_refused += 1;
+                    continue;
+                }
+                Seen::Late => {
+                    self.counts.frames_dropped += 1;
+                    continue;
+                }
+            }
             match self.team.on_vision(&frame.message) {
                 Ok(out) => {
                     self.lcm
                         .publish_message(self.commands_channel, &out.commands)?;
                     self.lcm
                         .publish_message(self.telemetry_channel, &out.telemetry)?;
+                    self.last_answer = Some(LastAnswer {
+                        frame: frame.message.clone(),
+                        commands: out.commands,
+                        telemetry: out.telemetry,
+                    });
                     answered = 1;
                     self.frames += 1;
                     let older = (frames.len() - 1 - age) as u64;
@@ -190,11 +249,43 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                 }
                 Err(e) => {
                     self.counts.frames_refused += 1;
+                    self.last_refused = Some(frame.message.clone());
                     warn_limited!(self.gates.frames, "{e}; refused");
                 }
             }
         }
+        if answered == 0 && resend {
+            if let Some(last) = &self.last_answer {
+                self.lcm
+                    .publish_message(self.commands_channel, &last.commands)?;
+                self.lcm
+                    .publish_message(self.telemetry_channel, &last.telemetry)?;
+                self.counts.answers_resent += 1;
+                answered = 1;
+            }
+        }
         Ok(answered)
+    }
+
+    /// Whether `frame` is new, a copy of the frame answered or refused last, or a late one.
+    fn seen(&self, frame: &VisionFrame) -> Seen {
+        if self.last_refused.as_ref() == Some(frame) {
+            return Seen::Refused;
+        }
+        let Some(last) = &self.last_answer else {
+            return Seen::New;
+        };
+        if &last.frame == frame {
+            return Seen::Answered;
+        }
+        // An older frame whose capture is not from before a reset (time back by more than the
+        // clock rule's reset step): a copy that came late.
+        if frame.frame_number < last.frame.frame_number
+            && frame.sim_time >= last.frame.sim_time - RESET_BACK_S
+        {
+            return Seen::Late;
+        }
+        Seen::New
     }
 
     /// Dispatches the LCM instance and answers frames until `stop` is set.

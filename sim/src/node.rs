@@ -7,15 +7,24 @@
 //! after each frame is dispatched the node calls their `pump`, they read their queues and publish
 //! their answers, and the node dispatches those at once. The messages still go through LCM, but
 //! no thread has to wake up per frame, which on this machine is what a frame costs.
+//!
+//! In lockstep a frame a waited-for team has not answered is sent again, byte for byte, every
+//! `retransmit_after` (see [`lockstep`]): a lost packet costs a few milliseconds, not the
+//! lockstep timeout. Repeated answers are recognised and applied once.
+
+mod lockstep;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
-use lcm_rs::{Lcm, LcmError, Received, Subscription};
+use lcm_rs::{Lcm, LcmError, Message, Received, Subscription};
 use msgs::channels;
 use msgs::stp::{SimControl, TeamCommands};
 use tracing::{info, warn};
+
+use lockstep::{AnswerLog, ResendClock, SentFrame};
+pub use lockstep::{LockstepCounts, DEFAULT_RETRANSMIT_AFTER};
 
 use crate::config::{StepMode, TeamColor};
 use crate::simulator::{SimStats, Simulator};
@@ -105,6 +114,8 @@ struct TeamLink {
     answered: bool,
     /// Rate limit of its timeout warnings.
     timeouts_logged: vocab::log_gate::LogGate,
+    /// The frames its recent answers were taken for (lockstep: a repeat is ignored).
+    answers: AnswerLog,
 }
 
 pub struct SimNode {
@@ -117,6 +128,9 @@ pub struct SimNode {
     stop: Arc<AtomicBool>,
     last_referee: Option<(RefereeKey, f64)>,
     peers: Vec<Box<dyn Peer>>,
+    /// Lockstep: send an unanswered frame again this often (`None`: never).
+    retransmit_after: Option<Duration>,
+    lockstep_counts: LockstepCounts,
 }
 
 impl SimNode {
@@ -144,6 +158,8 @@ impl SimNode {
             stop: Arc::new(AtomicBool::new(false)),
             last_referee: None,
             peers: Vec::new(),
+            retransmit_after: Some(DEFAULT_RETRANSMIT_AFTER),
+            lockstep_counts: LockstepCounts::default(),
         })
     }
 
@@ -242,12 +258,20 @@ impl SimNode {
                 }
             }
         }
+        let counts = self.lockstep_counts;
+        if counts.retransmissions > 0 || counts.repeated_answers > 0 {
+            info!(
+                "lockstep: {} frames sent again, {} repeated answers ignored",
+                counts.retransmissions, counts.repeated_answers
+            );
+        }
         Ok(self.sim.stats())
     }
 
     /// The vision frame, preceded by the referee state when it changed or `REFEREE_PERIOD_S`
     /// passed (a game controller's keep-alive), so a team always has the referee of the frame.
-    fn publish_frame(&mut self) -> Result<(), NodeError> {
+    /// Returns what was sent, for a retransmission.
+    fn publish_frame(&mut self) -> Result<SentFrame, NodeError> {
         let frame = self.sim.vision_frame();
         let referee = self.sim.referee_state();
         let key = (
@@ -265,22 +289,25 @@ impl SimNode {
             }
             None => true,
         };
+        let encode = |channel: &'static str, result: Result<Vec<u8>, lcm_rs::EncodeError>| {
+            result.map_err(|source| NodeError::Publish {
+                channel,
+                source: LcmError::Encode {
+                    channel: channel.to_string(),
+                    source,
+                },
+            })
+        };
+        let mut sent = SentFrame::default();
         if due {
             self.last_referee = Some((key, referee.sim_time));
-            self.lcm
-                .publish_message(channels::REFEREE, &referee)
-                .map_err(|source| NodeError::Publish {
-                    channel: channels::REFEREE,
-                    source,
-                })?;
+            let bytes = encode(channels::REFEREE, referee.encode())?;
+            self.publish_referee(&bytes)?;
+            sent.referee = Some(bytes);
         }
-        self.lcm
-            .publish_message(channels::VISION, &frame)
-            .map_err(|source| NodeError::Publish {
-                channel: channels::VISION,
-                source,
-            })?;
-        Ok(())
+        sent.vision = encode(channels::VISION, frame.encode())?;
+        self.publish_bytes(channels::VISION, &sent.vision)?;
+        Ok(sent)
     }
 
     fn take_controls(&mut self) {
@@ -291,17 +318,29 @@ impl SimNode {
         }
     }
 
-    /// Hands received commands to the simulator; marks teams that answered `frame`.
+    /// Hands received commands to the simulator; marks teams that answered the current frame.
+    /// In lockstep an answer to a frame whose answer was already taken (a team answering a
+    /// retransmitted frame again, a duplicated packet) is ignored: commands apply once.
     fn take_commands(&mut self) -> usize {
         let mut taken = 0;
+        let lockstep = self.sim.mode() == StepMode::Lockstep;
+        let current = self.sim.next_frame_number() - 1;
         for team in TeamColor::BOTH {
             let i = team.index();
             while let Some(received) = self.commands[i].try_recv() {
+                let frame = received.message.frame_number;
+                if lockstep && self.links[i].answers.has(frame) {
+                    self.lockstep_counts.repeated_answers += 1;
+                    continue;
+                }
                 taken += 1;
                 self.sim.receive_commands(team, &received.message);
                 let link = &mut self.links[i];
-                if received.message.frame_number == self.sim.next_frame_number() - 1 {
+                if frame == current {
                     link.answered = true;
+                    if lockstep {
+                        link.answers.remember(frame);
+                    }
                 }
                 if !link.active && self.options.wait_for == WaitFor::Auto {
                     info!("{} team is answering: lockstep waits for it", team.name());
@@ -321,7 +360,7 @@ impl SimNode {
         for link in &mut self.links {
             link.answered = false;
         }
-        self.publish_frame()?;
+        let sent = self.publish_frame()?;
         self.pump_peers()?;
         let started = Instant::now();
         let timeout = wait_of(self.sim.config().lockstep_timeout_s);
@@ -332,19 +371,34 @@ impl SimNode {
         } else {
             wait_of(self.sim.config().control_period_s)
         };
+        // Only a frame someone is waited for is sent again.
+        let mut resend = ResendClock::new(
+            started,
+            if any_active {
+                self.retransmit_after
+            } else {
+                None
+            },
+        );
         loop {
             self.take_commands();
             if any_active && !self.waiting_for_someone() {
                 break;
             }
-            let elapsed = started.elapsed();
+            let now = Instant::now();
+            let elapsed = now.saturating_duration_since(started);
             if elapsed >= budget {
                 if any_active {
                     self.note_timeout();
                 }
                 break;
             }
-            self.lcm.handle_timeout(budget - elapsed)?;
+            if resend.due(now) {
+                self.retransmit(&sent)?;
+                continue;
+            }
+            let wait = (budget - elapsed).min(resend.until_next(now).unwrap_or(Duration::MAX));
+            self.lcm.handle_timeout(wait)?;
         }
         self.take_controls();
         self.sim.advance();
