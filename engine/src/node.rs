@@ -101,6 +101,11 @@ struct Gates {
 /// The most LCM messages one turn of `run` dispatches before the team answers (a flood must not
 /// keep the team from answering).
 const MAX_MESSAGES_PER_TURN: usize = 10_000;
+/// Vision frames kept waiting (the newest); referee states and skill requests.
+const VISION_QUEUE: usize = 64;
+const OTHER_QUEUE: usize = 1024;
+/// Frames dropped at once that are worth a warning (a stall, not jitter).
+const STALL_FRAMES: u64 = 5;
 
 /// What a team does with a `POLICY` announcement; an error is logged.
 pub type PolicyListener = Box<dyn FnMut(&PolicyAnnouncement) -> Result<(), String> + Send>;
@@ -108,11 +113,12 @@ pub type PolicyListener = Box<dyn FnMut(&PolicyAnnouncement) -> Result<(), Strin
 impl<C: Command, R: RoleSpec> TeamNode<C, R> {
     pub fn new(team: Team<C, R>, lcm: Lcm) -> Result<TeamNode<C, R>, NodeError> {
         let vision = lcm.subscribe_message::<VisionFrame>(channels::VISION)?;
-        vision.set_queue_capacity(0);
+        // Bounded: a flood keeps the newest frames, which are the only ones answered.
+        vision.keep_newest(VISION_QUEUE);
         let referee = lcm.subscribe_message::<RefereeState>(channels::REFEREE)?;
-        referee.set_queue_capacity(0);
+        referee.keep_newest(OTHER_QUEUE);
         let requests = lcm.subscribe_message::<SkillRequest>(channels::SKILL_REQUEST)?;
-        requests.set_queue_capacity(0);
+        requests.set_queue_capacity(OTHER_QUEUE);
         let policies = lcm.subscribe_message::<PolicyAnnouncement>(channels::POLICY)?;
         let (commands_channel, telemetry_channel) = match team.color() {
             TeamColor::Yellow => (channels::COMMANDS_YELLOW, channels::TELEMETRY_YELLOW),
@@ -236,8 +242,9 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                     answered = 1;
                     self.frames += 1;
                     let older = (frames.len() - 1 - age) as u64;
-                    if older > 0 {
-                        self.counts.frames_dropped += older;
+                    self.counts.frames_dropped += older;
+                    // A frame or two behind is the jitter of a busy machine; more is a stall.
+                    if older >= STALL_FRAMES {
                         warn_limited!(
                             self.gates.dropped,
                             "answered VISION frame {} and dropped {older} older frames \

@@ -4,49 +4,20 @@
 
 mod support;
 
-use std::sync::Arc;
-
 use engine::node::TeamNode;
-use engine::team::{Team, TeamConfig};
-use engine::world::TeamColor;
+use engine::team::Team;
 use lcm_rs::Lcm;
 use msgs::channels;
-use msgs::stp::{Pose2d, SkillRequest, TeamCommands, VisionFrame, VisionRobot};
-use support::{waiter, Counts, FakeCommand, FakeMove, FakeSpec};
+use msgs::stp::{SkillRequest, TeamCommands, VisionFrame, VisionRobot};
+use support::{FakeCommand, FakeSpec};
 
 fn team() -> Team<FakeCommand, FakeSpec> {
-    let config = TeamConfig::new(TeamColor::Yellow, FakeCommand::Hold {}, FakeMove);
-    let mut team = Team::new(
-        config,
-        support::skills(Arc::new(Counts::default())),
-        support::roles(),
-    )
-    .expect("team");
-    team.set_roles("wait", &[waiter(1.0, 0.0)]).expect("play");
-    team
+    support::waiting_team()
 }
 
 /// Frame `n` at `n * 10 ms` with our robot 0 at `x`.
 fn frame(n: i64, x: f64) -> VisionFrame {
-    let t = n as f64 * 0.01;
-    VisionFrame {
-        frame_number: n,
-        sim_time: t,
-        send_time: t,
-        num_robots: 1,
-        robots: vec![VisionRobot {
-            team: 0,
-            id: 0,
-            visible: true,
-            pose: Pose2d {
-                x,
-                y: 0.0,
-                theta: 0.0,
-            },
-            velocity: Default::default(),
-        }],
-        ..Default::default()
-    }
+    support::one_robot_frame(n, n as f64 * 0.01, x)
 }
 
 #[test]
@@ -128,7 +99,9 @@ fn a_team_behind_answers_the_newest_frame_and_drops_the_backlog() {
     let sent: Vec<_> = answers.drain().into_iter().map(|m| m.message).collect();
     assert_eq!(sent.len(), 1);
     assert_eq!(sent[0].frame_number, 200, "the newest frame");
-    assert_eq!(node.counts().frames_dropped, 199);
+    // The queue keeps the newest 64 frames (the older ones never wait in memory); the node
+    // answers the newest of those and drops the other 63.
+    assert_eq!(node.counts().frames_dropped, 63);
     // The newest frame is hostile: the newest good one before it is answered.
     for n in 201..=205 {
         let mut f = frame(n, 0.0);

@@ -5,51 +5,23 @@
 
 mod support;
 
-use std::sync::Arc;
-
 use engine::node::TeamNode;
-use engine::team::{Team, TeamConfig};
-use engine::world::TeamColor;
 use lcm_rs::{Lcm, Subscription};
 use msgs::channels;
-use msgs::stp::{Pose2d, TeamCommands, Telemetry, VisionFrame, VisionRobot};
-use support::{waiter, Counts, FakeCommand, FakeSpec};
+use msgs::stp::{TeamCommands, Telemetry, VisionFrame};
+use support::{FakeCommand, FakeSpec};
 
 type Node = TeamNode<FakeCommand, FakeSpec>;
 
 fn new_node() -> (Node, Lcm) {
-    let config = TeamConfig::new(TeamColor::Yellow, FakeCommand::Hold {}, support::FakeMove);
-    let mut team = Team::new(
-        config,
-        support::skills(Arc::new(Counts::default())),
-        support::roles(),
-    )
-    .expect("team");
-    team.set_roles("wait", &[waiter(1.0, 0.0)]).expect("play");
     let lcm = Lcm::new("memq://").expect("memq");
-    (TeamNode::new(team, lcm.clone()).expect("node"), lcm)
+    let node = TeamNode::new(support::waiting_team(), lcm.clone()).expect("node");
+    (node, lcm)
 }
 
 /// Frame `n` at `t` s with our robot 0 at `x`.
 fn frame(n: i64, t: f64, x: f64) -> VisionFrame {
-    VisionFrame {
-        frame_number: n,
-        sim_time: t,
-        send_time: t,
-        num_robots: 1,
-        robots: vec![VisionRobot {
-            team: 0,
-            id: 0,
-            visible: true,
-            pose: Pose2d {
-                x,
-                y: 0.0,
-                theta: 0.0,
-            },
-            velocity: Default::default(),
-        }],
-        ..Default::default()
-    }
+    support::one_robot_frame(n, t, x)
 }
 
 struct Wire {

@@ -292,3 +292,38 @@ pub fn roles() -> RoleRegistry<FakeCommand, FakeSpec> {
     }
     r
 }
+
+/// A yellow team of the fake plugins playing one waiter at (1, 0).
+pub fn waiting_team() -> engine::team::Team<FakeCommand, FakeSpec> {
+    let config = engine::team::TeamConfig::new(
+        engine::world::TeamColor::Yellow,
+        FakeCommand::Hold {},
+        FakeMove,
+    );
+    let mut team = engine::team::Team::new(config, skills(Arc::new(Counts::default())), roles())
+        .expect("team");
+    team.set_roles("wait", &[waiter(1.0, 0.0)]).expect("play");
+    team
+}
+
+/// Frame `n` captured and sent at `t` s with our robot 0 at `x`.
+pub fn one_robot_frame(n: i64, t: f64, x: f64) -> msgs::stp::VisionFrame {
+    msgs::stp::VisionFrame {
+        frame_number: n,
+        sim_time: t,
+        send_time: t,
+        num_robots: 1,
+        robots: vec![msgs::stp::VisionRobot {
+            team: 0,
+            id: 0,
+            visible: true,
+            pose: msgs::stp::Pose2d {
+                x,
+                y: 0.0,
+                theta: 0.0,
+            },
+            velocity: Default::default(),
+        }],
+        ..Default::default()
+    }
+}
