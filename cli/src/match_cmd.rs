@@ -265,6 +265,8 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<MatchReport> {
     // Watched on the truth every frame: STOP speed and possession.
     let mut watch = MatchWatch::default();
     let started = Instant::now();
+    // Ctrl-C ends the match after the current frame; the report covers what was played.
+    crate::interrupt::forward_to(node.stop_flag());
     let stats = node.run_with(|sim| {
         watch.observe(sim);
         if sim.stats().frames % 100 == 0 {
