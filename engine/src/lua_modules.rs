@@ -25,8 +25,17 @@ pub fn sandbox() -> mlua::Result<Lua> {
     }
     let string: Table = globals.get("string")?;
     string.raw_set("dump", Value::Nil)?;
+    lua.load(include_str!("lua/string_guard.lua"))
+        .set_name("@string_guard.lua (built in)")
+        .call::<()>((MAX_PATTERN_STEPS, MAX_REP_BYTES))?;
     Ok(lua)
 }
+
+/// The most backtracking steps a string pattern may promise (subject length to the power of
+/// its repetition items): about a second of the worst case.
+const MAX_PATTERN_STEPS: f64 = 1e8;
+/// The longest string `string.rep` makes, bytes.
+const MAX_REP_BYTES: i64 = 1 << 20;
 
 /// The engine's modules: name and source.
 const BUILTIN: [(&str, &str); 1] = [("stp.team", include_str!("lua/team.lua"))];

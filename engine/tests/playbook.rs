@@ -381,6 +381,34 @@ fn plays_run_in_a_sandbox_without_files_commands_or_bytecode() {
             .unwrap_or_else(|| panic!("{body} was allowed"));
         assert!(e.to_string().contains("plays/p.lua"), "{body}: {e}");
     }
+    // String work done inside one C call, where the instruction limit cannot stop it: a
+    // pattern that would backtrack for hours and a gigabyte string.rep are refused at once.
+    for body in [
+        "string.find(string.rep('a', 40), string.rep('a*', 40) .. 'b')",
+        "('x'):rep(1e9)",
+        "string.gsub(string.rep('ab', 2000), '(.-)(.-)(.-)x', '')",
+    ] {
+        let started = std::time::Instant::now();
+        let e = book(&[("plays/p.lua", &play(body))])
+            .err()
+            .unwrap_or_else(|| panic!("{body} was allowed"));
+        assert!(
+            e.to_string().contains("could run for hours") || e.to_string().contains("string.rep"),
+            "{body}: {e}"
+        );
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(1),
+            "{body}"
+        );
+    }
+    // Everyday string work still works.
+    assert!(book(&[(
+        "plays/p.lua",
+        &play(
+            "('kickoff_ours'):find('kick') == 1 and ('a,b'):gsub(',', ';') == 'a;b' or error('x')"
+        )
+    )])
+    .is_ok());
     // A module that requires itself is refused naming the loop, not a stack overflow.
     let looped = book(&[
         ("plays/lib/a.lua", "return require('lib.b')"),
