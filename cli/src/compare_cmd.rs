@@ -112,6 +112,7 @@ pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
                     realism: "realistic".into(),
                     json: None,
                     url: "memq://".into(),
+                    retransmit_ms: 20,
                 },
                 false,
             )?)?;

@@ -41,6 +41,10 @@ pub struct MatchArgs {
     /// two `stp ai` as separate processes on it.
     #[arg(long, default_value = "memq://")]
     pub url: String,
+    /// With a network URL: the simulator sends a frame again when a team has not answered it
+    /// within this many milliseconds (a lost packet); 0: never.
+    #[arg(long, default_value_t = 20)]
+    pub retransmit_ms: u64,
 }
 
 /// A team node for `color` from its team file, on the simulator's field with the simulator's
@@ -151,6 +155,7 @@ fn play_as_nodes(args: &MatchArgs) -> Result<MatchReport> {
             "lockstep",
         ])
         .args(["--seed", &args.seed.to_string(), "--realism", &args.realism])
+        .args(["--retransmit-ms", &args.retransmit_ms.to_string()])
         .args(["--model", &format!("{:?}", args.model).to_lowercase()])
         .args([
             "--half-seconds",

@@ -70,6 +70,7 @@ fn match_args(table: Option<Table>) -> mlua::Result<MatchArgs> {
         realism: "realistic".into(),
         json: None,
         url: "memq://".into(),
+        retransmit_ms: 20,
     };
     let Some(t) = table else {
         return Ok(args);
