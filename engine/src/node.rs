@@ -285,9 +285,12 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
         if &last.frame == frame {
             return Seen::Answered;
         }
-        // An older frame whose capture is not from before a reset (time back by more than the
-        // clock rule's reset step): a copy that came late.
+        // An older frame whose capture is no newer than the last answered one and not from
+        // before a reset (time back by more than the clock rule's reset step): a copy that came
+        // late. A lower number with a newer capture is a new frame: a frame number from outside
+        // (one forged far ahead, say) must not make every later frame look late.
         if frame.frame_number < last.frame.frame_number
+            && frame.sim_time <= last.frame.sim_time
             && frame.sim_time >= last.frame.sim_time - RESET_BACK_S
         {
             return Seen::Late;

@@ -154,3 +154,19 @@ fn copies_of_a_frame_from_far_ahead_do_not_confirm_its_jump() {
     let (n, answer, _) = wire.exchange(&mut node, &[frame(4, 0.04, 0.0)]);
     assert_eq!((n, answer[0].frame_number), (1, 4));
 }
+
+#[test]
+fn a_frame_number_forged_far_ahead_does_not_make_later_frames_late() {
+    let (mut node, lcm) = node_after(&[(100, 1.0), (101, 1.01)]);
+    let wire = Wire::new(&lcm);
+    // One frame with the next capture but a number 100,000 ahead (from outside).
+    let (n, _, _) = wire.exchange(&mut node, &[frame(100_102, 1.02, 0.0)]);
+    assert_eq!(n, 1);
+    // The simulator's own next frames, lower numbers with newer captures, are answered.
+    for k in 0..10 {
+        let f = frame(102 + k, 1.03 + 0.01 * k as f64, 0.0);
+        let (n, answer, _) = wire.exchange(&mut node, &[f]);
+        assert_eq!((n, answer.len()), (1, 1), "frame {}", 102 + k);
+        assert_eq!(answer[0].frame_number, 102 + k);
+    }
+}
