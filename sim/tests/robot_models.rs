@@ -184,9 +184,9 @@ fn stop_after_commands_end(model: ModelKind) -> f64 {
 
 #[test]
 fn when_commands_stop_the_robot_stops_at_once_after_the_command_timeout() {
-    // Real SSL firmware stops its motors when the radio goes quiet; the robot does not ramp
-    // down at its command deceleration (1.3 m/s at 2.5-3 m/s^2 took 0.64 s with the 0.1 s
-    // timeout).
+    // Real SSL firmware brakes at once when the radio goes quiet: after the 0.1 s command
+    // timeout the robot brakes at the firmware's deceleration limit, and the wheeled one as
+    // hard as the carpet's traction allows.
     for model in [ModelKind::Ideal, ModelKind::Wheels] {
         let t = stop_after_commands_end(model);
         assert!(
