@@ -6,11 +6,16 @@
 //! Over a lossy network the simulator sends a frame again when its answer does not come (see
 //! `sim::node`): the node remembers its last answer and sends it again, unchanged, for a copy of
 //! the frame it answered, without running the team a second time (that would change the team's
-//! state); a copy of an older frame arriving late is dropped.
+//! state); a copy of an older frame arriving late is dropped. A frame naming a referee state
+//! the team has not received waits a little for it (see `referee_wait`).
+
+mod referee_wait;
+
+pub use referee_wait::REFEREE_WAIT;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use lcm_rs::{HandleOutcome, Lcm, LcmError, Received, Subscription};
 use msgs::channels;
@@ -27,6 +32,7 @@ use crate::role::RoleSpec;
 use crate::skill::Command;
 use crate::team::Team;
 use crate::world::TeamColor;
+use referee_wait::{RefereeWait, Verdict};
 
 #[derive(Debug, thiserror::Error)]
 pub enum NodeError {
@@ -55,6 +61,7 @@ pub struct TeamNode<C: Command, R: RoleSpec> {
     /// The last frame refused: a copy of it is refused without checking it again (a
     /// retransmitted frame from far ahead must not confirm its own clock jump).
     last_refused: Option<VisionFrame>,
+    referee_wait: RefereeWait,
 }
 
 /// A frame and what the node answered to it.
@@ -88,6 +95,8 @@ pub struct NodeCounts {
     pub answers_resent: u64,
     pub requests_refused: u64,
     pub policies_refused: u64,
+    /// Frames answered after waiting in vain for the referee state they name.
+    pub frames_without_referee: u64,
 }
 
 /// Rate limits of the node's repeated warnings.
@@ -96,6 +105,7 @@ struct Gates {
     dropped: LogGate,
     requests: LogGate,
     policies: LogGate,
+    referee: LogGate,
 }
 
 /// The most LCM messages one turn of `run` dispatches before the team answers (a flood must not
@@ -142,9 +152,11 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                 dropped: LogGate::every_few_seconds(),
                 requests: LogGate::every_few_seconds(),
                 policies: LogGate::every_few_seconds(),
+                referee: LogGate::every_few_seconds(),
             },
             last_answer: None,
             last_refused: None,
+            referee_wait: RefereeWait::default(),
         })
     }
 
@@ -193,6 +205,7 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
     /// came), a copy of an older frame dropped. Returns the number of frames answered (0 or 1).
     pub fn pump(&mut self) -> Result<usize, NodeError> {
         for referee in self.referee.drain() {
+            self.referee_wait.received(referee.message.frame_number);
             self.team.on_referee(&referee.message);
         }
         for announcement in self.policies.drain() {
@@ -209,11 +222,13 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                 warn_limited!(self.gates.requests, "{}", shorten(&e.to_string()));
             }
         }
-        let frames = self.vision.drain();
+        let frames: Vec<VisionFrame> = (self.referee_wait.take_held().into_iter())
+            .chain(self.vision.drain().into_iter().map(|r| r.message))
+            .collect();
         let mut answered = 0;
         let mut resend = false;
         for (age, frame) in frames.iter().rev().enumerate() {
-            match self.seen(&frame.message) {
+            match self.seen(frame) {
                 Seen::New => {}
                 Seen::Answered => {
                     resend = true;
@@ -228,14 +243,34 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                     continue;
                 }
             }
-            match self.team.on_vision(&frame.message) {
+            match self.referee_wait.verdict(frame, Instant::now()) {
+                Verdict::Answer => {}
+                Verdict::Hold => {
+                    // Kept for the next turn; the older ones will not be answered.
+                    self.counts.frames_dropped += (frames.len() - 1 - age) as u64;
+                    break;
+                }
+                Verdict::AnswerWithout => {
+                    self.counts.frames_without_referee += 1;
+                    warn_limited!(
+                        self.gates.referee,
+                        "VISION frame {} names REFEREE state {}, which did not come in {} ms; \
+                         answered with the referee state the team has",
+                        frame.frame_number,
+                        frame.referee_frame,
+                        referee_wait::REFEREE_WAIT.as_millis()
+                    );
+                }
+            }
+            match self.team.on_vision(frame) {
                 Ok(out) => {
                     self.lcm
                         .publish_message(self.commands_channel, &out.commands)?;
                     self.lcm
                         .publish_message(self.telemetry_channel, &out.telemetry)?;
+                    self.referee_wait.answered();
                     self.last_answer = Some(LastAnswer {
-                        frame: frame.message.clone(),
+                        frame: frame.clone(),
                         commands: out.commands,
                         telemetry: out.telemetry,
                     });
@@ -249,14 +284,14 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                             self.gates.dropped,
                             "answered VISION frame {} and dropped {older} older frames \
                              (the team fell behind)",
-                            frame.message.frame_number
+                            frame.frame_number
                         );
                     }
                     break;
                 }
                 Err(e) => {
                     self.counts.frames_refused += 1;
-                    self.last_refused = Some(frame.message.clone());
+                    self.last_refused = Some(frame.clone());
                     warn_limited!(self.gates.frames, "{e}; refused");
                 }
             }

@@ -27,6 +27,7 @@ fn full_frame() -> stp::VisionFrame {
         sim_time: 1234.56,
         send_time: 1234.6,
         capture_time_us: 1_797_000_000_000_000,
+        referee_frame: 0,
         ball_visible: true,
         ball_position: [0.1, -0.2, 0.0],
         ball_velocity: [1.0, 0.5, 0.0],

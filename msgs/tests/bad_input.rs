@@ -19,8 +19,8 @@ fn frame_with_robots(n: usize) -> stp::VisionFrame {
 }
 
 /// Byte offset of `ball_visible` in an encoded vision frame: fingerprint, frame_number,
-/// sim_time, send_time, capture_time_us.
-const BALL_VISIBLE_AT: usize = 8 + 8 + 8 + 8 + 8;
+/// sim_time, send_time, capture_time_us, referee_frame.
+const BALL_VISIBLE_AT: usize = 8 + 8 + 8 + 8 + 8 + 8;
 /// Byte offset of `num_robots`: then the ball flag and the two ball vectors.
 const NUM_ROBOTS_AT: usize = BALL_VISIBLE_AT + 1 + 24 + 24;
 

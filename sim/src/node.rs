@@ -127,6 +127,9 @@ pub struct SimNode {
     links: [TeamLink; 2],
     stop: Arc<AtomicBool>,
     last_referee: Option<(RefereeKey, f64)>,
+    /// The referee state sent last, as sent: its frame number is named in every vision frame,
+    /// and a retransmission sends it again.
+    referee_sent: Option<(i64, Vec<u8>)>,
     peers: Vec<Box<dyn Peer>>,
     /// Lockstep: send an unanswered frame again this often (`None`: never).
     retransmit_after: Option<Duration>,
@@ -157,6 +160,7 @@ impl SimNode {
             links,
             stop: Arc::new(AtomicBool::new(false)),
             last_referee: None,
+            referee_sent: None,
             peers: Vec::new(),
             retransmit_after: Some(DEFAULT_RETRANSMIT_AFTER),
             lockstep_counts: LockstepCounts::default(),
@@ -270,9 +274,10 @@ impl SimNode {
 
     /// The vision frame, preceded by the referee state when it changed or `REFEREE_PERIOD_S`
     /// passed (a game controller's keep-alive), so a team always has the referee of the frame.
-    /// Returns what was sent, for a retransmission.
+    /// The frame names that state's frame number: a team that lost it waits for the copy a
+    /// retransmission brings. Returns what was sent, for a retransmission.
     fn publish_frame(&mut self) -> Result<SentFrame, NodeError> {
-        let frame = self.sim.vision_frame();
+        let mut frame = self.sim.vision_frame();
         let referee = self.sim.referee_state();
         let key = (
             referee.command,
@@ -303,7 +308,11 @@ impl SimNode {
             self.last_referee = Some((key, referee.sim_time));
             let bytes = encode(channels::REFEREE, referee.encode())?;
             self.publish_referee(&bytes)?;
-            sent.referee = Some(bytes);
+            self.referee_sent = Some((referee.frame_number, bytes));
+        }
+        if let Some((number, bytes)) = &self.referee_sent {
+            frame.referee_frame = *number;
+            sent.referee = Some(bytes.clone());
         }
         sent.vision = encode(channels::VISION, frame.encode())?;
         self.publish_bytes(channels::VISION, &sent.vision)?;

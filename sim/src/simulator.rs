@@ -347,6 +347,8 @@ impl Simulator {
                 ball_velocity: c.ball_velocity,
                 num_robots: c.robots.len() as i32,
                 robots: c.robots.clone(),
+                // Named by the node that sends the frame with its referee state.
+                referee_frame: 0,
             },
             None => VisionFrame {
                 frame_number: number,

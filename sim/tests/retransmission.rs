@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use lcm_rs::{Lcm, Message};
 use msgs::channels;
-use msgs::stp::{RobotCommand, TeamCommands, Twist2d, VisionFrame};
+use msgs::stp::{RefereeState, RobotCommand, TeamCommands, Twist2d, VisionFrame};
 use sim::{ModelKind, NodeOptions, SimConfig, SimNode, Simulator, TeamColor, WaitFor};
 
 fn config() -> SimConfig {
@@ -28,6 +28,8 @@ fn config() -> SimConfig {
 struct Run {
     /// Every copy of every frame received, in order.
     copies: Vec<Vec<u8>>,
+    /// The frame number of every copy of every referee state received, in order.
+    referee_copies: Vec<i64>,
     stats: sim::SimStats,
     counts: sim::node::LockstepCounts,
     wall: Duration,
@@ -47,6 +49,10 @@ fn run(
         .subscribe_message::<VisionFrame>(channels::VISION)
         .expect("subscribe");
     vision.set_queue_capacity(0);
+    let referee = lcm
+        .subscribe_message::<RefereeState>(channels::REFEREE)
+        .expect("subscribe");
+    referee.set_queue_capacity(0);
     let team_lcm = lcm.clone();
     let team = thread::spawn(move || {
         let mut copies = Vec::new();
@@ -100,6 +106,11 @@ fn run(
     drop(node);
     Run {
         copies: team.join().expect("team"),
+        referee_copies: referee
+            .drain()
+            .into_iter()
+            .map(|r| r.message.frame_number)
+            .collect(),
         stats,
         counts,
         wall,
@@ -141,6 +152,29 @@ fn a_missed_frame_is_sent_again_within_milliseconds_and_the_run_is_unchanged() {
         assert_eq!(copies.len(), 2, "frame {n}");
         assert_eq!(copies[0], copies[1], "frame {n} sent again byte for byte");
     }
+    // Every frame names the referee state sent with or before it (one at least every 0.1 s),
+    // and every retransmission sent that state again: a team that lost it gets it.
+    for copy in &lossy.copies {
+        let frame = VisionFrame::decode(copy).expect("decodes");
+        let n = frame.frame_number;
+        assert!(
+            lossy.referee_copies.contains(&frame.referee_frame),
+            "frame {n}"
+        );
+        assert!((0..=10).contains(&(n - frame.referee_frame)), "frame {n}");
+    }
+    let states = |r: &Run| {
+        let mut s = r.referee_copies.clone();
+        s.dedup();
+        s.len()
+    };
+    assert_eq!(states(&lossy), states(&clean));
+    assert_eq!(
+        clean.referee_copies.len(),
+        states(&clean),
+        "memq: one copy each"
+    );
+    assert_eq!(lossy.referee_copies.len(), states(&lossy) + 20);
     // Every seventh answer came twice: the second one was ignored.
     assert_eq!(lossy.counts.repeated_answers, 29);
     // The same frames and the same commands applied as without loss.

@@ -6,7 +6,10 @@
 //! timeout. Instead, while a waited-for team has not answered, the node sends the same frame
 //! again every `retransmit_after`; a team that had answered it sends its cached answer again
 //! (see `engine::node::TeamNode`), which the node recognises as a repeat and ignores. Over a
-//! network each referee state goes out in a few copies (a retransmission sends them again).
+//! network each referee state goes out in a few copies, and a retransmission sends the newest
+//! one again: every frame names the referee state it goes with, and a team that lacks it waits
+//! for it (see `engine::node`), so even a state whose copies were all lost keeps the game the
+//! same.
 
 use std::time::{Duration, Instant};
 
@@ -21,10 +24,9 @@ pub const DEFAULT_RETRANSMIT_AFTER: Duration = Duration::from_millis(20);
 
 /// Frames a team answered whose repeats are still recognised.
 const REMEMBERED_ANSWERS: usize = 8;
-/// Copies of each referee state sent over a network (`memq://` loses nothing: one). A team acts
-/// on the referee state it has when a frame comes, and nothing tells it that a state sent with
-/// the frame was lost: a copy that gets through keeps the game the same (three copies: one in
-/// 8000 states lost at 5 % packet loss). Teams take a repeated state as the same state.
+/// Copies of each referee state sent over a network (`memq://` loses nothing: one). A frame
+/// whose state was lost waits for a retransmission; three copies make that rare (one state in
+/// 8000 at 5 % packet loss). Teams take a repeated state as the same state.
 const REFEREE_COPIES: usize = 3;
 
 /// What the node did to get frames across a lossy network, since it was made.
@@ -73,8 +75,8 @@ impl SimNode {
         Ok(())
     }
 
-    /// Sends `sent` again, identical (the referee state first, as the first time), and lets the
-    /// peers answer.
+    /// Sends `sent` again, identical, preceded by the referee state the frame names, and lets
+    /// the peers answer.
     pub(super) fn retransmit(&mut self, sent: &SentFrame) -> Result<(), NodeError> {
         if let Some(referee) = &sent.referee {
             self.publish_referee(referee)?;
@@ -92,7 +94,7 @@ impl SimNode {
 /// One frame as published: what a retransmission sends again.
 #[derive(Debug, Clone, Default)]
 pub(super) struct SentFrame {
-    /// The referee state sent just before the frame, when one was due with it.
+    /// The newest referee state sent with or before the frame (the one the frame names).
     pub referee: Option<Vec<u8>>,
     pub vision: Vec<u8>,
 }
