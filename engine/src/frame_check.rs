@@ -10,7 +10,10 @@
 //! - ahead by more than 1 s: refused, unless it is the third frame in a row on that new clock
 //!   (each within 1 s of the one before): then the clock did jump (a long network outage, a new
 //!   vision source) and the tracker starts again on it. One frame from far in the future
-//!   neither freezes nor resets the team.
+//!   neither freezes nor resets the team. A receiver that knows it was away (a node that
+//!   stalled: its wall clock moved on by that much since the last frame it took) vouches for
+//!   the time it was away, and a jump ahead by no more than that (plus 1 s) is taken at once:
+//!   a stalled AI acts on the first frame after the stall.
 
 use msgs::stp::VisionFrame;
 
@@ -84,9 +87,22 @@ pub struct FrameClock {
     last: Option<f64>,
     /// The latest capture on a new clock ahead, and how many frames in a row were on it.
     candidate: Option<(f64, u32)>,
+    /// Time the receiver vouches passed since the last accepted frame, s (see `vouch`).
+    vouched: f64,
 }
 
 impl FrameClock {
+    /// The receiver was away `seconds` (wall clock) since the last frame it took: a jump ahead
+    /// by up to that much more than `MAX_STEP_AHEAD_S` needs no confirmation. Holds until the
+    /// next accepted frame; not finite or negative counts as zero.
+    pub fn vouch(&mut self, seconds: f64) {
+        self.vouched = if seconds.is_finite() {
+            seconds.max(0.0)
+        } else {
+            0.0
+        };
+    }
+
     /// Checks `frame` (contents and clock); on success the frame counts as accepted.
     pub fn admit(&mut self, frame: &VisionFrame) -> Result<Clock, FrameRefused> {
         check_contents(frame)?;
@@ -113,7 +129,7 @@ impl FrameClock {
             }
             _ => 1,
         };
-        if count >= JUMP_CONFIRMATIONS {
+        if count >= JUMP_CONFIRMATIONS || step <= MAX_STEP_AHEAD_S + self.vouched {
             self.accept(capture);
             return Ok(Clock::Restarts);
         }
@@ -129,6 +145,7 @@ impl FrameClock {
     fn accept(&mut self, capture: f64) {
         self.last = Some(capture);
         self.candidate = None;
+        self.vouched = 0.0;
     }
 }
 
@@ -240,6 +257,23 @@ mod tests {
         assert!(clock.admit(&frame(8, 500.01)).is_err());
         assert_eq!(clock.admit(&frame(9, 500.02)), Ok(Clock::Restarts));
         assert_eq!(clock.admit(&frame(10, 500.03)), Ok(Clock::Continues));
+    }
+
+    #[test]
+    fn a_receiver_that_was_away_takes_a_jump_as_long_as_its_absence_at_once() {
+        let mut clock = FrameClock::default();
+        assert_eq!(clock.admit(&frame(1, 10.0)), Ok(Clock::Continues));
+        // Away 2 s (stopped): the first frame after, 2.5 s on, is taken.
+        clock.vouch(2.0);
+        assert_eq!(clock.admit(&frame(250, 12.5)), Ok(Clock::Restarts));
+        // The vouch is spent: a jump beyond the time away still needs confirmation.
+        clock.vouch(0.01);
+        assert!(clock.admit(&frame(251, 20.0)).is_err());
+        clock.vouch(f64::INFINITY);
+        assert!(clock.admit(&frame(252, 1e6)).is_err(), "no vouch for ever");
+        clock.vouch(f64::NAN);
+        assert!(clock.admit(&frame(253, 1e6)).is_err());
+        assert_eq!(clock.admit(&frame(254, 12.51)), Ok(Clock::Continues));
     }
 
     #[test]

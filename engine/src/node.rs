@@ -62,6 +62,8 @@ pub struct TeamNode<C: Command, R: RoleSpec> {
     /// retransmitted frame from far ahead must not confirm its own clock jump).
     last_refused: Option<VisionFrame>,
     referee_wait: RefereeWait,
+    /// When the team last took a frame: after a stall the team is told how long it was away.
+    last_taken_at: Option<Instant>,
 }
 
 /// A frame and what the node answered to it.
@@ -157,6 +159,7 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
             last_answer: None,
             last_refused: None,
             referee_wait: RefereeWait::default(),
+            last_taken_at: None,
         })
     }
 
@@ -262,8 +265,12 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                     );
                 }
             }
+            if let Some(at) = self.last_taken_at {
+                self.team.vouch_away(at.elapsed().as_secs_f64());
+            }
             match self.team.on_vision(frame) {
                 Ok(out) => {
+                    self.last_taken_at = Some(Instant::now());
                     self.lcm
                         .publish_message(self.commands_channel, &out.commands)?;
                     self.lcm

@@ -176,6 +176,12 @@ impl WorldModel {
         }
     }
 
+    /// The receiver was away this long since the last frame it took (see
+    /// [`FrameClock::vouch`]).
+    pub fn vouch_away(&mut self, seconds: f64) {
+        self.clock.vouch(seconds);
+    }
+
     /// Folds in a vision frame and returns the world at the frame's send time; a frame that
     /// fails the checks of [`crate::frame_check`] (its contents, its clock) changes nothing.
     pub fn on_vision(&mut self, frame: &VisionFrame) -> Result<World, FrameRefused> {

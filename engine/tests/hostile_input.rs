@@ -157,3 +157,29 @@ fn skill_requests_for_robots_that_cannot_exist_keep_no_state() {
     node.pump().expect("pump");
     assert_eq!(node.team().robots_kept(), 1);
 }
+
+#[test]
+fn a_stalled_team_acts_on_the_first_frame_after_the_stall() {
+    let (mut node, lcm) = node();
+    let answers = lcm
+        .subscribe_message::<TeamCommands>(channels::COMMANDS_YELLOW)
+        .expect("subscribe");
+    let mut turn = |f: VisionFrame| {
+        lcm.publish_message(channels::VISION, &f).expect("publish");
+        lcm.handle_pending().expect("dispatch");
+        node.pump().expect("pump");
+        lcm.handle_pending().expect("dispatch");
+        answers
+            .drain()
+            .into_iter()
+            .map(|c| c.message.frame_number)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(turn(frame(1, 0.0)), [1]);
+    // The team was away 1.5 s (stopped, swapped out); the field went on in real time.
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    assert_eq!(turn(frame(200, 0.0)), [200], "2 s on: taken at once");
+    // A frame far beyond the time away is still a jump to be confirmed.
+    assert!(turn(frame(100_000, 0.0)).is_empty());
+    assert_eq!(turn(frame(201, 0.0)), [201]);
+}

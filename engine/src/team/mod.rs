@@ -209,6 +209,13 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
         self.model.on_referee(referee);
     }
 
+    /// The node running the team was away `seconds` (wall clock) since the last frame the team
+    /// took: the next frame's clock may jump ahead by that much at once (a stalled AI acts on
+    /// the first frame after the stall; see [`crate::frame_check`]).
+    pub fn vouch_away(&mut self, seconds: f64) {
+        self.model.vouch_away(seconds);
+    }
+
     /// Runs one frame: every robot of ours the tracker knows gets its skill ticked. A frame
     /// the world model refuses (see [`crate::frame_check`]) changes nothing and is answered
     /// with nothing.
