@@ -9,6 +9,8 @@ pub const STOP_BALL_DISTANCE: f64 = 0.5;
 pub const MAX_KICK_SPEED: f64 = 6.5;
 /// A robot's largest diameter, m.
 pub const MAX_ROBOT_DIAMETER: f64 = 0.18;
+/// After HALT every robot must stand within this, s.
+pub const HALT_STOP_TIME_S: f64 = 2.0;
 /// The grace a team has after STOP to slow down (the game controller's), s: speed checks start
 /// after it.
 pub const STOP_BRAKING_GRACE_S: f64 = 1.0;

@@ -21,7 +21,7 @@ use crate::arrivals::{ArrivalSummary, Arrivals};
 use crate::frame_check::FrameRefused;
 use crate::playbook::Playbook;
 use crate::role::{LastCommand, Role, RoleContext, RoleError, RoleRegistry, RoleSpec};
-use crate::skill::{Command, SkillContext, SkillError, SkillRegistry};
+use crate::skill::{Command, SkillContext, SkillError, SkillOutput, SkillRegistry};
 use crate::slot::Slot;
 use crate::tracker::TrackerConfig;
 use crate::world::{TeamColor, World, WorldModel};
@@ -275,6 +275,13 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                 dt: self.config.control_period_s,
             });
             slot.status = out.status.clone();
+            // HALT stops every robot, requested ones too, whatever its skill says: the
+            // firmware brakes at its deceleration limit, well within the rules' time.
+            let out = if world.game.is_halted() {
+                SkillOutput::drive([0.0; 3], out.status)
+            } else {
+                out
+            };
             let finite = out.velocity.iter().all(|v| v.is_finite());
             let velocity = if finite { out.velocity } else { [0.0; 3] };
             if !finite {
