@@ -48,15 +48,14 @@ const CATCH_UP: Duration = Duration::from_millis(500);
 /// How long the test waits for things that only have to happen eventually (the start line, the
 /// first answers, the answer to the last frame): generous, for a loaded machine.
 const EVENTUALLY: Duration = Duration::from_secs(5);
-/// Resident memory once the team is on the newest frame again may exceed the warm-up's by at
-/// most the larger of these. What the flood may leave is small: the team's vision queue holds
-/// the newest 64 decoded frames (under 100 KB) and the allocator keeps some freed memory.
-/// During the flood LCM's own queue for the subscription (unbounded under `keep_newest`) can
-/// hold thousands of frames while the team's thread falls behind its receive thread: in about
-/// one run of ten the peak was 13 to 21 MB up. Once the team had caught up, at most 4 MB
-/// remained in 50 runs. So the peak is printed, and what remains is asserted: 10 MB
-/// absorbs that and the team's own growth in its first seconds (Lua's heap, the tracker), a
-/// quarter covers a build with a larger baseline; keeping a third of the flood would exceed it.
+/// Resident memory at any time during and after the flood may exceed the warm-up's by at most
+/// the larger of these. What a flood may pile up is bounded: the team's vision queue holds the
+/// newest 64 decoded frames (under 100 KB) and LCM's own queue for the subscription at most
+/// 1,024 received frames (16 per frame kept, `lcm_rs::LCM_QUEUE_PER_KEPT`; about 1.3 MB here). Before that bound LCM's
+/// queue was unbounded, and in one run of ten the peak was 13 to 21 MB up while the team's
+/// thread fell behind LCM's receive thread. 10 MB absorbs the allocator's freed memory and the
+/// team's own growth in its first seconds (Lua's heap, the tracker); a quarter covers a build
+/// with a larger baseline.
 const RSS_SLACK_KB: u64 = 10 * 1024;
 const RSS_SLACK_SHARE: f64 = 0.25;
 
@@ -404,9 +403,9 @@ fn a_vision_flood_leaves_the_team_on_the_newest_frame_with_flat_memory() {
         ai.stderr()
     );
     assert!(
-        rss_after <= rss_before + slack,
-        "VmRSS grew from {rss_before} kB before the flood to {rss_after} kB once the team was \
-         on the newest frame again (tolerance {slack} kB; during the flood {rss_during:?}, \
-         just after {rss_just_after} kB)"
+        rss_peak <= rss_before + slack,
+        "VmRSS grew from {rss_before} kB before the flood to a peak of {rss_peak} kB \
+         (tolerance {slack} kB; during the flood {rss_during:?}, just after {rss_just_after} kB, \
+         once on the newest frame again {rss_after} kB)"
     );
 }

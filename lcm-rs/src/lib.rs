@@ -32,6 +32,6 @@ pub use instance::{HandleOutcome, Lcm, MAX_CHANNEL_LEN, MAX_MESSAGE_SIZE};
 pub use message::{fingerprint_of, Message, TypeInfo};
 pub use subscription::{
     HandlerResult, RawMessage, Received, ReceivedRef, StatsSnapshot, Subscription,
-    SubscriptionStats, DEFAULT_QUEUE_CAPACITY,
+    SubscriptionStats, DEFAULT_QUEUE_CAPACITY, LCM_QUEUE_MIN, LCM_QUEUE_PER_KEPT,
 };
 pub use value::Value;

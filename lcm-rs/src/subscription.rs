@@ -12,6 +12,10 @@ use crate::Message;
 
 /// LCM's default per-subscription queue capacity.
 pub const DEFAULT_QUEUE_CAPACITY: usize = 30;
+/// Under `keep_newest`, LCM's own queue holds this many times the messages kept...
+pub const LCM_QUEUE_PER_KEPT: usize = 16;
+/// ...and at least this many (a team's vision: 64 kept, 1024 in LCM, about 1.3 MB of frames).
+pub const LCM_QUEUE_MIN: usize = 256;
 
 /// A raw message taken off a subscription.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -106,10 +110,16 @@ impl<T: Send + 'static> Subscription<T> {
 
     /// Keeps at most `capacity` messages waiting, the newest: when full, the oldest is dropped
     /// (counted as dropped). For readers that act on the present only, such as a team's vision.
-    /// LCM's own queue for the subscription is unbounded then, so it drops nothing new.
+    /// LCM's own queue for the subscription (messages received but not yet dispatched) holds
+    /// `LCM_QUEUE_PER_KEPT` times as many, at least `LCM_QUEUE_MIN`: enough that a reader
+    /// dispatching often loses nothing new to it, and a bound on what a flood can pile up
+    /// while the reader is busy (LCM drops the newest beyond it, until the reader catches up).
     pub fn keep_newest(&self, capacity: usize) {
         self.queue.keep_newest(capacity);
-        self.lcm.set_lcm_queue_capacity(self.id, 0);
+        let lcm_capacity = capacity
+            .saturating_mul(LCM_QUEUE_PER_KEPT)
+            .max(LCM_QUEUE_MIN);
+        self.lcm.set_lcm_queue_capacity(self.id, lcm_capacity);
     }
 
     pub fn stats(&self) -> StatsSnapshot {
