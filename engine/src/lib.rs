@@ -8,6 +8,7 @@ pub mod geometry;
 pub mod lua_modules;
 pub mod lua_world;
 pub mod node;
+pub mod planner;
 pub mod playbook;
 pub mod registry;
 pub mod role;

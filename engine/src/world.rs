@@ -25,6 +25,10 @@ pub struct GameState {
     pub their_goalie: u32,
     pub designated_position: Vec2,
     pub stage_time_left: f64,
+    /// Whether a referee state has come at all. Before one, the command reads HALT (so plays
+    /// stand still), but HALT is not enforced on skill requests: a field without a referee
+    /// (a test bench, the training field) drives robots by request.
+    pub from_referee: bool,
 }
 
 impl Default for GameState {
@@ -39,6 +43,7 @@ impl Default for GameState {
             their_goalie: 0,
             designated_position: Vec2::zeros(),
             stage_time_left: 0.0,
+            from_referee: false,
         }
     }
 }
@@ -47,6 +52,11 @@ impl GameState {
     /// HALT: robots stand still.
     pub fn is_halted(&self) -> bool {
         self.command == RefereeCommand::Halt
+    }
+
+    /// HALT said by a referee: every robot must stand, whatever drives it.
+    pub fn referee_halts(&self) -> bool {
+        self.from_referee && self.is_halted()
     }
 }
 
@@ -160,6 +170,7 @@ impl WorldModel {
                 referee.designated_position[1],
             ),
             stage_time_left: referee.stage_time_left,
+            from_referee: true,
         };
         self.blue_on_positive_half = referee.blue_on_positive_half;
     }

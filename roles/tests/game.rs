@@ -253,16 +253,28 @@ fn defenders_stand_between_the_ball_and_our_goal() {
             sim.receive_commands(TeamColor::Yellow, &out.commands);
             sim.advance();
         }
-        // Yellow defends x = -4.5: both defenders near the line goal-ball, 1.4 m out, 0.6 m apart.
+        // Yellow defends x = -4.5: both defenders near the line goal-ball, 1.4 m out, 0.6 m apart,
+        // unless that spot touches the defense area (1 m deep, 2 m wide: its corners are 1.41 m
+        // from the goal centre): then the planner keeps the robot just outside it (its radius
+        // and a 5 cm margin). Robot 0 is the goalie (no referee named another), which may enter.
         let goal = Vec2::new(-4.5, 0.0);
         let towards = (ball - goal).normalize();
+        let normal = Vec2::new(-towards.y, towards.x);
+        let outside = -4.5 + 1.0 + 0.09 + engine::planner::obstacles::AREA_MARGIN;
         let robots: Vec<_> = sim.world.robots.iter().map(|r| r.position).collect();
-        for p in &robots {
-            let along = (p - goal).dot(&towards);
-            let across = ((p - goal) - towards * along).norm();
+        for (id, p) in robots.iter().enumerate() {
+            let side = if (p - goal).dot(&normal) >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            };
+            let mut spot = goal + towards * 1.4 + normal * (0.3 * side);
+            if id != 0 && spot.y.abs() <= 1.0 + 0.14 && spot.x < outside {
+                spot.x = outside;
+            }
             assert!(
-                (along - 1.4).abs() < 0.05 && (across - 0.3).abs() < 0.05,
-                "ball {ball:?}: defender at {p:?}"
+                (p - spot).norm() < 0.05,
+                "ball {ball:?}: defender at {p:?}, expected {spot:?}"
             );
         }
         assert!((robots[0] - robots[1]).norm() > 0.55);

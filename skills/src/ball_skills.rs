@@ -18,6 +18,18 @@ pub(crate) fn front_to_ball(world: &World) -> f64 {
     world.robot.front_to_ball(vocab::ball::builtin().radius)
 }
 
+/// Within this of the ball a ball skill drives straight (no planner): the others near the ball
+/// are what it fights for the ball with, m.
+pub(crate) const STRAIGHT_NEAR_BALL_M: f64 = 0.6;
+
+/// Whether our robot is far enough from the ball to plan round obstacles.
+pub(crate) fn plans_here(ctx: &SkillContext<'_>) -> bool {
+    ctx.world
+        .ball
+        .as_ref()
+        .is_none_or(|b| (b.position - ctx.robot.pose.position()).norm() > STRAIGHT_NEAR_BALL_M)
+}
+
 pub(crate) fn mover() -> TrajectoryMove {
     TrajectoryMove::new(MoveParams::to(Pose::default()), LimitsFrom::Robot)
 }
@@ -37,6 +49,7 @@ fn steer(
         },
         max_speed,
     });
+    mover.set_planning(plans_here(ctx));
     mover.tick(ctx)
 }
 

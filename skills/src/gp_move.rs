@@ -39,6 +39,7 @@ pub struct GpMove {
     policy: CurrentPolicy,
     fallback: PdMove,
     rng: Pcg64Mcg,
+    planner: engine::planner::Planner,
 }
 
 impl GpMove {
@@ -49,6 +50,7 @@ impl GpMove {
             policy: CurrentPolicy::new(store, params.policy.as_ref().map(PathBuf::from)),
             params,
             fallback,
+            planner: engine::planner::Planner::default(),
         }
     }
 
@@ -109,7 +111,18 @@ impl Skill<SkillCommand> for GpMove {
 
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let pose = ctx.robot.pose;
-        let target = self.params.target;
+        if self.policy().is_none() {
+            return self.fallback.tick(ctx);
+        }
+        // The policy drives to the planner's sub-target; settling is judged at the target.
+        let route = self.planner.plan(
+            ctx.world,
+            ctx.robot.id,
+            pose,
+            ctx.robot.velocity,
+            self.params.target,
+        );
+        let (steer, target) = (route.sub_target, route.target);
         let state = robot_frame_state(
             [pose.x, pose.y, pose.theta],
             [
@@ -117,7 +130,7 @@ impl Skill<SkillCommand> for GpMove {
                 ctx.robot.velocity.y,
                 ctx.robot.angular,
             ],
-            [target.x, target.y, target.theta],
+            [steer.x, steer.y, steer.theta],
         );
         let explore = self.params.explore;
         let max_speed = self.params.max_speed;

@@ -128,6 +128,8 @@ impl Skill<SkillCommand> for Kick {
             y: waypoint.y,
             theta: heading,
         }));
+        self.approach
+            .set_planning(crate::ball_skills::plans_here(ctx));
         let mut out = self.approach.tick(ctx);
         out.status = SkillStatus::Running;
         out

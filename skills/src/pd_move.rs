@@ -1,8 +1,11 @@
-//! `pd_move`: the paper's baseline controller. Per action a PD law on the target's offset in the
-//! robot frame, `v = kp e - kd v_measured`, then the speed clamped (translation as a vector) and
-//! the change from the last command limited by the acceleration.
+//! `pd_move`: the paper's baseline controller. Per action a PD law on the offset of the
+//! planner's sub-target in the robot frame, `v = kp e - kd v_measured`, then the speed clamped
+//! (translation as a vector) and the change from the last command limited by the acceleration
+//! in the field frame (limited in the robot frame, the command would turn with the robot while
+//! it turns, and the path would bow).
 
-use engine::geometry::{to_robot_frame, wrap_angle, Vec2};
+use engine::geometry::{to_field_frame, to_robot_frame, wrap_angle, Vec2};
+use engine::planner::Planner;
 use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use serde::{Deserialize, Serialize};
 
@@ -68,7 +71,9 @@ impl PdMoveParams {
 pub struct PdMove {
     params: MoveParams,
     gains: PdGains,
+    /// The last command, field frame (`vx vy omega`).
     last: [f64; 3],
+    planner: Planner,
 }
 
 impl PdMove {
@@ -77,6 +82,7 @@ impl PdMove {
             params,
             gains,
             last: [0.0; 3],
+            planner: Planner::default(),
         }
     }
 
@@ -177,9 +183,16 @@ impl Skill<SkillCommand> for PdMove {
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let g = &self.gains;
         let pose = ctx.robot.pose;
-        let target = self.params.target;
-        let offset = to_robot_frame(Vec2::new(target.x - pose.x, target.y - pose.y), pose.theta);
-        let angle = wrap_angle(target.theta - pose.theta);
+        let plan = self.planner.plan(
+            ctx.world,
+            ctx.robot.id,
+            pose,
+            ctx.robot.velocity,
+            self.params.target,
+        );
+        let (steer, target) = (plan.sub_target, plan.target);
+        let offset = to_robot_frame(Vec2::new(steer.x - pose.x, steer.y - pose.y), pose.theta);
+        let angle = wrap_angle(steer.theta - pose.theta);
         let velocity = to_robot_frame(ctx.robot.velocity, pose.theta);
         // The state of eq. 1 in the robot frame, as the trainer's law reads it.
         let state = [
@@ -195,13 +208,16 @@ impl Skill<SkillCommand> for PdMove {
             .max_speed
             .map_or(g.max_speed, |m| m.min(g.max_speed));
         let wanted = pd_law_within(g, &state, max_speed);
-        let command = limit_change(
+        let wanted_field = to_field_frame(Vec2::new(wanted[0], wanted[1]), pose.theta);
+        let field = limit_change(
             self.last,
-            wanted,
+            [wanted_field.x, wanted_field.y, wanted[2]],
             g.max_acceleration * ctx.dt,
             g.max_angular_acceleration * ctx.dt,
         );
-        self.last = command;
+        self.last = field;
+        let local = to_robot_frame(Vec2::new(field[0], field[1]), pose.theta);
+        let command = [local.x, local.y, field[2]];
         let settled = crate::settle::Tolerances {
             position: g.position_tolerance,
             angle: g.angle_tolerance,

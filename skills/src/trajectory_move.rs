@@ -133,6 +133,9 @@ pub struct TrajectoryMove {
     params: MoveParams,
     limits: LimitsFrom,
     plan: Option<Plan>,
+    planner: engine::planner::Planner,
+    /// Whether the move follows the planner (on unless a ball skill turns it off).
+    planning: bool,
 }
 
 impl TrajectoryMove {
@@ -141,6 +144,8 @@ impl TrajectoryMove {
             params,
             limits,
             plan: None,
+            planner: engine::planner::Planner::default(),
+            planning: true,
         }
     }
 
@@ -159,6 +164,15 @@ impl TrajectoryMove {
     /// carries slowly).
     pub fn set_move(&mut self, params: MoveParams) {
         self.params = params;
+    }
+}
+
+impl TrajectoryMove {
+    /// Whether the move goes round obstacles (the planner) or straight to its target: ball
+    /// skills go straight in the last stretch to the ball, where a fight for it is no
+    /// collision to avoid.
+    pub fn set_planning(&mut self, on: bool) {
+        self.planning = on;
     }
 }
 
@@ -184,7 +198,20 @@ impl Skill<SkillCommand> for TrajectoryMove {
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let l = self.limits.resolve(&ctx.world.robot);
         let pose = ctx.robot.pose;
-        let target = self.params.target;
+        // The time-optimal move goes to the planner's sub-target; settling is judged at the
+        // (legal) target.
+        let route = if self.planning {
+            self.planner.plan(
+                ctx.world,
+                ctx.robot.id,
+                pose,
+                ctx.robot.velocity,
+                self.params.target,
+            )
+        } else {
+            engine::planner::Plan::direct(self.params.target)
+        };
+        let target = route.sub_target;
         let speed = self
             .params
             .max_speed
@@ -246,7 +273,7 @@ impl Skill<SkillCommand> for TrajectoryMove {
             angle: l.angle_tolerance,
             speed: l.settle_speed,
         }
-        .settled(ctx.robot, target);
+        .settled(ctx.robot, route.target);
         SkillOutput::drive(
             [local.x, local.y, omega],
             if settled {

@@ -277,7 +277,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             slot.status = out.status.clone();
             // HALT stops every robot, requested ones too, whatever its skill says: the
             // firmware brakes at its deceleration limit, well within the rules' time.
-            let out = if world.game.is_halted() {
+            let out = if world.game.referee_halts() {
                 SkillOutput::drive([0.0; 3], out.status)
             } else {
                 out

@@ -1,0 +1,277 @@
+//! What a robot's path must keep clear of, as a function of time: robots (team-mates moving
+//! on, opponents as tubes between braking at once and keeping their velocity), the ball's
+//! circle when the rules ask for it, both defense areas, and the field's boundary.
+
+use vocab::rules::{MAX_ROBOT_DIAMETER, STOP_BALL_DISTANCE_KEPT};
+use vocab::GameState;
+
+use crate::geometry::Vec2;
+use crate::world::World;
+
+/// Kept between robot hulls, m.
+pub const ROBOT_MARGIN: f64 = 0.05;
+/// Kept from a defense area's lines and from the field's walls, m.
+pub const AREA_MARGIN: f64 = 0.05;
+/// How far ahead a team-mate's velocity is believed, s (it plans too: it will turn away).
+const MATE_HORIZON_S: f64 = 0.5;
+/// How far ahead an opponent's velocity is believed, s.
+const OPPONENT_HORIZON_S: f64 = 1.0;
+/// An opponent may brake this hard, m/s^2 (the tube's short end).
+const OPPONENT_BRAKING: f64 = 3.0;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Obstacle {
+    /// A robot: at time `t` anywhere between where braking at `brake` m/s^2 (zero: not
+    /// braking) and keeping velocity `v` would take it (both until `horizon`, standing after).
+    Robot {
+        at: Vec2,
+        v: Vec2,
+        brake: f64,
+        horizon: f64,
+        radius: f64,
+    },
+    /// A standing circle (the ball's in STOP).
+    Circle { centre: Vec2, radius: f64 },
+    /// An axis-aligned rectangle, grown by the robot's radius (a defense area).
+    Rect { min: Vec2, max: Vec2 },
+    /// Everything outside this rectangle, shrunk by the robot's radius (the walls).
+    Outside { min: Vec2, max: Vec2 },
+}
+
+impl Obstacle {
+    /// How far inside the obstacle point `p` is at time `t` (positive: a collision), m.
+    pub fn depth(&self, p: Vec2, t: f64) -> f64 {
+        match self {
+            Obstacle::Robot {
+                at,
+                v,
+                brake,
+                horizon,
+                radius,
+            } => {
+                let t = t.min(*horizon);
+                let keep = at + v * t;
+                let d = if *brake > 0.0 {
+                    let speed = v.norm();
+                    let stop = speed / brake;
+                    let tb = t.min(stop);
+                    let s = speed * tb - 0.5 * brake * tb * tb;
+                    let braked = if speed > 1e-9 {
+                        at + v * (s / speed)
+                    } else {
+                        *at
+                    };
+                    distance_to_segment(p, braked, keep)
+                } else {
+                    (p - keep).norm()
+                };
+                radius - d
+            }
+            Obstacle::Circle { centre, radius } => radius - (p - centre).norm(),
+            Obstacle::Rect { min, max } => {
+                let inside_x = (p.x - min.x).min(max.x - p.x);
+                let inside_y = (p.y - min.y).min(max.y - p.y);
+                inside_x.min(inside_y)
+            }
+            Obstacle::Outside { min, max } => {
+                let outside_x = (min.x - p.x).max(p.x - max.x);
+                let outside_y = (min.y - p.y).max(p.y - max.y);
+                outside_x.max(outside_y)
+            }
+        }
+    }
+}
+
+/// `p` moved just outside a standing obstacle it is inside (robots are left: they move).
+pub fn push_out(o: &Obstacle, p: Vec2) -> Vec2 {
+    const OUT: f64 = 0.01;
+    if o.depth(p, 0.0) <= 0.0 {
+        return p;
+    }
+    match o {
+        Obstacle::Robot { .. } => p,
+        Obstacle::Circle { centre, radius } => {
+            let away = p - centre;
+            let dir = if away.norm() > 1e-9 {
+                away / away.norm()
+            } else {
+                Vec2::new(1.0, 0.0)
+            };
+            centre + dir * (radius + OUT)
+        }
+        Obstacle::Rect { min, max } => {
+            // Out through the nearest side.
+            let exits = [
+                (p.x - min.x, Vec2::new(min.x - OUT, p.y)),
+                (max.x - p.x, Vec2::new(max.x + OUT, p.y)),
+                (p.y - min.y, Vec2::new(p.x, min.y - OUT)),
+                (max.y - p.y, Vec2::new(p.x, max.y + OUT)),
+            ];
+            exits
+                .iter()
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map_or(p, |e| e.1)
+        }
+        Obstacle::Outside { min, max } => Vec2::new(
+            p.x.clamp(min.x + OUT, max.x - OUT),
+            p.y.clamp(min.y + OUT, max.y - OUT),
+        ),
+    }
+}
+
+fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    if len2 < 1e-12 {
+        return (p - a).norm();
+    }
+    let s = ((p - a).dot(&ab) / len2).clamp(0.0, 1.0);
+    (p - (a + ab * s)).norm()
+}
+
+/// What the planner avoids for robot `id` of ours in `world`.
+#[derive(Debug, Clone, Default)]
+pub struct Obstacles {
+    pub list: Vec<Obstacle>,
+}
+
+impl Obstacles {
+    pub fn for_robot(world: &World, id: u32) -> Obstacles {
+        let me = world.robot.radius;
+        let mut list = Vec::with_capacity(world.ours.len() + world.theirs.len() + 4);
+        for mate in world.ours.iter().filter(|r| r.id != id) {
+            list.push(Obstacle::Robot {
+                at: mate.pose.position(),
+                v: mate.velocity,
+                brake: 0.0,
+                horizon: MATE_HORIZON_S,
+                radius: 2.0 * me + ROBOT_MARGIN,
+            });
+        }
+        for them in &world.theirs {
+            list.push(Obstacle::Robot {
+                at: them.pose.position(),
+                v: them.velocity,
+                brake: OPPONENT_BRAKING,
+                horizon: OPPONENT_HORIZON_S,
+                radius: me + MAX_ROBOT_DIAMETER / 2.0 + ROBOT_MARGIN,
+            });
+        }
+        if keeps_off_the_ball(world.game.command.game_state(world.color)) {
+            if let Some(ball) = &world.ball {
+                list.push(Obstacle::Circle {
+                    centre: ball.position,
+                    radius: STOP_BALL_DISTANCE_KEPT,
+                });
+            }
+        }
+        let field = &world.field;
+        let (hl, hw) = (field.half_length(), field.half_width());
+        let depth = field.penalty_area_depth;
+        let half = field.penalty_area_width / 2.0;
+        let grow = me + AREA_MARGIN;
+        for side in [1.0, -1.0] {
+            let ours = side == world.our_side;
+            if ours && id == world.game.our_goalie {
+                continue;
+            }
+            // Reaching past the goal line, so a robot is never led round behind it.
+            let (near, far) = (hl - depth - grow, hl + field.boundary_width);
+            let (x0, x1) = if side > 0.0 {
+                (near, far)
+            } else {
+                (-far, -near)
+            };
+            list.push(Obstacle::Rect {
+                min: Vec2::new(x0, -half - grow),
+                max: Vec2::new(x1, half + grow),
+            });
+        }
+        let wall = field.boundary_width - me - AREA_MARGIN;
+        list.push(Obstacle::Outside {
+            min: Vec2::new(-hl - wall, -hw - wall),
+            max: Vec2::new(hl + wall, hw + wall),
+        });
+        Obstacles { list }
+    }
+
+    /// Drops the robots that cannot come near a robot starting at `start` that moves at most
+    /// `reach` m within the horizon (most of the field, most frames: planning costs less).
+    pub fn near(mut self, start: Vec2, reach: f64) -> Obstacles {
+        self.list.retain(|o| match o {
+            Obstacle::Robot {
+                at,
+                v,
+                horizon,
+                radius,
+                ..
+            } => (at - start).norm() <= reach + v.norm() * horizon + radius,
+            _ => true,
+        });
+        self
+    }
+
+    /// The deepest any obstacle reaches into `p` at `t` (`f64::NEG_INFINITY`: none).
+    pub fn depth(&self, p: Vec2, t: f64) -> f64 {
+        self.list
+            .iter()
+            .map(|o| o.depth(p, t))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// Obstacles the robot is already inside at `start` (pushed, or standing in a circle that
+    /// just appeared) no longer count against a path leaving them: such an obstacle is shrunk
+    /// to just short of the robot, so moving away is free and moving further in is not.
+    pub fn release(&mut self, start: Vec2) {
+        for o in &mut self.list {
+            let depth = o.depth(start, 0.0);
+            if depth > 0.0 {
+                shrink(o, depth);
+            }
+        }
+    }
+
+    /// Robots that stand (or will be, at the horizon) within reach of `goal` are shrunk to
+    /// just short of it: a robot beside the target (a team-mate in a wall) must not make every
+    /// way there a collision, only a way through it.
+    pub fn release_goal(&mut self, goal: Vec2, horizon: f64) {
+        for o in &mut self.list {
+            if let Obstacle::Robot { .. } = o {
+                let depth = o.depth(goal, 0.0).max(o.depth(goal, horizon));
+                if depth > 0.0 {
+                    shrink(o, depth);
+                }
+            }
+        }
+    }
+}
+
+/// Shrinks `o` by `depth` and a centimetre (a rectangle to nothing: the way out of an area is
+/// never blocked by the area).
+fn shrink(o: &mut Obstacle, depth: f64) {
+    match o {
+        Obstacle::Robot { radius, .. } | Obstacle::Circle { radius, .. } => {
+            *radius = (*radius - depth - 0.01).max(0.0);
+        }
+        Obstacle::Rect { min, max } => {
+            *max = *min - Vec2::new(1.0, 1.0);
+        }
+        Obstacle::Outside { min, max } => {
+            let grow = Vec2::new(depth + 0.01, depth + 0.01);
+            *min -= grow;
+            *max += grow;
+        }
+    }
+}
+
+/// Whether the rules keep our robots `STOP_BALL_DISTANCE` from the ball now.
+fn keeps_off_the_ball(state: GameState) -> bool {
+    matches!(
+        state,
+        GameState::Stop
+            | GameState::FreeKickTheirs
+            | GameState::KickoffTheirs
+            | GameState::BallPlacementTheirs
+            | GameState::PenaltyTheirs
+    )
+}
