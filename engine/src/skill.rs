@@ -94,6 +94,11 @@ pub trait Command: Clone + PartialEq + Debug + Send + Sync + 'static {
 
 pub trait Skill<C>: Send {
     fn name(&self) -> &'static str;
+    /// What telemetry shows as the skill: its name, unless it is standing in for itself (a
+    /// `gp_move` without its policy drives with `pd_move` and says so).
+    fn shown_name(&self) -> &'static str {
+        self.name()
+    }
     /// A new command for this skill while it runs; a refused one leaves the old.
     fn update(&mut self, command: &C) -> Result<(), SkillError>;
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput;

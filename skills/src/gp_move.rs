@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use engine::geometry::Pose;
+use engine::geometry::{to_field_frame, to_robot_frame, Pose, Vec2};
 use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use learn::presets::robot_frame_state;
 use learn::SharedEvaluator;
@@ -40,7 +40,14 @@ pub struct GpMove {
     fallback: PdMove,
     rng: Pcg64Mcg,
     planner: engine::planner::Planner,
+    /// Whether the last tick drove with the fallback (no policy).
+    fell_back: bool,
+    /// The last command, field frame (`vx vy omega`); the measured velocity before the first.
+    last: Option<[f64; 3]>,
 }
+
+/// What telemetry shows for a `gp_move` driving with its fallback.
+pub const FALLBACK_NAME: &str = "gp_move (fallback: pd_move)";
 
 impl GpMove {
     pub fn new(params: GpMoveParams, store: PolicyStore) -> GpMove {
@@ -51,6 +58,8 @@ impl GpMove {
             params,
             fallback,
             planner: engine::planner::Planner::default(),
+            fell_back: false,
+            last: None,
         }
     }
 
@@ -96,6 +105,14 @@ impl Skill<SkillCommand> for GpMove {
         "gp_move"
     }
 
+    fn shown_name(&self) -> &'static str {
+        if self.fell_back {
+            FALLBACK_NAME
+        } else {
+            "gp_move"
+        }
+    }
+
     fn update(&mut self, command: &SkillCommand) -> Result<(), SkillError> {
         let SkillCommand::GpMove(p) = command else {
             return Err(wrong("gp_move", command));
@@ -111,7 +128,8 @@ impl Skill<SkillCommand> for GpMove {
 
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let pose = ctx.robot.pose;
-        if self.policy().is_none() {
+        self.fell_back = self.policy().is_none();
+        if self.fell_back {
             return self.fallback.tick(ctx);
         }
         // The policy drives to the planner's sub-target; settling is judged at the target.
@@ -152,6 +170,24 @@ impl Skill<SkillCommand> for GpMove {
                 action[1] *= limit / speed;
             }
         }
+        // The robot spec's acceleration, in the field frame, from where the robot is: the
+        // command needs no ramp downstream (a robot without one would swing off its course).
+        let limits = &ctx.world.robot.limits;
+        let last = self.last.unwrap_or([
+            ctx.robot.velocity.x,
+            ctx.robot.velocity.y,
+            ctx.robot.angular,
+        ]);
+        let wanted = to_field_frame(Vec2::new(action[0], action[1]), pose.theta);
+        let field = crate::pd_move::limit_change(
+            last,
+            [wanted.x, wanted.y, action[2]],
+            limits.max_acceleration * ctx.dt,
+            limits.max_angular_acceleration * ctx.dt,
+        );
+        self.last = Some(field);
+        let local = to_robot_frame(Vec2::new(field[0], field[1]), pose.theta);
+        let action = [local.x, local.y, field[2]];
         let settled = crate::settle::Tolerances::default().settled(ctx.robot, target);
         SkillOutput::drive(
             action,

@@ -71,8 +71,9 @@ impl PdMoveParams {
 pub struct PdMove {
     params: MoveParams,
     gains: PdGains,
-    /// The last command, field frame (`vx vy omega`).
-    last: [f64; 3],
+    /// The last command, field frame (`vx vy omega`); the measured velocity before the first
+    /// (a move that takes over a moving robot does not brake it first).
+    last: Option<[f64; 3]>,
     planner: Planner,
 }
 
@@ -81,7 +82,7 @@ impl PdMove {
         PdMove {
             params,
             gains,
-            last: [0.0; 3],
+            last: None,
             planner: Planner::default(),
         }
     }
@@ -209,13 +210,18 @@ impl Skill<SkillCommand> for PdMove {
             .map_or(g.max_speed, |m| m.min(g.max_speed));
         let wanted = pd_law_within(g, &state, max_speed);
         let wanted_field = to_field_frame(Vec2::new(wanted[0], wanted[1]), pose.theta);
+        let last = self.last.unwrap_or([
+            ctx.robot.velocity.x,
+            ctx.robot.velocity.y,
+            ctx.robot.angular,
+        ]);
         let field = limit_change(
-            self.last,
+            last,
             [wanted_field.x, wanted_field.y, wanted[2]],
             g.max_acceleration * ctx.dt,
             g.max_angular_acceleration * ctx.dt,
         );
-        self.last = field;
+        self.last = Some(field);
         let local = to_robot_frame(Vec2::new(field[0], field[1]), pose.theta);
         let command = [local.x, local.y, field[2]];
         let settled = crate::settle::Tolerances {

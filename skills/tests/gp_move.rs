@@ -70,6 +70,17 @@ fn save_and_announce(store: &PolicyStore, policy: &MultiGpPolicy, path: &std::pa
 
 /// One command from `gp_move` at rest 1 m behind the target.
 fn first_command(store: &PolicyStore, extra: &str) -> [f64; 3] {
+    first_tick(store, extra).0
+}
+
+/// The same, and what telemetry shows as the skill after it.
+fn first_tick(store: &PolicyStore, extra: &str) -> ([f64; 3], &'static str) {
+    let (commands, shown) = ticks(store, extra, 1);
+    (commands[0], shown)
+}
+
+/// `n` commands from `gp_move` held at rest 1 m behind the target, and what telemetry shows.
+fn ticks(store: &PolicyStore, extra: &str, n: usize) -> (Vec<[f64; 3]>, &'static str) {
     let command = SkillCommand::parse(
         "gp_move",
         &format!("(target: (x: 1.0, y: 0.0, theta: 0.0){extra})"),
@@ -92,13 +103,18 @@ fn first_command(store: &PolicyStore, extra: &str) -> [f64; 3] {
         angular: 0.0,
         visible: true,
     };
-    skill
-        .tick(&SkillContext {
-            world: &world,
-            robot: &robot,
-            dt: 0.01,
+    let commands = (0..n)
+        .map(|_| {
+            skill
+                .tick(&SkillContext {
+                    world: &world,
+                    robot: &robot,
+                    dt: 0.01,
+                })
+                .velocity
         })
-        .velocity
+        .collect();
+    (commands, skill.shown_name())
 }
 
 #[test]
@@ -106,8 +122,10 @@ fn a_policy_file_drives_and_a_missing_one_falls_back_to_pd() {
     let dir = tempfile::tempdir().expect("dir");
     let path = dir.path().join("move.ron");
     let store = PolicyStore::new(Some(path.clone()));
-    // No file yet: pd_move, whose first command from rest is one step of its acceleration.
-    let fallback = first_command(&store, "");
+    // No file yet: pd_move, whose first command from rest is one step of its acceleration,
+    // and telemetry says so.
+    let (fallback, shown) = first_tick(&store, "");
+    assert_eq!(shown, skills::gp_move::FALLBACK_NAME);
     let pd = PdGains::builtin();
     assert!(
         (fallback[0] - pd.max_acceleration * 0.01).abs() < 1e-9,
@@ -115,12 +133,23 @@ fn a_policy_file_drives_and_a_missing_one_falls_back_to_pd() {
     );
     // The store remembers the failure; a new file is taken when announced.
     save_and_announce(&store, &policy(0.5), &path);
-    // The policy: the PD law (kp 3 on 1 m, clamped to the speed limit) plus its correction.
-    let learned = first_command(&store, "");
+    // The policy: the PD law (kp 3 on 1 m, clamped to the speed limit) plus its correction,
+    // reached at the robot spec's acceleration (3 m/s^2: 3 cm/s per frame, where pd_move's
+    // gains take 2.55 cm/s), each frame's change within it.
+    let (commands, shown) = ticks(&store, "", 150);
+    assert_eq!(shown, "gp_move");
+    let step = vocab::robot::builtin().limits.max_acceleration * 0.01;
+    assert!((commands[0][0] - step).abs() < 1e-9, "{:?}", commands[0]);
+    let mut last = [0.0; 3];
+    for c in &commands {
+        let change = (c[0] - last[0]).hypot(c[1] - last[1]);
+        assert!(change <= step + 1e-9, "{c:?} after {last:?}");
+        last = *c;
+    }
     let expected = (pd.kp_xy * 1.0).min(pd.max_speed) + 0.5;
     assert!(
-        (learned[0] - expected).abs() < 0.1,
-        "{learned:?}, expected vx {expected}"
+        (last[0] - expected).abs() < 0.1,
+        "{last:?}, expected vx {expected}"
     );
 }
 

@@ -321,7 +321,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                     (Some(role), false) => role.into(),
                     (None, false) => "idle".into(),
                 },
-                skill: slot.skill.name().into(),
+                skill: slot.skill.shown_name().into(),
                 status: slot.status.wire(),
                 has_target: target.is_some(),
                 target: Pose2d {

@@ -1,0 +1,111 @@
+//! The path planner for one robot, on the worlds of a real game (six against six, both teams
+//! planning): every robot of yellow planned on every frame, with its target where the game's
+//! roles sent it.
+
+#[path = "../tests/support/mod.rs"]
+mod support;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use engine::planner::Planner;
+use engine::tracker::TrackerConfig;
+use engine::world::{TeamColor, World, WorldModel};
+use sim::{ModelKind, SimConfig, Simulator};
+
+/// 20 s of a game: yellow's world and its robots' move targets on every frame.
+fn game_worlds() -> Vec<(World, Vec<(u32, engine::geometry::Pose)>)> {
+    let mut config = SimConfig::builtin().expect("config");
+    config.model = ModelKind::Wheels;
+    config.realism = config.realism_source.load("realistic").expect("profile");
+    let mut sim = Simulator::new(config);
+    let mut yellow = support::team_with(TeamColor::Yellow, None);
+    let mut blue = support::team_with(TeamColor::Blue, None);
+    let mut model = WorldModel::new(
+        TeamColor::Yellow,
+        TrackerConfig::default(),
+        vocab::FieldConfig::division_b(),
+        vocab::robot::builtin().clone(),
+    );
+    let mut worlds = Vec::new();
+    for _ in 0..2000 {
+        let frame = sim.vision_frame();
+        let referee = sim.referee_state();
+        yellow.on_referee(&referee);
+        blue.on_referee(&referee);
+        model.on_referee(&referee);
+        let y = yellow.on_vision(&frame).expect("a good frame");
+        let b = blue.on_vision(&frame).expect("a good frame");
+        let world = model.on_vision(&frame).expect("a good frame");
+        let targets = y
+            .telemetry
+            .robots
+            .iter()
+            .filter(|r| r.has_target)
+            .map(|r| {
+                let t = &r.target;
+                (r.id as u32, engine::geometry::Pose::new(t.x, t.y, t.theta))
+            })
+            .collect();
+        worlds.push((world, targets));
+        sim.receive_commands(TeamColor::Yellow, &y.commands);
+        sim.receive_commands(TeamColor::Blue, &b.commands);
+        sim.advance();
+    }
+    worlds
+}
+
+fn bench(c: &mut Criterion) {
+    let worlds = game_worlds();
+    let mut planners: Vec<Planner> = (0..16).map(|_| Planner::default()).collect();
+    let plan_all = |planners: &mut Vec<Planner>, world: &World, targets: &[(u32, _)]| {
+        for &(id, target) in targets {
+            let Some(robot) = world.our_robot(id) else {
+                continue;
+            };
+            criterion::black_box(planners[id as usize].plan(
+                world,
+                id,
+                robot.pose,
+                robot.velocity,
+                target,
+            ));
+        }
+    };
+    let mut k = 0;
+    c.bench_function("planner_all_robots_of_a_frame", |b| {
+        b.iter(|| {
+            let (world, targets) = &worlds[k % worlds.len()];
+            k += 1;
+            plan_all(&mut planners, world, targets)
+        })
+    });
+    // Per robot: the median and the 99th percentile, which criterion does not print.
+    let mut planners: Vec<Planner> = (0..16).map(|_| Planner::default()).collect();
+    let mut times = Vec::new();
+    for (world, targets) in &worlds {
+        for &(id, target) in targets {
+            let Some(robot) = world.our_robot(id) else {
+                continue;
+            };
+            let started = std::time::Instant::now();
+            criterion::black_box(planners[id as usize].plan(
+                world,
+                id,
+                robot.pose,
+                robot.velocity,
+                target,
+            ));
+            times.push(started.elapsed().as_secs_f64() * 1e6);
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "planner per robot over {} plans: median {:.1} us, 99th percentile {:.1} us, max {:.1} us",
+        times.len(),
+        times[times.len() / 2],
+        times[times.len() * 99 / 100],
+        times[times.len() - 1]
+    );
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
