@@ -5,6 +5,7 @@ pub mod arrivals;
 pub mod assign;
 pub mod frame_check;
 pub mod geometry;
+pub mod guard;
 pub mod lua_modules;
 pub mod lua_world;
 pub mod node;

@@ -18,11 +18,12 @@ pub(crate) fn front_to_ball(world: &World) -> f64 {
     world.robot.front_to_ball(vocab::ball::builtin().radius)
 }
 
-/// Within this of the ball a ball skill drives straight (no planner): the others near the ball
-/// are what it fights for the ball with, m.
+/// Within this of the ball a ball skill drives straight at other robots and the walls (the
+/// planner keeps it out of the defense areas and the ball's circle only): the others near the
+/// ball are what it fights for the ball with, and a ball at the wall must be fetched, m.
 pub(crate) const STRAIGHT_NEAR_BALL_M: f64 = 0.6;
 
-/// Whether our robot is far enough from the ball to plan round obstacles.
+/// Whether our robot is far enough from the ball to plan round robots.
 pub(crate) fn plans_here(ctx: &SkillContext<'_>) -> bool {
     ctx.world
         .ball
@@ -49,7 +50,7 @@ fn steer(
         },
         max_speed,
     });
-    mover.set_planning(plans_here(ctx));
+    mover.set_avoid_robots(plans_here(ctx));
     mover.tick(ctx)
 }
 

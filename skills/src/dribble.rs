@@ -123,8 +123,8 @@ impl Skill<SkillCommand> for Dribble {
                     y: at.y,
                     theta: heading,
                 }));
-                // Carrying the ball: straight (a detour would lose it).
-                self.carry.set_planning(false);
+                // Carrying the ball: straight at robots (a detour would lose it).
+                self.carry.set_avoid_robots(false);
                 let mut out = self.carry.tick(ctx);
                 out.dribbler = 1.0;
                 out.status = SkillStatus::Running;

@@ -129,7 +129,7 @@ impl Skill<SkillCommand> for Kick {
             theta: heading,
         }));
         self.approach
-            .set_planning(crate::ball_skills::plans_here(ctx));
+            .set_avoid_robots(crate::ball_skills::plans_here(ctx));
         let mut out = self.approach.tick(ctx);
         out.status = SkillStatus::Running;
         out

@@ -134,8 +134,6 @@ pub struct TrajectoryMove {
     limits: LimitsFrom,
     plan: Option<Plan>,
     planner: engine::planner::Planner,
-    /// Whether the move follows the planner (on unless a ball skill turns it off).
-    planning: bool,
 }
 
 impl TrajectoryMove {
@@ -145,7 +143,6 @@ impl TrajectoryMove {
             limits,
             plan: None,
             planner: engine::planner::Planner::default(),
-            planning: true,
         }
     }
 
@@ -168,11 +165,11 @@ impl TrajectoryMove {
 }
 
 impl TrajectoryMove {
-    /// Whether the move goes round obstacles (the planner) or straight to its target: ball
-    /// skills go straight in the last stretch to the ball, where a fight for it is no
-    /// collision to avoid.
-    pub fn set_planning(&mut self, on: bool) {
-        self.planning = on;
+    /// Whether the move goes round robots too, or round the areas, walls and the ball's circle
+    /// only: ball skills go straight at the others in the last stretch to the ball, where a
+    /// fight for it is no collision to avoid (the team's guard still holds the closing speed).
+    pub fn set_avoid_robots(&mut self, on: bool) {
+        self.planner.ignore_robots = !on;
     }
 }
 
@@ -200,17 +197,13 @@ impl Skill<SkillCommand> for TrajectoryMove {
         let pose = ctx.robot.pose;
         // The time-optimal move goes to the planner's sub-target; settling is judged at the
         // (legal) target.
-        let route = if self.planning {
-            self.planner.plan(
-                ctx.world,
-                ctx.robot.id,
-                pose,
-                ctx.robot.velocity,
-                self.params.target,
-            )
-        } else {
-            engine::planner::Plan::direct(self.params.target)
-        };
+        let route = self.planner.plan(
+            ctx.world,
+            ctx.robot.id,
+            pose,
+            ctx.robot.velocity,
+            self.params.target,
+        );
         let target = route.sub_target;
         let speed = self
             .params

@@ -17,6 +17,18 @@ pub struct Limits {
     pub max_angular_acceleration: f64,
 }
 
+/// What the robot really reaches, in its worst direction, below the firmware's limits (the
+/// motors and the carpet): what plans, the planner and the guard count on. Measured on the
+/// simulator's wheeled model (`docs/measurements.md`); a team measures its own robot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Achievable {
+    /// m/s^2 from rest to near full speed, diagonally (the weakest direction).
+    pub acceleration: f64,
+    /// m/s^2 braking from full speed, diagonally.
+    pub deceleration: f64,
+}
+
 /// The paper's simulated robot (eq. 21).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -70,6 +82,7 @@ pub struct RobotConfig {
     pub mass: f64,
     pub inertia: f64,
     pub limits: Limits,
+    pub achievable: Achievable,
     pub ideal: IdealConfig,
     pub wheels: WheelsConfig,
     pub kicker: KickerConfig,
@@ -118,6 +131,19 @@ impl RobotConfig {
             "limits.max_angular_acceleration",
             l.max_angular_acceleration,
             10_000.0,
+        )?;
+        let a = &self.achievable;
+        within(
+            "achievable.acceleration",
+            a.acceleration,
+            1e-3,
+            l.max_acceleration,
+        )?;
+        within(
+            "achievable.deceleration",
+            a.deceleration,
+            1e-3,
+            l.max_deceleration,
         )?;
         let damping = self.ideal.damping;
         for (field, k) in [

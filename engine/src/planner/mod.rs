@@ -28,13 +28,13 @@ pub struct PlanLimits {
 }
 
 impl PlanLimits {
-    /// The team's robot spec: its speed, and the lower of its acceleration and deceleration
-    /// (a trajectory brakes as hard as it accelerates).
+    /// The team's robot spec: its speed, and what it really reaches (the lower of its
+    /// achievable acceleration and braking: a plan brakes as hard as it accelerates).
     pub fn of(world: &World) -> PlanLimits {
-        let l = &world.robot.limits;
+        let a = &world.robot.achievable;
         PlanLimits {
-            max_speed: l.max_speed,
-            max_acceleration: l.max_acceleration.min(l.max_deceleration),
+            max_speed: world.robot.limits.max_speed,
+            max_acceleration: a.acceleration.min(a.deceleration),
         }
     }
 }
@@ -53,23 +53,16 @@ pub struct Plan {
     pub clear: bool,
 }
 
-impl Plan {
-    /// Straight to `target`, no planning.
-    pub fn direct(target: Pose) -> Plan {
-        Plan {
-            sub_target: target,
-            target,
-            path: Vec::new(),
-            clear: true,
-        }
-    }
-}
-
 /// A planner for one robot: it remembers last frame's choice.
 #[derive(Debug, Clone, Default)]
 pub struct Planner {
     last: Option<Candidate>,
     grid: SearchGrid,
+    /// Plan round the defense areas and the ball's circle only, not round robots or off the
+    /// walls (a ball skill's last stretch to the ball, where the others are what it fights for
+    /// the ball with, and a ball at the wall must still be fetched; the guard still holds the
+    /// closing speed on robots).
+    pub ignore_robots: bool,
 }
 
 impl Planner {
@@ -86,6 +79,14 @@ impl Planner {
         let start = pose.position();
         let reach = limits.max_speed * search::HORIZON_S;
         let mut obstacles = Obstacles::for_robot(world, id).near(start, reach);
+        if self.ignore_robots {
+            obstacles.list.retain(|o| {
+                !matches!(
+                    o,
+                    obstacles::Obstacle::Robot { .. } | obstacles::Obstacle::Outside { .. }
+                )
+            });
+        }
         let goal = legal_target(&obstacles, target);
         obstacles.release(start);
         obstacles.release_goal(goal.position(), search::HORIZON_S);

@@ -39,6 +39,17 @@ pub enum Obstacle {
 }
 
 impl Obstacle {
+    /// What running into it costs, against running into a robot: a defense area or a wall is
+    /// a foul or a crash for sure; the ball's circle in STOP is a foul the rules give a robot
+    /// time to undo (and the robot is often already in it when STOP comes).
+    pub fn weight(&self) -> f64 {
+        match self {
+            Obstacle::Robot { .. } => 1.0,
+            Obstacle::Circle { .. } => 0.5,
+            Obstacle::Rect { .. } | Obstacle::Outside { .. } => 2.0,
+        }
+    }
+
     /// How far inside the obstacle point `p` is at time `t` (positive: a collision), m.
     pub fn depth(&self, p: Vec2, t: f64) -> f64 {
         match self {
@@ -219,14 +230,28 @@ impl Obstacles {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
-    /// Obstacles the robot is already inside at `start` (pushed, or standing in a circle that
-    /// just appeared) no longer count against a path leaving them: such an obstacle is shrunk
-    /// to just short of the robot, so moving away is free and moving further in is not.
+    /// The largest weight of the obstacles `p` is inside at `t` (0: none).
+    pub fn hit(&self, p: Vec2, t: f64) -> f64 {
+        self.list
+            .iter()
+            .filter(|o| o.depth(p, t) > 0.0)
+            .map(Obstacle::weight)
+            .fold(0.0, f64::max)
+    }
+
+    /// Robots and circles the robot is already inside at `start` (pushed, or standing in a
+    /// circle that just appeared) no longer count against a path leaving them: such an
+    /// obstacle is shrunk to just short of the robot, so moving away is free and moving further
+    /// in is not. Areas and walls are never shrunk (a robot edging in frame by frame would take
+    /// the area with it): inside one, every point of a way that stays in costs, so the quickest
+    /// way out wins.
     pub fn release(&mut self, start: Vec2) {
         for o in &mut self.list {
-            let depth = o.depth(start, 0.0);
-            if depth > 0.0 {
-                shrink(o, depth);
+            if matches!(o, Obstacle::Robot { .. } | Obstacle::Circle { .. }) {
+                let depth = o.depth(start, 0.0);
+                if depth > 0.0 {
+                    shrink(o, depth);
+                }
             }
         }
     }
@@ -246,21 +271,11 @@ impl Obstacles {
     }
 }
 
-/// Shrinks `o` by `depth` and a centimetre (a rectangle to nothing: the way out of an area is
-/// never blocked by the area).
+/// Shrinks a robot or circle by `depth` and a centimetre: a point that was `depth` inside is
+/// just outside, further in is still inside.
 fn shrink(o: &mut Obstacle, depth: f64) {
-    match o {
-        Obstacle::Robot { radius, .. } | Obstacle::Circle { radius, .. } => {
-            *radius = (*radius - depth - 0.01).max(0.0);
-        }
-        Obstacle::Rect { min, max } => {
-            *max = *min - Vec2::new(1.0, 1.0);
-        }
-        Obstacle::Outside { min, max } => {
-            let grow = Vec2::new(depth + 0.01, depth + 0.01);
-            *min -= grow;
-            *max += grow;
-        }
+    if let Obstacle::Robot { radius, .. } | Obstacle::Circle { radius, .. } = o {
+        *radius = (*radius - depth - 0.01).max(0.0);
     }
 }
 

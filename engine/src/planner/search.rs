@@ -98,15 +98,17 @@ fn collision_cost(
     let steps = (HORIZON_S / STEP_S).round() as usize;
     for k in 0..=steps {
         let t = k as f64 * STEP_S;
-        if obstacles.depth(at(t), t) > 0.0 {
+        let weight = obstacles.hit(at(t), t);
+        if weight > 0.0 {
             if hits == 0 {
                 first_hit = t;
             }
-            cost += if hits == 0 {
-                COLLISION_COST_S + SOON_COST_S * (1.0 - t / HORIZON_S)
-            } else {
-                DEPTH_COST_S
-            };
+            cost += weight
+                * if hits == 0 {
+                    COLLISION_COST_S + SOON_COST_S * (1.0 - t / HORIZON_S)
+                } else {
+                    DEPTH_COST_S
+                };
             hits += 1;
             if cost > give_up {
                 return None;

@@ -283,7 +283,11 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                 out
             };
             let finite = out.velocity.iter().all(|v| v.is_finite());
-            let velocity = if finite { out.velocity } else { [0.0; 3] };
+            let velocity = if finite {
+                crate::guard::limit_closing(&world, robot, out.velocity)
+            } else {
+                [0.0; 3]
+            };
             if !finite {
                 vocab::warn_limited!(
                     self.non_finite,

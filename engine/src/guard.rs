@@ -1,0 +1,169 @@
+//! The last check on every command of ours: the speed at which a robot closes on another one
+//! (ours or theirs) is held to what it can still brake from before they touch, and the speed
+//! at which it closes on a defense area it may not enter to what it can brake from before its
+//! hull reaches the line. Where the planner's detours are not enough (a fight for the ball,
+//! where ball skills drive straight; a robot cutting in; STOP coming while a robot races for a
+//! spot beside an area), robots meet slowly, below the speed at which a contact is a
+//! collision, and stop short of the areas.
+
+use vocab::rules::MAX_ROBOT_DIAMETER;
+
+use crate::geometry::{to_field_frame, to_robot_frame, Vec2};
+use crate::tracker::Estimate;
+use crate::world::World;
+
+/// The closing speed allowed at contact, m/s (the simulator and the match report count a
+/// contact closing faster than 0.5 m/s as a collision).
+pub const CONTACT_SPEED: f64 = 0.3;
+/// The share of the robot's achievable braking the guard counts on (the rest is the robot's
+/// tracking error and the command delay's spread).
+const BRAKING_SHARE: f64 = 0.8;
+/// The time from a command to the robot acting on it (a control period, the radio, the
+/// firmware), s: the gap shrinks by this much at the closing speed before braking begins.
+const REACTION_S: f64 = 0.06;
+/// Robots further apart than this (hull to hull) are not looked at, m.
+const LOOK_M: f64 = 1.5;
+/// What the guard keeps between a robot's hull and a defense area it may not enter, m.
+const AREA_GAP_M: f64 = 0.02;
+/// The most the guard pushes back against a robot closing faster than told, m/s (a velocity
+/// estimate can be far off for a moment: a robot just placed elsewhere).
+const MAX_PUSH_BACK: f64 = 0.5;
+
+/// `command` (robot frame, `vx vy omega`) for `robot` with its closing speed on every other
+/// robot limited.
+pub fn limit_closing(world: &World, robot: &Estimate, command: [f64; 3]) -> [f64; 3] {
+    let braking = world.robot.achievable.deceleration * BRAKING_SHARE;
+    let me = robot.pose.position();
+    let commanded = to_field_frame(Vec2::new(command[0], command[1]), robot.pose.theta);
+    let mut v = commanded;
+    let others = world
+        .ours
+        .iter()
+        .filter(|o| o.id != robot.id)
+        .map(|o| (o, world.robot.radius))
+        .chain(world.theirs.iter().map(|o| (o, MAX_ROBOT_DIAMETER / 2.0)));
+    for (other, radius) in others {
+        let d = other.pose.position() - me;
+        let dist = d.norm();
+        let gap = dist - world.robot.radius - radius;
+        if gap > LOOK_M || dist < 1e-9 {
+            continue;
+        }
+        let n = d / dist;
+        let theirs = other.velocity.dot(&n);
+        let closing = v.dot(&n) - theirs;
+        if closing <= CONTACT_SPEED {
+            continue;
+        }
+        let room = (gap - closing * REACTION_S).max(0.0);
+        let allowed = (CONTACT_SPEED * CONTACT_SPEED + 2.0 * braking * room).sqrt();
+        if closing > allowed {
+            v -= n * (closing - allowed);
+        }
+    }
+    let field = &world.field;
+    let (hl, depth, half) = (
+        field.half_length(),
+        field.penalty_area_depth,
+        field.penalty_area_width / 2.0,
+    );
+    for side in [1.0, -1.0] {
+        if side == world.our_side && robot.id == world.game.our_goalie {
+            continue;
+        }
+        // The area's nearest point to the robot (the area runs from the goal line inwards).
+        let (x0, x1) = if side > 0.0 {
+            (hl - depth, hl)
+        } else {
+            (-hl, -hl + depth)
+        };
+        let nearest = Vec2::new(me.x.clamp(x0, x1), me.y.clamp(-half, half));
+        let d = nearest - me;
+        let dist = d.norm();
+        let gap = dist - world.robot.radius - AREA_GAP_M;
+        if gap > LOOK_M || dist < 1e-9 {
+            continue;
+        }
+        let n = d / dist;
+        // The robot may be closing faster than it was told (its firmware ramps in its own
+        // frame, so a robot turning carries its old course): the command then pushes back by
+        // as much as the robot is over.
+        let measured = robot.velocity.dot(&n);
+        let closing = v.dot(&n).max(measured);
+        if closing <= 0.0 {
+            continue;
+        }
+        let room = (gap - closing * REACTION_S).max(0.0);
+        let allowed = (2.0 * braking * room).sqrt();
+        let over = (measured - allowed).clamp(0.0, MAX_PUSH_BACK);
+        let wanted = allowed - over;
+        if v.dot(&n) > wanted {
+            v -= n * (v.dot(&n) - wanted);
+        }
+    }
+    if v == commanded {
+        // Untouched: the command as it was, to the bit (no round trip through the field frame).
+        return command;
+    }
+    // The guard turns and slows a command, never speeds it up (the STOP speed holds).
+    let speed = commanded.norm();
+    if v.norm() > speed {
+        v *= speed / v.norm();
+    }
+    let local = to_robot_frame(v, robot.pose.theta);
+    [local.x, local.y, command[2]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Pose;
+    use crate::world::{TeamColor, WorldModel};
+
+    fn world_with(theirs: Vec<Estimate>) -> World {
+        let mut world = WorldModel::new(
+            TeamColor::Yellow,
+            Default::default(),
+            vocab::FieldConfig::division_b(),
+            vocab::robot::builtin().clone(),
+        )
+        .on_vision(&msgs::stp::VisionFrame::default())
+        .expect("a good frame");
+        world.theirs = theirs;
+        world
+    }
+
+    fn robot(id: u32, x: f64, vx: f64) -> Estimate {
+        Estimate {
+            id,
+            pose: Pose::new(x, 0.0, 0.0),
+            velocity: Vec2::new(vx, 0.0),
+            angular: 0.0,
+            visible: true,
+        }
+    }
+
+    #[test]
+    fn closing_is_held_to_what_can_be_braked_and_moving_away_is_free() {
+        let me = robot(0, 0.0, 2.0);
+        // Far away: untouched.
+        let world = world_with(vec![robot(1, 3.0, 0.0)]);
+        assert_eq!(limit_closing(&world, &me, [2.0, 0.5, 1.0]), [2.0, 0.5, 1.0]);
+        // Hulls 2 cm apart: the contact speed at most, the sideways part and the turn kept.
+        let world = world_with(vec![robot(1, 0.2, 0.0)]);
+        let [vx, vy, w] = limit_closing(&world, &me, [2.0, 0.5, 1.0]);
+        assert!(vx <= 0.35 && vx > CONTACT_SPEED - 1e-9, "{vx}");
+        assert_eq!((vy, w), (0.5, 1.0));
+        // Moving away, or following one that drives away as fast: free.
+        assert_eq!(
+            limit_closing(&world, &me, [-2.0, 0.0, 0.0]),
+            [-2.0, 0.0, 0.0]
+        );
+        let world = world_with(vec![robot(1, 0.2, 2.0)]);
+        assert_eq!(limit_closing(&world, &me, [2.0, 0.0, 0.0]), [2.0, 0.0, 0.0]);
+        // Half a metre between hulls: what 80 % of the robot's braking stops in that room.
+        let world = world_with(vec![robot(1, 0.68, 0.0)]);
+        let [vx, _, _] = limit_closing(&world, &me, [3.0, 0.0, 0.0]);
+        assert!(vx > 1.0 && vx < 2.0, "{vx}");
+    }
+}

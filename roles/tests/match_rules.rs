@@ -1,0 +1,76 @@
+//! A refereed six-against-six game, both teams planning their moves: no robot of ours but the
+//! goalie ever touches a defense area, and robots do not collide (contacts closing faster
+//! than 0.5 m/s, as the simulator counts them), always.
+
+mod support;
+
+use engine::world::TeamColor;
+use sim::{ModelKind, SimConfig, Simulator};
+
+/// From `p` to the defense area on side `side` (0 inside it), m.
+fn area_distance(field: &vocab::FieldConfig, p: sim::geometry::Vec2, side: f64) -> f64 {
+    let hl = field.half_length();
+    let (x0, x1) = if side > 0.0 {
+        (hl - field.penalty_area_depth, hl)
+    } else {
+        (-hl, -hl + field.penalty_area_depth)
+    };
+    let half = field.penalty_area_width / 2.0;
+    let dx = (x0 - p.x).max(p.x - x1).max(0.0);
+    let dy = (p.y.abs() - half).max(0.0);
+    dx.hypot(dy)
+}
+
+#[test]
+fn in_a_game_no_robot_but_the_goalie_touches_a_defense_area_and_none_collide() {
+    let mut config = SimConfig::builtin().expect("config");
+    config.model = ModelKind::Wheels;
+    config.realism = config.realism_source.load("realistic").expect("profile");
+    config.referee.half_duration_s = 45.0;
+    config.seed = 3;
+    let mut sim = Simulator::new(config);
+    let mut yellow = support::team_with(TeamColor::Yellow, None);
+    let mut blue = support::team_with(TeamColor::Blue, None);
+    let radius = sim.world.robot_config.radius;
+    let mut checked = 0;
+    while sim.time() < 90.0 {
+        let frame = sim.vision_frame();
+        let referee = sim.referee_state();
+        yellow.on_referee(&referee);
+        blue.on_referee(&referee);
+        let y = yellow.on_vision(&frame).expect("a good frame");
+        let b = blue.on_vision(&frame).expect("a good frame");
+        sim.receive_commands(TeamColor::Yellow, &y.commands);
+        sim.receive_commands(TeamColor::Blue, &b.commands);
+        sim.advance();
+        for r in &sim.world.robots {
+            let goalie = referee.goalie_id[r.team.index()] as u32 == r.id;
+            for side in [1.0, -1.0] {
+                // Our own area is the goalie's; a touch is the hull inside the lines.
+                let blue_side = (side > 0.0) == sim.referee.blue_on_positive_half;
+                let own = blue_side == (r.team == TeamColor::Blue);
+                if goalie && own {
+                    continue;
+                }
+                assert!(
+                    area_distance(&sim.world.field.config, r.position, side) >= radius,
+                    "{:?} {} touches the defense area at x {side}: {:?} (t = {:.2}, {:?})",
+                    r.team,
+                    r.id,
+                    r.position,
+                    sim.time(),
+                    sim.referee.command
+                );
+            }
+            checked += 1;
+        }
+        assert_eq!(
+            sim.world.collisions,
+            0,
+            "a collision at t = {:.2} ({:?})",
+            sim.time(),
+            sim.referee.command
+        );
+    }
+    assert!(checked > 100_000, "{checked} robot-frames checked");
+}
