@@ -43,6 +43,9 @@ pub struct SimSummary {
     pub passes: [u64; 2],
     pub goals: Vec<Goal>,
     pub balls_out: u64,
+    /// Open play stopped and restarted because the ball did not move for 10 s.
+    #[serde(default)]
+    pub no_progress: u64,
     pub robot_collisions: u64,
     pub lockstep_timeouts: u64,
     pub commands_applied: u64,
@@ -77,6 +80,7 @@ impl SimSummary {
             passes: events.passes_by_team,
             goals,
             balls_out: stats.balls_out,
+            no_progress: stats.no_progress,
             robot_collisions: sim.world.collisions,
             lockstep_timeouts: stats.lockstep_timeouts,
             commands_applied: stats.commands_applied,
@@ -96,6 +100,9 @@ pub struct MatchReport {
     pub robot_collisions: u64,
     pub goals: Vec<Goal>,
     pub balls_out: u64,
+    /// Restarts for no progress (the ball still for 10 s in open play).
+    #[serde(default)]
+    pub no_progress: u64,
     /// Both teams'.
     pub kicks: u64,
     pub minutes: f64,
@@ -146,6 +153,7 @@ impl MatchReport {
             robot_collisions: sim.robot_collisions,
             goals: sim.goals.clone(),
             balls_out: sim.balls_out,
+            no_progress: sim.no_progress,
             kicks: sim.kicks[0] + sim.kicks[1],
             minutes: setup.minutes,
             seed: setup.seed,
@@ -186,10 +194,11 @@ impl MatchReport {
             );
         }
         out += &format!(
-            "{:.1} simulated minutes in {:.1} s wall; {} balls out, {} robot collisions, {} frames, {} lockstep timeouts\n",
+            "{:.1} simulated minutes in {:.1} s wall; {} balls out, {} no-progress restarts, {} robot collisions, {} frames, {} lockstep timeouts\n",
             self.sim_seconds / 60.0,
             self.wall_seconds,
             self.balls_out,
+            self.no_progress,
             self.robot_collisions,
             self.frames,
             self.lockstep_timeouts

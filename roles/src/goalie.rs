@@ -1,5 +1,6 @@
 //! `goalie`: on a line just in front of our goal, between the ball and the goal (or where a shot
-//! would cross the line), facing the ball. Always the goalie's robot.
+//! would cross the line), facing the ball; a ball come to rest in our defense area, where no
+//! one else may fetch it, it clears (chipped up the field). Always the goalie's robot.
 
 use engine::geometry::{Pose, Vec2};
 use engine::role::{Role, RoleError};
@@ -14,6 +15,11 @@ use crate::RoleContext;
 const IN_FRONT: f64 = 0.15;
 /// The ball towards our goal faster than this counts as a shot, m/s.
 const SHOT_SPEED: f64 = 0.5;
+/// A ball in our defense area slower than this is the goalie's to clear, m/s.
+const CLEAR_BELOW: f64 = 0.3;
+/// How far up the field a clearance aims (from the goal centre) and how hard, m and m/s.
+const CLEAR_DISTANCE: f64 = 3.0;
+const CLEAR_SPEED: f64 = 4.0;
 
 pub struct Goalie;
 
@@ -78,6 +84,28 @@ impl Role<SkillCommand, RoleSpec> for Goalie {
         Some(Goalie::spot(world).position())
     }
     fn decide(&mut self, ctx: &RoleContext<'_>) -> SkillCommand {
+        let world = ctx.world;
+        // A ball lying in our area in open play: nobody else may take it (the rules), so the
+        // goalie chips it up the field, away from the middle of the goal.
+        let running = world.game.command.game_state(world.color) == vocab::GameState::Running;
+        if let Some(ball) = world.ball.filter(|b| {
+            running
+                && b.velocity.norm() < CLEAR_BELOW
+                && world
+                    .field
+                    .in_penalty_area(b.position.x, b.position.y, world.our_side, 0.0)
+        }) {
+            let side = if ball.position.y >= 0.0 { 1.0 } else { -1.0 };
+            let goal = world.our_goal();
+            return SkillCommand::Kick(skills::kick::KickParams {
+                target: (
+                    goal.x - world.our_side * CLEAR_DISTANCE,
+                    side * world.field.half_width() * 0.6,
+                ),
+                speed: CLEAR_SPEED,
+                chip: true,
+            });
+        }
         // Against a shot the fastest move there is, whatever the team's move skill.
         let shot = ctx
             .world

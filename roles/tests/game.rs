@@ -395,3 +395,31 @@ fn an_attacker_chips_over_an_opponent_in_the_passing_lane() {
         sim.world.ball.position
     );
 }
+
+#[test]
+fn the_goalie_clears_a_ball_lying_in_our_defense_area() {
+    let mut config = game_config();
+    config.referee.enabled = false;
+    config.robots.yellow = 1;
+    config.robots.blue = 0;
+    let mut sim = Simulator::new(config);
+    let mut goalie = team_with(TeamColor::Yellow, Some(GOALIE_ONLY));
+    // Yellow defends x = -4.5; the ball at rest in its defense area (1 m deep, 2 m wide).
+    sim.place_ball(Vec2::new(-3.8, 0.4), Vec2::zeros());
+    let end = sim.time() + 6.0;
+    let mut cleared = false;
+    while sim.time() < end && !cleared {
+        goalie.on_referee(&sim.referee_state());
+        let out = goalie.on_vision(&sim.vision_frame()).expect("a good frame");
+        sim.receive_commands(TeamColor::Yellow, &out.commands);
+        sim.advance();
+        let ball = sim.world.ball.position;
+        cleared = !sim.world.field.in_penalty_area(ball, -1.0, 0.3);
+    }
+    assert!(
+        cleared,
+        "the ball still at {:?} after 6 s",
+        sim.world.ball.position
+    );
+    assert!(sim.world.events.kicks_by_team[0] >= 1, "cleared by a kick");
+}

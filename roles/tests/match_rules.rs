@@ -1,6 +1,6 @@
-//! A refereed six-against-six game, both teams planning their moves: no robot of ours but the
-//! goalie ever touches a defense area, and robots do not collide (contacts closing faster
-//! than 0.5 m/s, as the simulator counts them), always.
+//! A refereed six-against-six game, both teams planning their moves: no robot but a goalie
+//! ever touches a defense area (its hull never past the line), and robots do not collide (contacts closing faster than 0.5 m/s, as the simulator counts
+//! them), always.
 
 mod support;
 
@@ -33,6 +33,7 @@ fn in_a_game_no_robot_but_the_goalie_touches_a_defense_area_and_none_collide() {
     let mut blue = support::team_with(TeamColor::Blue, None);
     let radius = sim.world.robot_config.radius;
     let mut checked = 0;
+    let mut worst = f64::NEG_INFINITY;
     while sim.time() < 90.0 {
         let frame = sim.vision_frame();
         let referee = sim.referee_state();
@@ -52,8 +53,10 @@ fn in_a_game_no_robot_but_the_goalie_touches_a_defense_area_and_none_collide() {
                 if goalie && own {
                     continue;
                 }
+                let past = radius - area_distance(&sim.world.field.config, r.position, side);
+                worst = worst.max(past);
                 assert!(
-                    area_distance(&sim.world.field.config, r.position, side) >= radius,
+                    past <= 0.0,
                     "{:?} {} touches the defense area at x {side}: {:?} (t = {:.2}, {:?})",
                     r.team,
                     r.id,
@@ -73,4 +76,5 @@ fn in_a_game_no_robot_but_the_goalie_touches_a_defense_area_and_none_collide() {
         );
     }
     assert!(checked > 100_000, "{checked} robot-frames checked");
+    eprintln!("{checked} robot-frames; the deepest a hull reached past a line: {worst:.4} m");
 }

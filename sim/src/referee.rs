@@ -47,8 +47,16 @@ const RESTART_MARGIN: f64 = 0.2;
 /// What the referee saw in a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GameEvent {
-    Goal { scored_by: TeamColor },
-    BallOut { free_kick_for: TeamColor },
+    Goal {
+        scored_by: TeamColor,
+    },
+    BallOut {
+        free_kick_for: TeamColor,
+    },
+    /// The ball did not move for `vocab::rules::NO_PROGRESS_S` in open play (a ball stuck
+    /// between robots or lying in a defense area nobody fetches): STOP, the ball placed away
+    /// from the defense areas, then FORCE_START.
+    NoProgress,
     HalfTime,
     FullTime,
 }
@@ -57,6 +65,7 @@ pub enum GameEvent {
 enum Restart {
     Kickoff(TeamColor),
     FreeKick(TeamColor),
+    ForceStart,
 }
 
 #[derive(Debug, Clone)]
@@ -76,6 +85,8 @@ pub struct Referee {
     kick_spot: Vec2,
     /// Kickoff of the second half goes to the team that did not kick off the first.
     second_half_kickoff: TeamColor,
+    /// Where the ball was when it last moved in open play, and when.
+    progress: (Vec2, f64),
 }
 
 impl Referee {
@@ -94,6 +105,7 @@ impl Referee {
             pending: Restart::Kickoff(config.first_kickoff),
             kick_spot: Vec2::zeros(),
             second_half_kickoff: config.first_kickoff.other(),
+            progress: (Vec2::zeros(), 0.0),
         };
         if !config.enabled {
             referee.command = FORCE_START;
@@ -164,6 +176,7 @@ impl Referee {
                             },
                             time,
                         ),
+                        Restart::ForceStart => self.set(FORCE_START, time),
                     }
                 }
                 return None;
@@ -188,7 +201,36 @@ impl Referee {
         if let Some(event) = self.watch_ball(world, time) {
             return Some(event);
         }
-        None
+        self.watch_progress(world, time)
+    }
+
+    /// No progress: in open play the ball still for `NO_PROGRESS_S`.
+    fn watch_progress(&mut self, world: &World, time: f64) -> Option<GameEvent> {
+        use vocab::rules::{NO_PROGRESS_DISTANCE, NO_PROGRESS_S, PLACEMENT_AREA_DISTANCE};
+        let ball = world.ball.position;
+        let (at, since) = self.progress;
+        if self.command != FORCE_START || (ball - at).norm() > NO_PROGRESS_DISTANCE || since > time
+        {
+            self.progress = (ball, time);
+            return None;
+        }
+        if time - since < NO_PROGRESS_S {
+            return None;
+        }
+        self.progress = (ball, time);
+        let field = &world.field;
+        let mut spot = self.restart_spot(world, ball, TeamColor::Yellow);
+        for side in [1.0, -1.0] {
+            if field.in_penalty_area(spot, side, PLACEMENT_AREA_DISTANCE) {
+                spot.x = side
+                    * (field.half_length
+                        - field.config.penalty_area_depth
+                        - PLACEMENT_AREA_DISTANCE
+                        - 0.01);
+            }
+        }
+        self.restart(Restart::ForceStart, spot, time);
+        Some(GameEvent::NoProgress)
     }
 
     fn end_of_half(&mut self, time: f64) -> GameEvent {

@@ -31,6 +31,8 @@ pub struct SimStats {
     pub lockstep_timeouts: u64,
     pub goals: u64,
     pub balls_out: u64,
+    /// Open play stopped for no progress (the ball still for 10 s) and resumed.
+    pub no_progress: u64,
 }
 
 /// A command on its way to a robot (the command delay).
@@ -305,6 +307,10 @@ impl Simulator {
                         self.time,
                         free_kick_for.name()
                     );
+                }
+                GameEvent::NoProgress => {
+                    self.stats.no_progress += 1;
+                    info!("t={:.2}: no progress; the ball is placed again", self.time);
                 }
                 GameEvent::HalfTime | GameEvent::FullTime => info!("t={:.2}: {event:?}", self.time),
             }

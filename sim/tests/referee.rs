@@ -139,3 +139,34 @@ fn halves_end_in_halt_and_the_second_half_swaps_sides() {
     run_until_command(&mut sim, HALT, 10.0);
     assert_eq!(sim.referee.stage, STAGE_POST_GAME);
 }
+
+#[test]
+fn a_ball_still_for_ten_seconds_in_open_play_is_placed_away_from_the_areas_and_play_resumes() {
+    let mut sim = refereed(1, 0);
+    run_until_command(&mut sim, NORMAL_START, 10.0);
+    shoot(&mut sim, [0.0, 0.0], [1.0, 0.0]);
+    run_until_command(&mut sim, FORCE_START, 0.5);
+    // The ball comes to rest inside a defense area, where nobody fetches it.
+    shoot(&mut sim, [3.8, 0.2], [0.0, 0.0]);
+    let still = sim.time();
+    let stopped = run_until_command(&mut sim, STOP, 12.0);
+    let waited = stopped - still;
+    assert!(
+        (waited - vocab::rules::NO_PROGRESS_S).abs() < 0.05,
+        "stopped {waited:.2} s after the ball came to rest"
+    );
+    assert_eq!(sim.stats().no_progress, 1);
+    let stop_s = sim.config().referee.stop_s;
+    run_until_command(&mut sim, FORCE_START, stop_s + 0.1);
+    let ball = sim.world.ball.position;
+    for side in [1.0, -1.0] {
+        assert!(
+            !sim.world.field.in_penalty_area(
+                ball,
+                side,
+                vocab::rules::PLACEMENT_AREA_DISTANCE - 0.02
+            ),
+            "placed at {ball:?}, within 0.7 m of a defense area"
+        );
+    }
+}

@@ -9,6 +9,14 @@ pub const STOP_BALL_DISTANCE: f64 = 0.5;
 pub const MAX_KICK_SPEED: f64 = 6.5;
 /// A robot's largest diameter, m.
 pub const MAX_ROBOT_DIAMETER: f64 = 0.18;
+/// Play without progress (the ball not moving) for this long is stopped and resumed with a
+/// force start (the game controller's Division B timeout; Division A: 5 s), s.
+pub const NO_PROGRESS_S: f64 = 10.0;
+/// The ball moving less than this does not count as progress, m.
+pub const NO_PROGRESS_DISTANCE: f64 = 0.05;
+/// A ball placed for a restart keeps at least this far from both defense areas (the game
+/// controller's), m.
+pub const PLACEMENT_AREA_DISTANCE: f64 = 0.7;
 /// After HALT every robot must stand within this, s.
 pub const HALT_STOP_TIME_S: f64 = 2.0;
 /// The grace a team has after STOP to slow down (the game controller's), s: speed checks start
