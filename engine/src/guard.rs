@@ -108,11 +108,7 @@ pub fn limit_closing(world: &World, robot: &Estimate, command: [f64; 3]) -> [f64
         }
         let room = (gap - closing * REACTION_S).max(0.0);
         let allowed = (2.0 * braking * room).sqrt();
-        let over = if std::env::var("NOPUSH").is_ok() {
-            0.0
-        } else {
-            (measured - allowed).clamp(0.0, MAX_PUSH_BACK)
-        };
+        let over = (measured - allowed).clamp(0.0, MAX_PUSH_BACK);
         let wanted = allowed - over;
         if v.dot(&n) > wanted {
             v -= n * (v.dot(&n) - wanted);

@@ -34,11 +34,7 @@ impl PlanLimits {
         let a = &world.robot.achievable;
         PlanLimits {
             max_speed: world.robot.limits.max_speed,
-            max_acceleration: if std::env::var("A3").is_ok() {
-                3.0
-            } else {
-                a.acceleration.min(a.deceleration)
-            },
+            max_acceleration: a.acceleration.min(a.deceleration),
         }
     }
 }
