@@ -33,6 +33,19 @@ const TURN_SHARE: f64 = 0.3;
 /// estimate can be far off for a moment: a robot just placed elsewhere).
 const MAX_PUSH_BACK: f64 = 0.5;
 
+/// `command` (robot frame) held to the speed the AI keeps in STOP when a referee said STOP,
+/// whatever drove it (a skill request, a skill taking over a robot whose velocity estimate is
+/// off): the rule is the team's, not each skill's.
+pub fn within_stop_speed(world: &World, command: [f64; 3]) -> [f64; 3] {
+    let stopped = world.game.from_referee && world.game.command == vocab::RefereeCommand::Stop;
+    let speed = command[0].hypot(command[1]);
+    if !stopped || speed <= vocab::rules::STOP_SPEED_KEPT {
+        return command;
+    }
+    let k = vocab::rules::STOP_SPEED_KEPT / speed;
+    [command[0] * k, command[1] * k, command[2]]
+}
+
 /// `command` (robot frame, `vx vy omega`) for `robot` with its closing speed on every other
 /// robot limited.
 pub fn limit_closing(world: &World, robot: &Estimate, command: [f64; 3]) -> [f64; 3] {

@@ -173,11 +173,9 @@ impl Skill<SkillCommand> for GpMove {
         // The robot spec's acceleration, in the field frame, from where the robot is: the
         // command needs no ramp downstream (a robot without one would swing off its course).
         let limits = &ctx.world.robot.limits;
-        let last = self.last.unwrap_or([
-            ctx.robot.velocity.x,
-            ctx.robot.velocity.y,
-            ctx.robot.angular,
-        ]);
+        let last = self.last.unwrap_or_else(|| {
+            crate::settle::measured_command(ctx.robot, max_speed.unwrap_or(limits.max_speed))
+        });
         let wanted = to_field_frame(Vec2::new(action[0], action[1]), pose.theta);
         let field = crate::pd_move::limit_change(
             last,

@@ -210,11 +210,9 @@ impl Skill<SkillCommand> for PdMove {
             .map_or(g.max_speed, |m| m.min(g.max_speed));
         let wanted = pd_law_within(g, &state, max_speed);
         let wanted_field = to_field_frame(Vec2::new(wanted[0], wanted[1]), pose.theta);
-        let last = self.last.unwrap_or([
-            ctx.robot.velocity.x,
-            ctx.robot.velocity.y,
-            ctx.robot.angular,
-        ]);
+        let last = self
+            .last
+            .unwrap_or_else(|| crate::settle::measured_command(ctx.robot, max_speed));
         let field = limit_change(
             last,
             [wanted_field.x, wanted_field.y, wanted[2]],

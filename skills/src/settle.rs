@@ -34,3 +34,14 @@ impl Tolerances {
             && robot.velocity.norm() < self.speed
     }
 }
+
+/// What a move taking over `robot` starts from: its measured velocity (field frame, `vx vy
+/// omega`), the translation no faster than `max_speed` (an estimate can be far off for a
+/// moment, a robot just placed elsewhere, and a move must not start from it).
+pub fn measured_command(robot: &engine::tracker::Estimate, max_speed: f64) -> [f64; 3] {
+    let mut v = robot.velocity;
+    if v.norm() > max_speed {
+        v *= max_speed / v.norm();
+    }
+    [v.x, v.y, robot.angular]
+}

@@ -284,7 +284,10 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             };
             let finite = out.velocity.iter().all(|v| v.is_finite());
             let velocity = if finite {
-                crate::guard::limit_closing(&world, robot, out.velocity)
+                crate::guard::within_stop_speed(
+                    &world,
+                    crate::guard::limit_closing(&world, robot, out.velocity),
+                )
             } else {
                 [0.0; 3]
             };
