@@ -85,7 +85,13 @@ pub fn limit_closing(world: &World, robot: &Estimate, command: [f64; 3]) -> [f64
         field.penalty_area_depth,
         field.penalty_area_width / 2.0,
     );
-    for side in [1.0, -1.0] {
+    // The areas are a rule of the game: without a referee (a bench) they are not guarded.
+    let sides: &[f64] = if world.game.from_referee {
+        &[1.0, -1.0]
+    } else {
+        &[]
+    };
+    for &side in sides {
         if side == world.our_side && robot.id == world.game.our_goalie {
             continue;
         }

@@ -240,6 +240,12 @@ fn defenders_stand_between_the_ball_and_our_goal() {
     config.robots.blue = 0;
     let mut sim = Simulator::new(config);
     let mut team = team_with(TeamColor::Yellow, Some(DEFENDERS_ONLY));
+    // In play, as the referee says (the defense areas are a rule of the game).
+    team.on_referee(&msgs::stp::RefereeState {
+        command: msgs::stp::RefereeState::FORCE_START,
+        blue_on_positive_half: true,
+        ..Default::default()
+    });
     for ball in [
         Vec2::new(0.0, 0.0),
         Vec2::new(-1.0, 2.0),

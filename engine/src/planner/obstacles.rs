@@ -181,7 +181,14 @@ impl Obstacles {
         let depth = field.penalty_area_depth;
         let half = field.penalty_area_width / 2.0;
         let grow = me + AREA_MARGIN;
-        for side in [1.0, -1.0] {
+        // The areas are a rule of the game: a bench without a referee (move trials, training)
+        // may drive anywhere on the field.
+        let sides: &[f64] = if world.game.from_referee {
+            &[1.0, -1.0]
+        } else {
+            &[]
+        };
+        for &side in sides {
             let ours = side == world.our_side;
             if ours && id == world.game.our_goalie {
                 continue;
