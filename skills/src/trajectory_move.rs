@@ -34,13 +34,16 @@ const TURN_RATE_SHARE: f64 = 0.8;
 const TURN_ACCELERATION_SHARE: f64 = 2.0 / 3.0;
 
 impl TrajectoryLimits {
-    /// The limits a plan for `robot` keeps to (its firmware's speed and acceleration, a share of
-    /// its turn limits), with the settling tolerances every move skill uses.
+    /// The limits a plan for `robot` keeps to (its firmware's speed, the acceleration it really
+    /// reaches in its weakest direction, a share of its turn limits), with the settling
+    /// tolerances every move skill uses. Planned at the firmware's 3 m/s^2, the wheeled robot
+    /// fell behind its plan and overshot by 148 mm at the 95th percentile; at its achievable
+    /// 2 m/s^2 it does not overshoot and arrives sooner (docs/measurements.md).
     pub fn of(robot: &vocab::RobotConfig) -> TrajectoryLimits {
         let l = &robot.limits;
         TrajectoryLimits {
             max_speed: l.max_speed,
-            max_acceleration: l.max_acceleration,
+            max_acceleration: robot.achievable.acceleration.min(robot.achievable.deceleration),
             max_angular_speed: l.max_angular_speed * TURN_RATE_SHARE,
             max_angular_acceleration: l.max_angular_acceleration * TURN_ACCELERATION_SHARE,
             position_tolerance: 0.02,
