@@ -17,7 +17,7 @@ use crate::world::World;
 pub const CONTACT_SPEED: f64 = 0.3;
 /// The share of the robot's achievable braking the guard counts on (the rest is the robot's
 /// tracking error and the command delay's spread).
-const BRAKING_SHARE: f64 = 0.8;
+const BRAKING_SHARE: f64 = 0.7;
 /// The time from a command to the robot acting on it (a control period, the radio, the
 /// firmware), s: the gap shrinks by this much at the closing speed before braking begins.
 const REACTION_S: f64 = 0.06;
@@ -193,7 +193,7 @@ mod tests {
         );
         let world = world_with(vec![robot(1, 0.2, 2.0)]);
         assert_eq!(limit_closing(&world, &me, [2.0, 0.0, 0.0]), [2.0, 0.0, 0.0]);
-        // Half a metre between hulls: what 80 % of the robot's braking stops in that room.
+        // Half a metre between hulls: what 70 % of the robot's achievable braking stops in that room.
         let world = world_with(vec![robot(1, 0.68, 0.0)]);
         let [vx, _, _] = limit_closing(&world, &me, [3.0, 0.0, 0.0]);
         assert!(vx > 1.0 && vx < 2.0, "{vx}");

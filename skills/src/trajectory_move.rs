@@ -43,7 +43,10 @@ impl TrajectoryLimits {
         let l = &robot.limits;
         TrajectoryLimits {
             max_speed: l.max_speed,
-            max_acceleration: robot.achievable.acceleration.min(robot.achievable.deceleration),
+            max_acceleration: robot
+                .achievable
+                .acceleration
+                .min(robot.achievable.deceleration),
             max_angular_speed: l.max_angular_speed * TURN_RATE_SHARE,
             max_angular_acceleration: l.max_angular_acceleration * TURN_ACCELERATION_SHARE,
             position_tolerance: 0.02,
