@@ -78,7 +78,7 @@ fn bench(c: &mut Criterion) {
             plan_all(&mut planners, world, targets)
         })
     });
-    // Per robot: the median and the 99th percentile, which criterion does not print.
+    // Per robot.
     let mut planners: Vec<Planner> = (0..16).map(|_| Planner::default()).collect();
     let mut times = Vec::new();
     for (world, targets) in &worlds {
@@ -97,14 +97,7 @@ fn bench(c: &mut Criterion) {
             times.push(started.elapsed().as_secs_f64() * 1e6);
         }
     }
-    times.sort_by(f64::total_cmp);
-    println!(
-        "planner per robot over {} plans: median {:.1} us, 99th percentile {:.1} us, max {:.1} us",
-        times.len(),
-        times[times.len() / 2],
-        times[times.len() * 99 / 100],
-        times[times.len() - 1]
-    );
+    support::print_percentiles("planner per robot, plans", times);
 }
 
 criterion_group!(benches, bench);

@@ -64,14 +64,7 @@ fn bench_with(c: &mut Criterion, move_skill: skills::MoveSkill) {
         criterion::black_box(team.on_vision(frame).expect("a good frame"));
         times.push(started.elapsed().as_secs_f64() * 1e6);
     }
-    times.sort_by(f64::total_cmp);
-    println!(
-        "{name} over {} game frames: median {:.1} us, 99th percentile {:.1} us, max {:.1} us",
-        times.len(),
-        times[times.len() / 2],
-        times[times.len() * 99 / 100],
-        times[times.len() - 1]
-    );
+    support::print_percentiles(&format!("{name}, game frames"), times);
 }
 
 criterion_group!(benches, bench);

@@ -9,7 +9,7 @@ use sim::geometry::Vec2;
 use sim::referee::{NORMAL_START, PREPARE_KICKOFF_BLUE, PREPARE_KICKOFF_YELLOW, STOP};
 use sim::{ModelKind, SimConfig, Simulator};
 
-use support::team_with;
+use support::{team_with, teleport};
 
 fn team(color: TeamColor) -> Team {
     team_with(color, None)
@@ -21,41 +21,13 @@ fn play(sim: &mut Simulator, seconds: f64, mut check: impl FnMut(&Simulator, f64
     let (mut command, mut since) = (sim.referee.command, sim.time());
     let end = sim.time() + seconds;
     while sim.time() < end {
-        let frame = sim.vision_frame();
-        let referee = sim.referee_state();
-        yellow.on_referee(&referee);
-        blue.on_referee(&referee);
-        let y = yellow.on_vision(&frame).expect("a good frame");
-        let b = blue.on_vision(&frame).expect("a good frame");
-        sim.receive_commands(TeamColor::Yellow, &y.commands);
-        sim.receive_commands(TeamColor::Blue, &b.commands);
-        sim.advance();
+        support::game_step(sim, &mut yellow, &mut blue);
         if sim.referee.command != command {
             command = sim.referee.command;
             since = sim.time();
         }
         check(sim, sim.time() - since);
     }
-}
-
-/// Puts robots `(team, id, x, y, theta)` (team 0 yellow, 1 blue) at rest where given.
-fn teleport(sim: &mut Simulator, robots: &[(i8, i32, f64, f64, f64)]) {
-    let teleports: Vec<msgs::stp::RobotTeleport> = robots
-        .iter()
-        .map(|&(team, id, x, y, theta)| msgs::stp::RobotTeleport {
-            team,
-            id,
-            present: true,
-            pose: msgs::stp::Pose2d { x, y, theta },
-            velocity: Default::default(),
-        })
-        .collect();
-    sim.apply_control(&msgs::stp::SimControl {
-        num_teleports: teleports.len() as i32,
-        teleports,
-        ..Default::default()
-    })
-    .expect("teleports");
 }
 
 fn game_config() -> SimConfig {
@@ -156,14 +128,21 @@ return {
 }
 "#;
 
-#[test]
-fn the_goalie_stops_a_straight_shot() {
+/// Yellow's goalie alone on a field without a referee.
+fn lone_goalie() -> (Simulator, Team) {
     let mut config = game_config();
     config.referee.enabled = false;
     config.robots.yellow = 1;
     config.robots.blue = 0;
-    let mut sim = Simulator::new(config);
-    let mut goalie = team_with(TeamColor::Yellow, Some(GOALIE_ONLY));
+    (
+        Simulator::new(config),
+        team_with(TeamColor::Yellow, Some(GOALIE_ONLY)),
+    )
+}
+
+#[test]
+fn the_goalie_stops_a_straight_shot() {
+    let (mut sim, mut goalie) = lone_goalie();
     let mut play =
         |sim: &mut Simulator, seconds: f64, mut check: Box<dyn FnMut(&Simulator) + '_>| {
             let end = sim.time() + seconds;
@@ -404,12 +383,7 @@ fn an_attacker_chips_over_an_opponent_in_the_passing_lane() {
 
 #[test]
 fn the_goalie_clears_a_ball_lying_in_our_defense_area() {
-    let mut config = game_config();
-    config.referee.enabled = false;
-    config.robots.yellow = 1;
-    config.robots.blue = 0;
-    let mut sim = Simulator::new(config);
-    let mut goalie = team_with(TeamColor::Yellow, Some(GOALIE_ONLY));
+    let (mut sim, mut goalie) = lone_goalie();
     // Yellow defends x = -4.5; the ball at rest in its defense area (1 m deep, 2 m wide).
     sim.place_ball(Vec2::new(-3.8, 0.4), Vec2::zeros());
     let end = sim.time() + 6.0;

@@ -35,15 +35,8 @@ fn in_a_game_no_robot_but_the_goalie_touches_a_defense_area_and_none_collide() {
     let mut checked = 0;
     let mut worst = f64::NEG_INFINITY;
     while sim.time() < 90.0 {
-        let frame = sim.vision_frame();
         let referee = sim.referee_state();
-        yellow.on_referee(&referee);
-        blue.on_referee(&referee);
-        let y = yellow.on_vision(&frame).expect("a good frame");
-        let b = blue.on_vision(&frame).expect("a good frame");
-        sim.receive_commands(TeamColor::Yellow, &y.commands);
-        sim.receive_commands(TeamColor::Blue, &b.commands);
-        sim.advance();
+        support::game_step(&mut sim, &mut yellow, &mut blue);
         for r in &sim.world.robots {
             let goalie = referee.goalie_id[r.team.index()] as u32 == r.id;
             for side in [1.0, -1.0] {

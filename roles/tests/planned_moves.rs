@@ -27,25 +27,14 @@ fn config(yellow: u32, blue: u32) -> SimConfig {
     config
 }
 
-/// Puts robots `(team, id, x, y)` at rest where given, facing +x.
+/// Puts robots `(team, id, x, y)` at rest where given, facing +x, and the ball out of the
+/// way in a corner.
 fn place(sim: &mut Simulator, robots: &[(i8, i32, f64, f64)]) {
-    let teleports: Vec<msgs::stp::RobotTeleport> = robots
+    let poses: Vec<_> = robots
         .iter()
-        .map(|&(team, id, x, y)| msgs::stp::RobotTeleport {
-            team,
-            id,
-            present: true,
-            pose: msgs::stp::Pose2d { x, y, theta: 0.0 },
-            velocity: Default::default(),
-        })
+        .map(|&(team, id, x, y)| (team, id, x, y, 0.0))
         .collect();
-    sim.apply_control(&msgs::stp::SimControl {
-        num_teleports: teleports.len() as i32,
-        teleports,
-        ..Default::default()
-    })
-    .expect("teleports");
-    // The ball out of the way, in a corner.
+    support::teleport(sim, &poses);
     sim.place_ball(
         sim::geometry::Vec2::new(4.0, -2.8),
         sim::geometry::Vec2::zeros(),

@@ -133,13 +133,7 @@ impl Skill<SkillCommand> for GpMove {
             return self.fallback.tick(ctx);
         }
         // The policy drives to the planner's sub-target; settling is judged at the target.
-        let route = self.planner.plan(
-            ctx.world,
-            ctx.robot.id,
-            pose,
-            ctx.robot.velocity,
-            self.params.target,
-        );
+        let route = self.planner.plan_for(ctx, self.params.target);
         let (steer, target) = (route.sub_target, route.target);
         let state = robot_frame_state(
             [pose.x, pose.y, pose.theta],

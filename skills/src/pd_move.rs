@@ -184,13 +184,7 @@ impl Skill<SkillCommand> for PdMove {
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let g = &self.gains;
         let pose = ctx.robot.pose;
-        let plan = self.planner.plan(
-            ctx.world,
-            ctx.robot.id,
-            pose,
-            ctx.robot.velocity,
-            self.params.target,
-        );
+        let plan = self.planner.plan_for(ctx, self.params.target);
         let (steer, target) = (plan.sub_target, plan.target);
         let offset = to_robot_frame(Vec2::new(steer.x - pose.x, steer.y - pose.y), pose.theta);
         let angle = wrap_angle(steer.theta - pose.theta);

@@ -203,13 +203,7 @@ impl Skill<SkillCommand> for TrajectoryMove {
         let pose = ctx.robot.pose;
         // The time-optimal move goes to the planner's sub-target; settling is judged at the
         // (legal) target.
-        let route = self.planner.plan(
-            ctx.world,
-            ctx.robot.id,
-            pose,
-            ctx.robot.velocity,
-            self.params.target,
-        );
+        let route = self.planner.plan_for(ctx, self.params.target);
         let target = route.sub_target;
         let speed = self
             .params

@@ -66,6 +66,12 @@ pub struct Planner {
 }
 
 impl Planner {
+    /// The plan for the robot a skill drives (`ctx`) to `target`.
+    pub fn plan_for(&mut self, ctx: &crate::skill::SkillContext<'_>, target: Pose) -> Plan {
+        let robot = ctx.robot;
+        self.plan(ctx.world, robot.id, robot.pose, robot.velocity, target)
+    }
+
     /// The plan for robot `id` of ours (at `pose`, moving at `velocity`) to `target`.
     pub fn plan(
         &mut self,

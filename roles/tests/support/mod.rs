@@ -41,3 +41,59 @@ pub fn team_moving_with(color: TeamColor, play: Option<&str>, move_skill: MoveSk
     )
     .expect("team")
 }
+
+/// One period of a game between two teams: both read the referee and the frame, their
+/// commands go to the simulator, which advances. Returns their outputs.
+pub fn game_step(
+    sim: &mut sim::Simulator,
+    yellow: &mut Team,
+    blue: &mut Team,
+) -> (engine::team::FrameOutput, engine::team::FrameOutput) {
+    let frame = sim.vision_frame();
+    let referee = sim.referee_state();
+    yellow.on_referee(&referee);
+    blue.on_referee(&referee);
+    let y = yellow.on_vision(&frame).expect("a good frame");
+    let b = blue.on_vision(&frame).expect("a good frame");
+    sim.receive_commands(TeamColor::Yellow, &y.commands);
+    sim.receive_commands(TeamColor::Blue, &b.commands);
+    sim.advance();
+    (y, b)
+}
+
+/// Puts robots `(team, id, x, y, theta)` (team 0 yellow, 1 blue) at rest where given.
+pub fn teleport(sim: &mut sim::Simulator, robots: &[(i8, i32, f64, f64, f64)]) {
+    let teleports: Vec<msgs::stp::RobotTeleport> = robots
+        .iter()
+        .map(|&(team, id, x, y, theta)| msgs::stp::RobotTeleport {
+            team,
+            id,
+            present: true,
+            pose: msgs::stp::Pose2d { x, y, theta },
+            velocity: Default::default(),
+        })
+        .collect();
+    sim.apply_control(&msgs::stp::SimControl {
+        num_teleports: teleports.len() as i32,
+        teleports,
+        ..Default::default()
+    })
+    .expect("teleports");
+}
+
+/// A benchmark's timings (µs) as one line: median, 99th percentile and max, which criterion
+/// does not print.
+pub fn print_percentiles(what: &str, mut times: Vec<f64>) {
+    if times.is_empty() {
+        println!("{what}: nothing timed");
+        return;
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "{what} over {}: median {:.1} us, 99th percentile {:.1} us, max {:.1} us",
+        times.len(),
+        times[times.len() / 2],
+        times[times.len() * 99 / 100],
+        times[times.len() - 1]
+    );
+}
