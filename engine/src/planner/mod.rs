@@ -47,10 +47,25 @@ pub struct Plan {
     pub sub_target: Pose,
     /// The target as the rules allow it (moved out of a forbidden area).
     pub target: Pose,
-    /// The chosen way, a few points from the robot to the target (for telemetry and drawing).
-    pub path: Vec<Vec2>,
     /// Whether the chosen way is free of collisions within the horizon.
     pub clear: bool,
+    /// The detour chosen (`None`: the direct way), and what the way starts from, for `path`.
+    detour: Option<Candidate>,
+    start: (Vec2, Vec2),
+    limits: PlanLimits,
+}
+
+impl Plan {
+    /// The chosen way, points every 0.1 s from the robot to the target (for telemetry and
+    /// drawing; made only when asked for, not every frame).
+    pub fn path(&self) -> Vec<Vec2> {
+        let (start, velocity) = self.start;
+        let goal = self.target.position();
+        match &self.detour {
+            Some(c) => c.path(start, velocity, goal, self.limits),
+            None => direct_path(start, velocity, goal, self.limits),
+        }
+    }
 }
 
 /// A planner for one robot: it remembers last frame's choice.
@@ -104,20 +119,16 @@ impl Planner {
             limits,
             self.last,
         );
-        let (sub, path) = match &best {
-            Some(c) if !c.direct => (c.sub, c.path(start, velocity, goal.position(), limits)),
-            _ => (
-                goal.position(),
-                direct_path(start, velocity, goal.position(), limits),
-            ),
-        };
         let clear = best.as_ref().is_none_or(|c| c.collisions == 0);
         self.last = best.filter(|c| !c.direct);
+        let sub = self.last.map_or(goal.position(), |c| c.sub);
         Plan {
             sub_target: Pose::new(sub.x, sub.y, goal.theta),
             target: goal,
-            path,
             clear,
+            detour: self.last,
+            start: (start, velocity),
+            limits,
         }
     }
 }
@@ -141,4 +152,58 @@ fn direct_path(start: Vec2, velocity: Vec2, goal: Vec2, limits: PlanLimits) -> V
         limits.max_acceleration,
     );
     search::sample_path(&profile, 0.0, profile.duration())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tracker::Estimate;
+    use crate::world::{TeamColor, WorldModel};
+
+    fn world_with(theirs: Vec<Estimate>) -> World {
+        let mut world = WorldModel::new(
+            TeamColor::Yellow,
+            Default::default(),
+            vocab::FieldConfig::division_b(),
+            vocab::robot::builtin().clone(),
+        )
+        .on_vision(&msgs::stp::VisionFrame::default())
+        .expect("a good frame");
+        world.theirs = theirs;
+        world
+    }
+
+    fn standing(id: u32, x: f64, y: f64) -> Estimate {
+        Estimate {
+            id,
+            pose: Pose::new(x, y, 0.0),
+            velocity: Vec2::zeros(),
+            angular: 0.0,
+            visible: true,
+        }
+    }
+
+    #[test]
+    fn a_clear_way_goes_direct_and_a_blocked_one_round_the_robot_in_the_way() {
+        let target = Pose::new(2.0, 0.0, 0.0);
+        let from = Pose::new(-2.0, 0.0, 0.0);
+        let plan = Planner::default().plan(&world_with(vec![]), 1, from, Vec2::zeros(), target);
+        assert_eq!(plan.sub_target, target);
+        assert!(plan.clear);
+        let path = plan.path();
+        assert!((path[0] - from.position()).norm() < 1e-9);
+        assert!((path[path.len() - 1] - target.position()).norm() < 1e-9);
+        // A robot standing half way: the sub-target is off the straight line, and the way
+        // there keeps clear of it.
+        let world = world_with(vec![standing(0, 0.0, 0.0)]);
+        let mut planner = Planner::default();
+        let plan = planner.plan(&world, 1, from, Vec2::zeros(), target);
+        assert!(plan.sub_target.y.abs() > 0.1, "{:?}", plan.sub_target);
+        let path = plan.path();
+        let closest = path.iter().map(|p| p.norm()).fold(f64::INFINITY, f64::min);
+        assert!(
+            closest > 0.18,
+            "the way passes {closest:.3} m from the robot"
+        );
+    }
 }
