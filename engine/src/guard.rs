@@ -150,20 +150,6 @@ pub fn limit_closing(world: &World, robot: &Estimate, command: [f64; 3]) -> [f64
 mod tests {
     use super::*;
     use crate::geometry::Pose;
-    use crate::world::{TeamColor, WorldModel};
-
-    fn world_with(theirs: Vec<Estimate>) -> World {
-        let mut world = WorldModel::new(
-            TeamColor::Yellow,
-            Default::default(),
-            vocab::FieldConfig::division_b(),
-            vocab::robot::builtin().clone(),
-        )
-        .on_vision(&msgs::stp::VisionFrame::default())
-        .expect("a good frame");
-        world.theirs = theirs;
-        world
-    }
 
     fn robot(id: u32, x: f64, vx: f64) -> Estimate {
         Estimate {
@@ -179,10 +165,10 @@ mod tests {
     fn closing_is_held_to_what_can_be_braked_and_moving_away_is_free() {
         let me = robot(0, 0.0, 2.0);
         // Far away: untouched.
-        let world = world_with(vec![robot(1, 3.0, 0.0)]);
+        let world = crate::test_world::with_opponents(vec![robot(1, 3.0, 0.0)]);
         assert_eq!(limit_closing(&world, &me, [2.0, 0.5, 1.0]), [2.0, 0.5, 1.0]);
         // Hulls 2 cm apart: the contact speed at most, the sideways part and the turn kept.
-        let world = world_with(vec![robot(1, 0.2, 0.0)]);
+        let world = crate::test_world::with_opponents(vec![robot(1, 0.2, 0.0)]);
         let [vx, vy, w] = limit_closing(&world, &me, [2.0, 0.5, 1.0]);
         assert!(vx <= 0.35 && vx > CONTACT_SPEED - 1e-9, "{vx}");
         assert_eq!((vy, w), (0.5, 1.0));
@@ -191,10 +177,10 @@ mod tests {
             limit_closing(&world, &me, [-2.0, 0.0, 0.0]),
             [-2.0, 0.0, 0.0]
         );
-        let world = world_with(vec![robot(1, 0.2, 2.0)]);
+        let world = crate::test_world::with_opponents(vec![robot(1, 0.2, 2.0)]);
         assert_eq!(limit_closing(&world, &me, [2.0, 0.0, 0.0]), [2.0, 0.0, 0.0]);
         // Half a metre between hulls: what 70 % of the robot's achievable braking stops in that room.
-        let world = world_with(vec![robot(1, 0.68, 0.0)]);
+        let world = crate::test_world::with_opponents(vec![robot(1, 0.68, 0.0)]);
         let [vx, _, _] = limit_closing(&world, &me, [3.0, 0.0, 0.0]);
         assert!(vx > 1.0 && vx < 2.0, "{vx}");
     }

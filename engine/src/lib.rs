@@ -20,3 +20,6 @@ pub mod team;
 pub mod tracker;
 pub mod trajectory;
 pub mod world;
+
+#[cfg(test)]
+mod test_world;

@@ -27,15 +27,11 @@ fn game_worlds() -> Vec<(World, Vec<(u32, engine::geometry::Pose)>)> {
     );
     let mut worlds = Vec::new();
     for _ in 0..2000 {
-        let frame = sim.vision_frame();
-        let referee = sim.referee_state();
-        yellow.on_referee(&referee);
-        blue.on_referee(&referee);
-        model.on_referee(&referee);
-        let y = yellow.on_vision(&frame).expect("a good frame");
-        let b = blue.on_vision(&frame).expect("a good frame");
-        let world = model.on_vision(&frame).expect("a good frame");
-        let targets = y
+        let step = support::game_step(&mut sim, &mut yellow, &mut blue);
+        model.on_referee(&step.referee);
+        let world = model.on_vision(&step.frame).expect("a good frame");
+        let targets = step
+            .yellow
             .telemetry
             .robots
             .iter()
@@ -46,9 +42,6 @@ fn game_worlds() -> Vec<(World, Vec<(u32, engine::geometry::Pose)>)> {
             })
             .collect();
         worlds.push((world, targets));
-        sim.receive_commands(TeamColor::Yellow, &y.commands);
-        sim.receive_commands(TeamColor::Blue, &b.commands);
-        sim.advance();
     }
     worlds
 }

@@ -28,17 +28,9 @@ fn bench_with(c: &mut Criterion, move_skill: skills::MoveSkill) {
     let mut frames = Vec::new();
     let mut referees = Vec::new();
     for _ in 0..2000 {
-        let frame = sim.vision_frame();
-        let referee = sim.referee_state();
-        yellow.on_referee(&referee);
-        blue.on_referee(&referee);
-        let y = yellow.on_vision(&frame).expect("a good frame");
-        let b = blue.on_vision(&frame).expect("a good frame");
-        sim.receive_commands(TeamColor::Yellow, &y.commands);
-        sim.receive_commands(TeamColor::Blue, &b.commands);
-        sim.advance();
-        frames.push(frame);
-        referees.push(referee);
+        let step = support::game_step(&mut sim, &mut yellow, &mut blue);
+        frames.push(step.frame);
+        referees.push(step.referee);
     }
     let make_team = |color| support::team_moving_with(color, None, move_skill);
     let mut team = make_team(TeamColor::Yellow);

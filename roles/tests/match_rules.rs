@@ -35,8 +35,7 @@ fn in_a_game_no_robot_but_the_goalie_touches_a_defense_area_and_none_collide() {
     let mut checked = 0;
     let mut worst = f64::NEG_INFINITY;
     while sim.time() < 90.0 {
-        let referee = sim.referee_state();
-        support::game_step(&mut sim, &mut yellow, &mut blue);
+        let referee = support::game_step(&mut sim, &mut yellow, &mut blue).referee;
         for r in &sim.world.robots {
             let goalie = referee.goalie_id[r.team.index()] as u32 == r.id;
             for side in [1.0, -1.0] {

@@ -158,20 +158,6 @@ fn direct_path(start: Vec2, velocity: Vec2, goal: Vec2, limits: PlanLimits) -> V
 mod tests {
     use super::*;
     use crate::tracker::Estimate;
-    use crate::world::{TeamColor, WorldModel};
-
-    fn world_with(theirs: Vec<Estimate>) -> World {
-        let mut world = WorldModel::new(
-            TeamColor::Yellow,
-            Default::default(),
-            vocab::FieldConfig::division_b(),
-            vocab::robot::builtin().clone(),
-        )
-        .on_vision(&msgs::stp::VisionFrame::default())
-        .expect("a good frame");
-        world.theirs = theirs;
-        world
-    }
 
     fn standing(id: u32, x: f64, y: f64) -> Estimate {
         Estimate {
@@ -187,7 +173,13 @@ mod tests {
     fn a_clear_way_goes_direct_and_a_blocked_one_round_the_robot_in_the_way() {
         let target = Pose::new(2.0, 0.0, 0.0);
         let from = Pose::new(-2.0, 0.0, 0.0);
-        let plan = Planner::default().plan(&world_with(vec![]), 1, from, Vec2::zeros(), target);
+        let plan = Planner::default().plan(
+            &crate::test_world::with_opponents(vec![]),
+            1,
+            from,
+            Vec2::zeros(),
+            target,
+        );
         assert_eq!(plan.sub_target, target);
         assert!(plan.clear);
         let path = plan.path();
@@ -195,7 +187,7 @@ mod tests {
         assert!((path[path.len() - 1] - target.position()).norm() < 1e-9);
         // A robot standing half way: the sub-target is off the straight line, and the way
         // there keeps clear of it.
-        let world = world_with(vec![standing(0, 0.0, 0.0)]);
+        let world = crate::test_world::with_opponents(vec![standing(0, 0.0, 0.0)]);
         let mut planner = Planner::default();
         let plan = planner.plan(&world, 1, from, Vec2::zeros(), target);
         assert!(plan.sub_target.y.abs() > 0.1, "{:?}", plan.sub_target);

@@ -43,12 +43,8 @@ pub fn team_moving_with(color: TeamColor, play: Option<&str>, move_skill: MoveSk
 }
 
 /// One period of a game between two teams: both read the referee and the frame, their
-/// commands go to the simulator, which advances. Returns their outputs.
-pub fn game_step(
-    sim: &mut sim::Simulator,
-    yellow: &mut Team,
-    blue: &mut Team,
-) -> (engine::team::FrameOutput, engine::team::FrameOutput) {
+/// commands go to the simulator, which advances.
+pub fn game_step(sim: &mut sim::Simulator, yellow: &mut Team, blue: &mut Team) -> GameStep {
     let frame = sim.vision_frame();
     let referee = sim.referee_state();
     yellow.on_referee(&referee);
@@ -58,7 +54,20 @@ pub fn game_step(
     sim.receive_commands(TeamColor::Yellow, &y.commands);
     sim.receive_commands(TeamColor::Blue, &b.commands);
     sim.advance();
-    (y, b)
+    GameStep {
+        frame,
+        referee,
+        yellow: y,
+        blue: b,
+    }
+}
+
+/// What one period of a game was: what both teams saw and answered.
+pub struct GameStep {
+    pub frame: msgs::stp::VisionFrame,
+    pub referee: msgs::stp::RefereeState,
+    pub yellow: engine::team::FrameOutput,
+    pub blue: engine::team::FrameOutput,
 }
 
 /// Puts robots `(team, id, x, y, theta)` (team 0 yellow, 1 blue) at rest where given.
