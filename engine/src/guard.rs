@@ -46,8 +46,16 @@ pub fn within_stop_speed(world: &World, command: [f64; 3]) -> [f64; 3] {
     [command[0] * k, command[1] * k, command[2]]
 }
 
+/// The closing speed from which a robot closing at `closing` on something `gap` m away (after
+/// `REACTION_S`) still brakes at `braking` to `at_contact` when it gets there.
+fn brakeable(closing: f64, gap: f64, at_contact: f64, braking: f64) -> f64 {
+    let room = (gap - closing * REACTION_S).max(0.0);
+    (at_contact * at_contact + 2.0 * braking * room).sqrt()
+}
+
 /// `command` (robot frame, `vx vy omega`) for `robot` with its closing speed on every other
-/// robot limited.
+/// robot and on the defense areas it may not enter limited, and its turn held near their
+/// lines.
 pub fn limit_closing(world: &World, robot: &Estimate, command: [f64; 3]) -> [f64; 3] {
     let braking = world.robot.achievable.deceleration * BRAKING_SHARE;
     let me = robot.pose.position();
@@ -72,36 +80,15 @@ pub fn limit_closing(world: &World, robot: &Estimate, command: [f64; 3]) -> [f64
         if closing <= CONTACT_SPEED {
             continue;
         }
-        let room = (gap - closing * REACTION_S).max(0.0);
-        let allowed = (CONTACT_SPEED * CONTACT_SPEED + 2.0 * braking * room).sqrt();
+        let allowed = brakeable(closing, gap, CONTACT_SPEED, braking);
         if closing > allowed {
             v -= n * (closing - allowed);
         }
     }
     let mut omega = command[2];
-    let field = &world.field;
-    let (hl, depth, half) = (
-        field.half_length(),
-        field.penalty_area_depth,
-        field.penalty_area_width / 2.0,
-    );
-    // The areas are a rule of the game: without a referee (a bench) they are not guarded.
-    let sides: &[f64] = if world.game.from_referee {
-        &[1.0, -1.0]
-    } else {
-        &[]
-    };
-    for &side in sides {
-        if side == world.our_side && robot.id == world.game.our_goalie {
-            continue;
-        }
-        // The area's nearest point to the robot (the area runs from the goal line inwards).
-        let (x0, x1) = if side > 0.0 {
-            (hl - depth, hl)
-        } else {
-            (-hl, -hl + depth)
-        };
-        let nearest = Vec2::new(me.x.clamp(x0, x1), me.y.clamp(-half, half));
+    for side in world.forbidden_areas(robot.id) {
+        let (x, y) = world.field.nearest_in_penalty_area(me.x, me.y, side);
+        let nearest = Vec2::new(x, y);
         let d = nearest - me;
         let dist = d.norm();
         let gap = dist - world.robot.radius - AREA_GAP_M;
@@ -125,8 +112,7 @@ pub fn limit_closing(world: &World, robot: &Estimate, command: [f64; 3]) -> [f64
         if closing <= 0.0 {
             continue;
         }
-        let room = (gap - closing * REACTION_S).max(0.0);
-        let allowed = (2.0 * braking * room).sqrt();
+        let allowed = brakeable(closing, gap, 0.0, braking);
         let over = (measured - allowed).clamp(0.0, MAX_PUSH_BACK);
         let wanted = allowed - over;
         if v.dot(&n) > wanted {

@@ -97,6 +97,16 @@ impl World {
         Vec2::new(self.our_side * self.field.half_length(), 0.0)
     }
 
+    /// The sides (`+1`, `-1`) whose defense area robot `id` of ours may not enter: both, but
+    /// our goalie may enter ours; none before a referee has spoken (the areas are a rule of
+    /// the game, and a bench without a referee, such as move trials or training, drives
+    /// anywhere).
+    pub fn forbidden_areas(&self, id: u32) -> impl Iterator<Item = f64> + '_ {
+        [1.0, -1.0].into_iter().filter(move |&side| {
+            self.game.from_referee && !(side == self.our_side && id == self.game.our_goalie)
+        })
+    }
+
     /// The centre of the goal we attack.
     pub fn their_goal(&self) -> Vec2 {
         Vec2::new(-self.our_side * self.field.half_length(), 0.0)

@@ -9,16 +9,8 @@ use sim::{ModelKind, SimConfig, Simulator};
 
 /// From `p` to the defense area on side `side` (0 inside it), m.
 fn area_distance(field: &vocab::FieldConfig, p: sim::geometry::Vec2, side: f64) -> f64 {
-    let hl = field.half_length();
-    let (x0, x1) = if side > 0.0 {
-        (hl - field.penalty_area_depth, hl)
-    } else {
-        (-hl, -hl + field.penalty_area_depth)
-    };
-    let half = field.penalty_area_width / 2.0;
-    let dx = (x0 - p.x).max(p.x - x1).max(0.0);
-    let dy = (p.y.abs() - half).max(0.0);
-    dx.hypot(dy)
+    let (x, y) = field.nearest_in_penalty_area(p.x, p.y, side);
+    (x - p.x).hypot(y - p.y)
 }
 
 #[test]

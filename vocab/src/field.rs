@@ -79,6 +79,28 @@ impl FieldConfig {
             && y.abs() <= self.penalty_area_width / 2.0 + margin
     }
 
+    /// The penalty (defense) area on side `side` as `((x_min, x_max), half_width)`: from the
+    /// goal line inwards, `half_width` either side of the x axis.
+    pub fn penalty_area_bounds(&self, side: f64) -> ((f64, f64), f64) {
+        let (line, inner) = (
+            self.half_length(),
+            self.half_length() - self.penalty_area_depth,
+        );
+        let xs = if side > 0.0 {
+            (inner, line)
+        } else {
+            (-line, -inner)
+        };
+        (xs, self.penalty_area_width / 2.0)
+    }
+
+    /// The point of the penalty area on side `side` nearest to `(x, y)` (the point itself
+    /// inside it).
+    pub fn nearest_in_penalty_area(&self, x: f64, y: f64, side: f64) -> (f64, f64) {
+        let ((x0, x1), half) = self.penalty_area_bounds(side);
+        (x.clamp(x0, x1), y.clamp(-half, half))
+    }
+
     /// Inside the playing area (the lines belong to it), shrunk by `margin`.
     pub fn in_playing_area(&self, x: f64, y: f64, margin: f64) -> bool {
         x.abs() <= self.half_length() - margin && y.abs() <= self.half_width() - margin
@@ -200,5 +222,23 @@ mod tests {
         let mut crowded = b;
         crowded.robots_per_team = 17;
         assert_eq!(crowded.check().expect_err("17").field, "robots_per_team");
+    }
+
+    #[test]
+    fn the_penalty_area_bounds_agree_with_inside_and_nearest() {
+        let f = FieldConfig::division_b();
+        for side in [1.0, -1.0] {
+            let ((x0, x1), half) = f.penalty_area_bounds(side);
+            assert!((x1 - x0 - f.penalty_area_depth).abs() < 1e-12);
+            assert!((half - f.penalty_area_width / 2.0).abs() < 1e-12);
+            let centre = (0.5 * (x0 + x1), 0.0);
+            assert!(f.in_penalty_area(centre.0, centre.1, side, 0.0));
+            assert_eq!(f.nearest_in_penalty_area(centre.0, centre.1, side), centre);
+            // From the field's centre, the nearest point is on the area's inner line.
+            let (x, y) = f.nearest_in_penalty_area(0.0, 2.0, side);
+            assert!((x.abs() - (f.half_length() - f.penalty_area_depth)).abs() < 1e-12);
+            assert_eq!(y, half);
+            assert!(f.in_penalty_area(x, y, side, 1e-12));
+        }
     }
 }

@@ -178,27 +178,16 @@ impl Obstacles {
         }
         let field = &world.field;
         let (hl, hw) = (field.half_length(), field.half_width());
-        let depth = field.penalty_area_depth;
-        let half = field.penalty_area_width / 2.0;
         let grow = me + AREA_MARGIN;
-        // The areas are a rule of the game: a bench without a referee (move trials, training)
-        // may drive anywhere on the field.
-        let sides: &[f64] = if world.game.from_referee {
-            &[1.0, -1.0]
-        } else {
-            &[]
-        };
-        for &side in sides {
-            let ours = side == world.our_side;
-            if ours && id == world.game.our_goalie {
-                continue;
-            }
-            // Reaching past the goal line, so a robot is never led round behind it.
-            let (near, far) = (hl - depth - grow, hl + field.boundary_width);
+        for side in world.forbidden_areas(id) {
+            // Grown by the robot and the margin, and reaching past the goal line, so a robot
+            // is never led round behind it.
+            let ((x0, x1), half) = field.penalty_area_bounds(side);
+            let beyond = field.boundary_width;
             let (x0, x1) = if side > 0.0 {
-                (near, far)
+                (x0 - grow, x1 + beyond)
             } else {
-                (-far, -near)
+                (x0 - beyond, x1 + grow)
             };
             list.push(Obstacle::Rect {
                 min: Vec2::new(x0, -half - grow),
