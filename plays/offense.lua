@@ -3,6 +3,12 @@
 -- waiting further back on the other side.
 local team = require("stp.team")
 
+-- The waiter keeps to the side away from the ball, and changes sides only once the ball is this
+-- far over the middle (m; the supporter role's figure): a ball rolling along the middle would
+-- send it across every frame.
+local SIDE_HYSTERESIS = 0.4
+local away = 1.5
+
 return {
   name = "offense",
   priority = 10,
@@ -11,7 +17,7 @@ return {
     -- Team frame: 1.5 m ahead of the ball, within 3.5 m of the centre line.
     local ahead = team.x(world, world.ball.x) + 1.5
     ahead = math.max(-3.5, math.min(3.5, ahead))
-    local away = world.ball.y > 0 and -1.5 or 1.5
+    if world.ball.y * away > SIDE_HYSTERESIS then away = -away end
     return {
       { role = "goalie" },
       { role = "attacker" },

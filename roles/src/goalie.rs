@@ -13,26 +13,59 @@ use crate::RoleContext;
 
 /// How far in front of the goal line the goalie stands, m.
 const IN_FRONT: f64 = 0.15;
-/// The ball towards our goal faster than this counts as a shot, m/s.
+/// The ball towards our goal faster than this counts as a shot, m/s; a shot ends when the ball
+/// is slower than `SHOT_OVER_SPEED` (a ball near the threshold, its estimate noisy, would
+/// switch the goalie between its two spots every few frames).
 const SHOT_SPEED: f64 = 0.5;
+const SHOT_OVER_SPEED: f64 = 0.3;
+/// How far beside a post a ball may pass and still count as a shot, m, and how soon it must
+/// reach our goal line, s.
+const WIDE_OF_GOAL: f64 = 0.2;
+const SHOT_HORIZON_S: f64 = 2.0;
 /// A ball in our defense area slower than this is the goalie's to clear, m/s.
 const CLEAR_BELOW: f64 = 0.3;
 /// How far up the field a clearance aims (from the goal centre) and how hard, m and m/s.
 const CLEAR_DISTANCE: f64 = 3.0;
 const CLEAR_SPEED: f64 = 4.0;
 
-pub struct Goalie;
+pub struct Goalie {
+    /// Whether a shot is on (with hysteresis, see `SHOT_SPEED`).
+    shot: bool,
+}
 
 impl Goalie {
     pub fn factory(spec: &RoleSpec) -> Result<Box<crate::Role>, RoleError> {
         let RoleSpec::Goalie(_) = spec else {
             return Err(wrong("goalie", spec));
         };
-        Ok(Box::new(Goalie))
+        Ok(Box::new(Goalie { shot: false }))
     }
 
-    /// Where to stand.
-    pub fn spot(world: &World) -> Pose {
+    /// Whether a shot is on: the ball coming at our goal faster than `SHOT_SPEED`, until it is
+    /// slower than `SHOT_OVER_SPEED` (after `was`, last frame's answer).
+    /// A ball that will pass wider than `WIDE_OF_GOAL` beside a post, or that takes longer
+    /// than `SHOT_HORIZON_S` to reach our line, is no shot (a slow ball far away: its crossing
+    /// point is a guess that swings with every frame's estimate). Each test is looser for a
+    /// shot already on.
+    fn shot_on(world: &World, was: bool) -> bool {
+        let (speed, wide, horizon) = if was {
+            (SHOT_OVER_SPEED, 2.0 * WIDE_OF_GOAL, 1.5 * SHOT_HORIZON_S)
+        } else {
+            (SHOT_SPEED, WIDE_OF_GOAL, SHOT_HORIZON_S)
+        };
+        let line = world.our_side * world.field.half_length();
+        world.ball.is_some_and(|b| {
+            let towards = b.velocity.x * world.our_side;
+            towards > speed && {
+                let time = (line - b.position.x) / b.velocity.x;
+                let crossing = b.position.y + b.velocity.y * time;
+                time < horizon && crossing.abs() <= world.field.goal_width / 2.0 + wide
+            }
+        })
+    }
+
+    /// Where to stand; `shot`: against a shot, where it crosses our line.
+    pub fn spot(world: &World, shot: bool) -> Pose {
         let field = &world.field;
         let x = world.our_side * (field.half_length() - IN_FRONT);
         let reach = field.goal_width / 2.0 - 0.05;
@@ -47,20 +80,21 @@ impl Goalie {
                 },
             };
         };
-        let towards_goal = ball.velocity.x * world.our_side;
-        let y = if towards_goal > SHOT_SPEED && (x - ball.position.x) * world.our_side > 0.0 {
-            // Where the shot crosses our line.
-            ball.position.y + ball.velocity.y * (x - ball.position.x) / ball.velocity.x
-        } else {
-            // On the line from the goal centre to the ball.
-            let goal = world.our_goal();
-            let dx = ball.position.x - goal.x;
-            if dx.abs() < 1e-6 || (x - goal.x) / dx < 0.0 {
-                ball.position.y
+        let y =
+            if shot && ball.velocity.x.abs() > 1e-6 && (x - ball.position.x) * world.our_side > 0.0
+            {
+                // Where the shot crosses our line.
+                ball.position.y + ball.velocity.y * (x - ball.position.x) / ball.velocity.x
             } else {
-                goal.y + (ball.position.y - goal.y) * ((x - goal.x) / dx).min(1.0)
-            }
-        };
+                // On the line from the goal centre to the ball.
+                let goal = world.our_goal();
+                let dx = ball.position.x - goal.x;
+                if dx.abs() < 1e-6 || (x - goal.x) / dx < 0.0 {
+                    ball.position.y
+                } else {
+                    goal.y + (ball.position.y - goal.y) * ((x - goal.x) / dx).min(1.0)
+                }
+            };
         let facing = ball.position - Vec2::new(x, y);
         Pose {
             x,
@@ -81,7 +115,7 @@ impl Role<SkillCommand, RoleSpec> for Goalie {
         Ok(())
     }
     fn position(&self, world: &World) -> Option<Vec2> {
-        Some(Goalie::spot(world).position())
+        Some(Goalie::spot(world, self.shot).position())
     }
     fn decide(&mut self, ctx: &RoleContext<'_>) -> SkillCommand {
         let world = ctx.world;
@@ -107,10 +141,8 @@ impl Role<SkillCommand, RoleSpec> for Goalie {
             });
         }
         // Against a shot the fastest move there is, whatever the team's move skill.
-        let shot = ctx
-            .world
-            .ball
-            .is_some_and(|b| b.velocity.x * ctx.world.our_side > SHOT_SPEED);
+        self.shot = Goalie::shot_on(world, self.shot);
+        let shot = self.shot;
         // In STOP everyone keeps to 1.5 m/s, the goalie too.
         let stopped = ctx.world.game.command == vocab::RefereeCommand::Stop;
         let skill = if shot {
@@ -119,11 +151,63 @@ impl Role<SkillCommand, RoleSpec> for Goalie {
             ctx.move_skill
         };
         skill.command(MoveParams {
-            target: Goalie::spot(ctx.world),
+            target: Goalie::spot(ctx.world, shot),
             max_speed: stopped.then_some(vocab::rules::STOP_SPEED_KEPT),
         })
     }
     fn is_goalie(&self) -> bool {
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use engine::world::{Ball, TeamColor, WorldModel};
+
+    /// Yellow's world (defending the goal at negative x) with the ball at `at` moving at `v`.
+    fn world_with_ball(at: (f64, f64), v: (f64, f64)) -> World {
+        let mut world = WorldModel::new(
+            TeamColor::Yellow,
+            Default::default(),
+            vocab::FieldConfig::division_b(),
+            vocab::robot::builtin().clone(),
+        )
+        .on_vision(&msgs::stp::VisionFrame::default())
+        .expect("an empty frame is a good frame");
+        world.our_side = -1.0;
+        world.ball = Some(Ball {
+            position: Vec2::new(at.0, at.1),
+            velocity: Vec2::new(v.0, v.1),
+            seen_at: 0.0,
+        });
+        world
+    }
+
+    #[test]
+    fn a_shot_needs_speed_aim_and_nearness_and_ends_later_than_it_begins() {
+        // 1 m/s at the goal's middle from 1.5 m: a shot.
+        let shot = world_with_ball((-3.0, 0.0), (-1.0, 0.0));
+        assert!(Goalie::shot_on(&shot, false));
+        // 0.4 m/s: not fast enough to begin a shot, fast enough to keep one on.
+        let slow = world_with_ball((-4.0, 0.0), (-0.4, 0.0));
+        assert!(!Goalie::shot_on(&slow, false));
+        assert!(Goalie::shot_on(&slow, true));
+        // Aimed 0.4 m beside the post (the goal is 1 m wide): a miss, not a shot.
+        let wide = world_with_ball((-3.0, 0.9), (-1.0, 0.0));
+        assert!(!Goalie::shot_on(&wide, false));
+        // 1 m/s from 4.5 m away reaches the line in 4.5 s: a rolling ball, not a shot.
+        let far = world_with_ball((0.0, 0.0), (-1.0, 0.0));
+        assert!(!Goalie::shot_on(&far, false));
+        // Away from our goal: never.
+        let away = world_with_ball((-3.0, 0.0), (1.0, 0.0));
+        assert!(!Goalie::shot_on(&away, true));
+        // Against the shot the goalie stands where it crosses the line, else on the line to
+        // the ball.
+        let towards_post = world_with_ball((-3.0, 0.0), (-1.5, -0.4));
+        let x = -(4.5 - IN_FRONT);
+        let crossing = -0.4 * (x + 3.0) / -1.5;
+        assert!((Goalie::spot(&towards_post, true).y - crossing).abs() < 1e-9);
+        assert!(Goalie::spot(&towards_post, false).y.abs() < 1e-9);
     }
 }

@@ -97,6 +97,9 @@ pub struct Team<C: Command, R: RoleSpec> {
     applied: Option<(String, Vec<R>)>,
     last_play_error: Option<String>,
     arrivals: Arrivals,
+    /// Last frame's play and referee command: a move whose target jumps as they change is
+    /// interrupted, not abandoned.
+    last_game: (String, vocab::RefereeCommand),
     /// Skills giving non-finite commands (rate-limited warnings).
     non_finite: LogGate,
 }
@@ -134,6 +137,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             applied: None,
             last_play_error: None,
             arrivals: Arrivals::default(),
+            last_game: (String::new(), vocab::RefereeCommand::Halt),
             non_finite: LogGate::every_few_seconds(),
         })
     }
@@ -223,6 +227,10 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
         let world = self.model.on_vision(frame)?;
         self.run_playbook(&world);
         let role_of = self.assign_roles(&world);
+        let game_changed = self.last_game.0 != self.play || self.last_game.1 != world.game.command;
+        if game_changed {
+            self.last_game = (self.play.clone(), world.game.command);
+        }
         let mut commands = Vec::with_capacity(world.ours.len());
         let mut robots = Vec::with_capacity(world.ours.len());
         for robot in &world.ours {
@@ -318,6 +326,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                     robot.id,
                     robot.pose.position(),
                     target.map(|t| t.position()),
+                    game_changed,
                 );
             }
             let shown = target.unwrap_or_default();
