@@ -102,6 +102,11 @@ pub trait Skill<C>: Send {
     /// A new command for this skill while it runs; a refused one leaves the old.
     fn update(&mut self, command: &C) -> Result<(), SkillError>;
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput;
+    /// The plan the last `tick` drove by, when the skill moves by the planner: telemetry shows
+    /// its path and the team-mates' planners keep clear of it.
+    fn plan(&self) -> Option<&crate::planner::Plan> {
+        None
+    }
 }
 
 /// The parameters every move skill takes, so that a role can use any of them.

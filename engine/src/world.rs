@@ -85,6 +85,9 @@ pub struct World {
     pub field: Arc<FieldConfig>,
     /// Our robots' spec: their size, kicker and limits (the team file's robot).
     pub robot: Arc<RobotConfig>,
+    /// The ways our robots' move skills planned last frame, brought to now: each robot's
+    /// planner keeps clear of its team-mates' (the team fills it in; empty elsewhere).
+    pub planned: Vec<crate::planner::PlannedPath>,
 }
 
 impl World {
@@ -271,6 +274,7 @@ impl WorldModel {
             game: self.game.clone(),
             field: self.field.clone(),
             robot: self.robot.clone(),
+            planned: Vec::new(),
         })
     }
 }

@@ -63,7 +63,7 @@ fn every_truncation_is_an_error() {
         matches!(err.kind, DecodeErrorKind::Truncated { .. }),
         "{err}"
     );
-    assert_eq!(err.field, "robots[2].target.theta");
+    assert_eq!(err.field, "robots[2].num_path");
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Moves round obstacles (the planner every move skill follows), on the simulated field with
 //! the wheeled robot: through standing robots, two robots swapping places, six crossing the
-//! centre at once. Always: no two robots touch. Eventually: every robot at its target.
+//! centre at once. Always: no two robots touch, and every moving robot's telemetry carries the
+//! way it planned, from where it is to its target. Eventually: every robot at its target.
 
 mod support;
 
@@ -65,6 +66,35 @@ fn drive(sim: &mut Simulator, skill: MoveSkill, moves: &[(i32, f64, f64)], secon
     let start = sim.time();
     loop {
         let out = team.on_vision(&sim.vision_frame()).expect("a good frame");
+        for shown in &out.telemetry.robots {
+            let path: Vec<(f32, f32)> = shown
+                .path_x
+                .iter()
+                .copied()
+                .zip(shown.path_y.iter().copied())
+                .collect();
+            let (Some(first), Some(last)) = (path.first(), path.last()) else {
+                panic!("robot {}: no planned path in telemetry", shown.id);
+            };
+            assert_eq!(shown.num_path as usize, path.len());
+            let at = out
+                .world
+                .our_robot(shown.id as u32)
+                .expect("a robot shown is seen")
+                .pose;
+            let (fx, fy) = (f64::from(first.0), f64::from(first.1));
+            let (lx, ly) = (f64::from(last.0), f64::from(last.1));
+            assert!(
+                (fx - at.x).hypot(fy - at.y) < 1e-3,
+                "robot {}: its path starts away from it",
+                shown.id
+            );
+            assert!(
+                (lx - shown.target.x).hypot(ly - shown.target.y) < 0.02,
+                "robot {}: its path ends at ({lx:.2}, {ly:.2}), not at its target",
+                shown.id
+            );
+        }
         sim.receive_commands(TeamColor::Yellow, &out.commands);
         sim.advance();
         let robots = &sim.world.robots;

@@ -100,6 +100,10 @@ impl Skill<SkillCommand> for GetBall {
         self.params = params.clone();
         Ok(())
     }
+    fn plan(&self) -> Option<&engine::planner::Plan> {
+        self.mover.plan()
+    }
+
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let Some(ball) = ctx.world.ball else {
             return SkillOutput::drive([0.0; 3], SkillStatus::Failed("no ball in sight".into()));
@@ -170,6 +174,10 @@ impl Skill<SkillCommand> for Intercept {
         };
         Ok(())
     }
+    fn plan(&self) -> Option<&engine::planner::Plan> {
+        self.mover.plan()
+    }
+
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let Some(ball) = ctx.world.ball else {
             return SkillOutput::drive([0.0; 3], SkillStatus::Failed("no ball in sight".into()));

@@ -125,6 +125,10 @@ impl Skill<SkillCommand> for Stop {
         self.params = *params;
         Ok(())
     }
+    fn plan(&self) -> Option<&engine::planner::Plan> {
+        self.inner.plan()
+    }
+
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let mut target = self.params.target;
         if let Some(ball) = ctx.world.ball {

@@ -40,6 +40,8 @@ pub struct GpMove {
     fallback: PdMove,
     rng: Pcg64Mcg,
     planner: engine::planner::Planner,
+    /// The last tick's plan (the fallback's when it drives).
+    route: Option<engine::planner::Plan>,
     /// Whether the last tick drove with the fallback (no policy).
     fell_back: bool,
     /// The last command, field frame (`vx vy omega`); the measured velocity before the first.
@@ -58,6 +60,7 @@ impl GpMove {
             params,
             fallback,
             planner: engine::planner::Planner::default(),
+            route: None,
             fell_back: false,
             last: None,
         }
@@ -126,6 +129,14 @@ impl Skill<SkillCommand> for GpMove {
         Ok(())
     }
 
+    fn plan(&self) -> Option<&engine::planner::Plan> {
+        if self.fell_back {
+            self.fallback.plan()
+        } else {
+            self.route.as_ref()
+        }
+    }
+
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let pose = ctx.robot.pose;
         self.fell_back = self.policy().is_none();
@@ -135,6 +146,7 @@ impl Skill<SkillCommand> for GpMove {
         // The policy drives to the planner's sub-target; settling is judged at the target.
         let route = self.planner.plan_for(ctx, self.params.target);
         let (steer, target) = (route.sub_target, route.target);
+        self.route = Some(route);
         let state = robot_frame_state(
             [pose.x, pose.y, pose.theta],
             [

@@ -75,6 +75,8 @@ pub struct PdMove {
     /// (a move that takes over a moving robot does not brake it first).
     last: Option<[f64; 3]>,
     planner: Planner,
+    /// The last tick's plan.
+    route: Option<engine::planner::Plan>,
 }
 
 impl PdMove {
@@ -84,6 +86,7 @@ impl PdMove {
             gains,
             last: None,
             planner: Planner::default(),
+            route: None,
         }
     }
 
@@ -181,11 +184,16 @@ impl Skill<SkillCommand> for PdMove {
         Ok(())
     }
 
+    fn plan(&self) -> Option<&engine::planner::Plan> {
+        self.route.as_ref()
+    }
+
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let g = &self.gains;
         let pose = ctx.robot.pose;
         let plan = self.planner.plan_for(ctx, self.params.target);
         let (steer, target) = (plan.sub_target, plan.target);
+        self.route = Some(plan);
         let offset = to_robot_frame(Vec2::new(steer.x - pose.x, steer.y - pose.y), pose.theta);
         let angle = wrap_angle(steer.theta - pose.theta);
         let velocity = to_robot_frame(ctx.robot.velocity, pose.theta);

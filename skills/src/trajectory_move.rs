@@ -140,6 +140,8 @@ pub struct TrajectoryMove {
     limits: LimitsFrom,
     plan: Option<Plan>,
     planner: engine::planner::Planner,
+    /// The last tick's plan.
+    route: Option<engine::planner::Plan>,
 }
 
 impl TrajectoryMove {
@@ -149,6 +151,7 @@ impl TrajectoryMove {
             limits,
             plan: None,
             planner: engine::planner::Planner::default(),
+            route: None,
         }
     }
 
@@ -198,13 +201,18 @@ impl Skill<SkillCommand> for TrajectoryMove {
         Ok(())
     }
 
+    fn plan(&self) -> Option<&engine::planner::Plan> {
+        self.route.as_ref()
+    }
+
     fn tick(&mut self, ctx: &SkillContext<'_>) -> SkillOutput {
         let l = self.limits.resolve(&ctx.world.robot);
         let pose = ctx.robot.pose;
         // The time-optimal move goes to the planner's sub-target; settling is judged at the
         // (legal) target.
         let route = self.planner.plan_for(ctx, self.params.target);
-        let target = route.sub_target;
+        let (target, settle_at) = (route.sub_target, route.target);
+        self.route = Some(route);
         let speed = self
             .params
             .max_speed
@@ -266,7 +274,7 @@ impl Skill<SkillCommand> for TrajectoryMove {
             angle: l.angle_tolerance,
             speed: l.settle_speed,
         }
-        .settled(ctx.robot, route.target);
+        .settled(ctx.robot, settle_at);
         SkillOutput::drive(
             [local.x, local.y, omega],
             if settled {

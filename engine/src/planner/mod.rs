@@ -18,7 +18,7 @@ use crate::trajectory::Profile2d;
 use crate::world::World;
 use obstacles::Obstacles;
 
-pub use search::{Candidate, SearchGrid};
+pub use search::{Candidate, SearchGrid, STEP_S};
 
 /// Robot limits the planner's trajectories use.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,6 +49,8 @@ pub struct Plan {
     pub target: Pose,
     /// Whether the chosen way is free of collisions within the horizon.
     pub clear: bool,
+    /// The world's time when it was made.
+    pub made_at: f64,
     /// The detour chosen (`None`: the direct way), and what the way starts from, for `path`.
     detour: Option<Candidate>,
     start: (Vec2, Vec2),
@@ -66,6 +68,32 @@ impl Plan {
             None => direct_path(start, velocity, goal, self.limits),
         }
     }
+}
+
+impl Plan {
+    /// The way as a team-mate's planner avoids it, `age` s after this plan was made: where it
+    /// has the robot every `STEP_S` from then to the end of the horizon.
+    pub fn ahead(&self, id: u32, age: f64) -> PlannedPath {
+        let (start, velocity) = self.start;
+        let goal = self.target.position();
+        let at = search::way(start, velocity, self.detour.as_ref(), goal, self.limits);
+        let steps = (search::HORIZON_S / STEP_S).round() as usize;
+        PlannedPath {
+            id,
+            points: (0..=steps)
+                .map(|k| at(age.max(0.0) + k as f64 * STEP_S))
+                .collect(),
+        }
+    }
+}
+
+/// A robot of ours and where its plan has it every `STEP_S` from now (`points[0]`: now), for
+/// the other robots' planners: a team-mate turning away is not in the way, one about to start
+/// is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedPath {
+    pub id: u32,
+    pub points: std::sync::Arc<[Vec2]>,
 }
 
 /// A planner for one robot: it remembers last frame's choice.
@@ -104,7 +132,9 @@ impl Planner {
             obstacles.list.retain(|o| {
                 !matches!(
                     o,
-                    obstacles::Obstacle::Robot { .. } | obstacles::Obstacle::Outside { .. }
+                    obstacles::Obstacle::Robot { .. }
+                        | obstacles::Obstacle::Path { .. }
+                        | obstacles::Obstacle::Outside { .. }
                 )
             });
         }
@@ -126,6 +156,7 @@ impl Planner {
             sub_target: Pose::new(sub.x, sub.y, goal.theta),
             target: goal,
             clear,
+            made_at: world.time,
             detour: self.last,
             start: (start, velocity),
             limits,
@@ -197,5 +228,42 @@ mod tests {
             closest > 0.18,
             "the way passes {closest:.3} m from the robot"
         );
+    }
+
+    #[test]
+    fn a_team_mate_is_avoided_where_its_plan_takes_it_not_where_it_stands() {
+        let from = Pose::new(-2.0, 0.0, 0.0);
+        let target = Pose::new(2.0, 0.0, 0.0);
+        let mut world = crate::test_world::with_opponents(vec![]);
+        world.ours = vec![standing(1, from.x, from.y), standing(2, 0.0, 0.0)];
+        // Standing half way with no plan: in the way.
+        let plan = Planner::default().plan(&world, 1, from, Vec2::zeros(), target);
+        assert_ne!(plan.sub_target, target);
+        // Planned off the line (it starts now, and is gone long before robot 1 gets there):
+        // the direct way is clear.
+        let away = Planner::default().plan(
+            &world,
+            2,
+            Pose::new(0.0, 0.0, 0.0),
+            Vec2::zeros(),
+            Pose::new(0.0, 2.5, 0.0),
+        );
+        world.planned = vec![away.ahead(2, 0.0)];
+        let plan = Planner::default().plan(&world, 1, from, Vec2::zeros(), target);
+        assert_eq!(plan.sub_target, target);
+        assert!(plan.clear);
+        // Planned *onto* the line, from 1 m off it, to where robot 1 will pass as it gets there
+        // (both about 1.4 s away): avoided, although it stands clear now.
+        world.ours[1] = standing(2, 0.0, 1.0);
+        let onto = Planner::default().plan(
+            &world,
+            2,
+            Pose::new(0.0, 1.0, 0.0),
+            Vec2::zeros(),
+            Pose::new(0.0, 0.0, 0.0),
+        );
+        world.planned = vec![onto.ahead(2, 0.0)];
+        let plan = Planner::default().plan(&world, 1, from, Vec2::zeros(), target);
+        assert_ne!(plan.sub_target, target);
     }
 }

@@ -1,12 +1,17 @@
-//! What a robot's path must keep clear of, as a function of time: robots (team-mates moving
-//! on, opponents as tubes between braking at once and keeping their velocity), the ball's
-//! circle when the rules ask for it, both defense areas, and the field's boundary.
+//! What a robot's path must keep clear of, as a function of time: robots (team-mates along the
+//! ways they planned last frame, or moving on when they planned none; opponents as tubes
+//! between braking at once and keeping their velocity), the ball's circle when the rules ask
+//! for it, both defense areas, and the field's boundary.
 
 use vocab::rules::{MAX_ROBOT_DIAMETER, STOP_BALL_DISTANCE_KEPT};
 use vocab::GameState;
 
+use std::sync::Arc;
+
 use crate::geometry::Vec2;
 use crate::world::World;
+
+use super::STEP_S;
 
 /// Kept between robot hulls, m.
 pub const ROBOT_MARGIN: f64 = 0.05;
@@ -30,6 +35,9 @@ pub enum Obstacle {
         horizon: f64,
         radius: f64,
     },
+    /// A team-mate along its planned way: at `points[k]` at time `k * STEP_S` (between two
+    /// points on the line between them; standing at the last after it).
+    Path { points: Arc<[Vec2]>, radius: f64 },
     /// A standing circle (the ball's in STOP).
     Circle { centre: Vec2, radius: f64 },
     /// An axis-aligned rectangle, grown by the robot's radius (a defense area).
@@ -44,7 +52,7 @@ impl Obstacle {
     /// time to undo (and the robot is often already in it when STOP comes).
     pub fn weight(&self) -> f64 {
         match self {
-            Obstacle::Robot { .. } => 1.0,
+            Obstacle::Robot { .. } | Obstacle::Path { .. } => 1.0,
             Obstacle::Circle { .. } => 0.5,
             Obstacle::Rect { .. } | Obstacle::Outside { .. } => 2.0,
         }
@@ -78,6 +86,7 @@ impl Obstacle {
                 };
                 radius - d
             }
+            Obstacle::Path { points, radius } => radius - (p - along(points, t)).norm(),
             Obstacle::Circle { centre, radius } => radius - (p - centre).norm(),
             Obstacle::Rect { min, max } => {
                 let inside_x = (p.x - min.x).min(max.x - p.x);
@@ -100,7 +109,7 @@ pub fn push_out(o: &Obstacle, p: Vec2) -> Vec2 {
         return p;
     }
     match o {
-        Obstacle::Robot { .. } => p,
+        Obstacle::Robot { .. } | Obstacle::Path { .. } => p,
         Obstacle::Circle { centre, radius } => {
             let away = p - centre;
             let dir = if away.norm() > 1e-9 {
@@ -130,6 +139,17 @@ pub fn push_out(o: &Obstacle, p: Vec2) -> Vec2 {
     }
 }
 
+/// Where a planned way has the robot at `t` (see `Obstacle::Path`).
+fn along(points: &[Vec2], t: f64) -> Vec2 {
+    let k = (t / STEP_S).max(0.0);
+    let i = k.floor() as usize;
+    match (points.get(i), points.get(i + 1)) {
+        (Some(a), Some(b)) => a + (b - a) * (k - i as f64),
+        (Some(a), None) => *a,
+        _ => points.last().copied().unwrap_or_else(Vec2::zeros),
+    }
+}
+
 fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     let ab = b - a;
     let len2 = ab.norm_squared();
@@ -151,13 +171,20 @@ impl Obstacles {
         let me = world.robot.radius;
         let mut list = Vec::with_capacity(world.ours.len() + world.theirs.len() + 4);
         for mate in world.ours.iter().filter(|r| r.id != id) {
-            list.push(Obstacle::Robot {
-                at: mate.pose.position(),
-                v: mate.velocity,
-                brake: 0.0,
-                horizon: MATE_HORIZON_S,
-                radius: 2.0 * me + ROBOT_MARGIN,
-            });
+            let radius = 2.0 * me + ROBOT_MARGIN;
+            match world.planned.iter().find(|p| p.id == mate.id) {
+                Some(plan) => list.push(Obstacle::Path {
+                    points: plan.points.clone(),
+                    radius,
+                }),
+                None => list.push(Obstacle::Robot {
+                    at: mate.pose.position(),
+                    v: mate.velocity,
+                    brake: 0.0,
+                    horizon: MATE_HORIZON_S,
+                    radius,
+                }),
+            }
         }
         for them in &world.theirs {
             list.push(Obstacle::Robot {
@@ -213,6 +240,9 @@ impl Obstacles {
                 radius,
                 ..
             } => (at - start).norm() <= reach + v.norm() * horizon + radius,
+            Obstacle::Path { points, radius } => {
+                points.iter().any(|p| (p - start).norm() <= reach + radius)
+            }
             _ => true,
         });
         self
@@ -243,7 +273,10 @@ impl Obstacles {
     /// way out wins.
     pub fn release(&mut self, start: Vec2) {
         for o in &mut self.list {
-            if matches!(o, Obstacle::Robot { .. } | Obstacle::Circle { .. }) {
+            if matches!(
+                o,
+                Obstacle::Robot { .. } | Obstacle::Path { .. } | Obstacle::Circle { .. }
+            ) {
                 let depth = o.depth(start, 0.0);
                 if depth > 0.0 {
                     shrink(o, depth);
@@ -257,7 +290,7 @@ impl Obstacles {
     /// way there a collision, only a way through it.
     pub fn release_goal(&mut self, goal: Vec2, horizon: f64) {
         for o in &mut self.list {
-            if let Obstacle::Robot { .. } = o {
+            if let Obstacle::Robot { .. } | Obstacle::Path { .. } = o {
                 let depth = o.depth(goal, 0.0).max(o.depth(goal, horizon));
                 if depth > 0.0 {
                     shrink(o, depth);
@@ -270,7 +303,10 @@ impl Obstacles {
 /// Shrinks a robot or circle by `depth` and a centimetre: a point that was `depth` inside is
 /// just outside, further in is still inside.
 fn shrink(o: &mut Obstacle, depth: f64) {
-    if let Obstacle::Robot { radius, .. } | Obstacle::Circle { radius, .. } = o {
+    if let Obstacle::Robot { radius, .. }
+    | Obstacle::Path { radius, .. }
+    | Obstacle::Circle { radius, .. } = o
+    {
         *radius = (*radius - depth - 0.01).max(0.0);
     }
 }

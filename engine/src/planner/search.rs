@@ -11,7 +11,7 @@ use super::PlanLimits;
 pub const HORIZON_S: f64 = 1.5;
 /// Time between the points checked along a trajectory, s (a robot at 3 m/s moves 15 cm: less
 /// than the clearance kept around a robot).
-const STEP_S: f64 = 0.05;
+pub const STEP_S: f64 = 0.05;
 /// What the first collision costs, s, and what it costs more the sooner it comes.
 const COLLISION_COST_S: f64 = 1.0;
 const SOON_COST_S: f64 = 2.0;
@@ -48,6 +48,37 @@ impl Candidate {
         let mut points = sample_path(&first, 0.0, branch);
         points.extend(sample_path(&second, 0.0, second.duration()));
         points
+    }
+}
+
+/// Where the way (direct when `detour` is `None`) has the robot at time `t`, as a function;
+/// the robot stands at the goal after its arrival.
+pub fn way(
+    start: Vec2,
+    velocity: Vec2,
+    detour: Option<&Candidate>,
+    goal: Vec2,
+    limits: PlanLimits,
+) -> impl Fn(f64) -> Vec2 {
+    let (first, second, branch) = match detour {
+        Some(c) => legs(start, velocity, c.sub, c.branch, goal, limits),
+        None => {
+            let direct = Profile2d::new(
+                start,
+                velocity,
+                goal,
+                limits.max_speed,
+                limits.max_acceleration,
+            );
+            (direct.clone(), direct, f64::INFINITY)
+        }
+    };
+    move |t: f64| {
+        if t < branch {
+            first.at(t.min(first.duration())).0
+        } else {
+            second.at((t - branch).min(second.duration())).0
+        }
     }
 }
 

@@ -100,6 +100,8 @@ pub struct Team<C: Command, R: RoleSpec> {
     /// Last frame's play and referee command: a move whose target jumps as they change is
     /// interrupted, not abandoned.
     last_game: (String, vocab::RefereeCommand),
+    /// Last frame's plans of our robots (id, plan): this frame's planners keep clear of them.
+    last_plans: Vec<(u32, crate::planner::Plan)>,
     /// Skills giving non-finite commands (rate-limited warnings).
     non_finite: LogGate,
 }
@@ -138,6 +140,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             last_play_error: None,
             arrivals: Arrivals::default(),
             last_game: (String::new(), vocab::RefereeCommand::Halt),
+            last_plans: Vec::new(),
             non_finite: LogGate::every_few_seconds(),
         })
     }
@@ -224,7 +227,12 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
     /// the world model refuses (see [`crate::frame_check`]) changes nothing and is answered
     /// with nothing.
     pub fn on_vision(&mut self, frame: &VisionFrame) -> Result<FrameOutput, FrameRefused> {
-        let world = self.model.on_vision(frame)?;
+        let mut world = self.model.on_vision(frame)?;
+        world.planned = self
+            .last_plans
+            .drain(..)
+            .map(|(id, plan)| plan.ahead(id, world.time - plan.made_at))
+            .collect();
         self.run_playbook(&world);
         let role_of = self.assign_roles(&world);
         let game_changed = self.last_game.0 != self.play || self.last_game.1 != world.game.command;
@@ -283,6 +291,15 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                 dt: self.config.control_period_s,
             });
             slot.status = out.status.clone();
+            // This tick's plan (not one an earlier tick left), unless the robot is to stand.
+            let plan = slot
+                .skill
+                .plan()
+                .filter(|p| p.made_at == world.time && !world.game.referee_halts());
+            let path = plan.map(|p| p.path()).unwrap_or_default();
+            if let Some(plan) = plan {
+                self.last_plans.push((robot.id, plan.clone()));
+            }
             // HALT stops every robot, requested ones too, whatever its skill says: the
             // firmware brakes at its deceleration limit, well within the rules' time.
             let out = if world.game.referee_halts() {
@@ -345,6 +362,9 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                     y: shown.y,
                     theta: shown.theta,
                 },
+                num_path: path.len() as i32,
+                path_x: path.iter().map(|p| p.x as f32).collect(),
+                path_y: path.iter().map(|p| p.y as f32).collect(),
             });
         }
         let team = self.config.color.wire();
