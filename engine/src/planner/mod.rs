@@ -231,6 +231,63 @@ mod tests {
     }
 
     #[test]
+    fn in_their_ball_placement_the_way_and_the_target_keep_off_the_whole_corridor() {
+        let mut world = crate::test_world::with_opponents(vec![]);
+        world.game.from_referee = true;
+        // Yellow's world: blue places the ball from the centre to (2, 0).
+        world.game.command = vocab::RefereeCommand::BallPlacement(vocab::TeamColor::Blue);
+        world.game.designated_position = Vec2::new(2.0, 0.0);
+        world.ball = Some(crate::world::Ball {
+            position: Vec2::zeros(),
+            velocity: Vec2::zeros(),
+            seen_at: 0.0,
+        });
+        let keep = vocab::rules::STOP_BALL_DISTANCE;
+        // A target on the corridor is moved off it.
+        let mut planner = Planner::default();
+        let from = Pose::new(1.0, -1.5, 0.0);
+        let plan = planner.plan(&world, 1, from, Vec2::zeros(), Pose::new(1.0, 0.1, 0.0));
+        assert!(plan.target.y.abs() > keep, "{:?}", plan.target);
+        // A robot that follows its plans frame by frame never enters it: across its middle it
+        // waits outside (a way round a 3 m wall takes more than one detour); across near an end
+        // it goes round and gets there.
+        let corridor = super::obstacles::Obstacle::Corridor {
+            from: Vec2::zeros(),
+            to: Vec2::new(2.0, 0.0),
+            radius: keep,
+        };
+        for (from, to, gets_there) in [
+            ((1.0, -1.5), (1.0, 1.5), false),
+            ((2.3, -1.2), (2.3, 1.2), true),
+        ] {
+            let mut planner = Planner::default();
+            let goal = Pose::new(to.0, to.1, 0.0);
+            let (mut at, mut velocity) = (Vec2::new(from.0, from.1), Vec2::zeros());
+            let dt = 0.01;
+            let mut there = false;
+            for frame in 0..800 {
+                let plan = planner.plan(&world, 1, Pose::new(at.x, at.y, 0.0), velocity, goal);
+                let next = plan.ahead(1, dt).points[0];
+                velocity = (next - at) / dt;
+                at = next;
+                assert!(
+                    corridor.depth(at, 0.0) < 0.0,
+                    "{from:?} to {to:?}: in the corridor at ({:.2}, {:.2}) after {frame} frames",
+                    at.x,
+                    at.y
+                );
+                there |= (at - goal.position()).norm() < 0.02;
+            }
+            assert!(
+                there || !gets_there,
+                "{from:?} to {to:?}: ends at ({:.2}, {:.2})",
+                at.x,
+                at.y
+            );
+        }
+    }
+
+    #[test]
     fn a_team_mate_is_avoided_where_its_plan_takes_it_not_where_it_stands() {
         let from = Pose::new(-2.0, 0.0, 0.0);
         let target = Pose::new(2.0, 0.0, 0.0);

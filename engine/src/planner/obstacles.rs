@@ -1,7 +1,8 @@
 //! What a robot's path must keep clear of, as a function of time: robots (team-mates along the
 //! ways they planned last frame, or moving on when they planned none; opponents as tubes
 //! between braking at once and keeping their velocity), the ball's circle when the rules ask
-//! for it, both defense areas, and the field's boundary.
+//! for it, the corridor from the ball to where the other team places it, both defense areas,
+//! and the field's boundary.
 
 use vocab::rules::{MAX_ROBOT_DIAMETER, STOP_BALL_DISTANCE_KEPT};
 use vocab::GameState;
@@ -40,6 +41,8 @@ pub enum Obstacle {
     Path { points: Arc<[Vec2]>, radius: f64 },
     /// A standing circle (the ball's in STOP).
     Circle { centre: Vec2, radius: f64 },
+    /// Everything within `radius` of the segment `from`-`to` (the ball placement corridor).
+    Corridor { from: Vec2, to: Vec2, radius: f64 },
     /// An axis-aligned rectangle, grown by the robot's radius (a defense area).
     Rect { min: Vec2, max: Vec2 },
     /// Everything outside this rectangle, shrunk by the robot's radius (the walls).
@@ -53,9 +56,15 @@ impl Obstacle {
     pub fn weight(&self) -> f64 {
         match self {
             Obstacle::Robot { .. } | Obstacle::Path { .. } => 1.0,
-            Obstacle::Circle { .. } => 0.5,
+            Obstacle::Circle { .. } | Obstacle::Corridor { .. } => 0.5,
             Obstacle::Rect { .. } | Obstacle::Outside { .. } => 2.0,
         }
+    }
+
+    /// Whether it stays where it is (everything but robots): beyond the horizon, where the
+    /// robots' motion is a guess, a way is still checked against these.
+    pub fn stands(&self) -> bool {
+        !matches!(self, Obstacle::Robot { .. } | Obstacle::Path { .. })
     }
 
     /// How far inside the obstacle point `p` is at time `t` (positive: a collision), m.
@@ -88,6 +97,7 @@ impl Obstacle {
             }
             Obstacle::Path { points, radius } => radius - (p - along(points, t)).norm(),
             Obstacle::Circle { centre, radius } => radius - (p - centre).norm(),
+            Obstacle::Corridor { from, to, radius } => radius - distance_to_segment(p, *from, *to),
             Obstacle::Rect { min, max } => {
                 let inside_x = (p.x - min.x).min(max.x - p.x);
                 let inside_y = (p.y - min.y).min(max.y - p.y);
@@ -110,6 +120,20 @@ pub fn push_out(o: &Obstacle, p: Vec2) -> Vec2 {
     }
     match o {
         Obstacle::Robot { .. } | Obstacle::Path { .. } => p,
+        Obstacle::Corridor { from, to, radius } => {
+            // Out sideways from the nearest point of the segment.
+            let centre = nearest_on_segment(p, *from, *to);
+            let along = to - from;
+            let away = p - centre;
+            let dir = if away.norm() > 1e-9 {
+                away / away.norm()
+            } else if along.norm() > 1e-9 {
+                Vec2::new(-along.y, along.x) / along.norm()
+            } else {
+                Vec2::new(1.0, 0.0)
+            };
+            centre + dir * (radius + OUT)
+        }
         Obstacle::Circle { centre, radius } => {
             let away = p - centre;
             let dir = if away.norm() > 1e-9 {
@@ -151,13 +175,17 @@ fn along(points: &[Vec2], t: f64) -> Vec2 {
 }
 
 fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    (p - nearest_on_segment(p, a, b)).norm()
+}
+
+fn nearest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
     let ab = b - a;
     let len2 = ab.norm_squared();
     if len2 < 1e-12 {
-        return (p - a).norm();
+        return a;
     }
     let s = ((p - a).dot(&ab) / len2).clamp(0.0, 1.0);
-    (p - (a + ab * s)).norm()
+    a + ab * s
 }
 
 /// What the planner avoids for robot `id` of ours in `world`.
@@ -195,13 +223,21 @@ impl Obstacles {
                 radius: me + MAX_ROBOT_DIAMETER / 2.0 + ROBOT_MARGIN,
             });
         }
-        if keeps_off_the_ball(world.game.command.game_state(world.color)) {
-            if let Some(ball) = &world.ball {
-                list.push(Obstacle::Circle {
+        let state = world.game.command.game_state(world.color);
+        if let Some(ball) = world.ball.as_ref().filter(|_| keeps_off_the_ball(state)) {
+            list.push(if state == GameState::BallPlacementTheirs {
+                // The rules keep us as far from the whole way the ball is carried.
+                Obstacle::Corridor {
+                    from: ball.position,
+                    to: world.game.designated_position,
+                    radius: STOP_BALL_DISTANCE_KEPT,
+                }
+            } else {
+                Obstacle::Circle {
                     centre: ball.position,
                     radius: STOP_BALL_DISTANCE_KEPT,
-                });
-            }
+                }
+            });
         }
         let field = &world.field;
         let (hl, hw) = (field.half_length(), field.half_width());
@@ -256,6 +292,55 @@ impl Obstacles {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
+    /// Points just outside the corners of the long standing obstacles (round the corridor's
+    /// ends every 45 degrees, far enough out that the chord between two is outside; a defense
+    /// area's corners), to plan round them by.
+    pub fn corners(&self) -> impl Iterator<Item = Vec2> + '_ {
+        const CLEAR: f64 = 0.1;
+        const ROUND: f64 = 0.2;
+        self.list.iter().flat_map(|o| {
+            let points: Vec<Vec2> = match o {
+                Obstacle::Corridor { from, to, radius } => {
+                    let along = to - from;
+                    let length = along.norm();
+                    if length < 1e-6 {
+                        Vec::new()
+                    } else {
+                        let u = along / length;
+                        let n = Vec2::new(-u.y, u.x);
+                        let r = radius + ROUND;
+                        let d = std::f64::consts::FRAC_1_SQRT_2;
+                        [(from, -1.0), (to, 1.0)]
+                            .into_iter()
+                            .flat_map(|(end, out)| {
+                                [(0.0, 1.0), (d, d), (1.0, 0.0), (d, -d), (0.0, -1.0)]
+                                    .map(|(a, b)| end + (u * (out * a) + n * b) * r)
+                            })
+                            .collect()
+                    }
+                }
+                Obstacle::Rect { min, max } => vec![
+                    Vec2::new(min.x - CLEAR, min.y - CLEAR),
+                    Vec2::new(min.x - CLEAR, max.y + CLEAR),
+                    Vec2::new(max.x + CLEAR, min.y - CLEAR),
+                    Vec2::new(max.x + CLEAR, max.y + CLEAR),
+                ],
+                _ => Vec::new(),
+            };
+            points
+        })
+    }
+
+    /// The largest weight of the standing obstacles (areas, walls, the ball's circle or
+    /// corridor: not robots) `p` is inside (0: none).
+    pub fn hit_standing(&self, p: Vec2) -> f64 {
+        self.list
+            .iter()
+            .filter(|o| o.stands() && o.depth(p, 0.0) > 0.0)
+            .map(Obstacle::weight)
+            .fold(0.0, f64::max)
+    }
+
     /// The largest weight of the obstacles `p` is inside at `t` (0: none).
     pub fn hit(&self, p: Vec2, t: f64) -> f64 {
         self.list
@@ -275,7 +360,10 @@ impl Obstacles {
         for o in &mut self.list {
             if matches!(
                 o,
-                Obstacle::Robot { .. } | Obstacle::Path { .. } | Obstacle::Circle { .. }
+                Obstacle::Robot { .. }
+                    | Obstacle::Path { .. }
+                    | Obstacle::Circle { .. }
+                    | Obstacle::Corridor { .. }
             ) {
                 let depth = o.depth(start, 0.0);
                 if depth > 0.0 {
@@ -305,7 +393,8 @@ impl Obstacles {
 fn shrink(o: &mut Obstacle, depth: f64) {
     if let Obstacle::Robot { radius, .. }
     | Obstacle::Path { radius, .. }
-    | Obstacle::Circle { radius, .. } = o
+    | Obstacle::Circle { radius, .. }
+    | Obstacle::Corridor { radius, .. } = o
     {
         *radius = (*radius - depth - 0.01).max(0.0);
     }

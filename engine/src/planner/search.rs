@@ -7,8 +7,12 @@ use crate::trajectory::Profile2d;
 use super::obstacles::Obstacles;
 use super::PlanLimits;
 
-/// How far ahead collisions are looked for, s: beyond it the others' motion is a guess.
+/// How far ahead collisions with robots are looked for, s: beyond it the others' motion is a
+/// guess. The standing obstacles are checked to the end of the way (at most `WHOLE_WAY_S`,
+/// every `LATER_STEP_S`), so a way that crosses one later is not chosen for being clear now.
 pub const HORIZON_S: f64 = 1.5;
+const WHOLE_WAY_S: f64 = 8.0;
+const LATER_STEP_S: f64 = 0.1;
 /// Time between the points checked along a trajectory, s (a robot at 3 m/s moves 15 cm: less
 /// than the clearance kept around a robot).
 pub const STEP_S: f64 = 0.05;
@@ -120,23 +124,31 @@ struct Scored {
 fn collision_cost(
     obstacles: &Obstacles,
     mut at: impl FnMut(f64) -> Vec2,
+    arrival: f64,
     base: f64,
     give_up: f64,
 ) -> Option<Scored> {
     let mut cost = base;
     let mut hits = 0;
     let mut first_hit = f64::INFINITY;
-    let steps = (HORIZON_S / STEP_S).round() as usize;
-    for k in 0..=steps {
-        let t = k as f64 * STEP_S;
-        let weight = obstacles.hit(at(t), t);
+    let near = (0..=(HORIZON_S / STEP_S).round() as usize).map(|k| (k as f64 * STEP_S, true));
+    let later_steps = ((arrival.min(WHOLE_WAY_S) - HORIZON_S) / LATER_STEP_S).ceil();
+    let later =
+        (1..=later_steps.max(0.0) as usize).map(|k| (HORIZON_S + k as f64 * LATER_STEP_S, false));
+    for (t, all) in near.chain(later) {
+        let p = at(t);
+        let weight = if all {
+            obstacles.hit(p, t)
+        } else {
+            obstacles.hit_standing(p)
+        };
         if weight > 0.0 {
             if hits == 0 {
                 first_hit = t;
             }
             cost += weight
                 * if hits == 0 {
-                    COLLISION_COST_S + SOON_COST_S * (1.0 - t / HORIZON_S)
+                    COLLISION_COST_S + SOON_COST_S * (1.0 - t / HORIZON_S).max(0.0)
                 } else {
                     DEPTH_COST_S
                 };
@@ -176,7 +188,13 @@ impl SearchGrid {
         let direct = Profile2d::new(start, velocity, goal, v, a);
         let arrival = direct.duration();
         let end = |profile: &Profile2d, t: f64| profile.at(t.min(arrival)).0;
-        let scored = collision_cost(obstacles, |t| end(&direct, t), arrival, f64::INFINITY)?;
+        let scored = collision_cost(
+            obstacles,
+            |t| end(&direct, t),
+            arrival,
+            arrival,
+            f64::INFINITY,
+        )?;
         let mut best = Candidate {
             sub: goal,
             branch: 0.0,
@@ -204,6 +222,11 @@ impl SearchGrid {
             tries.push((sub, BRANCH_S[b], 0.0));
         }
         self.next = (self.next + PER_FRAME) % GRID;
+        // Round the corners of long standing obstacles (a placement corridor, a defense area),
+        // which no detour of the grid's size gets past: to the corner, then on.
+        for corner in obstacles.corners() {
+            tries.push((corner, f64::INFINITY, 0.0));
+        }
         for (sub, branch, bonus) in tries {
             let (first, second, branch) = legs(start, velocity, sub, branch, goal, limits);
             let total = branch + second.duration();
@@ -217,7 +240,8 @@ impl SearchGrid {
                     second.at((t - branch).min(second.duration())).0
                 }
             };
-            let Some(scored) = collision_cost(obstacles, way, total - bonus, best.cost) else {
+            let Some(scored) = collision_cost(obstacles, way, total, total - bonus, best.cost)
+            else {
                 continue;
             };
             if scored.cost < best.cost {
