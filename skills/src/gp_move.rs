@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use engine::geometry::{to_field_frame, to_robot_frame, Pose, Vec2};
+use engine::geometry::Pose;
 use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use learn::presets::robot_frame_state;
 use learn::SharedEvaluator;
@@ -167,19 +167,16 @@ impl Skill<SkillCommand> for GpMove {
         // The robot spec's acceleration, in the field frame, from where the robot is: the
         // command needs no ramp downstream (a robot without one would swing off its course).
         let limits = &ctx.world.robot.limits;
-        let last = self.last.unwrap_or_else(|| {
-            crate::settle::measured_command(ctx.robot, max_speed.unwrap_or(limits.max_speed))
-        });
-        let wanted = to_field_frame(Vec2::new(action[0], action[1]), pose.theta);
-        let field = crate::pd_move::limit_change(
-            last,
-            [wanted.x, wanted.y, action[2]],
-            limits.max_acceleration * ctx.dt,
-            limits.max_angular_acceleration * ctx.dt,
+        let sent = crate::settle::limited_command(
+            ctx.robot,
+            self.last,
+            action,
+            limits,
+            max_speed.unwrap_or(limits.max_speed),
+            ctx.dt,
         );
-        self.last = Some(field);
-        let local = to_robot_frame(Vec2::new(field[0], field[1]), pose.theta);
-        let action = [local.x, local.y, field[2]];
+        self.last = Some(sent.field_frame);
+        let action = sent.robot_frame;
         let settled = crate::settle::Tolerances::default().settled(ctx.robot, target);
         SkillOutput::drive(
             action,

@@ -1,8 +1,9 @@
 //! When a move is done: within a distance and an angle of its target and slower than a speed.
 //! The one test every move skill reports `Succeeded` by.
 
-use engine::geometry::{wrap_angle, Pose};
+use engine::geometry::{to_field_frame, to_robot_frame, wrap_angle, Pose, Vec2};
 use engine::tracker::Estimate;
+use vocab::robot::Limits;
 
 /// Tolerances of a settled move.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,6 +36,46 @@ impl Tolerances {
     }
 }
 
+/// A command a move may send this frame, in both frames (`vx vy omega`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitedCommand {
+    /// What goes to the robot.
+    pub robot_frame: [f64; 3],
+    /// The same in the field frame: the `last` of the next frame.
+    pub field_frame: [f64; 3],
+}
+
+/// The command a move may send `robot` this frame: `wanted` (robot frame) approached from
+/// `last`, the field-frame command sent the frame before (None on a move's first frame: the
+/// measured velocity, no faster than `max_speed`), by no more than the spec's accelerations
+/// `limits` over `dt`. The change is limited in the field frame: the robot turns under its
+/// command, and a change limited in its own frame would let the command swing with the turn,
+/// off the robot's course. What `gp_move` sends, and what the training sends while it learns
+/// `gp_move`'s policy (`train::field_robot::FieldRobot::drive`), so both move under one limit.
+pub fn limited_command(
+    robot: &Estimate,
+    last: Option<[f64; 3]>,
+    wanted: [f64; 3],
+    limits: &Limits,
+    max_speed: f64,
+    dt: f64,
+) -> LimitedCommand {
+    let heading = robot.pose.theta;
+    let last = last.unwrap_or_else(|| measured_command(robot, max_speed));
+    let to = to_field_frame(Vec2::new(wanted[0], wanted[1]), heading);
+    let field = crate::pd_move::limit_change(
+        last,
+        [to.x, to.y, wanted[2]],
+        limits.max_acceleration * dt,
+        limits.max_angular_acceleration * dt,
+    );
+    let local = to_robot_frame(Vec2::new(field[0], field[1]), heading);
+    LimitedCommand {
+        robot_frame: [local.x, local.y, field[2]],
+        field_frame: field,
+    }
+}
+
 /// What a move taking over `robot` starts from: its measured velocity (field frame, `vx vy
 /// omega`), the translation no faster than `max_speed` (an estimate can be far off for a
 /// moment, a robot just placed elsewhere, and a move must not start from it).
@@ -44,4 +85,54 @@ pub fn measured_command(robot: &engine::tracker::Estimate, max_speed: f64) -> [f
         v *= max_speed / v.norm();
     }
     [v.x, v.y, robot.angular]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn limits() -> Limits {
+        Limits {
+            max_speed: 3.0,
+            max_acceleration: 3.0,
+            max_deceleration: 6.0,
+            max_angular_speed: 10.0,
+            max_angular_acceleration: 60.0,
+        }
+    }
+
+    #[test]
+    fn a_limited_command_starts_from_the_measured_velocity_and_steps_in_the_field_frame() {
+        // Facing +y, moving at 1 m/s along +x of the field, wanting 2 m/s forward (field +y).
+        let robot = Estimate {
+            id: 0,
+            pose: Pose {
+                x: 0.0,
+                y: 0.0,
+                theta: std::f64::consts::FRAC_PI_2,
+            },
+            velocity: Vec2::new(1.0, 0.0),
+            angular: 0.0,
+            visible: true,
+        };
+        let dt = 0.01;
+        let first = limited_command(&robot, None, [2.0, 0.0, 5.0], &limits(), 3.0, dt);
+        let f = first.field_frame;
+        let step = ((f[0] - 1.0).powi(2) + f[1].powi(2)).sqrt();
+        assert!((step - 0.03).abs() < 1e-12, "{f:?}");
+        assert!((f[2] - 0.6).abs() < 1e-12, "{f:?}");
+        // The robot frame is the field frame turned by the heading.
+        assert!((first.robot_frame[0] - f[1]).abs() < 1e-12);
+        assert!((first.robot_frame[1] + f[0]).abs() < 1e-12);
+        // Within one step of the wanted command, it is the wanted command.
+        let near = limited_command(
+            &robot,
+            Some([0.0, 1.99, 5.0]),
+            [2.0, 0.0, 5.0],
+            &limits(),
+            3.0,
+            dt,
+        );
+        assert!((near.field_frame[1] - 2.0).abs() < 1e-12);
+    }
 }
