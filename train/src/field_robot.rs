@@ -1,8 +1,9 @@
 //! One robot alone on the simulated field, seen through the tracker as a team sees it: the
 //! harness of sampling, evaluation and move trials. Commands are robot-frame velocities sent
-//! every control period.
+//! every control period: as given (`step`, for a skill's output, which keeps its own limits), or
+//! as a move skill would send a wanted command (`drive`: at the robot spec's accelerations).
 
-use engine::geometry::Pose;
+use engine::geometry::{to_field_frame, Pose, Vec2};
 use engine::tracker::{Estimate, TrackerConfig};
 use engine::world::{TeamColor, World, WorldModel};
 use msgs::stp::{RobotCommand, TeamCommands, Twist2d};
@@ -16,6 +17,13 @@ pub struct FieldRobot {
     /// The world of the last `observe`.
     world: Option<World>,
     frame_number: i64,
+    /// The robot as last seen (the frame a command is turned into and out of).
+    seen: Option<Estimate>,
+    /// The last command sent, field frame (None before the robot was seen, and after a
+    /// teleport: a move starts from the measured velocity).
+    last: Option<[f64; 3]>,
+    /// Every command sent since `record_commands`, field frame.
+    sent: Option<Vec<[f64; 3]>>,
 }
 
 /// The robot's world: the simulator's field, and the simulator's robot as its spec (the harness
@@ -47,6 +55,9 @@ impl FieldRobot {
             sim: Simulator::new(config),
             world: None,
             frame_number: 0,
+            seen: None,
+            last: None,
+            sent: None,
         })
     }
 
@@ -61,6 +72,8 @@ impl FieldRobot {
             .map_err(|e| TrainError::Sim(e.to_string()))?;
         self.model = world_model(self.sim.config());
         self.world = None;
+        self.seen = None;
+        self.last = None;
         Ok(())
     }
 
@@ -77,7 +90,48 @@ impl FieldRobot {
         };
         let robot = world.our_robot(0).copied();
         self.world = Some(world);
+        if robot.is_some() {
+            self.seen = robot;
+        }
         robot
+    }
+
+    /// The robot's spec, limits included: the one its world carries (`world_model`), which
+    /// `gp_move` reads its accelerations from, and the simulator drives the robot with.
+    pub fn spec(&self) -> &vocab::RobotConfig {
+        &self.sim.config().robot
+    }
+
+    /// Sends what a move skill may send this frame when it wants `wanted` (robot frame), and
+    /// advances one control period: the change from the last command limited by the spec's
+    /// accelerations in the field frame (`skills::settle::limited_command`, as `gp_move`), from
+    /// the measured velocity when there is no last command. Not seen yet: it stands.
+    pub fn drive(&mut self, wanted: [f64; 3]) {
+        let Some(robot) = self.seen else {
+            self.step([0.0; 3]);
+            return;
+        };
+        let limits = &self.spec().limits;
+        let command = skills::settle::limited_command(
+            &robot,
+            self.last,
+            wanted,
+            limits,
+            limits.max_speed,
+            self.control_period(),
+        );
+        self.step(command.robot_frame);
+    }
+
+    /// Keeps every command sent from now on (field frame, turned with the heading last seen,
+    /// the one `drive` turns with), for `sent`.
+    pub fn record_commands(&mut self) {
+        self.sent = Some(Vec::new());
+    }
+
+    /// The commands sent since `record_commands` (field frame, `vx vy omega`).
+    pub fn sent(&self) -> &[[f64; 3]] {
+        self.sent.as_deref().unwrap_or(&[])
     }
 
     /// The world of the last `observe` (for skills that want a `SkillContext`).
@@ -104,6 +158,13 @@ impl FieldRobot {
         self.sim.receive_commands(TeamColor::Yellow, &commands);
         self.model.record_command(self.sim.time(), 0, command);
         self.sim.advance();
+        self.last = self.seen.map(|robot| {
+            let v = to_field_frame(Vec2::new(command[0], command[1]), robot.pose.theta);
+            [v.x, v.y, command[2]]
+        });
+        if let (Some(sent), Some(last)) = (self.sent.as_mut(), self.last) {
+            sent.push(last);
+        }
     }
 
     /// The simulator's truth: position, heading.

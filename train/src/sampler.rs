@@ -1,7 +1,10 @@
 //! Collecting learning samples in process (section 5.2), the fast path: one robot on its own
 //! simulated field, driven through the sampler the `policy_trainer` role uses too
 //! (`learn::rollout`); near the border it is driven back to the centre with the PD law. One
-//! sample is (s, a, r, s') over one sample period, the action held for that period.
+//! sample is (s, a, r, s') over one sample period, the action held for that period as the
+//! wanted command: what is sent follows it at the robot spec's accelerations every control
+//! frame (`FieldRobot::drive`), as `gp_move` sends the policy's command, so the policy is
+//! learned under the limit it drives with.
 
 use engine::geometry::{Pose, Vec2};
 use faer::Mat;
@@ -89,15 +92,15 @@ fn return_to_centre(field: &mut FieldRobot, gains: &PdGains) {
     let centre = Pose::default();
     for _ in 0..2000 {
         let Some(robot) = field.observe() else {
-            field.step([0.0; 3]);
+            field.drive([0.0; 3]);
             continue;
         };
         let state = state_of(&robot, centre);
         if learn::rollout::within_return(&state) {
-            field.step([0.0; 3]);
+            field.drive([0.0; 3]);
             return;
         }
-        field.step(pd_action(gains, &state));
+        field.drive(pd_action(gains, &state));
     }
 }
 
@@ -130,7 +133,7 @@ pub fn collect<R: Rng>(
         }
         let Some(robot) = field.observe() else {
             sampler.interrupt();
-            field.step([0.0; 3]);
+            field.drive([0.0; 3]);
             continue;
         };
         let pose = [robot.pose.x, robot.pose.y, robot.pose.theta];
@@ -140,11 +143,16 @@ pub fn collect<R: Rng>(
         rows.extend(done);
         match next {
             Next::ReturnToCentre => return_to_centre(field, &gains),
+            // The sample keeps `action`, the one the behaviour drew, not what was sent: REPS
+            // weights the behaviour's choices by their likelihood under it (the advantage
+            // weights the deviation from the mean it was drawn around), and the GPs learn what
+            // `gp_move` asks of the policy, the wanted command it then limits itself. The sent
+            // command also depends on the last one, which the state does not hold.
             Next::Act(action) => {
-                field.step(action);
+                field.drive(action);
                 for _ in 1..hold {
                     field.observe();
-                    field.step(action);
+                    field.drive(action);
                 }
             }
         }
