@@ -1,12 +1,14 @@
 //! Learning to move (the paper's sections 3-5 in the framework): rollouts of one robot on the
 //! simulated field (`field_robot`, `sampler`), REPS iterations into a multi-GP policy (`run`),
-//! evaluation and move comparisons (`trials`). In-process: the fast path for the many trials;
-//! the LCM path (the `policy_trainer` role in a team) produces the same samples.
+//! evaluation and move comparisons (`trials`, their path measures `path_quality`). In-process:
+//! the fast path for the many trials; the LCM path (the `policy_trainer` role in a team)
+//! produces the same samples.
 
 pub mod config;
 pub mod evaluation;
 pub mod field_robot;
 pub mod law_search;
+pub mod path_quality;
 pub mod run;
 pub mod sampler;
 pub mod trials;

@@ -2,7 +2,8 @@
 //! pairs on the simulated field (through the tracker, as a team would), and what each move took
 //! is measured on the simulator's truth: the time to reach the target (within 2 cm and 2
 //! degrees, and staying 0.5 s), the time-optimal bound for the same move, the final offset,
-//! the overshoot, and the return (the move reward summed every sample period over the run).
+//! the overshoot, the return (the move reward summed every sample period over the run), and the
+//! path's quality (`path_quality`: lateral deviation, heading excursion, first command).
 
 use engine::geometry::{wrap_angle, Pose, Vec2};
 use engine::skill::{Command, SkillContext};
@@ -15,6 +16,7 @@ use sim::ModelKind;
 use skills::{SkillCommand, SkillRegistry};
 
 use crate::field_robot::FieldRobot;
+use crate::path_quality::{FirstCommand, PathMeasures, PathSummary, PathTracker};
 use crate::TrainError;
 
 #[derive(Debug, Clone)]
@@ -71,6 +73,7 @@ pub struct MoveResult {
     pub final_angle_rad: f64,
     pub overshoot_m: f64,
     pub return_: f64,
+    pub path: PathMeasures,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -88,6 +91,7 @@ pub struct TrialSummary {
     pub offset_ci95_m: f64,
     pub median_overshoot_m: f64,
     pub mean_return: f64,
+    pub path: PathSummary,
 }
 
 pub fn median(mut v: Vec<f64>) -> Option<f64> {
@@ -184,6 +188,7 @@ fn one_move(
     let direction = (goal - from).try_normalize(1e-9).unwrap_or(Vec2::x());
     let (mut inside_since, mut reached, mut overshoot) = (None::<f64>, None, 0.0f64);
     let mut total = 0.0;
+    let mut path = PathTracker::new(start, target);
     let t0 = field.sim.time();
     let mut frame = 0u64;
     while field.sim.time() - t0 < settings.limit_s {
@@ -196,10 +201,17 @@ fn one_move(
                 dt,
             });
             command = out.velocity;
+            path.command(FirstCommand::new(
+                command,
+                robot.velocity,
+                robot.angular,
+                robot.pose.theta,
+            ));
         }
         field.step(command);
         frame += 1;
         let truth = field.truth();
+        path.observe(truth);
         let offset = Vec2::new(truth.x, truth.y) - goal;
         overshoot = overshoot.max(offset.dot(&direction));
         if frame % every == 0 {
@@ -239,6 +251,7 @@ fn one_move(
         final_angle_rad: wrap_angle(truth.theta - target.theta).abs(),
         overshoot_m: overshoot.max(0.0),
         return_: total,
+        path: path.measures(),
     })
 }
 
@@ -262,6 +275,7 @@ pub fn summarise(skill: &str, moves: Vec<MoveResult>) -> TrialSummary {
         offset_ci95_m: ci,
         median_overshoot_m: median(moves.iter().map(|m| m.overshoot_m).collect()).unwrap_or(0.0),
         mean_return: moves.iter().map(|m| m.return_).sum::<f64>() / moves.len().max(1) as f64,
+        path: PathSummary::of(moves.iter().map(|m| &m.path)),
         moves,
     }
 }
