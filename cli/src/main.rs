@@ -3,6 +3,9 @@
 mod ai;
 mod collect;
 mod compare_cmd;
+mod compare_matches;
+mod compare_moves;
+mod compare_stats;
 mod describe;
 mod interrupt;
 mod log_show;
