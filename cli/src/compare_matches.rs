@@ -242,7 +242,7 @@ pub fn table(matches: &[Value], summary: &Value) -> String {
     out += &format!(
         "\n{:<38}{:>10}{:>10}{:>10}{:>10}\n",
         format!(
-            "means per match ({} decided: {} by gp)",
+            "means per match ({} decided; gp lost {})",
             decided["matches"], decided["lost_by"][GP]
         ),
         GP,
