@@ -84,9 +84,12 @@ impl PathTracker {
         }
     }
 
-    /// The skill's command of this frame (only the first is kept).
-    pub fn command(&mut self, command: FirstCommand) {
-        self.first_command.get_or_insert(command);
+    /// The skill's command of this frame and the estimate it was given (only the first is kept,
+    /// and only the first costs a rotation).
+    pub fn command(&mut self, command: [f64; 3], velocity: Vec2, angular: f64, heading: f64) {
+        if self.first_command.is_none() {
+            self.first_command = Some(FirstCommand::new(command, velocity, angular, heading));
+        }
     }
 
     /// The robot's true pose after a frame.
@@ -219,13 +222,13 @@ mod tests {
     fn the_first_command_is_kept_with_what_it_changes() {
         let mut path = PathTracker::new(pose(0.0, 0.0, 90.0), pose(1.0, 0.0, 90.0));
         // Heading +90: the field's +y is the robot's +x.
-        path.command(FirstCommand::new(
+        path.command(
             [1.0, 0.0, 0.5],
             Vec2::new(0.0, 0.2),
             0.1,
             90f64.to_radians(),
-        ));
-        path.command(FirstCommand::new([3.0, 0.0, 0.0], Vec2::zeros(), 0.0, 0.0));
+        );
+        path.command([3.0, 0.0, 0.0], Vec2::zeros(), 0.0, 0.0);
         let first = path.measures().first_command.expect("first");
         assert!((first.speed_mps - 1.0).abs() < 1e-12);
         assert!((first.speed_change_mps - 0.8).abs() < 1e-12, "{first:?}");

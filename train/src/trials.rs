@@ -16,7 +16,7 @@ use sim::ModelKind;
 use skills::{SkillCommand, SkillRegistry};
 
 use crate::field_robot::FieldRobot;
-use crate::path_quality::{FirstCommand, PathMeasures, PathSummary, PathTracker};
+use crate::path_quality::{PathMeasures, PathSummary, PathTracker};
 use crate::TrainError;
 
 #[derive(Debug, Clone)]
@@ -201,12 +201,7 @@ fn one_move(
                 dt,
             });
             command = out.velocity;
-            path.command(FirstCommand::new(
-                command,
-                robot.velocity,
-                robot.angular,
-                robot.pose.theta,
-            ));
+            path.command(command, robot.velocity, robot.angular, robot.pose.theta);
         }
         field.step(command);
         frame += 1;
