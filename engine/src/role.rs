@@ -38,6 +38,8 @@ pub struct RoleContext<'a, C: Command> {
     pub move_skill: C::MoveSkill,
     /// This robot's command and status of last frame, when it held this role then.
     pub last: Option<LastCommand<'a, C>>,
+    /// The control period, s (what a role that sends velocities limits their change over).
+    pub dt: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

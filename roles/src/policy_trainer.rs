@@ -107,6 +107,8 @@ pub struct PolicyTrainer {
     returning: bool,
     next_sample_at: f64,
     action: [f64; 3],
+    /// The command sent last frame (field frame), for the acceleration limit.
+    last_sent: Option<[f64; 3]>,
     buffer: LearningSamples,
     sink: SampleSink,
     gains: PdGains,
@@ -144,6 +146,7 @@ impl PolicyTrainer {
                 returning: false,
                 next_sample_at: f64::NEG_INFINITY,
                 action: [0.0; 3],
+                last_sent: None,
                 buffer: LearningSamples::default(),
                 sink: sink.clone(),
                 gains: PdGains::builtin(),
@@ -253,22 +256,16 @@ impl Role<SkillCommand, RoleSpec> for PolicyTrainer {
         let rng = self
             .rng
             .get_or_insert_with(|| Pcg64Mcg::seed_from_u64(seed));
-        let velocity = |v: [f64; 3]| {
-            SkillCommand::Velocity(VelocityParams {
-                vx: v[0],
-                vy: v[1],
-                omega: v[2],
-            })
-        };
         if self.returning {
             let state = to_centre(ctx);
             if !within_return(&state) {
-                return velocity(pd_law(&self.gains, &state));
+                let wanted = pd_law(&self.gains, &state);
+                return self.send(ctx, wanted);
             }
             // There: stand this frame, sample from the next.
             self.returning = false;
             self.next_sample_at = f64::NEG_INFINITY;
-            return velocity([0.0; 3]);
+            return self.send(ctx, [0.0; 3]);
         }
         let now = ctx.world.time;
         if now + 1e-9 >= self.next_sample_at {
@@ -298,10 +295,35 @@ impl Role<SkillCommand, RoleSpec> for PolicyTrainer {
                 Next::Act(action) => self.action = action,
                 Next::ReturnToCentre => {
                     self.returning = true;
-                    return velocity(pd_law(&self.gains, &to_centre(ctx)));
+                    let wanted = pd_law(&self.gains, &to_centre(ctx));
+                    return self.send(ctx, wanted);
                 }
             }
         }
-        velocity(self.action)
+        self.send(ctx, self.action)
+    }
+}
+
+impl PolicyTrainer {
+    /// `wanted` (robot frame) as the robot is sent it: the drawn action (or the way back) is
+    /// what the robot is asked for; what it is sent follows it at the robot spec's
+    /// accelerations, as `gp_move` sends its policy's command and as the in-process training
+    /// sends it (`train::field_robot::FieldRobot::drive`).
+    fn send(&mut self, ctx: &RoleContext<'_>, wanted: [f64; 3]) -> SkillCommand {
+        let limits = &ctx.world.robot.limits;
+        let sent = skills::settle::limited_command(
+            ctx.robot,
+            self.last_sent,
+            wanted,
+            limits,
+            limits.max_speed,
+            ctx.dt,
+        );
+        self.last_sent = Some(sent.field_frame);
+        SkillCommand::Velocity(VelocityParams {
+            vx: sent.robot_frame[0],
+            vy: sent.robot_frame[1],
+            omega: sent.robot_frame[2],
+        })
     }
 }

@@ -120,7 +120,7 @@ impl FieldRobot {
             limits.max_speed,
             self.control_period(),
         );
-        self.step(command.robot_frame);
+        self.send(command.robot_frame, Some(command.field_frame));
     }
 
     /// Keeps every command sent from now on (field frame, turned with the heading last seen,
@@ -141,6 +141,13 @@ impl FieldRobot {
 
     /// Sends `command` (robot frame) for this frame and advances one control period.
     pub fn step(&mut self, command: [f64; 3]) {
+        self.send(command, None);
+    }
+
+    /// `step`, with the command in the field frame as `drive` limited it (kept as the last
+    /// command as it is, not turned back from the robot frame: as `gp_move` and the
+    /// `policy_trainer` role keep it, to the last bit).
+    fn send(&mut self, command: [f64; 3], field_frame: Option<[f64; 3]>) {
         let commands = TeamCommands {
             frame_number: self.frame_number,
             team: 0,
@@ -158,9 +165,11 @@ impl FieldRobot {
         self.sim.receive_commands(TeamColor::Yellow, &commands);
         self.model.record_command(self.sim.time(), 0, command);
         self.sim.advance();
-        self.last = self.seen.map(|robot| {
-            let v = to_field_frame(Vec2::new(command[0], command[1]), robot.pose.theta);
-            [v.x, v.y, command[2]]
+        self.last = field_frame.or_else(|| {
+            self.seen.map(|robot| {
+                let v = to_field_frame(Vec2::new(command[0], command[1]), robot.pose.theta);
+                [v.x, v.y, command[2]]
+            })
         });
         if let (Some(sent), Some(last)) = (self.sent.as_mut(), self.last) {
             sent.push(last);

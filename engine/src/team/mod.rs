@@ -270,6 +270,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                             robot,
                             move_skill: self.config.move_skill,
                             last,
+                            dt: self.config.control_period_s,
                         });
                         slot.ensure_or_idle(&self.registry, &command, &self.config.idle, robot.id);
                         slot.role = Some(name);
