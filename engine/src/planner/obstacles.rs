@@ -295,11 +295,13 @@ impl Obstacles {
     /// Points just outside the corners of the long standing obstacles (round the corridor's
     /// ends every 45 degrees, far enough out that the chord between two is outside; a defense
     /// area's corners), to plan round them by.
-    pub fn corners(&self) -> impl Iterator<Item = Vec2> + '_ {
+    /// Only those of the obstacles flagged in `which` (see `standing_hit`).
+    pub fn corners(&self, which: u64) -> impl Iterator<Item = Vec2> + '_ {
         const CLEAR: f64 = 0.1;
         const ROUND: f64 = 0.2;
-        self.list.iter().flat_map(|o| {
+        self.list.iter().enumerate().flat_map(move |(i, o)| {
             let points: Vec<Vec2> = match o {
+                _ if i >= 64 || which & (1 << i) == 0 => Vec::new(),
                 Obstacle::Corridor { from, to, radius } => {
                     let along = to - from;
                     let length = along.norm();
@@ -329,6 +331,19 @@ impl Obstacles {
             };
             points
         })
+    }
+
+    /// Which standing obstacles (bit `i`: `list[i]`, the first 64) any of `points` is inside.
+    pub fn standing_hit(&self, points: impl Iterator<Item = Vec2>) -> u64 {
+        let mut hit = 0u64;
+        for p in points {
+            for (i, o) in self.list.iter().enumerate().take(64) {
+                if o.stands() && o.depth(p, 0.0) > 0.0 {
+                    hit |= 1 << i;
+                }
+            }
+        }
+        hit
     }
 
     /// The largest weight of the standing obstacles (areas, walls, the ball's circle or

@@ -222,9 +222,13 @@ impl SearchGrid {
             tries.push((sub, BRANCH_S[b], 0.0));
         }
         self.next = (self.next + PER_FRAME) % GRID;
-        // Round the corners of long standing obstacles (a placement corridor, a defense area),
-        // which no detour of the grid's size gets past: to the corner, then on.
-        for corner in obstacles.corners() {
+        // Round the corners of the long standing obstacles the direct way runs into (a
+        // placement corridor, a defense area), which no detour of the grid's size gets past: to
+        // the corner, then on.
+        let samples = (arrival.min(WHOLE_WAY_S) / LATER_STEP_S).ceil() as usize;
+        let crossed =
+            obstacles.standing_hit((0..=samples).map(|k| end(&direct, k as f64 * LATER_STEP_S)));
+        for corner in obstacles.corners(crossed) {
             tries.push((corner, f64::INFINITY, 0.0));
         }
         for (sub, branch, bonus) in tries {
