@@ -83,10 +83,21 @@ pub struct RobotConfig {
     pub inertia: f64,
     pub limits: Limits,
     pub achievable: Achievable,
+    /// s from a command leaving the AI to the robot's velocity following it: the radio's delay
+    /// plus the drive's response (the time constant of its velocity lag). While the robot
+    /// turns, a robot-frame command takes effect at a heading this much further on, so the
+    /// move skills turn it into the robot frame there. 0.03 s when the file does not say
+    /// (the ideal model's damping, 28 ms, and a few ms of radio).
+    #[serde(default = "default_command_latency")]
+    pub command_latency_s: f64,
     pub ideal: IdealConfig,
     pub wheels: WheelsConfig,
     pub kicker: KickerConfig,
     pub dribbler: DribblerConfig,
+}
+
+fn default_command_latency() -> f64 {
+    0.03
 }
 
 const BUILTIN_ROBOT: &str = include_str!("../../configs/robot.ron");
@@ -145,6 +156,7 @@ impl RobotConfig {
             1e-3,
             l.max_deceleration,
         )?;
+        within("command_latency_s", self.command_latency_s, 0.0, 1.0)?;
         let damping = self.ideal.damping;
         for (field, k) in [
             ("ideal.damping.0", damping.0),
@@ -257,6 +269,8 @@ mod tests {
             // A wheel on the x axis, a controller without one of its terms, a wheel without
             // friction or losses, the centre of mass on the floor, a kicker that recharges at
             // once, no dribbler: all meaningful.
+            // A robot that follows its command at once.
+            ("command_latency_s", "0"),
             ("wheels.velocity_gain", "0"),
             ("wheels.integral_gain", "0"),
             ("wheels.feedforward_inertia", "0"),
