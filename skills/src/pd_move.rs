@@ -215,15 +215,17 @@ impl Skill<SkillCommand> for PdMove {
         let last = self
             .last
             .unwrap_or_else(|| crate::settle::measured_command(ctx.robot, max_speed));
-        let field = limit_change(
+        let sent = crate::settle::sent_command(
+            ctx.robot,
             last,
             [wanted_field.x, wanted_field.y, wanted[2]],
             g.max_acceleration * ctx.dt,
             g.max_angular_acceleration * ctx.dt,
+            &*ctx.world.robot,
+            ctx.dt,
         );
-        self.last = Some(field);
-        let local = to_robot_frame(Vec2::new(field[0], field[1]), pose.theta);
-        let command = [local.x, local.y, field[2]];
+        self.last = Some(sent.field_frame);
+        let command = sent.robot_frame;
         let settled = crate::settle::Tolerances {
             position: g.position_tolerance,
             angle: g.angle_tolerance,

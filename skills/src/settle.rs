@@ -45,6 +45,91 @@ pub struct LimitedCommand {
     pub field_frame: [f64; 3],
 }
 
+/// What turning a command into the robot frame reads of the robot: its firmware's limits, and
+/// how long a command takes to take effect.
+pub trait CommandSpec {
+    fn limits(&self) -> &Limits;
+    /// s (`vocab::RobotConfig::command_latency_s`).
+    fn latency_s(&self) -> f64;
+}
+
+impl CommandSpec for vocab::RobotConfig {
+    fn limits(&self) -> &Limits {
+        &self.limits
+    }
+    fn latency_s(&self) -> f64 {
+        self.command_latency_s
+    }
+}
+
+/// The firmware's limits alone: a robot whose latency is not known (none assumed).
+impl CommandSpec for Limits {
+    fn limits(&self) -> &Limits {
+        self
+    }
+    fn latency_s(&self) -> f64 {
+        0.0
+    }
+}
+
+/// The share of the firmware's ramp a moving command's turn may count on (the rest is margin:
+/// the ramp is a hard limit, and a command beyond it turns with the robot).
+const RAMP_SHARE: f64 = 0.9;
+
+/// The fastest a command moving at `next` (field frame, m/s) after `last` may turn, rad/s. The
+/// firmware ramps its setpoint in the robot's own frame: a command that keeps its course while
+/// the robot turns at `omega` turns the other way in the robot frame, a change of `|v| omega`
+/// per second on top of the change of the command itself. Beyond the ramp's limit (the
+/// deceleration's when the command slows down, as the firmware judges it, the acceleration's
+/// otherwise) the setpoint falls behind, the velocity turns with the robot and the path bows
+/// off the line: so a fast robot turns slowly and a slow one (at the start and the end of a
+/// move) at the full rate.
+pub fn turn_limit(last: [f64; 3], next: Vec2, limits: &Limits, dt: f64) -> f64 {
+    let before = Vec2::new(last[0], last[1]);
+    let ramp = if next.norm() < before.norm() {
+        limits.max_deceleration
+    } else {
+        limits.max_acceleration
+    } * RAMP_SHARE;
+    let used = (next - before).norm() / dt;
+    let left = (ramp * ramp - used * used).max(0.0).sqrt();
+    let speed = next.norm().max(before.norm());
+    if speed * limits.max_angular_speed <= left {
+        limits.max_angular_speed
+    } else {
+        left / speed
+    }
+}
+
+/// The field-frame command `wanted` as a move sends it after `last` (the field-frame command
+/// sent the frame before): approached from `last` by at most `linear` m/s and `angular` rad/s,
+/// the turn within [`turn_limit`], and turned into the robot frame at the heading the robot
+/// will have when it takes effect (`spec`'s latency and half a control period `dt` on, at the
+/// commanded turn rate): the heading of today would leave the velocity lagging the turn. The
+/// one conversion every move skill sends through.
+pub fn sent_command<S: CommandSpec + ?Sized>(
+    robot: &Estimate,
+    last: [f64; 3],
+    wanted: [f64; 3],
+    linear: f64,
+    angular: f64,
+    spec: &S,
+    dt: f64,
+) -> LimitedCommand {
+    let mut field = crate::pd_move::limit_change(last, wanted, linear, angular);
+    let cap = turn_limit(last, Vec2::new(field[0], field[1]), spec.limits(), dt);
+    let turn = wanted[2].clamp(-cap, cap);
+    // Approached within the angular limit, but never beyond the cap (the firmware ramps a turn
+    // rate that falls faster).
+    field[2] = (last[2] + (turn - last[2]).clamp(-angular, angular)).clamp(-cap, cap);
+    let heading = robot.pose.theta + field[2] * (spec.latency_s() + dt / 2.0);
+    let local = to_robot_frame(Vec2::new(field[0], field[1]), heading);
+    LimitedCommand {
+        robot_frame: [local.x, local.y, field[2]],
+        field_frame: field,
+    }
+}
+
 /// The command a move may send `robot` this frame: `wanted` (robot frame) approached from
 /// `last`, the field-frame command sent the frame before (None on a move's first frame: the
 /// measured velocity, no faster than `max_speed`), by no more than the spec's accelerations
@@ -52,6 +137,9 @@ pub struct LimitedCommand {
 /// command, and a change limited in its own frame would let the command swing with the turn,
 /// off the robot's course. What `gp_move` sends, and what the training sends while it learns
 /// `gp_move`'s policy (`train::field_robot::FieldRobot::drive`), so both move under one limit.
+/// Not through [`sent_command`]: the shipped policy was learned on a robot turning at its full
+/// rate, and under the turn limit it leaves its line by metres on long moves with large turns
+/// (the compare, docs/measurements.md); it needs training under that limit first.
 pub fn limited_command(
     robot: &Estimate,
     last: Option<[f64; 3]>,

@@ -5,7 +5,7 @@
 //! It replans when the target changes or the robot strays from the plan. The plan's duration is
 //! the time-to-reach estimate used elsewhere.
 
-use engine::geometry::{to_robot_frame, wrap_angle, Pose, Vec2};
+use engine::geometry::{wrap_angle, Pose, Vec2};
 use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
 use engine::trajectory::{Profile1d, Profile2d};
 use serde::{Deserialize, Serialize};
@@ -142,6 +142,8 @@ pub struct TrajectoryMove {
     planner: engine::planner::Planner,
     /// The last tick's plan.
     route: Option<engine::planner::Plan>,
+    /// The last command, field frame (`vx vy omega`); the measured velocity before the first.
+    last: Option<[f64; 3]>,
 }
 
 impl TrajectoryMove {
@@ -149,6 +151,7 @@ impl TrajectoryMove {
         TrajectoryMove {
             params,
             limits,
+            last: None,
             plan: None,
             planner: engine::planner::Planner::default(),
             route: None,
@@ -268,7 +271,21 @@ impl Skill<SkillCommand> for TrajectoryMove {
         let heading_error = wrap_angle(plan.start_heading + turned + turn_shift - pose.theta);
         let omega = (omega_ahead + heading_error * TRACKING_GAIN)
             .clamp(-l.max_angular_speed, l.max_angular_speed);
-        let local = to_robot_frame(v, pose.theta);
+        // No change limit of its own (the plan keeps to the accelerations); the turn within
+        // what the firmware's ramp leaves, turned into the robot frame where it takes effect.
+        let last = self
+            .last
+            .unwrap_or_else(|| crate::settle::measured_command(ctx.robot, speed));
+        let sent = crate::settle::sent_command(
+            ctx.robot,
+            last,
+            [v.x, v.y, omega],
+            f64::INFINITY,
+            f64::INFINITY,
+            &*ctx.world.robot,
+            ctx.dt,
+        );
+        self.last = Some(sent.field_frame);
         let settled = crate::settle::Tolerances {
             position: l.position_tolerance,
             angle: l.angle_tolerance,
@@ -276,7 +293,7 @@ impl Skill<SkillCommand> for TrajectoryMove {
         }
         .settled(ctx.robot, settle_at);
         SkillOutput::drive(
-            [local.x, local.y, omega],
+            sent.robot_frame,
             if settled {
                 SkillStatus::Succeeded
             } else {
