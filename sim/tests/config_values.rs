@@ -93,6 +93,8 @@ fn every_number_of_every_sim_config_file_is_checked() {
         "wheels.center_of_mass_height",
         "kicker.recharge_s",
         "dribbler.max_grip_acceleration",
+        // A robot that answers at once.
+        "command_latency_s",
     ]);
     for angle in [
         "wheels.angles_deg.0",
