@@ -11,6 +11,7 @@ pub mod ideal;
 pub mod limiter;
 pub mod load;
 pub mod node;
+pub mod placement;
 pub mod realism;
 pub mod referee;
 pub mod robot;
