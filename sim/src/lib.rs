@@ -14,6 +14,7 @@ pub mod node;
 pub mod placement;
 pub mod realism;
 pub mod referee;
+pub mod restart_spot;
 pub mod robot;
 pub mod simulator;
 pub mod watch;

@@ -8,6 +8,7 @@
 //! it when it lies further than the rules' tolerance away (`placement.rs` judges it), and a
 //! placement that succeeds or fails is followed by another STOP; the simulator places the ball
 //! itself for kickoffs and force starts (the rules leave those to the human referee), for a
+//! ball in a corner or behind a goal (`restart_spot::robots_may_fetch`), for a
 //! team without robots or barred after failing too often, and after a failed placement.
 //! Once the kick is taken (the ball has moved 5 cm) the command becomes FORCE_START, which the
 //! teams read as "the ball is in play": so an AI needs no ball-moved detection of its own.
@@ -17,6 +18,7 @@ use msgs::stp::RefereeState;
 use crate::config::{RefereeConfig, TeamColor};
 use crate::geometry::Vec2;
 use crate::placement::{self, Placement, PlacementCounts, Verdict};
+use crate::restart_spot;
 use crate::world::World;
 
 pub use command::*;
@@ -47,8 +49,6 @@ pub mod command {
 
 /// How far the ball must move for a kick to count as taken, m.
 const KICK_TAKEN_DISTANCE: f64 = 0.05;
-/// Restart spots keep this distance from the field lines, m.
-const RESTART_MARGIN: f64 = 0.2;
 
 /// What the referee saw in a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -229,7 +229,8 @@ impl Referee {
                 self.resume(world.ball.position, time);
                 return;
             }
-            if placement::can_place(world, team, &self.placements[team.index()]) {
+            let fetchable = restart_spot::robots_may_fetch(&world.field, world.ball.position);
+            if fetchable && placement::can_place(world, team, &self.placements[team.index()]) {
                 tracing::debug!(
                     "t={time:.2}: {} to place the ball from ({:.2}, {:.2}) to ({:.2}, {:.2})",
                     team.name(),
@@ -307,7 +308,7 @@ impl Referee {
         }
         self.progress = (ball, time);
         let field = &world.field;
-        let mut spot = self.restart_spot(world, ball, TeamColor::Yellow);
+        let mut spot = restart_spot::inside_lines(field, ball);
         for side in [1.0, -1.0] {
             if field.in_penalty_area(spot, side, PLACEMENT_AREA_DISTANCE) {
                 spot.x = side
@@ -372,30 +373,11 @@ impl Referee {
                 .last_team()
                 .map(TeamColor::other)
                 .unwrap_or(TeamColor::Yellow);
-            let spot = self.restart_spot(world, ball.position, free_kick_for);
+            let spot = restart_spot::free_kick_spot(field, ball.position);
             self.restart(Restart::FreeKick(free_kick_for), spot, time);
             return Some(GameEvent::BallOut { free_kick_for });
         }
         None
-    }
-
-    /// Where the free kick is taken: inside the field near where the ball left, out of both
-    /// penalty areas.
-    fn restart_spot(&self, world: &World, exit: Vec2, _team: TeamColor) -> Vec2 {
-        let field = &world.field;
-        let x_limit = field.half_length - RESTART_MARGIN;
-        let y_limit = field.half_width - RESTART_MARGIN;
-        let mut spot = Vec2::new(
-            exit.x.clamp(-x_limit, x_limit),
-            exit.y.clamp(-y_limit, y_limit),
-        );
-        for side in [1.0, -1.0] {
-            if field.in_penalty_area(spot, side, RESTART_MARGIN) {
-                spot.x = side
-                    * (field.half_length - field.config.penalty_area_depth - 2.0 * RESTART_MARGIN);
-            }
-        }
-        spot
     }
 
     /// The message for `REFEREE`.

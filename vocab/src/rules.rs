@@ -58,3 +58,13 @@ pub const PLACEMENT_INTERFERENCE_GRACE_S: f64 = 2.0;
 pub const CRASH_SPEED: f64 = 1.5;
 /// ... unless their speeds differ by less than this: then both commit one, m/s.
 pub const CRASH_DRAW_SPEED_DIFFERENCE: f64 = 0.3;
+/// A free kick's ball keeps at least this far from every field line (rules, "Direct Free
+/// Kick"), m.
+pub const FREE_KICK_LINE_DISTANCE: f64 = 0.2;
+/// ... and at least this far from either defense area; a spot closer moves to the closest
+/// valid position, m.
+pub const FREE_KICK_AREA_DISTANCE: f64 = 1.0;
+/// The robots do not place a ball in a field corner, a goal corner or behind a goal (rules,
+/// "Ball Placement"); the rules give no size, the project takes this distance from the lines
+/// (the boundary's width), m.
+pub const PLACEMENT_CORNER_M: f64 = 0.3;
