@@ -179,7 +179,24 @@ impl MatchWatch {
         }
         let since = *tracked.interfering_since.get_or_insert(sim.time());
         if sim.time() - since > PLACEMENT_INTERFERENCE_GRACE_S {
-            self.placement_interference_robot_frames[r.team.index()] += 1;
+            let frames = &mut self.placement_interference_robot_frames[r.team.index()];
+            if *frames == 0 || sim.time() - since < PLACEMENT_INTERFERENCE_GRACE_S + 0.015 {
+                debug!(
+                    "t={:.2}: {} {} in {}'s placement (at {:.2}, {:.2}; ball ({:.2}, {:.2}) to \
+                     ({:.2}, {:.2}))",
+                    sim.time(),
+                    r.team.name(),
+                    r.id,
+                    placing.team.name(),
+                    r.position.x,
+                    r.position.y,
+                    ball.x,
+                    ball.y,
+                    spot.x,
+                    spot.y
+                );
+            }
+            *frames += 1;
         }
     }
 
