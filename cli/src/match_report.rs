@@ -1,9 +1,11 @@
 //! The report of a match, one type for the embedded match and the match of separate processes:
 //! what the simulator counted on its truth (score, kicks, shots, passes, goals, possession,
-//! STOP speed violations, collisions) and what each team measured (time to position).
+//! collisions, and per team the rules kept or broken: STOP speed and distance, defense areas,
+//! crash fouls, ball placements) and what each team measured (time to position).
 
 use engine::arrivals::ArrivalSummary;
 use serde::{Deserialize, Serialize};
+use sim::placement::PlacementReport;
 use sim::referee::GameEvent;
 use sim::watch::MatchWatch;
 use sim::{SimStats, Simulator};
@@ -20,6 +22,33 @@ pub struct TeamReport {
     pub time_to_position: Option<ArrivalSummary>,
     pub possession_share: f64,
     pub stop_speed_violation_robot_frames: u64,
+    /// Robot-frames closer than 0.5 m to the ball (centre to centre) in STOP after the braking
+    /// grace, and in the other team's kickoffs and free kicks (`MatchWatch`).
+    #[serde(default)]
+    pub stop_distance_violation_robot_frames: u64,
+    /// Robot-robot collisions (as `robot_collisions` counts them) in which this team's robot
+    /// was the faster along the line between the centres; the two teams' sum is
+    /// `robot_collisions`.
+    #[serde(default)]
+    pub collisions_at_fault: u64,
+    /// Crashes with the other team that the rules make this team's foul (closing faster than
+    /// 1.5 m/s, this robot the faster; a drawn one counts for both).
+    #[serde(default)]
+    pub collision_fouls: u64,
+    /// Hulls of this team's robots entering a defense area (but the goalie its own), each
+    /// entry once.
+    #[serde(default)]
+    pub defense_area_entries: u64,
+    /// Robot-frames spent inside.
+    #[serde(default)]
+    pub defense_area_robot_frames: u64,
+    /// Robot-frames too close to the other team's ball placement for longer than the rules
+    /// allow.
+    #[serde(default)]
+    pub placement_interference_robot_frames: u64,
+    /// This team's ball placements.
+    #[serde(default)]
+    pub placements: PlacementReport,
     /// The team file.
     pub config: String,
 }
@@ -47,6 +76,13 @@ pub struct SimSummary {
     #[serde(default)]
     pub no_progress: u64,
     pub robot_collisions: u64,
+    /// Per team, as in `TeamReport`.
+    #[serde(default)]
+    pub collisions_at_fault: [u64; 2],
+    #[serde(default)]
+    pub collision_fouls: [u64; 2],
+    #[serde(default)]
+    pub placements: [PlacementReport; 2],
     pub lockstep_timeouts: u64,
     pub commands_applied: u64,
     pub commands_lost: u64,
@@ -82,6 +118,9 @@ impl SimSummary {
             balls_out: stats.balls_out,
             no_progress: stats.no_progress,
             robot_collisions: sim.world.collisions,
+            collisions_at_fault: stats.collisions_at_fault,
+            collision_fouls: stats.collision_fouls,
+            placements: sim.referee.placements.clone().map(|p| p.report()),
             lockstep_timeouts: stats.lockstep_timeouts,
             commands_applied: stats.commands_applied,
             commands_lost: stats.commands_lost,
@@ -145,6 +184,13 @@ impl MatchReport {
             time_to_position,
             possession_share: sim.watch.possession_share(i),
             stop_speed_violation_robot_frames: sim.watch.stop_speed_violations[i],
+            stop_distance_violation_robot_frames: sim.watch.stop_distance_violations[i],
+            collisions_at_fault: sim.collisions_at_fault[i],
+            collision_fouls: sim.collision_fouls[i],
+            defense_area_entries: sim.watch.defense_area_entries[i],
+            defense_area_robot_frames: sim.watch.defense_area_robot_frames[i],
+            placement_interference_robot_frames: sim.watch.placement_interference_robot_frames[i],
+            placements: sim.placements[i].clone(),
             config: setup.configs[i].display().to_string(),
         };
         MatchReport {
@@ -191,6 +237,24 @@ impl MatchReport {
                 t.possession_share,
                 to_position,
                 t.stop_speed_violation_robot_frames,
+            );
+        }
+        out += &format!(
+            "{:<8}{:>11}{:>7}{:>13}{:>11}{:>11}{:>18}\n",
+            "team", "at fault", "fouls", "area entries", "STOP near", "placed", "placement s"
+        );
+        for (name, t) in [("yellow", &self.yellow), ("blue", &self.blue)] {
+            let p = &t.placements;
+            out += &format!(
+                "{:<8}{:>11}{:>7}{:>13}{:>11}{:>11}{:>18}\n",
+                name,
+                t.collisions_at_fault,
+                t.collision_fouls,
+                t.defense_area_entries,
+                t.stop_distance_violation_robot_frames,
+                format!("{}/{}", p.succeeded, p.succeeded + p.failed),
+                p.median_time_s
+                    .map_or("-".to_string(), |s| format!("{s:.1} median")),
             );
         }
         out += &format!(

@@ -290,3 +290,31 @@ fn match_and_compare_run_from_any_directory_with_the_built_in_teams_plays_and_po
     let out = support::succeeds(stp_elsewhere().args(compare));
     assert!(String::from_utf8_lossy(&out.stdout).contains("gp_move"));
 }
+
+#[test]
+fn no_robot_but_a_goalie_enters_a_defense_area_during_a_match_and_the_report_counts_the_rules() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let report = report("2", dir.path());
+    let collisions = report["robot_collisions"].as_u64().expect("collisions");
+    let mut at_fault = 0;
+    for team in ["yellow", "blue"] {
+        let t = &report[team];
+        // The test of issue 16: the hull of no robot but a goalie in its own area ever
+        // crosses a defense area's lines.
+        assert_eq!(t["defense_area_entries"], 0, "{team}: {t}");
+        assert_eq!(t["defense_area_robot_frames"], 0, "{team}: {t}");
+        for key in [
+            "collision_fouls",
+            "stop_distance_violation_robot_frames",
+            "placement_interference_robot_frames",
+        ] {
+            assert!(t[key].is_u64(), "{team} {key} missing: {t}");
+        }
+        at_fault += t["collisions_at_fault"].as_u64().expect("at fault");
+        let p = &t["placements"];
+        assert!(p["succeeded"].is_u64() && p["failed"].is_u64(), "{p}");
+        assert!(p["median_time_s"].is_null() == (p["succeeded"] == 0), "{p}");
+    }
+    // Every collision has one team at fault.
+    assert_eq!(at_fault, collisions);
+}

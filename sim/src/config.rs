@@ -71,6 +71,16 @@ pub struct RefereeConfig {
     pub free_kick_timeout_s: f64,
     pub first_kickoff: TeamColor,
     pub blue_on_positive_half: bool,
+    /// The team that takes a free kick places the ball itself when it lies further than the
+    /// rules' tolerance from the spot (BALL_PLACEMENT, judged as the rules do); the simulator
+    /// places it when the team cannot or fails. Off: the simulator places every ball. On unless
+    /// a config says otherwise.
+    #[serde(default = "team_placement_default")]
+    pub team_placement: bool,
+}
+
+fn team_placement_default() -> bool {
+    true
 }
 
 /// A whole run as written in `configs/sim.ron`; file names are relative to that file.

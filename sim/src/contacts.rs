@@ -1,10 +1,15 @@
 //! Contacts between robots, walls and the ball. Overlaps are removed by moving the bodies apart
 //! (repeated until none is left, so a robot squeezed between another and a wall ends touching
 //! both, not inside either); approaching velocities are removed with an impulse and a
-//! restitution below one, so contacts never add energy.
+//! restitution below one, so contacts never add energy. Robot-robot collisions are kept for
+//! the match report with what the rules judge them by (`RobotCollision`).
+
+use std::cell::RefCell;
+
+use vocab::rules::{CRASH_DRAW_SPEED_DIFFERENCE, CRASH_SPEED};
 
 use crate::ball::Ball;
-use crate::config::BallConfig;
+use crate::config::{BallConfig, TeamColor};
 use crate::geometry::{Field, Vec2};
 use crate::robot::Robot;
 
@@ -18,12 +23,77 @@ pub const TOLERANCE: f64 = 1e-9;
 /// A robot-robot contact closing faster than this counts as a collision, m/s.
 pub const COLLISION_SPEED: f64 = 0.5;
 
+/// A robot-robot contact closing faster than `COLLISION_SPEED`, as the two robots came into it
+/// (before the impulse).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotCollision {
+    pub teams: [TeamColor; 2],
+    pub ids: [u32; 2],
+    /// Each robot's speed towards the other, along the line through their centres, m/s.
+    pub towards: [f64; 2],
+    /// Each robot's speed, m/s.
+    pub speeds: [f64; 2],
+    /// Their velocity difference projected on that line (the closing speed), m/s.
+    pub closing: f64,
+}
+
+/// Who the rules blame for a crash between robots of different teams.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CrashFoul {
+    /// The faster robot's team.
+    Of(TeamColor),
+    /// Both: their speeds were about equal.
+    Both,
+}
+
+impl RobotCollision {
+    /// The team of the robot that drove into the other faster (speed along the line between
+    /// the centres); the first robot's on a tie, so every collision has exactly one.
+    pub fn at_fault(&self) -> TeamColor {
+        if self.towards[1] > self.towards[0] {
+            self.teams[1]
+        } else {
+            self.teams[0]
+        }
+    }
+
+    /// The crash foul the rules see in it ("Crashing": the projected velocity difference above
+    /// `CRASH_SPEED` is a foul of the faster robot; speeds within `CRASH_DRAW_SPEED_DIFFERENCE`
+    /// of each other make it both robots'), if any. Robots of one team commit none.
+    pub fn foul(&self) -> Option<CrashFoul> {
+        if self.teams[0] == self.teams[1] || self.closing <= CRASH_SPEED {
+            return None;
+        }
+        let [a, b] = self.speeds;
+        Some(if (a - b).abs() < CRASH_DRAW_SPEED_DIFFERENCE {
+            CrashFoul::Both
+        } else if a > b {
+            CrashFoul::Of(self.teams[0])
+        } else {
+            CrashFoul::Of(self.teams[1])
+        })
+    }
+}
+
+thread_local! {
+    /// The collisions of the last `resolve_robots` on this thread. A side channel because the
+    /// world (`world.rs`), which calls it, keeps only their count; the simulator reads it right
+    /// after the world's step (`take_collisions`), on the same thread.
+    static LAST_COLLISIONS: RefCell<Vec<RobotCollision>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The collisions of the last `resolve_robots` call on this thread (then none).
+pub fn take_collisions() -> Vec<RobotCollision> {
+    LAST_COLLISIONS.with(|c| std::mem::take(&mut *c.borrow_mut()))
+}
+
 /// Separates overlapping robots (circles of `radius`) and keeps them inside the walls and out of
 /// the goal frames. Returns how many contacts were resolved, and how many of them were
 /// collisions (closing faster than `COLLISION_SPEED`).
 pub fn resolve_robots(robots: &mut [Robot], field: &Field, radius: f64) -> (usize, usize) {
     let mut contacts = 0;
     let mut collisions = 0;
+    let mut log = Vec::new();
     let reach_sq = (2.0 * radius) * (2.0 * radius);
     for _ in 0..MAX_PASSES {
         let mut found = false;
@@ -52,6 +122,14 @@ pub fn resolve_robots(robots: &mut [Robot], field: &Field, radius: f64) -> (usiz
                 let approach = (robots[j].velocity - robots[i].velocity).dot(&n);
                 if approach < -COLLISION_SPEED {
                     collisions += 1;
+                    let (a, b) = (&robots[i], &robots[j]);
+                    log.push(RobotCollision {
+                        teams: [a.team, b.team],
+                        ids: [a.id, b.id],
+                        towards: [a.velocity.dot(&n), -b.velocity.dot(&n)],
+                        speeds: [a.velocity.norm(), b.velocity.norm()],
+                        closing: -approach,
+                    });
                 }
                 if approach < 0.0 {
                     // Equal masses: each takes half the impulse.
@@ -77,6 +155,7 @@ pub fn resolve_robots(robots: &mut [Robot], field: &Field, radius: f64) -> (usiz
             break;
         }
     }
+    LAST_COLLISIONS.with(|c| *c.borrow_mut() = log);
     (contacts, collisions)
 }
 

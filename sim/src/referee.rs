@@ -1,9 +1,15 @@
 //! The simulator's automatic game controller: kickoff at the start and after every goal, a free
-//! kick for the other team when the ball leaves the field, ball placement by the simulator
-//! itself, halves, score and time.
+//! kick for the other team when the ball leaves the field, ball placement by the teams (with
+//! the simulator's own as the fallback), halves, score and time.
 //!
-//! The sequence for a restart is STOP (robots keep their distance; at its end the simulator puts
-//! the ball on the restart spot), then PREPARE_KICKOFF_x and NORMAL_START, or DIRECT_FREE_x.
+//! The sequence for a restart is STOP (robots keep their distance), then PREPARE_KICKOFF_x and
+//! NORMAL_START, or DIRECT_FREE_x. At the end of the STOP the ball goes on the restart spot:
+//! for a free kick (with `team_placement` on) BALL_PLACEMENT_x sends the kicking team to place
+//! it when it lies further than the rules' tolerance away (`placement.rs` judges it), and a
+//! placement that succeeds or fails is followed by another STOP; the simulator places the ball
+//! itself for kickoffs and force starts (the rules leave those to the human referee), for a
+//! ball in a corner or behind a goal (`restart_spot::robots_may_fetch`), for a
+//! team without robots or barred after failing too often, and after a failed placement.
 //! Once the kick is taken (the ball has moved 5 cm) the command becomes FORCE_START, which the
 //! teams read as "the ball is in play": so an AI needs no ball-moved detection of its own.
 
@@ -11,6 +17,8 @@ use msgs::stp::RefereeState;
 
 use crate::config::{RefereeConfig, TeamColor};
 use crate::geometry::Vec2;
+use crate::placement::{self, Placement, PlacementCounts, Verdict};
+use crate::restart_spot;
 use crate::world::World;
 
 pub use command::*;
@@ -41,8 +49,6 @@ pub mod command {
 
 /// How far the ball must move for a kick to count as taken, m.
 const KICK_TAKEN_DISTANCE: f64 = 0.05;
-/// Restart spots keep this distance from the field lines, m.
-const RESTART_MARGIN: f64 = 0.2;
 
 /// What the referee saw in a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,6 +63,14 @@ pub enum GameEvent {
     /// between robots or lying in a defense area nobody fetches): STOP, the ball placed away
     /// from the defense areas, then FORCE_START.
     NoProgress,
+    /// A team placed the ball for its free kick.
+    PlacementSucceeded {
+        team: TeamColor,
+    },
+    /// A team did not place the ball in time; the simulator placed it.
+    PlacementFailed {
+        team: TeamColor,
+    },
     HalfTime,
     FullTime,
 }
@@ -87,6 +101,10 @@ pub struct Referee {
     second_half_kickoff: TeamColor,
     /// Where the ball was when it last moved in open play, and when.
     progress: (Vec2, f64),
+    /// The placement under way, during BALL_PLACEMENT.
+    placing: Option<Placement>,
+    /// Per team (yellow, blue): its placements, for the match report.
+    pub placements: [PlacementCounts; 2],
 }
 
 impl Referee {
@@ -106,6 +124,8 @@ impl Referee {
             kick_spot: Vec2::zeros(),
             second_half_kickoff: config.first_kickoff.other(),
             progress: (Vec2::zeros(), 0.0),
+            placing: None,
+            placements: Default::default(),
         };
         if !config.enabled {
             referee.command = FORCE_START;
@@ -148,6 +168,10 @@ impl Referee {
                     self.stage_time_left = self.config.half_duration_s;
                     self.blue_on_positive_half = !self.blue_on_positive_half;
                     world.line_up(self.blue_on_positive_half);
+                    // The rules bar a team from placing for the rest of a half only.
+                    for counts in &mut self.placements {
+                        counts.failed_in_a_row = 0;
+                    }
                     self.restart(
                         Restart::Kickoff(self.second_half_kickoff),
                         Vec2::zeros(),
@@ -158,28 +182,19 @@ impl Referee {
             }
             STOP => {
                 if elapsed >= self.config.stop_s {
-                    // Ball placement by the simulator.
-                    world.place_ball(self.designated_position);
-                    self.kick_spot = self.designated_position;
-                    match self.pending {
-                        Restart::Kickoff(team) => self.set(
-                            match team {
-                                TeamColor::Yellow => PREPARE_KICKOFF_YELLOW,
-                                TeamColor::Blue => PREPARE_KICKOFF_BLUE,
-                            },
-                            time,
-                        ),
-                        Restart::FreeKick(team) => self.set(
-                            match team {
-                                TeamColor::Yellow => DIRECT_FREE_YELLOW,
-                                TeamColor::Blue => DIRECT_FREE_BLUE,
-                            },
-                            time,
-                        ),
-                        Restart::ForceStart => self.set(FORCE_START, time),
-                    }
+                    self.end_stop(world, time);
                 }
                 return None;
+            }
+            BALL_PLACEMENT_YELLOW | BALL_PLACEMENT_BLUE => {
+                let event = self.judge_placement(world, time);
+                // The ball is out of play: neither goals nor balls out count (the placer may
+                // carry it across a line); the half may end.
+                if self.stage_time_left <= 0.0 {
+                    self.placing = None;
+                    return Some(self.end_of_half(time));
+                }
+                return event;
             }
             PREPARE_KICKOFF_YELLOW | PREPARE_KICKOFF_BLUE
                 if elapsed >= self.config.prepare_kickoff_s =>
@@ -204,6 +219,80 @@ impl Referee {
         self.watch_progress(world, time)
     }
 
+    /// The end of a STOP: the ball on the spot (by the kicking team or by the simulator), then
+    /// the restart's command.
+    fn end_stop(&mut self, world: &mut World, time: f64) {
+        let spot = self.designated_position;
+        if let (Restart::FreeKick(team), true) = (self.pending, self.config.team_placement) {
+            if placement::ball_at(world, spot) {
+                // Placed by the team (or lying there): the kick is taken where it lies.
+                self.resume(world.ball.position, time);
+                return;
+            }
+            let fetchable = restart_spot::robots_may_fetch(&world.field, world.ball.position);
+            if fetchable && placement::can_place(world, team, &self.placements[team.index()]) {
+                tracing::debug!(
+                    "t={time:.2}: {} to place the ball from ({:.2}, {:.2}) to ({:.2}, {:.2})",
+                    team.name(),
+                    world.ball.position.x,
+                    world.ball.position.y,
+                    spot.x,
+                    spot.y
+                );
+                self.placing = Some(Placement { team, since: time });
+                self.set(
+                    match team {
+                        TeamColor::Yellow => BALL_PLACEMENT_YELLOW,
+                        TeamColor::Blue => BALL_PLACEMENT_BLUE,
+                    },
+                    time,
+                );
+                return;
+            }
+        }
+        // Ball placement by the simulator.
+        world.place_ball(spot);
+        self.resume(spot, time);
+    }
+
+    /// The restart's command, the kick taken from `kick_spot`.
+    fn resume(&mut self, kick_spot: Vec2, time: f64) {
+        self.kick_spot = kick_spot;
+        let command = match self.pending {
+            Restart::Kickoff(TeamColor::Yellow) => PREPARE_KICKOFF_YELLOW,
+            Restart::Kickoff(TeamColor::Blue) => PREPARE_KICKOFF_BLUE,
+            Restart::FreeKick(TeamColor::Yellow) => DIRECT_FREE_YELLOW,
+            Restart::FreeKick(TeamColor::Blue) => DIRECT_FREE_BLUE,
+            Restart::ForceStart => FORCE_START,
+        };
+        self.set(command, time);
+    }
+
+    /// During BALL_PLACEMENT: success or failure ends it with a STOP before the free kick (after
+    /// a failure, with the ball where the simulator put it).
+    fn judge_placement(&mut self, world: &mut World, time: f64) -> Option<GameEvent> {
+        let placing = self.placing?;
+        let verdict = placement::judge(world, &placing, self.designated_position, time);
+        self.placements[placing.team.index()].record(verdict);
+        let team = placing.team;
+        let event = match verdict {
+            Verdict::Running => return None,
+            Verdict::Succeeded(_) => GameEvent::PlacementSucceeded { team },
+            Verdict::Failed => {
+                world.place_ball(self.designated_position);
+                GameEvent::PlacementFailed { team }
+            }
+        };
+        self.placing = None;
+        self.set(STOP, time);
+        Some(event)
+    }
+
+    /// The placement under way: its team and when it began.
+    pub fn placing(&self) -> Option<Placement> {
+        self.placing
+    }
+
     /// No progress: in open play the ball still for `NO_PROGRESS_S`.
     fn watch_progress(&mut self, world: &World, time: f64) -> Option<GameEvent> {
         use vocab::rules::{NO_PROGRESS_DISTANCE, NO_PROGRESS_S, PLACEMENT_AREA_DISTANCE};
@@ -219,7 +308,7 @@ impl Referee {
         }
         self.progress = (ball, time);
         let field = &world.field;
-        let mut spot = self.restart_spot(world, ball, TeamColor::Yellow);
+        let mut spot = restart_spot::inside_lines(field, ball);
         for side in [1.0, -1.0] {
             if field.in_penalty_area(spot, side, PLACEMENT_AREA_DISTANCE) {
                 spot.x = side
@@ -252,7 +341,13 @@ impl Referee {
 
     /// Goals and the ball leaving the field, while the ball is in play or being kicked.
     fn watch_ball(&mut self, world: &World, time: f64) -> Option<GameEvent> {
-        if matches!(self.command, PREPARE_KICKOFF_YELLOW | PREPARE_KICKOFF_BLUE) {
+        if matches!(
+            self.command,
+            PREPARE_KICKOFF_YELLOW
+                | PREPARE_KICKOFF_BLUE
+                | BALL_PLACEMENT_YELLOW
+                | BALL_PLACEMENT_BLUE
+        ) {
             return None;
         }
         let field = &world.field;
@@ -278,30 +373,11 @@ impl Referee {
                 .last_team()
                 .map(TeamColor::other)
                 .unwrap_or(TeamColor::Yellow);
-            let spot = self.restart_spot(world, ball.position, free_kick_for);
+            let spot = restart_spot::free_kick_spot(field, ball.position);
             self.restart(Restart::FreeKick(free_kick_for), spot, time);
             return Some(GameEvent::BallOut { free_kick_for });
         }
         None
-    }
-
-    /// Where the free kick is taken: inside the field near where the ball left, out of both
-    /// penalty areas.
-    fn restart_spot(&self, world: &World, exit: Vec2, _team: TeamColor) -> Vec2 {
-        let field = &world.field;
-        let x_limit = field.half_length - RESTART_MARGIN;
-        let y_limit = field.half_width - RESTART_MARGIN;
-        let mut spot = Vec2::new(
-            exit.x.clamp(-x_limit, x_limit),
-            exit.y.clamp(-y_limit, y_limit),
-        );
-        for side in [1.0, -1.0] {
-            if field.in_penalty_area(spot, side, RESTART_MARGIN) {
-                spot.x = side
-                    * (field.half_length - field.config.penalty_area_depth - 2.0 * RESTART_MARGIN);
-            }
-        }
-        spot
     }
 
     /// The message for `REFEREE`.

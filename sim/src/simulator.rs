@@ -8,6 +8,7 @@ use msgs::stp::{RefereeState, TeamCommands, VisionFrame};
 use tracing::info;
 
 use crate::config::{StepMode, TeamColor};
+use crate::contacts::CrashFoul;
 use crate::geometry::Vec2;
 use crate::load::SimConfig;
 use crate::realism::Realism;
@@ -33,6 +34,12 @@ pub struct SimStats {
     pub balls_out: u64,
     /// Open play stopped for no progress (the ball still for 10 s) and resumed.
     pub no_progress: u64,
+    /// Per team (yellow, blue): robot-robot collisions (`World::collisions`) whose faster robot,
+    /// along the line between the centres, was the team's.
+    pub collisions_at_fault: [u64; 2],
+    /// Per team: crash fouls as the rules judge them (`contacts::RobotCollision::foul`); a
+    /// drawn crash counts for both.
+    pub collision_fouls: [u64; 2],
 }
 
 /// A command on its way to a robot (the command delay).
@@ -285,6 +292,7 @@ impl Simulator {
         self.deliver_commands();
         self.world
             .step(self.time, dt, self.config.command_timeout_s);
+        self.judge_collisions();
         self.time += dt;
         self.stats.physics_steps += 1;
         self.realism.after_step(&self.world, self.time);
@@ -312,12 +320,42 @@ impl Simulator {
                     self.stats.no_progress += 1;
                     info!("t={:.2}: no progress; the ball is placed again", self.time);
                 }
+                GameEvent::PlacementSucceeded { team } => {
+                    let counts = &self.referee.placements[team.index()];
+                    let taken = counts.times_s.last().copied().unwrap_or_default();
+                    info!(
+                        "t={:.2}: {} placed the ball in {taken:.1} s",
+                        self.time,
+                        team.name()
+                    );
+                }
+                GameEvent::PlacementFailed { team } => info!(
+                    "t={:.2}: {} did not place the ball in time; the simulator placed it",
+                    self.time,
+                    team.name()
+                ),
                 GameEvent::HalfTime | GameEvent::FullTime => info!("t={:.2}: {event:?}", self.time),
             }
             if self.events.len() >= MAX_EVENTS {
                 self.events.pop_front();
             }
             self.events.push_back((self.time, event));
+        }
+    }
+
+    /// Counts the collisions of the world's last step for the team at fault and as crash fouls.
+    fn judge_collisions(&mut self) {
+        for collision in crate::contacts::take_collisions() {
+            self.stats.collisions_at_fault[collision.at_fault().index()] += 1;
+            match collision.foul() {
+                Some(CrashFoul::Of(team)) => self.stats.collision_fouls[team.index()] += 1,
+                Some(CrashFoul::Both) => {
+                    for fouls in &mut self.stats.collision_fouls {
+                        *fouls += 1;
+                    }
+                }
+                None => {}
+            }
         }
     }
 

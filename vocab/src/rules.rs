@@ -33,3 +33,38 @@ pub const STOP_BALL_DISTANCE_KEPT: f64 = STOP_BALL_DISTANCE + 0.1;
 /// The highest robot id: SSL-Vision's patterns number a team's robots 0-15, so a team fields at
 /// most 16 and a vision frame holds at most 32 robots.
 pub const MAX_ROBOT_ID: u32 = 15;
+
+/// Ball placement (rules, "Ball Placement"): placed when the ball is still and within this of
+/// the designated position, m.
+pub const PLACEMENT_TOLERANCE: f64 = 0.15;
+/// A ball placement not done within this after the command has failed, s.
+pub const PLACEMENT_TIME_S: f64 = 30.0;
+/// Before a free kick no robot may be within this of the placed ball (hull to ball), m.
+pub const PLACEMENT_ROBOT_CLEARANCE: f64 = 0.05;
+/// A ball slower than this counts as stationary for a placement (the rules say "stationary";
+/// the number is the game controller's), m/s.
+pub const PLACEMENT_STATIONARY_SPEED: f64 = 0.2;
+/// A team that failed to place the ball this many times in a row places no more for the rest
+/// of the half.
+pub const PLACEMENT_FAILURES_IN_A_ROW: u32 = 5;
+/// During a placement the other team keeps this far from the line between the ball and the
+/// designated position (rules, "Ball Placement Interference"), m.
+pub const PLACEMENT_INTERFERENCE_DISTANCE: f64 = 0.5;
+/// ... and commits a foul when one of its robots stays closer for longer than this, s.
+pub const PLACEMENT_INTERFERENCE_GRACE_S: f64 = 2.0;
+/// Crashing (rules, "Crashing"): when two robots of different teams collide and their velocity
+/// difference projected on the line through their centres exceeds this, the faster robot
+/// commits a foul, m/s.
+pub const CRASH_SPEED: f64 = 1.5;
+/// ... unless their speeds differ by less than this: then both commit one, m/s.
+pub const CRASH_DRAW_SPEED_DIFFERENCE: f64 = 0.3;
+/// A free kick's ball keeps at least this far from every field line (rules, "Direct Free
+/// Kick"), m.
+pub const FREE_KICK_LINE_DISTANCE: f64 = 0.2;
+/// ... and at least this far from either defense area; a spot closer moves to the closest
+/// valid position, m.
+pub const FREE_KICK_AREA_DISTANCE: f64 = 1.0;
+/// The robots do not place a ball in a field corner, a goal corner or behind a goal (rules,
+/// "Ball Placement"); the rules give no size, the project takes this distance from the lines
+/// (the boundary's width), m.
+pub const PLACEMENT_CORNER_M: f64 = 0.3;
