@@ -86,7 +86,8 @@ impl PlacementCounts {
         PlacementReport {
             succeeded: self.succeeded,
             failed: self.failed,
-            median_time_s,
+            // To the millisecond: the simulation clock is a sum of steps, its last digits noise.
+            median_time_s: median_time_s.map(|t| (t * 1e3).round() / 1e3),
         }
     }
 }
