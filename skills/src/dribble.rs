@@ -1,5 +1,7 @@
 //! `dribble`: take the ball with the dribbler (`get_ball` facing the destination), carry it there
-//! at a speed and acceleration the grip holds, let go and back off. Ball placement uses it.
+//! at a speed and acceleration the grip holds, let go and back off. Ball placement uses it. A
+//! ball against a wall, where the robot cannot get behind it, is taken facing the wall and
+//! pulled back: the carry keeps the heading it was taken with.
 
 use engine::geometry::{Pose, Vec2};
 use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
@@ -33,6 +35,33 @@ const LOST: f64 = 0.04;
 const CLEARANCE: f64 = 0.2;
 /// Carrying acceleration: well inside the dribbler's grip, m/s^2.
 const CARRY_ACCELERATION: f64 = 1.5;
+/// How far behind the ball `get_ball` first stands, beyond touching it, m (its approach point).
+const TAKE_BEHIND: f64 = 0.1;
+
+/// Whether the ball at `ball` is to be taken to `to` backwards: the robot could not stand behind
+/// it facing `to` (that spot lies past the field's walls), so it takes the ball facing away from
+/// `to`, its back to the field, and pulls it back.
+fn takes_backwards(world: &engine::world::World, ball: Vec2, to: Vec2) -> bool {
+    let towards = to - ball;
+    if towards.norm() < 1e-6 {
+        return false;
+    }
+    let behind = ball - towards.normalize() * (front_to_ball(world) + TAKE_BEHIND);
+    let f = &world.field;
+    let room = f.boundary_width - world.robot.radius;
+    behind.x.abs() > f.half_length() + room || behind.y.abs() > f.half_width() + room
+}
+
+/// What `get_ball` faces to take the ball at `ball` to `to`: `to`, or taken backwards a point
+/// far beyond the ball on the other side (far, so the direction stays as the ball jitters).
+fn take_facing(ball: Vec2, to: Vec2, backwards: bool) -> (f64, f64) {
+    if backwards {
+        let away = ball + (ball - to).normalize() * 10.0;
+        (away.x, away.y)
+    } else {
+        (to.x, to.y)
+    }
+}
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Phase {
@@ -47,6 +76,8 @@ pub struct Dribble {
     take: GetBall,
     carry: TrajectoryMove,
     phase: Phase,
+    /// Whether `take` takes the ball backwards (see `takes_backwards`).
+    backwards: bool,
 }
 
 impl Dribble {
@@ -62,6 +93,7 @@ impl Dribble {
         let carry = TrajectoryMove::new(MoveParams::to(Pose::default()), limits);
         Ok(Box::new(Dribble {
             take: GetBall::new(GetBallParams { facing: params.to }),
+            backwards: false,
             params,
             carry,
             phase: Phase::Taking,
@@ -81,6 +113,7 @@ impl Skill<SkillCommand> for Dribble {
         let params = params.clone();
         if params.to != self.params.to {
             self.take = GetBall::new(GetBallParams { facing: params.to });
+            self.backwards = false;
             self.phase = Phase::Taking;
         }
         self.params = params;
@@ -100,6 +133,12 @@ impl Skill<SkillCommand> for Dribble {
         }
         match self.phase {
             Phase::Taking => {
+                let backwards = takes_backwards(ctx.world, ball.position, to);
+                if backwards != self.backwards {
+                    let facing = take_facing(ball.position, to, backwards);
+                    self.take = GetBall::new(GetBallParams { facing });
+                    self.backwards = backwards;
+                }
                 let out = self.take.tick(ctx);
                 if out.status == SkillStatus::Succeeded {
                     let heading = ctx.robot.pose.theta;
