@@ -60,7 +60,7 @@ pub fn world_table(lua: &Lua, builder: &Function, world: &World) -> mlua::Result
     ]);
     values.extend(ball.map(float));
     values.extend([
-        Value::String(lua.create_string(g.command.game_state(world.color).name())?),
+        Value::String(lua.create_string(g.state(world.color).name())?),
         int(g.command.wire()),
         int(g.our_score),
         int(g.their_score),

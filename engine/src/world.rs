@@ -25,6 +25,17 @@ pub struct GameState {
     pub their_goalie: u32,
     pub designated_position: Vec2,
     pub stage_time_left: f64,
+    /// The command before this one (HALT at first): a NORMAL_START continues the kickoff or
+    /// penalty it follows.
+    pub previous_command: RefereeCommand,
+    /// Where the ball lay when the current kickoff, penalty or free kick was allowed to be taken
+    /// (`None`: not seen yet, or no such kick), and whether it has since moved
+    /// `BALL_IN_PLAY_DISTANCE`: the kick is taken and the ball in play. A real game controller
+    /// keeps its command until the next stoppage; the ball's moving is what ends the restart.
+    pub kick_spot: Option<Vec2>,
+    pub kick_taken: bool,
+    /// Where the ball was seen last frame while a kick is awaited.
+    pub kick_last_seen: Option<Vec2>,
     /// Whether a referee state has come at all. Before one, the command reads HALT (so plays
     /// stand still), but HALT is not enforced on skill requests: a field without a referee
     /// (a test bench, the training field) drives robots by request.
@@ -43,12 +54,78 @@ impl Default for GameState {
             their_goalie: 0,
             designated_position: Vec2::zeros(),
             stage_time_left: 0.0,
+            previous_command: RefereeCommand::Halt,
+            kick_spot: None,
+            kick_taken: false,
+            kick_last_seen: None,
             from_referee: false,
         }
     }
 }
 
+/// A ball seen this much further from one frame to the next was put down there, not kicked, m
+/// (at the fastest legal kick a ball moves 6.5 cm in a 10 ms frame).
+const BALL_PUT_DOWN_JUMP: f64 = 0.2;
+
 impl GameState {
+    /// The state of the game for team `us`: the command's, except that a NORMAL_START after
+    /// their kickoff or penalty is still theirs, and a free kick is over, until the kick is
+    /// taken (see `kick_taken`). Our own NORMAL_START is play: our kicker takes the kick.
+    pub fn state(&self, us: TeamColor) -> vocab::GameState {
+        use vocab::GameState as S;
+        let theirs = |c: RefereeCommand| c.team().is_some_and(|t| t != us);
+        match self.command {
+            RefereeCommand::NormalStart
+                if !self.kick_taken
+                    && matches!(
+                        self.previous_command,
+                        RefereeCommand::PrepareKickoff(_) | RefereeCommand::PreparePenalty(_)
+                    )
+                    && theirs(self.previous_command) =>
+            {
+                self.previous_command.game_state(us)
+            }
+            RefereeCommand::DirectFree(_) if self.kick_taken => S::Running,
+            command => command.game_state(us),
+        }
+    }
+
+    /// Whether the current command is a kick that ends when the ball moves (see `kick_spot`).
+    fn awaits_kick(&self) -> bool {
+        match self.command {
+            RefereeCommand::NormalStart => matches!(
+                self.previous_command,
+                RefereeCommand::PrepareKickoff(_) | RefereeCommand::PreparePenalty(_)
+            ),
+            RefereeCommand::DirectFree(_) => true,
+            _ => false,
+        }
+    }
+
+    /// The ball seen at `ball` this frame: the kick's spot is where it first lay, the kick taken
+    /// once it has moved `BALL_IN_PLAY_DISTANCE` from there.
+    fn watch_kick(&mut self, ball: Option<Vec2>) {
+        if !self.awaits_kick() || self.kick_taken {
+            return;
+        }
+        let Some(ball) = ball else {
+            return;
+        };
+        // A ball that jumped from one frame to the next was put down (a simulator's teleport as
+        // it gives the free kick, the tracker taking up a ball it had lost): where it lies now
+        // is the spot.
+        let jumped = self
+            .kick_last_seen
+            .is_some_and(|last| (ball - last).norm() > BALL_PUT_DOWN_JUMP);
+        self.kick_last_seen = Some(ball);
+        match self.kick_spot {
+            Some(spot) if !jumped => {
+                self.kick_taken = (ball - spot).norm() > vocab::rules::BALL_IN_PLAY_DISTANCE;
+            }
+            _ => self.kick_spot = Some(ball),
+        }
+    }
+
     /// HALT: robots stand still.
     pub fn is_halted(&self) -> bool {
         self.command == RefereeCommand::Halt
@@ -170,8 +247,21 @@ impl WorldModel {
             self.color.wire() as usize,
             self.color.other().wire() as usize,
         );
+        let command = RefereeCommand::from_wire(referee.command).unwrap_or(RefereeCommand::Halt);
+        // A new command (its counter moved): what came before, and a new kick to watch.
+        let (previous_command, kick_spot, kick_taken, kick_last_seen) =
+            if referee.command_counter != self.game.command_counter || !self.game.from_referee {
+                (self.game.command, None, false, None)
+            } else {
+                (
+                    self.game.previous_command,
+                    self.game.kick_spot,
+                    self.game.kick_taken,
+                    self.game.kick_last_seen,
+                )
+            };
         self.game = GameState {
-            command: RefereeCommand::from_wire(referee.command).unwrap_or(RefereeCommand::Halt),
+            command,
             command_counter: referee.command_counter,
             stage: referee.stage,
             our_score: referee.score[us],
@@ -183,6 +273,10 @@ impl WorldModel {
                 referee.designated_position[1],
             ),
             stage_time_left: referee.stage_time_left,
+            previous_command,
+            kick_spot,
+            kick_taken,
+            kick_last_seen,
             from_referee: true,
         };
         self.blue_on_positive_half = referee.blue_on_positive_half;
@@ -248,6 +342,25 @@ impl WorldModel {
             self.last_capture = Some(capture);
         }
         let now = frame.send_time.max(capture);
+        let ball = self
+            .ball
+            .estimate(now)
+            .map(|(position, velocity, seen_at)| Ball {
+                position,
+                velocity,
+                seen_at,
+            });
+        let awaited = !self.game.kick_taken;
+        self.game.watch_kick(ball.map(|b| b.position));
+        if awaited && self.game.kick_taken {
+            tracing::debug!(
+                "t={now:.2}: {}: {} taken, the ball at {:?}, kick spot {:?}",
+                self.color.name(),
+                self.game.command,
+                ball.map(|b| b.position),
+                self.game.kick_spot
+            );
+        }
         let sent: &[SentCommand] = self.sent.make_contiguous();
         let our_positive = (self.color == TeamColor::Blue) == self.blue_on_positive_half;
         Ok(World {
@@ -263,18 +376,98 @@ impl WorldModel {
                 }),
             ),
             theirs: self.theirs.estimates(now, None),
-            ball: self
-                .ball
-                .estimate(now)
-                .map(|(position, velocity, seen_at)| Ball {
-                    position,
-                    velocity,
-                    seen_at,
-                }),
+            ball,
             game: self.game.clone(),
             field: self.field.clone(),
             robot: self.robot.clone(),
             planned: Vec::new(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vocab::GameState as S;
+
+    /// The game after `previous` then `command` (a new command), the ball first seen at `at`.
+    fn after(previous: RefereeCommand, command: RefereeCommand, at: Vec2) -> GameState {
+        let mut game = GameState {
+            command,
+            previous_command: previous,
+            from_referee: true,
+            ..GameState::default()
+        };
+        game.watch_kick(Some(at));
+        game
+    }
+
+    #[test]
+    fn their_kickoff_lasts_past_normal_start_until_the_ball_moves_and_a_free_kick_ends_so() {
+        let (y, b) = (TeamColor::Yellow, TeamColor::Blue);
+        let spot = Vec2::new(0.0, 0.0);
+        let mut kickoff = after(
+            RefereeCommand::PrepareKickoff(b),
+            RefereeCommand::NormalStart,
+            spot,
+        );
+        // Blue kicks: for yellow the kickoff goes on, for blue it is play.
+        assert_eq!(kickoff.state(y), S::KickoffTheirs);
+        assert_eq!(kickoff.state(b), S::Running);
+        // A ball jittering by less than the rules' distance is not in play; moved, it is.
+        kickoff.watch_kick(Some(Vec2::new(0.03, 0.0)));
+        assert_eq!(kickoff.state(y), S::KickoffTheirs);
+        kickoff.watch_kick(Some(Vec2::new(0.06, 0.0)));
+        assert_eq!(kickoff.state(y), S::Running);
+        // Their penalty likewise.
+        let penalty = after(
+            RefereeCommand::PreparePenalty(b),
+            RefereeCommand::NormalStart,
+            spot,
+        );
+        assert_eq!(penalty.state(y), S::PenaltyTheirs);
+        // A free kick is over for both once the ball has moved.
+        let mut free = after(RefereeCommand::Stop, RefereeCommand::DirectFree(y), spot);
+        assert_eq!(
+            (free.state(y), free.state(b)),
+            (S::FreeKickOurs, S::FreeKickTheirs)
+        );
+        // The ball put down elsewhere as the command comes (a teleport): that is its spot.
+        free.watch_kick(Some(Vec2::new(0.0, 0.3)));
+        assert_eq!(free.state(b), S::FreeKickTheirs);
+        free.watch_kick(Some(Vec2::new(0.0, 0.33)));
+        assert_eq!(free.state(b), S::FreeKickTheirs);
+        // Kicked: a few centimetres a frame.
+        free.watch_kick(Some(Vec2::new(0.0, 0.37)));
+        assert_eq!((free.state(y), free.state(b)), (S::Running, S::Running));
+        // A NORMAL_START after anything else is play.
+        let resumed = after(RefereeCommand::Stop, RefereeCommand::NormalStart, spot);
+        assert_eq!(resumed.state(y), S::Running);
+    }
+
+    #[test]
+    fn a_new_command_remembers_the_one_before_and_a_repeated_state_keeps_the_kick() {
+        let mut model = WorldModel::new(
+            TeamColor::Yellow,
+            Default::default(),
+            vocab::FieldConfig::division_b(),
+            vocab::robot::builtin().clone(),
+        );
+        let state = |command: RefereeCommand, counter: i32| msgs::stp::RefereeState {
+            command: command.wire(),
+            command_counter: counter,
+            ..Default::default()
+        };
+        model.on_referee(&state(RefereeCommand::PrepareKickoff(TeamColor::Blue), 1));
+        model.on_referee(&state(RefereeCommand::NormalStart, 2));
+        assert_eq!(
+            model.game.previous_command,
+            RefereeCommand::PrepareKickoff(TeamColor::Blue)
+        );
+        model.game.watch_kick(Some(Vec2::zeros()));
+        // The same state again (a retransmission): still the same kick.
+        model.on_referee(&state(RefereeCommand::NormalStart, 2));
+        assert_eq!(model.game.kick_spot, Some(Vec2::zeros()));
+        assert_eq!(model.game.state(TeamColor::Yellow), S::KickoffTheirs);
     }
 }

@@ -121,7 +121,7 @@ impl Role<SkillCommand, RoleSpec> for Goalie {
         let world = ctx.world;
         // A ball lying in our area in open play: nobody else may take it (the rules), so the
         // goalie chips it up the field, away from the middle of the goal.
-        let running = world.game.command.game_state(world.color) == vocab::GameState::Running;
+        let running = world.game.state(world.color) == vocab::GameState::Running;
         if let Some(ball) = world.ball.filter(|b| {
             running
                 && b.velocity.norm() < CLEAR_BELOW

@@ -47,8 +47,11 @@ pub mod command {
     pub const STAGE_POST_GAME: i8 = 4;
 }
 
-/// How far the ball must move for a kick to count as taken, m.
-const KICK_TAKEN_DISTANCE: f64 = 0.05;
+/// How long the ball the simulator put down lies on its spot before the restart, s: a game
+/// controller gives the restart once the ball lies there and the robots are ready, and a team's
+/// vision and tracker need a few frames to see it there (a kick allowed at the moment of the
+/// teleport would look taken to a tracker still gliding to the new spot).
+pub const PUT_DOWN_SETTLE_S: f64 = 0.5;
 
 /// What the referee saw in a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -103,6 +106,8 @@ pub struct Referee {
     progress: (Vec2, f64),
     /// The placement under way, during BALL_PLACEMENT.
     placing: Option<Placement>,
+    /// When the simulator put the ball down on the restart's spot in this STOP.
+    put_down_at: Option<f64>,
     /// Per team (yellow, blue): its placements, for the match report.
     pub placements: [PlacementCounts; 2],
 }
@@ -125,6 +130,7 @@ impl Referee {
             second_half_kickoff: config.first_kickoff.other(),
             progress: (Vec2::zeros(), 0.0),
             placing: None,
+            put_down_at: None,
             placements: Default::default(),
         };
         if !config.enabled {
@@ -203,7 +209,8 @@ impl Referee {
                 self.set(NORMAL_START, time);
             }
             NORMAL_START | DIRECT_FREE_YELLOW | DIRECT_FREE_BLUE => {
-                let taken = (world.ball.position - self.kick_spot).norm() > KICK_TAKEN_DISTANCE;
+                let taken = (world.ball.position - self.kick_spot).norm()
+                    > vocab::rules::BALL_IN_PLAY_DISTANCE;
                 if taken || elapsed >= self.config.free_kick_timeout_s {
                     self.set(FORCE_START, time);
                 }
@@ -223,6 +230,13 @@ impl Referee {
     /// the restart's command.
     fn end_stop(&mut self, world: &mut World, time: f64) {
         let spot = self.designated_position;
+        if let Some(at) = self.put_down_at {
+            if time - at >= PUT_DOWN_SETTLE_S {
+                self.put_down_at = None;
+                self.resume(world.ball.position, time);
+            }
+            return;
+        }
         if let (Restart::FreeKick(team), true) = (self.pending, self.config.team_placement) {
             if placement::ball_at(world, spot) {
                 // Placed by the team (or lying there): the kick is taken where it lies.
@@ -250,9 +264,15 @@ impl Referee {
                 return;
             }
         }
-        // Ball placement by the simulator.
+        if (world.ball.position - spot).norm() < 1e-6 && world.ball.velocity.norm() < 1e-6 {
+            // Lying there already (the centre spot at the start).
+            self.resume(spot, time);
+            return;
+        }
+        // Ball placement by the simulator, as a human would put the ball down during STOP: the
+        // restart follows once the teams' vision has seen it lie there.
         world.place_ball(spot);
-        self.resume(spot, time);
+        self.put_down_at = Some(time);
     }
 
     /// The restart's command, the kick taken from `kick_spot`.
@@ -335,6 +355,7 @@ impl Referee {
 
     fn restart(&mut self, restart: Restart, spot: Vec2, time: f64) {
         self.pending = restart;
+        self.put_down_at = None;
         self.designated_position = spot;
         self.set(STOP, time);
     }

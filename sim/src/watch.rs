@@ -214,14 +214,20 @@ fn log_too_close(sim: &Simulator, r: &Robot, violating: bool, since: &mut Option
     match (violating, *since) {
         (true, None) => {
             *since = Some(time);
+            let ball = &sim.world.ball;
             debug!(
-                "t={time:.2}: {} {} {:.2} m from the ball in {} (robot {:.2} m/s, ball {:.2} m/s)",
+                "t={time:.2}: {} {} {:.2} m from the ball in {} (robot at ({:.2}, {:.2}) \
+                 {:.2} m/s, ball at ({:.2}, {:.2}) {:.2} m/s)",
                 r.team.name(),
                 r.id,
-                (r.position - sim.world.ball.position).norm(),
+                (r.position - ball.position).norm(),
                 sim.referee.command,
+                r.position.x,
+                r.position.y,
                 r.velocity.norm(),
-                sim.world.ball.velocity.norm()
+                ball.position.x,
+                ball.position.y,
+                ball.velocity.norm()
             );
         }
         (false, Some(start)) => {

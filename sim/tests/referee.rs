@@ -157,7 +157,7 @@ fn a_ball_still_for_ten_seconds_in_open_play_is_placed_away_from_the_areas_and_p
     );
     assert_eq!(sim.stats().no_progress, 1);
     let stop_s = sim.config().referee.stop_s;
-    run_until_command(&mut sim, FORCE_START, stop_s + 0.1);
+    run_until_command(&mut sim, FORCE_START, stop_s + PUT_DOWN_SETTLE_S + 0.1);
     let ball = sim.world.ball.position;
     for side in [1.0, -1.0] {
         assert!(

@@ -172,12 +172,12 @@ fn a_team_without_robots_or_a_ball_behind_a_goal_is_placed_by_the_simulator_at_o
     // Yellow has no robots: the STOP ends with the ball on the spot, nobody asked.
     let mut sim = refereed(0, 1);
     ball_out_for_yellow(&mut sim, Vec2::new(1.0, 3.15));
-    until(&mut sim, DIRECT_FREE_YELLOW, 2.1);
+    until(&mut sim, DIRECT_FREE_YELLOW, 2.1 + PUT_DOWN_SETTLE_S);
     assert_eq!(sim.referee.placements[Y].failed, 0);
     // Behind a goal the rules leave the ball to the referee.
     let mut sim = refereed(2, 1);
     ball_out_for_yellow(&mut sim, Vec2::new(4.7, 0.1));
-    until(&mut sim, DIRECT_FREE_YELLOW, 2.1);
+    until(&mut sim, DIRECT_FREE_YELLOW, 2.1 + PUT_DOWN_SETTLE_S);
     let spot = sim.referee.designated_position;
     assert!((sim.world.ball.position - spot).norm() < 1e-9);
     // With team placement off the simulator places every ball.
@@ -186,6 +186,6 @@ fn a_team_without_robots_or_a_ball_behind_a_goal_is_placed_by_the_simulator_at_o
     config.referee.team_placement = false;
     let mut sim = Simulator::new(config);
     ball_out_for_yellow(&mut sim, Vec2::new(1.0, 3.15));
-    until(&mut sim, DIRECT_FREE_YELLOW, 2.1);
+    until(&mut sim, DIRECT_FREE_YELLOW, 2.1 + PUT_DOWN_SETTLE_S);
     assert_eq!(sim.referee.placements[Y], Default::default());
 }

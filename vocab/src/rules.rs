@@ -17,6 +17,9 @@ pub const NO_PROGRESS_DISTANCE: f64 = 0.05;
 /// A ball placed for a restart keeps at least this far from both defense areas (the game
 /// controller's), m.
 pub const PLACEMENT_AREA_DISTANCE: f64 = 0.7;
+/// A kickoff, penalty or free kick is taken (the ball in play) once the ball has moved this far
+/// from where it lay when the kick was allowed, m.
+pub const BALL_IN_PLAY_DISTANCE: f64 = 0.05;
 /// After HALT every robot must stand within this, s.
 pub const HALT_STOP_TIME_S: f64 = 2.0;
 /// The grace a team has after STOP to slow down (the game controller's), s: speed checks start

@@ -99,7 +99,8 @@ pub struct PlannedPath {
 /// A planner for one robot: it remembers last frame's choice.
 #[derive(Debug, Clone, Default)]
 pub struct Planner {
-    last: Option<Candidate>,
+    /// Last frame's detour and the world's time then.
+    last: Option<(Candidate, f64)>,
     grid: SearchGrid,
     /// Plan round the defense areas and the ball's circle only, not round robots or off the
     /// walls (a ball skill's last stretch to the ball, where the others are what it fights for
@@ -141,23 +142,26 @@ impl Planner {
         let goal = legal_target(&obstacles, target);
         obstacles.release(start);
         obstacles.release_goal(goal.position(), search::HORIZON_S);
-        let best = self.grid.best(
-            &obstacles,
-            start,
-            velocity,
-            goal.position(),
-            limits,
-            self.last,
-        );
+        // Last frame's detour as it stands now: its turn to the target that much nearer. (Kept
+        // at the same branch time, a detour's first leg would be followed for ever, its turn
+        // never coming: robots ran on into the ball's circle they had planned to turn before.)
+        let last = self.last.and_then(|(c, made_at)| {
+            let branch = c.branch - (world.time - made_at).max(0.0);
+            (branch > 0.0).then_some(Candidate { branch, ..c })
+        });
+        let best = self
+            .grid
+            .best(&obstacles, start, velocity, goal.position(), limits, last);
         let clear = best.as_ref().is_none_or(|c| c.collisions == 0);
-        self.last = best.filter(|c| !c.direct);
-        let sub = self.last.map_or(goal.position(), |c| c.sub);
+        let detour = best.filter(|c| !c.direct);
+        self.last = detour.map(|c| (c, world.time));
+        let sub = detour.map_or(goal.position(), |c| c.sub);
         Plan {
             sub_target: Pose::new(sub.x, sub.y, goal.theta),
             target: goal,
             clear,
             made_at: world.time,
-            detour: self.last,
+            detour,
             start: (start, velocity),
             limits,
         }

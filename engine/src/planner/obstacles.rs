@@ -50,13 +50,14 @@ pub enum Obstacle {
 }
 
 impl Obstacle {
-    /// What running into it costs, against running into a robot: a defense area or a wall is
-    /// a foul or a crash for sure; the ball's circle in STOP is a foul the rules give a robot
-    /// time to undo (and the robot is often already in it when STOP comes).
+    /// What running into it costs, against running into a robot: a defense area, a wall, the
+    /// ball's circle or the placement corridor is a foul or a crash for sure (a robot already
+    /// in the ball's circle as STOP comes pays for every point of a way that stays in, so the
+    /// quickest way out wins).
     pub fn weight(&self) -> f64 {
         match self {
             Obstacle::Robot { .. } | Obstacle::Path { .. } => 1.0,
-            Obstacle::Circle { .. } | Obstacle::Corridor { .. } => 0.5,
+            Obstacle::Circle { .. } | Obstacle::Corridor { .. } => 2.0,
             Obstacle::Rect { .. } | Obstacle::Outside { .. } => 2.0,
         }
     }
@@ -223,7 +224,7 @@ impl Obstacles {
                 radius: me + MAX_ROBOT_DIAMETER / 2.0 + ROBOT_MARGIN,
             });
         }
-        let state = world.game.command.game_state(world.color);
+        let state = world.game.state(world.color);
         if let Some(ball) = world.ball.as_ref().filter(|_| keeps_off_the_ball(state)) {
             list.push(if state == GameState::BallPlacementTheirs {
                 // The rules keep us as far from the whole way the ball is carried.
@@ -365,21 +366,16 @@ impl Obstacles {
             .fold(0.0, f64::max)
     }
 
-    /// Robots and circles the robot is already inside at `start` (pushed, or standing in a
-    /// circle that just appeared) no longer count against a path leaving them: such an
-    /// obstacle is shrunk to just short of the robot, so moving away is free and moving further
-    /// in is not. Areas and walls are never shrunk (a robot edging in frame by frame would take
-    /// the area with it): inside one, every point of a way that stays in costs, so the quickest
-    /// way out wins.
+    /// Robots the robot is already inside at `start` (pushed, or grown by the margin) no
+    /// longer count against a path leaving them: such an obstacle is shrunk to just short of
+    /// the robot, so moving away is free and moving further in is not. Everything that stands
+    /// (the ball's circle, the placement corridor, areas, walls) is never shrunk: a robot edging
+    /// in frame by frame would take it along (robots passing the ball at 0.5 m in their free
+    /// kick did); inside one, every point of a way that stays in costs, so the quickest way out
+    /// wins.
     pub fn release(&mut self, start: Vec2) {
         for o in &mut self.list {
-            if matches!(
-                o,
-                Obstacle::Robot { .. }
-                    | Obstacle::Path { .. }
-                    | Obstacle::Circle { .. }
-                    | Obstacle::Corridor { .. }
-            ) {
+            if matches!(o, Obstacle::Robot { .. } | Obstacle::Path { .. }) {
                 let depth = o.depth(start, 0.0);
                 if depth > 0.0 {
                     shrink(o, depth);
@@ -403,14 +399,10 @@ impl Obstacles {
     }
 }
 
-/// Shrinks a robot or circle by `depth` and a centimetre: a point that was `depth` inside is
+/// Shrinks a robot by `depth` and a centimetre: a point that was `depth` inside is
 /// just outside, further in is still inside.
 fn shrink(o: &mut Obstacle, depth: f64) {
-    if let Obstacle::Robot { radius, .. }
-    | Obstacle::Path { radius, .. }
-    | Obstacle::Circle { radius, .. }
-    | Obstacle::Corridor { radius, .. } = o
-    {
+    if let Obstacle::Robot { radius, .. } | Obstacle::Path { radius, .. } = o {
         *radius = (*radius - depth - 0.01).max(0.0);
     }
 }
