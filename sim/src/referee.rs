@@ -308,6 +308,11 @@ impl Referee {
         Some(event)
     }
 
+    /// When the simulator put the ball down for the coming restart (during the STOP before it).
+    pub fn put_down_at(&self) -> Option<f64> {
+        self.put_down_at
+    }
+
     /// The placement under way: its team and when it began.
     pub fn placing(&self) -> Option<Placement> {
         self.placing

@@ -27,8 +27,8 @@ pub struct MatchWatch {
     pub possession_frames: [u64; 2],
     /// Per team: robot-frames with the robot's centre closer than `STOP_BALL_DISTANCE` to the
     /// ball's more than `STOP_BRAKING_GRACE_S` into a STOP, or into a kickoff or free kick of
-    /// the other team (the rules' "Defender Too Close To Ball"; the grace there because the
-    /// simulator may have just put the ball down beside the robot).
+    /// the other team (the rules' "Defender Too Close To Ball"), or after the simulator put the
+    /// ball down (it may lie beside a robot).
     #[serde(default)]
     pub stop_distance_violations: [u64; 2],
     /// Per team: a robot's hull entering a defense area, other than the team's goalie entering
@@ -84,6 +84,10 @@ impl MatchWatch {
             self.kickoff_by = Some(team);
         }
         let after_grace = time - since > STOP_BRAKING_GRACE_S;
+        // A ball the simulator just put down (on the centre spot, on a free kick's spot) may lie
+        // beside a robot: the grace to keep off it starts then.
+        let ball_since = referee.put_down_at().map_or(since, |at| at.max(since));
+        let ball_grace_over = time - ball_since > STOP_BRAKING_GRACE_S;
         if command == RefereeCommand::Stop && after_grace {
             for r in &sim.world.robots {
                 if r.velocity.norm() > STOP_MAX_SPEED {
@@ -105,7 +109,7 @@ impl MatchWatch {
                 .unwrap_or_default();
             self.watch_areas(sim, r, &mut tracked);
             let close = (r.position - sim.world.ball.position).norm() < STOP_BALL_DISTANCE;
-            let violating = close && after_grace && self.keeps_off(command, r.team);
+            let violating = close && ball_grace_over && self.keeps_off(command, r.team);
             if violating {
                 self.stop_distance_violations[r.team.index()] += 1;
             }

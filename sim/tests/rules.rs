@@ -189,3 +189,40 @@ fn a_team_without_robots_or_a_ball_behind_a_goal_is_placed_by_the_simulator_at_o
     until(&mut sim, DIRECT_FREE_YELLOW, 2.1 + PUT_DOWN_SETTLE_S);
     assert_eq!(sim.referee.placements[Y], Default::default());
 }
+
+#[test]
+fn a_ball_the_simulator_puts_down_beside_a_robot_counts_only_after_the_grace() {
+    // Team placement off: the simulator puts the ball on the free kick's spot at the end of
+    // the STOP, 0.36 m from a blue robot standing there (0.63 m from where the ball went out);
+    // the free kick follows half a second on.
+    let mut config = support::config(ModelKind::Ideal, 1, 1);
+    config.referee.enabled = true;
+    config.referee.team_placement = false;
+    let mut sim = Simulator::new(config);
+    ball_out_for_yellow(&mut sim, Vec2::new(1.0, 3.15));
+    let spot = sim.referee.designated_position;
+    place(
+        &mut sim,
+        TeamColor::Blue,
+        0,
+        spot.x + 0.3,
+        spot.y - 0.2,
+        0.0,
+    );
+    let mut watch = MatchWatch::default();
+    while sim.referee.command != DIRECT_FREE_YELLOW {
+        sim.advance();
+        watch.observe(&sim);
+    }
+    assert!((sim.world.ball.position - spot).norm() < 1e-9);
+    // The STOP was over a second old when the ball came: the put-down's own grace holds.
+    assert_eq!(watch.stop_distance_violations[B], 0);
+    // Standing on in yellow's free kick: counted once the command's grace is over.
+    let start = sim.time();
+    while sim.time() - start < 1.5 {
+        sim.advance();
+        watch.observe(&sim);
+    }
+    let blue = watch.stop_distance_violations[B];
+    assert!((45..=52).contains(&blue), "blue {blue}");
+}
