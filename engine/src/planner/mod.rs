@@ -292,6 +292,29 @@ mod tests {
     }
 
     #[test]
+    fn in_stop_a_rolling_ball_is_kept_off_along_its_way_a_lying_one_only_round_it() {
+        let mut world = crate::test_world::with_opponents(vec![]);
+        world.game.from_referee = true;
+        world.game.command = vocab::RefereeCommand::Stop;
+        let ball = |vx: f64| crate::world::Ball {
+            position: Vec2::zeros(),
+            velocity: Vec2::new(vx, 0.0),
+            seen_at: 0.0,
+        };
+        let keep = vocab::rules::STOP_BALL_DISTANCE;
+        // A target 0.8 m ahead of the ball on its way: free while the ball lies still...
+        let target = Pose::new(0.8, 0.05, 0.0);
+        let from = Pose::new(0.8, -1.5, 0.0);
+        world.ball = Some(ball(0.0));
+        let plan = Planner::default().plan(&world, 1, from, Vec2::zeros(), target);
+        assert_eq!(plan.target, target);
+        // ... moved off the way when the ball rolls there at 1 m/s.
+        world.ball = Some(ball(1.0));
+        let plan = Planner::default().plan(&world, 1, from, Vec2::zeros(), target);
+        assert!(plan.target.y.abs() > keep, "{:?}", plan.target);
+    }
+
+    #[test]
     fn a_team_mate_is_avoided_where_its_plan_takes_it_not_where_it_stands() {
         let from = Pose::new(-2.0, 0.0, 0.0);
         let target = Pose::new(2.0, 0.0, 0.0);

@@ -22,6 +22,10 @@ pub const AREA_MARGIN: f64 = 0.05;
 const MATE_HORIZON_S: f64 = 0.5;
 /// How far ahead an opponent's velocity is believed, s.
 const OPPONENT_HORIZON_S: f64 = 1.0;
+/// A ball faster than this rolls: robots keep off its way, not only off where it is, m/s.
+const ROLLING_BALL_SPEED: f64 = 0.1;
+/// How much of a rolling ball's way is kept off, at most, m.
+const ROLLING_AHEAD_M: f64 = 1.5;
 /// An opponent may brake this hard, m/s^2 (the tube's short end).
 const OPPONENT_BRAKING: f64 = 3.0;
 
@@ -231,6 +235,18 @@ impl Obstacles {
                 Obstacle::Corridor {
                     from: ball.position,
                     to: world.game.designated_position,
+                    radius: STOP_BALL_DISTANCE_KEPT,
+                }
+            } else if ball.velocity.norm() > ROLLING_BALL_SPEED {
+                // A rolling ball (one bouncing back off the wall into the robots after it went
+                // out): off the way it rolls to rest, as far as `ROLLING_AHEAD_M`, not only off
+                // where it is now.
+                let speed = ball.velocity.norm();
+                let rolls = (speed * speed / (2.0 * vocab::ball::builtin().rolling_deceleration))
+                    .min(ROLLING_AHEAD_M);
+                Obstacle::Corridor {
+                    from: ball.position,
+                    to: ball.position + ball.velocity / speed * rolls,
                     radius: STOP_BALL_DISTANCE_KEPT,
                 }
             } else {
