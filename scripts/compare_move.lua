@@ -3,9 +3,11 @@
 -- one team on pd_move and the other on gp_move (same playbook, colours swapped).
 --
 --   stp run scripts/compare_move.lua [MOVES] [MATCH_SEEDS] [MINUTES] [OUT.json]
-local moves = tonumber(stp.args[1] or "200")
-local seeds = tonumber(stp.args[2] or "2")
-local minutes = tonumber(stp.args[3] or "4")
+-- Left out, each is `stp compare`'s default (200 moves, 10 seeds: 20 matches of 3 minutes).
+local function number(i)
+  return stp.args[i] and tonumber(stp.args[i])
+end
+local moves, seeds, minutes = number(1), number(2), number(3)
 local out = stp.args[4] or "target/compare-move.json"
 
 local report = stp.compare{ moves = moves, matches = seeds, minutes = minutes }

@@ -15,6 +15,19 @@ use serde_json::json;
 use crate::compare_matches::{play_matches, summary, MatchPlan};
 use crate::compare_moves::run_moves;
 
+impl CompareArgs {
+    /// Every argument at its command-line default (what `stp.compare{}` starts from, so the
+    /// command and the script compare alike).
+    pub fn defaults() -> CompareArgs {
+        #[derive(clap::Parser)]
+        struct Only {
+            #[command(flatten)]
+            args: CompareArgs,
+        }
+        <Only as clap::Parser>::parse_from(["compare"]).args
+    }
+}
+
 #[derive(Debug, Args, Clone)]
 pub struct CompareArgs {
     /// Start/target pairs per profile (the same for every skill).

@@ -229,19 +229,17 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
         "compare",
         lua.create_function(|lua, t: Option<Table>| {
             let t = t.unwrap_or(lua.create_table()?);
+            // `stp compare`'s defaults, what the table sets over them.
+            let defaults = crate::compare_cmd::CompareArgs::defaults();
             let mut args = crate::compare_cmd::CompareArgs {
-                moves: t.get::<Option<usize>>("moves")?.unwrap_or(200),
-                seed: t.get::<Option<u64>>("seed")?.unwrap_or(7),
-                policy: t.get::<Option<String>>("policy")?.map_or_else(
-                    || PathBuf::from(skills::policy_store::BUILTIN_POLICY),
-                    PathBuf::from,
-                ),
-                skills: skills::MoveSkill::ALL.to_vec(),
-                matches: t.get::<Option<u64>>("matches")?.unwrap_or(2),
-                minutes: t.get::<Option<f64>>("minutes")?.unwrap_or(4.0),
-                pd_team: "configs/team_default.ron".into(),
-                gp_team: "configs/team_gp.ron".into(),
-                json: None,
+                moves: t.get::<Option<usize>>("moves")?.unwrap_or(defaults.moves),
+                seed: t.get::<Option<u64>>("seed")?.unwrap_or(defaults.seed),
+                policy: t
+                    .get::<Option<String>>("policy")?
+                    .map_or(defaults.policy, PathBuf::from),
+                matches: t.get::<Option<u64>>("matches")?.unwrap_or(defaults.matches),
+                minutes: t.get::<Option<f64>>("minutes")?.unwrap_or(defaults.minutes),
+                ..defaults
             };
             if let Some(list) = t.get::<Option<Vec<String>>>("skills")? {
                 args.skills = list
