@@ -158,8 +158,7 @@ pub struct Profile2d {
 
 impl Profile2d {
     pub fn new(start: Vec2, v0: Vec2, target: Vec2, v_max: f64, a_max: f64) -> Profile2d {
-        let make = |alpha: f64| {
-            let (s, c) = alpha.sin_cos();
+        let make = |(s, c): (f64, f64)| {
             (
                 Profile1d::new(start.x, v0.x, target.x, v_max * c, a_max * c),
                 Profile1d::new(start.y, v0.y, target.y, v_max * s, a_max * s),
@@ -187,8 +186,7 @@ impl Profile2d {
 /// `Profile2d::new(..).duration()` to the bit (a test checks), without building the profiles
 /// (the assignment asks for it 36 times a frame).
 pub fn time_to_reach(start: Vec2, v0: Vec2, target: Vec2, v_max: f64, a_max: f64) -> f64 {
-    let durations = |alpha: f64| {
-        let (s, c) = alpha.sin_cos();
+    let durations = |(s, c): (f64, f64)| {
         (
             duration_1d(start.x, v0.x, target.x, v_max * c, a_max * c),
             duration_1d(start.y, v0.y, target.y, v_max * s, a_max * s),
@@ -198,25 +196,62 @@ pub fn time_to_reach(start: Vec2, v0: Vec2, target: Vec2, v_max: f64, a_max: f64
     x.max(y)
 }
 
-/// The split of the limits between the axes (the angle `alpha`: cos for x, sin for y) at which
-/// both axes take as long, by bisection: `make(alpha)` gives the two axes' plans, `duration` a
-/// plan's time. At most 50 halvings, done within a microsecond.
-fn synchronise<T>(make: impl Fn(f64) -> (T, T), duration: impl Fn(&T) -> f64) -> (T, T) {
-    let (mut lo, mut hi) = (1e-4, std::f64::consts::FRAC_PI_2 - 1e-4);
-    let mut mid = 0.5 * (lo + hi);
-    let mut best = make(mid);
-    for _ in 1..50 {
-        let diff = duration(&best.0) - duration(&best.1);
-        if diff.abs() < 1e-6 {
+/// The split of the limits between the axes (an angle `alpha`: its cos for x, its sin for y)
+/// at which both axes take as long: `make((sin, cos))` gives the two axes' plans, `duration` a
+/// plan's time. An axis's time goes as a power (1/2 to 1) of its share of the limits, so the
+/// log of the ratio of the two times is nearly linear in `beta = ln tan alpha`: its root,
+/// bracketed by the two ends, is found in that variable by regula falsi with the Illinois step
+/// (an end that stays is halved in weight), a handful of plans where halving the bracket in
+/// `alpha` took some twenty (the planner builds thousands a frame). When one axis takes longer
+/// at both ends (it alone moves), that end.
+fn synchronise<T>(make: impl Fn((f64, f64)) -> (T, T), duration: impl Fn(&T) -> f64) -> (T, T) {
+    const TOLERANCE_S: f64 = 1e-6;
+    // alpha from 1e-4 to pi/2 - 1e-4: tan alpha from 1e-4 to 1e4.
+    const BETA_END: f64 = 9.210340371976184;
+    // sin and cos of alpha from beta, without the angle.
+    let split = |beta: f64| {
+        let t = beta.exp();
+        let c = 1.0 / (1.0 + t * t).sqrt();
+        (t * c, c)
+    };
+    let (mut lo, mut hi) = (-BETA_END, BETA_END);
+    let at_lo = make(split(lo));
+    if duration(&at_lo.0) - duration(&at_lo.1) >= -TOLERANCE_S {
+        return at_lo;
+    }
+    let at_hi = make(split(hi));
+    if duration(&at_hi.0) - duration(&at_hi.1) <= TOLERANCE_S {
+        return at_hi;
+    }
+    // Both axes move (each takes time at some split): the log ratio is finite.
+    let log_ratio = |plans: &(T, T)| (duration(&plans.0) / duration(&plans.1)).ln();
+    let (mut f_lo, mut f_hi) = (log_ratio(&at_lo), log_ratio(&at_hi));
+    // Which end the last step moved: -1 the high one, +1 the low one.
+    let mut moved = 0;
+    let mut best = at_hi;
+    for _ in 0..50 {
+        let beta = ((lo * f_hi - hi * f_lo) / (f_hi - f_lo)).clamp(lo, hi);
+        best = make(split(beta));
+        let difference = duration(&best.0) - duration(&best.1);
+        if difference.abs() < TOLERANCE_S || hi - lo < 1e-12 {
             break;
         }
-        if diff > 0.0 {
-            hi = mid;
+        let f = log_ratio(&best);
+        if difference > 0.0 {
+            hi = beta;
+            f_hi = f;
+            if moved == -1 {
+                f_lo *= 0.5;
+            }
+            moved = -1;
         } else {
-            lo = mid;
+            lo = beta;
+            f_lo = f;
+            if moved == 1 {
+                f_hi *= 0.5;
+            }
+            moved = 1;
         }
-        mid = 0.5 * (lo + hi);
-        best = make(mid);
     }
     best
 }
