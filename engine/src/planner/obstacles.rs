@@ -29,6 +29,9 @@ const ROLLING_AHEAD_M: f64 = 1.5;
 /// An opponent may brake this hard, m/s^2 (the tube's short end).
 const OPPONENT_BRAKING: f64 = 3.0;
 
+/// The most any obstacle weighs (see `Obstacle::weight`).
+const MAX_WEIGHT: f64 = 2.0;
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum Obstacle {
     /// A robot: at time `t` anywhere between where braking at `brake` m/s^2 (zero: not
@@ -61,8 +64,8 @@ impl Obstacle {
     pub fn weight(&self) -> f64 {
         match self {
             Obstacle::Robot { .. } | Obstacle::Path { .. } => 1.0,
-            Obstacle::Circle { .. } | Obstacle::Corridor { .. } => 2.0,
-            Obstacle::Rect { .. } | Obstacle::Outside { .. } => 2.0,
+            Obstacle::Circle { .. } | Obstacle::Corridor { .. } => MAX_WEIGHT,
+            Obstacle::Rect { .. } | Obstacle::Outside { .. } => MAX_WEIGHT,
         }
     }
 
@@ -70,6 +73,27 @@ impl Obstacle {
     /// robots' motion is a guess, a way is still checked against these.
     pub fn stands(&self) -> bool {
         !matches!(self, Obstacle::Robot { .. } | Obstacle::Path { .. })
+    }
+
+    /// Whether `p` is inside at `t` (`depth > 0`), a robot far from `p` told apart without the
+    /// tube's geometry: within `t` (at most its horizon) it moves no further than its speed
+    /// takes it, so a point beyond that and its radius is outside (most robots, most points:
+    /// the planner asks this thousands of times a frame).
+    pub fn contains(&self, p: Vec2, t: f64) -> bool {
+        if let Obstacle::Robot {
+            at,
+            v,
+            horizon,
+            radius,
+            ..
+        } = self
+        {
+            let reach = radius + v.norm() * t.min(*horizon);
+            if (p - at).norm_squared() >= reach * reach {
+                return false;
+            }
+        }
+        self.depth(p, t) > 0.0
     }
 
     /// How far inside the obstacle point `p` is at time `t` (positive: a collision), m.
@@ -366,20 +390,29 @@ impl Obstacles {
     /// The largest weight of the standing obstacles (areas, walls, the ball's circle or
     /// corridor: not robots) `p` is inside (0: none).
     pub fn hit_standing(&self, p: Vec2) -> f64 {
-        self.list
-            .iter()
-            .filter(|o| o.stands() && o.depth(p, 0.0) > 0.0)
-            .map(Obstacle::weight)
-            .fold(0.0, f64::max)
+        self.heaviest(p, 0.0, Obstacle::stands)
     }
 
     /// The largest weight of the obstacles `p` is inside at `t` (0: none).
     pub fn hit(&self, p: Vec2, t: f64) -> f64 {
-        self.list
-            .iter()
-            .filter(|o| o.depth(p, t) > 0.0)
-            .map(Obstacle::weight)
-            .fold(0.0, f64::max)
+        self.heaviest(p, t, |_| true)
+    }
+
+    /// The largest weight of the obstacles `which` picks that `p` is inside at `t`: an obstacle
+    /// that cannot weigh more than one already hit is not looked at, and none once the heaviest
+    /// kind is hit.
+    fn heaviest(&self, p: Vec2, t: f64, which: impl Fn(&Obstacle) -> bool) -> f64 {
+        let mut most = 0.0;
+        for o in &self.list {
+            let weight = o.weight();
+            if weight > most && which(o) && o.contains(p, t) {
+                most = weight;
+                if most >= MAX_WEIGHT {
+                    break;
+                }
+            }
+        }
+        most
     }
 
     /// Robots the robot is already inside at `start` (pushed, or grown by the margin) no
@@ -433,4 +466,43 @@ fn keeps_off_the_ball(state: GameState) -> bool {
             | GameState::BallPlacementTheirs
             | GameState::PenaltyTheirs
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_quick_test_of_a_robot_agrees_with_its_depth_everywhere() {
+        // A fixed grid of robots (standing, moving, braking) and points and times around them.
+        let mut checked = 0;
+        for (vx, vy, brake) in [
+            (0.0, 0.0, 0.0),
+            (2.0, 0.5, 0.0),
+            (-1.0, 2.5, 3.0),
+            (0.3, 0.0, 3.0),
+        ] {
+            let robot = Obstacle::Robot {
+                at: Vec2::new(0.5, -0.2),
+                v: Vec2::new(vx, vy),
+                brake,
+                horizon: 1.0,
+                radius: 0.23,
+            };
+            for i in -30..=30 {
+                for j in -30..=30 {
+                    let p = Vec2::new(0.5 + i as f64 * 0.1, -0.2 + j as f64 * 0.1);
+                    for t in [0.0, 0.2, 0.7, 1.0, 1.5] {
+                        assert_eq!(
+                            robot.contains(p, t),
+                            robot.depth(p, t) > 0.0,
+                            "{robot:?} at {p:?}, t {t}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 4 * 61 * 61 * 5);
+    }
 }
