@@ -10,6 +10,7 @@
 //! winner's sub-destination is what the move skill drives to. Everything is a fixed grid: the
 //! same world gives the same plan.
 
+mod ball_way;
 pub mod obstacles;
 mod search;
 

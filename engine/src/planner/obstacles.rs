@@ -4,8 +4,7 @@
 //! for it, the corridor from the ball to where the other team places it, both defense areas,
 //! and the field's boundary.
 
-use vocab::rules::{MAX_ROBOT_DIAMETER, STOP_BALL_DISTANCE_KEPT};
-use vocab::GameState;
+use vocab::rules::MAX_ROBOT_DIAMETER;
 
 use std::sync::Arc;
 
@@ -22,10 +21,6 @@ pub const AREA_MARGIN: f64 = 0.05;
 const MATE_HORIZON_S: f64 = 0.5;
 /// How far ahead an opponent's velocity is believed, s.
 const OPPONENT_HORIZON_S: f64 = 1.0;
-/// A ball faster than this rolls: robots keep off its way, not only off where it is, m/s.
-const ROLLING_BALL_SPEED: f64 = 0.1;
-/// How much of a rolling ball's way is kept off, at most, m.
-const ROLLING_AHEAD_M: f64 = 1.5;
 /// An opponent may brake this hard, m/s^2 (the tube's short end).
 const OPPONENT_BRAKING: f64 = 3.0;
 
@@ -253,32 +248,12 @@ impl Obstacles {
             });
         }
         let state = world.game.state(world.color);
-        if let Some(ball) = world.ball.as_ref().filter(|_| keeps_off_the_ball(state)) {
-            list.push(if state == GameState::BallPlacementTheirs {
-                // The rules keep us as far from the whole way the ball is carried.
-                Obstacle::Corridor {
-                    from: ball.position,
-                    to: world.game.designated_position,
-                    radius: STOP_BALL_DISTANCE_KEPT,
-                }
-            } else if ball.velocity.norm() > ROLLING_BALL_SPEED {
-                // A rolling ball (one bouncing back off the wall into the robots after it went
-                // out): off the way it rolls to rest, as far as `ROLLING_AHEAD_M`, not only off
-                // where it is now.
-                let speed = ball.velocity.norm();
-                let rolls = (speed * speed / (2.0 * vocab::ball::builtin().rolling_deceleration))
-                    .min(ROLLING_AHEAD_M);
-                Obstacle::Corridor {
-                    from: ball.position,
-                    to: ball.position + ball.velocity / speed * rolls,
-                    radius: STOP_BALL_DISTANCE_KEPT,
-                }
-            } else {
-                Obstacle::Circle {
-                    centre: ball.position,
-                    radius: STOP_BALL_DISTANCE_KEPT,
-                }
-            });
+        if let Some(ball) = world
+            .ball
+            .as_ref()
+            .filter(|_| super::ball_way::keeps_off_the_ball(state))
+        {
+            list.extend(super::ball_way::kept_off(world, ball, state));
         }
         let field = &world.field;
         let (hl, hw) = (field.half_length(), field.half_width());
@@ -454,18 +429,6 @@ fn shrink(o: &mut Obstacle, depth: f64) {
     if let Obstacle::Robot { radius, .. } | Obstacle::Path { radius, .. } = o {
         *radius = (*radius - depth - 0.01).max(0.0);
     }
-}
-
-/// Whether the rules keep our robots `STOP_BALL_DISTANCE` from the ball now.
-fn keeps_off_the_ball(state: GameState) -> bool {
-    matches!(
-        state,
-        GameState::Stop
-            | GameState::FreeKickTheirs
-            | GameState::KickoffTheirs
-            | GameState::BallPlacementTheirs
-            | GameState::PenaltyTheirs
-    )
 }
 
 #[cfg(test)]
