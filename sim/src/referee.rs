@@ -243,7 +243,14 @@ impl Referee {
                 self.resume(world.ball.position, time);
                 return;
             }
-            let fetchable = restart_spot::robots_may_fetch(&world.field, world.ball.position);
+            let ball = world.ball.position;
+            let fetchable = restart_spot::robots_may_fetch(&world.field, ball)
+                && restart_spot::placement_way_is_clear(
+                    &world.field,
+                    ball,
+                    spot,
+                    world.robot_config.radius,
+                );
             if fetchable && placement::can_place(world, team, &self.placements[team.index()]) {
                 tracing::debug!(
                     "t={time:.2}: {} to place the ball from ({:.2}, {:.2}) to ({:.2}, {:.2})",

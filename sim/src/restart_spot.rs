@@ -56,6 +56,31 @@ pub fn robots_may_fetch(field: &Field, ball: Vec2) -> bool {
     !(behind_goal || in_corner)
 }
 
+/// Whether a robot can carry the ball straight from `ball` to `spot` without its hull (radius
+/// `robot_radius`) entering a defense area or running into a goal: a placement whose way goes
+/// through them (a ball rolled along behind the goal line, to be placed on the goal's other
+/// side) is left to the referee, as a human would carry the ball round.
+pub fn placement_way_is_clear(field: &Field, ball: Vec2, spot: Vec2, robot_radius: f64) -> bool {
+    const STEP_M: f64 = 0.02;
+    let config = &field.config;
+    let blocked = |p: Vec2| {
+        [1.0, -1.0].into_iter().any(|side: f64| {
+            let ((x0, x1), half) = config.penalty_area_bounds(side);
+            let in_area = p.x > x0 - robot_radius
+                && p.x < x1 + robot_radius
+                && p.y.abs() < half + robot_radius;
+            let line = side * field.half_length;
+            let behind = (p.x - line) * side;
+            let in_goal = behind > -robot_radius
+                && behind < config.goal_depth + robot_radius
+                && p.y.abs() < config.goal_width / 2.0 + robot_radius;
+            in_area || in_goal
+        })
+    };
+    let steps = ((spot - ball).norm() / STEP_M).ceil().max(1.0) as usize;
+    !(0..=steps).any(|k| blocked(ball + (spot - ball) * (k as f64 / steps as f64)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,6 +125,39 @@ mod tests {
         // Beside the area at the goal line: out through the side, the nearer way.
         let spot = free_kick_spot(&field, Vec2::new(4.6, 0.9));
         assert!((spot - Vec2::new(4.3, 2.0)).norm() < 1e-9, "{spot:?}");
+    }
+
+    #[test]
+    fn a_placement_through_a_defense_area_or_a_goal_is_left_to_the_referee() {
+        let field = Field::new(&FieldConfig::division_b());
+        let r = 0.09;
+        // Behind the goal line from beside the goal to the other side: through the goal.
+        assert!(!placement_way_is_clear(
+            &field,
+            Vec2::new(-4.62, 1.9),
+            Vec2::new(-4.3, -2.0),
+            r
+        ));
+        // Across the front of the area.
+        assert!(!placement_way_is_clear(
+            &field,
+            Vec2::new(3.2, 1.5),
+            Vec2::new(4.3, -2.0),
+            r
+        ));
+        // Beside the area, out over the goal line, to the spot beside it: clear.
+        assert!(placement_way_is_clear(
+            &field,
+            Vec2::new(4.6, 1.57),
+            Vec2::new(4.3, 2.0),
+            r
+        ));
+        assert!(placement_way_is_clear(
+            &field,
+            Vec2::new(1.0, 3.2),
+            Vec2::new(1.0, 2.8),
+            r
+        ));
     }
 
     #[test]
