@@ -191,9 +191,11 @@ fn one_move(
     let mut path = PathTracker::new(start, target);
     let t0 = field.sim.time();
     let mut frame = 0u64;
+    // A frame without the robot in it (a missed detection) repeats the last command, as a
+    // robot's firmware holds it: a zero would be a stop no skill asked for.
+    let mut command = [0.0; 3];
     while field.sim.time() - t0 < settings.limit_s {
         let robot = field.observe();
-        let mut command = [0.0; 3];
         if let (Some(robot), Some(world)) = (robot, field.world()) {
             let out = skill.tick(&SkillContext {
                 world,
