@@ -26,12 +26,11 @@ pub struct TrajectoryLimits {
     pub settle_speed: f64,
 }
 
-/// The share of the firmware's turn rate and angular acceleration a plan uses: the heading plan
-/// keeps a reserve for the tracking term, which corrects the heading on top of it (10 rad/s
-/// and 60 rad/s^2 give 8 and 40, the limits the move skills and the seeded games were tuned
-/// and measured with; planning to the full limits changes those games, see docs).
+/// The share of the firmware's turn rate a plan uses: the heading plan keeps a reserve for the
+/// tracking term, which corrects the heading on top of it (10 rad/s give 8). Its angular
+/// acceleration is the robot spec's achievable one (what it can stop a turn at while it
+/// accelerates), not the firmware's.
 const TURN_RATE_SHARE: f64 = 0.8;
-const TURN_ACCELERATION_SHARE: f64 = 2.0 / 3.0;
 
 impl TrajectoryLimits {
     /// The limits a plan for `robot` keeps to (its firmware's speed, the acceleration it really
@@ -48,7 +47,7 @@ impl TrajectoryLimits {
                 .acceleration
                 .min(robot.achievable.deceleration),
             max_angular_speed: l.max_angular_speed * TURN_RATE_SHARE,
-            max_angular_acceleration: l.max_angular_acceleration * TURN_ACCELERATION_SHARE,
+            max_angular_acceleration: robot.achievable.angular_acceleration,
             position_tolerance: 0.02,
             angle_tolerance: 0.035,
             settle_speed: 0.1,
@@ -271,16 +270,23 @@ impl Skill<SkillCommand> for TrajectoryMove {
         let heading_error = wrap_angle(plan.start_heading + turned + turn_shift - pose.theta);
         let omega = (omega_ahead + heading_error * TRACKING_GAIN)
             .clamp(-l.max_angular_speed, l.max_angular_speed);
-        // No change limit of its own (the plan keeps to the accelerations); the turn within
-        // what the firmware's ramp leaves, turned into the robot frame where it takes effect.
+        // Speeding up no faster than the robot spec's achievable acceleration (the plan keeps
+        // to it, its tracking term need not: a command that outruns the robot leaves the turn
+        // without torque), braking unlimited; the turn within what the firmware's ramp leaves,
+        // turned into the robot frame where it takes effect.
         let last = self
             .last
             .unwrap_or_else(|| crate::settle::measured_command(ctx.robot, speed));
+        let linear = if v.norm() > last[0].hypot(last[1]) {
+            ctx.world.robot.achievable.acceleration * ctx.dt
+        } else {
+            f64::INFINITY
+        };
         let sent = crate::settle::sent_command(
             ctx.robot,
             last,
             [v.x, v.y, omega],
-            f64::INFINITY,
+            linear,
             f64::INFINITY,
             &*ctx.world.robot,
             ctx.dt,

@@ -27,6 +27,10 @@ pub struct Achievable {
     pub acceleration: f64,
     /// m/s^2 braking from full speed, diagonally.
     pub deceleration: f64,
+    /// rad/s^2 a turn may be planned to start and stop at while the robot also speeds up or
+    /// brakes: the motors share their torque, and a robot accelerating hard has little left to
+    /// stop a turn (the firmware's limit is for a robot turning on the spot).
+    pub angular_acceleration: f64,
 }
 
 /// The paper's simulated robot (eq. 21).
@@ -155,6 +159,12 @@ impl RobotConfig {
             a.deceleration,
             1e-3,
             l.max_deceleration,
+        )?;
+        within(
+            "achievable.angular_acceleration",
+            a.angular_acceleration,
+            1e-3,
+            l.max_angular_acceleration,
         )?;
         within("command_latency_s", self.command_latency_s, 0.0, 1.0)?;
         let damping = self.ideal.damping;
