@@ -68,6 +68,9 @@ pub struct GetBall {
     holding_for: u32,
 }
 
+/// How far into the ball `get_ball` aims its front, m (the move skills settle within 2 cm).
+const PRESS_M: f64 = 0.02;
+
 /// The ball on the front this many frames in a row counts as held (estimates wobble by
 /// millimetres; contact lasts).
 const HELD_FRAMES: u32 = 10;
@@ -131,8 +134,11 @@ impl Skill<SkillCommand> for GetBall {
         let close = (position - (ball.position - direction * front_to_ball(ctx.world))).norm()
             < 0.12
             && aligned;
+        // Onto it: the target as far inside the ball as the move's position tolerance, so a
+        // move that settles anywhere within its tolerance still has the front on the ball (one
+        // aimed 5 mm in settled 3 mm short of it).
         let at = if close {
-            ball.position - direction * (front_to_ball(ctx.world) - 0.005)
+            ball.position - direction * (front_to_ball(ctx.world) - PRESS_M)
         } else {
             ball.position - direction * (front_to_ball(ctx.world) + 0.1)
         };

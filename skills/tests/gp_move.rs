@@ -117,20 +117,23 @@ fn ticks(store: &PolicyStore, extra: &str, n: usize) -> (Vec<[f64; 3]>, &'static
     (commands, skill.shown_name())
 }
 
+/// pd_move's first command from rest, one control period of its speeding up.
+fn first_step(pd: &PdGains) -> f64 {
+    let achievable = vocab::robot::builtin().achievable.acceleration;
+    pd.max_acceleration.min(achievable) * 0.01
+}
+
 #[test]
 fn a_policy_file_drives_and_a_missing_one_falls_back_to_pd() {
     let dir = tempfile::tempdir().expect("dir");
     let path = dir.path().join("move.ron");
     let store = PolicyStore::new(Some(path.clone()));
-    // No file yet: pd_move, whose first command from rest is one step of its acceleration,
-    // and telemetry says so.
+    // No file yet: pd_move, whose first command from rest is one step of its acceleration
+    // (speeding up, no more than the robot spec's achievable), and telemetry says so.
     let (fallback, shown) = first_tick(&store, "");
     assert_eq!(shown, skills::gp_move::FALLBACK_NAME);
     let pd = PdGains::builtin();
-    assert!(
-        (fallback[0] - pd.max_acceleration * 0.01).abs() < 1e-9,
-        "{fallback:?}"
-    );
+    assert!((fallback[0] - first_step(&pd)).abs() < 1e-9, "{fallback:?}");
     // The store remembers the failure; a new file is taken when announced.
     save_and_announce(&store, &policy(0.5), &path);
     // The policy: the PD law (kp 3 on 1 m, clamped to the speed limit) plus its correction,
@@ -194,7 +197,7 @@ fn a_policy_for_another_state_layout_or_a_damaged_file_is_refused() {
         &format!(", policy: {:?}", damaged.display().to_string()),
     );
     assert!(
-        (command[0] - PdGains::builtin().max_acceleration * 0.01).abs() < 1e-9,
+        (command[0] - first_step(&PdGains::builtin())).abs() < 1e-9,
         "{command:?}"
     );
 }
