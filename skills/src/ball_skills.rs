@@ -68,8 +68,10 @@ pub struct GetBall {
     holding_for: u32,
 }
 
-/// How far into the ball `get_ball` aims its front, m (the move skills settle within 2 cm).
-const PRESS_M: f64 = 0.02;
+/// How far into the ball `get_ball` aims its front, m: a move settles within its 2 cm, and one
+/// aimed 5 mm in settled 3 mm short of the ball (the wheeled robot never held it); 2 cm in
+/// pushed the ball away before the dribbler caught it (ball placements failed).
+const PRESS_M: f64 = 0.01;
 
 /// The ball on the front this many frames in a row counts as held (estimates wobble by
 /// millimetres; contact lasts).
@@ -134,9 +136,8 @@ impl Skill<SkillCommand> for GetBall {
         let close = (position - (ball.position - direction * front_to_ball(ctx.world))).norm()
             < 0.12
             && aligned;
-        // Onto it: the target as far inside the ball as the move's position tolerance, so a
-        // move that settles anywhere within its tolerance still has the front on the ball (one
-        // aimed 5 mm in settled 3 mm short of it).
+        // Onto it: the target `PRESS_M` inside the ball, so a move that settles short of it
+        // still has the front on the ball.
         let at = if close {
             ball.position - direction * (front_to_ball(ctx.world) - PRESS_M)
         } else {
