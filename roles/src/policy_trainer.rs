@@ -310,13 +310,13 @@ impl PolicyTrainer {
     /// accelerations, as `gp_move` sends its policy's command and as the in-process training
     /// sends it (`train::field_robot::FieldRobot::drive`).
     fn send(&mut self, ctx: &RoleContext<'_>, wanted: [f64; 3]) -> SkillCommand {
-        let limits = &ctx.world.robot.limits;
+        let spec = &*ctx.world.robot;
         let sent = skills::settle::limited_command(
             ctx.robot,
             self.last_sent,
             wanted,
-            limits,
-            limits.max_speed,
+            spec,
+            spec.limits.max_speed,
             ctx.dt,
         );
         self.last_sent = Some(sent.field_frame);

@@ -178,13 +178,13 @@ impl Skill<SkillCommand> for GpMove {
         }
         // The robot spec's acceleration, in the field frame, from where the robot is: the
         // command needs no ramp downstream (a robot without one would swing off its course).
-        let limits = &ctx.world.robot.limits;
+        let spec = &*ctx.world.robot;
         let sent = crate::settle::limited_command(
             ctx.robot,
             self.last,
             action,
-            limits,
-            max_speed.unwrap_or(limits.max_speed),
+            spec,
+            max_speed.unwrap_or(spec.limits.max_speed),
             ctx.dt,
         );
         self.last = Some(sent.field_frame);

@@ -132,29 +132,38 @@ pub fn sent_command<S: CommandSpec + ?Sized>(
 
 /// The command a move may send `robot` this frame: `wanted` (robot frame) approached from
 /// `last`, the field-frame command sent the frame before (None on a move's first frame: the
-/// measured velocity, no faster than `max_speed`), by no more than the spec's accelerations
-/// `limits` over `dt`. The change is limited in the field frame: the robot turns under its
-/// command, and a change limited in its own frame would let the command swing with the turn,
-/// off the robot's course. What `gp_move` sends, and what the training sends while it learns
-/// `gp_move`'s policy (`train::field_robot::FieldRobot::drive`), so both move under one limit.
-/// Not through [`sent_command`]: the shipped policy was learned on a robot turning at its full
-/// rate, and under the turn limit it leaves its line by metres on long moves with large turns
-/// (the compare, docs/measurements.md); it needs training under that limit first.
+/// measured velocity, no faster than `max_speed`), by no more than `spec`'s accelerations over
+/// `dt`: speeding up at its achievable acceleration (its weakest direction), slowing down and
+/// turning at its firmware's. The change is limited in the field frame: the robot turns under
+/// its command, and a change limited in its own frame would let the command swing with the
+/// turn, off the robot's course. What `gp_move` sends, and what the training sends while it
+/// learns `gp_move`'s policy (`train::field_robot::FieldRobot::drive`, the `policy_trainer`
+/// role), so both move under one limit. Not through [`sent_command`]: under its turn limit the
+/// policy (shipped or retrained under it) leaves its line by metres on long moves with large
+/// turns (docs/measurements.md).
 pub fn limited_command(
     robot: &Estimate,
     last: Option<[f64; 3]>,
     wanted: [f64; 3],
-    limits: &Limits,
+    spec: &vocab::RobotConfig,
     max_speed: f64,
     dt: f64,
 ) -> LimitedCommand {
     let heading = robot.pose.theta;
+    let limits = &spec.limits;
     let last = last.unwrap_or_else(|| measured_command(robot, max_speed));
     let to = to_field_frame(Vec2::new(wanted[0], wanted[1]), heading);
+    // Speeding up no faster than the robot can in its weakest direction (see `pd_move`).
+    let speeding_up = to.norm() > last[0].hypot(last[1]);
+    let linear = if speeding_up {
+        limits.max_acceleration.min(spec.achievable.acceleration)
+    } else {
+        limits.max_acceleration
+    };
     let field = crate::pd_move::limit_change(
         last,
         [to.x, to.y, wanted[2]],
-        limits.max_acceleration * dt,
+        linear * dt,
         limits.max_angular_acceleration * dt,
     );
     let local = to_robot_frame(Vec2::new(field[0], field[1]), heading);
@@ -179,14 +188,18 @@ pub fn measured_command(robot: &engine::tracker::Estimate, max_speed: f64) -> [f
 mod tests {
     use super::*;
 
-    fn limits() -> Limits {
-        Limits {
+    /// The built-in robot, its firmware at 3 m/s^2 and 60 rad/s^2, its achievable 2 m/s^2.
+    fn spec() -> vocab::RobotConfig {
+        let mut spec = vocab::robot::builtin().clone();
+        spec.limits = Limits {
             max_speed: 3.0,
             max_acceleration: 3.0,
             max_deceleration: 6.0,
             max_angular_speed: 10.0,
             max_angular_acceleration: 60.0,
-        }
+        };
+        spec.achievable.acceleration = 2.0;
+        spec
     }
 
     #[test]
@@ -204,10 +217,11 @@ mod tests {
             visible: true,
         };
         let dt = 0.01;
-        let first = limited_command(&robot, None, [2.0, 0.0, 5.0], &limits(), 3.0, dt);
+        let first = limited_command(&robot, None, [2.0, 0.0, 5.0], &spec(), 3.0, dt);
         let f = first.field_frame;
         let step = ((f[0] - 1.0).powi(2) + f[1].powi(2)).sqrt();
-        assert!((step - 0.03).abs() < 1e-12, "{f:?}");
+        // Speeding up: at the achievable 2 m/s^2, not the firmware's 3.
+        assert!((step - 0.02).abs() < 1e-12, "{f:?}");
         assert!((f[2] - 0.6).abs() < 1e-12, "{f:?}");
         // The robot frame is the field frame turned by the heading.
         assert!((first.robot_frame[0] - f[1]).abs() < 1e-12);
@@ -217,10 +231,20 @@ mod tests {
             &robot,
             Some([0.0, 1.99, 5.0]),
             [2.0, 0.0, 5.0],
-            &limits(),
+            &spec(),
             3.0,
             dt,
         );
         assert!((near.field_frame[1] - 2.0).abs() < 1e-12);
+        // Slowing down: at the firmware's 3 m/s^2.
+        let slower = limited_command(
+            &robot,
+            Some([1.0, 0.0, 0.0]),
+            [0.0, 0.0, 0.0],
+            &spec(),
+            3.0,
+            dt,
+        );
+        assert!((slower.field_frame[0] - 0.97).abs() < 1e-12, "{slower:?}");
     }
 }

@@ -137,11 +137,12 @@ fn a_policy_file_drives_and_a_missing_one_falls_back_to_pd() {
     // The store remembers the failure; a new file is taken when announced.
     save_and_announce(&store, &policy(0.5), &path);
     // The policy: the PD law (kp 3 on 1 m, clamped to the speed limit) plus its correction,
-    // reached at the robot spec's acceleration (3 m/s^2: 3 cm/s per frame, where pd_move's
-    // gains take 2.55 cm/s), each frame's change within it.
+    // reached at the robot spec's achievable acceleration (2 m/s^2: 2 cm/s per frame), each
+    // frame's change within it.
     let (commands, shown) = ticks(&store, "", 150);
     assert_eq!(shown, "gp_move");
-    let step = vocab::robot::builtin().limits.max_acceleration * 0.01;
+    let spec = vocab::robot::builtin();
+    let step = spec.limits.max_acceleration.min(spec.achievable.acceleration) * 0.01;
     assert!((commands[0][0] - step).abs() < 1e-9, "{:?}", commands[0]);
     let mut last = [0.0; 3];
     for c in &commands {

@@ -111,13 +111,13 @@ impl FieldRobot {
             self.step([0.0; 3]);
             return;
         };
-        let limits = &self.spec().limits;
+        let spec = self.spec();
         let command = skills::settle::limited_command(
             &robot,
             self.last,
             wanted,
-            limits,
-            limits.max_speed,
+            spec,
+            spec.limits.max_speed,
             self.control_period(),
         );
         self.send(command.robot_frame, Some(command.field_frame));
