@@ -215,17 +215,10 @@ impl Skill<SkillCommand> for PdMove {
         let last = self
             .last
             .unwrap_or_else(|| crate::settle::measured_command(ctx.robot, max_speed));
-        // Speeding up no faster than the robot spec says the robot can in its weakest
-        // direction: a command that outruns the robot leaves its setpoint behind, and on the
-        // wheeled robot the motors, busy accelerating, have no torque left to stop a turn (the
-        // heading overshot by 19 degrees, the path bowed). Braking at the gains' own rate.
-        let speeding_up = wanted_field.norm() > last[0].hypot(last[1]);
-        let linear = if speeding_up {
-            g.max_acceleration
-                .min(ctx.world.robot.achievable.acceleration)
-        } else {
-            g.max_acceleration
-        };
+        // Speeding up at what the robot can (the heading overshot by 19 degrees and the path
+        // bowed when the command outran it), braking at the gains' own rate.
+        let linear =
+            crate::settle::change_rate(last, wanted_field, &ctx.world.robot, g.max_acceleration);
         let sent = crate::settle::sent_command(
             ctx.robot,
             last,

@@ -101,6 +101,19 @@ pub fn turn_limit(last: [f64; 3], next: Vec2, limits: &Limits, dt: f64) -> f64 {
     }
 }
 
+/// How fast (m/s^2) a move's field-frame command may change from `last` towards `wanted`:
+/// speeding up no faster than `spec`'s achievable acceleration (the robot's weakest direction:
+/// a command that outruns the robot leaves its setpoint behind, and a wheeled robot's motors,
+/// busy accelerating, have no torque left to stop a turn), slowing down at `otherwise` (the
+/// move's own limit; `f64::INFINITY` for none).
+pub fn change_rate(last: [f64; 3], wanted: Vec2, spec: &vocab::RobotConfig, otherwise: f64) -> f64 {
+    if wanted.norm() > last[0].hypot(last[1]) {
+        otherwise.min(spec.achievable.acceleration)
+    } else {
+        otherwise
+    }
+}
+
 /// The field-frame command `wanted` as a move sends it after `last` (the field-frame command
 /// sent the frame before): approached from `last` by at most `linear` m/s and `angular` rad/s,
 /// the turn within [`turn_limit`], and turned into the robot frame at the heading the robot
@@ -153,13 +166,7 @@ pub fn limited_command(
     let limits = &spec.limits;
     let last = last.unwrap_or_else(|| measured_command(robot, max_speed));
     let to = to_field_frame(Vec2::new(wanted[0], wanted[1]), heading);
-    // Speeding up no faster than the robot can in its weakest direction (see `pd_move`).
-    let speeding_up = to.norm() > last[0].hypot(last[1]);
-    let linear = if speeding_up {
-        limits.max_acceleration.min(spec.achievable.acceleration)
-    } else {
-        limits.max_acceleration
-    };
+    let linear = change_rate(last, to, spec, limits.max_acceleration);
     let field = crate::pd_move::limit_change(
         last,
         [to.x, to.y, wanted[2]],

@@ -277,16 +277,12 @@ impl Skill<SkillCommand> for TrajectoryMove {
         let last = self
             .last
             .unwrap_or_else(|| crate::settle::measured_command(ctx.robot, speed));
-        let linear = if v.norm() > last[0].hypot(last[1]) {
-            ctx.world.robot.achievable.acceleration * ctx.dt
-        } else {
-            f64::INFINITY
-        };
+        let linear = crate::settle::change_rate(last, v, &ctx.world.robot, f64::INFINITY);
         let sent = crate::settle::sent_command(
             ctx.robot,
             last,
             [v.x, v.y, omega],
-            linear,
+            linear * ctx.dt,
             f64::INFINITY,
             &*ctx.world.robot,
             ctx.dt,

@@ -142,7 +142,11 @@ fn a_policy_file_drives_and_a_missing_one_falls_back_to_pd() {
     let (commands, shown) = ticks(&store, "", 150);
     assert_eq!(shown, "gp_move");
     let spec = vocab::robot::builtin();
-    let step = spec.limits.max_acceleration.min(spec.achievable.acceleration) * 0.01;
+    let step = spec
+        .limits
+        .max_acceleration
+        .min(spec.achievable.acceleration)
+        * 0.01;
     assert!((commands[0][0] - step).abs() < 1e-9, "{:?}", commands[0]);
     let mut last = [0.0; 3];
     for c in &commands {
