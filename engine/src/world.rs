@@ -28,14 +28,10 @@ pub struct GameState {
     /// The command before this one (HALT at first): a NORMAL_START continues the kickoff or
     /// penalty it follows.
     pub previous_command: RefereeCommand,
-    /// Where the ball lay when the current kickoff, penalty or free kick was allowed to be taken
-    /// (`None`: not seen yet, or no such kick), and whether it has since moved
-    /// `BALL_IN_PLAY_DISTANCE`: the kick is taken and the ball in play. A real game controller
-    /// keeps its command until the next stoppage; the ball's moving is what ends the restart.
-    pub kick_spot: Option<Vec2>,
-    pub kick_taken: bool,
-    /// Where the ball was seen last frame while a kick is awaited.
-    pub kick_last_seen: Option<Vec2>,
+    /// The current kickoff, penalty or free kick, watched for the ball to move: a real game
+    /// controller keeps its command until the next stoppage; the ball's moving is what ends the
+    /// restart.
+    pub kick: KickWatch,
     /// Whether a referee state has come at all. Before one, the command reads HALT (so plays
     /// stand still), but HALT is not enforced on skill requests: a field without a referee
     /// (a test bench, the training field) drives robots by request.
@@ -55,9 +51,7 @@ impl Default for GameState {
             designated_position: Vec2::zeros(),
             stage_time_left: 0.0,
             previous_command: RefereeCommand::Halt,
-            kick_spot: None,
-            kick_taken: false,
-            kick_last_seen: None,
+            kick: KickWatch::default(),
             from_referee: false,
         }
     }
@@ -67,30 +61,55 @@ impl Default for GameState {
 /// (at the fastest legal kick a ball moves 6.5 cm in a 10 ms frame).
 const BALL_PUT_DOWN_JUMP: f64 = 0.2;
 
+/// A kick awaited: where the ball lay when it was allowed (`None`: not seen yet), whether it has
+/// since moved `BALL_IN_PLAY_DISTANCE` (the kick is taken, the ball in play), and where the
+/// ball was seen last frame.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct KickWatch {
+    pub spot: Option<Vec2>,
+    pub taken: bool,
+    last_seen: Option<Vec2>,
+}
+
+impl KickWatch {
+    /// The ball seen at `ball` this frame: the spot is where it first lay, the kick taken once
+    /// it has moved `BALL_IN_PLAY_DISTANCE` from there.
+    fn watch(&mut self, ball: Vec2) {
+        if self.taken {
+            return;
+        }
+        // A ball that jumped from one frame to the next was put down (a simulator's teleport as
+        // it gives the free kick, the tracker taking up a ball it had lost): where it lies now
+        // is the spot.
+        let jumped = self
+            .last_seen
+            .is_some_and(|last| (ball - last).norm() > BALL_PUT_DOWN_JUMP);
+        self.last_seen = Some(ball);
+        match self.spot {
+            Some(spot) if !jumped => {
+                self.taken = (ball - spot).norm() > vocab::rules::BALL_IN_PLAY_DISTANCE;
+            }
+            _ => self.spot = Some(ball),
+        }
+    }
+}
+
 impl GameState {
     /// The state of the game for team `us`: the command's, except that a NORMAL_START after
     /// their kickoff or penalty is still theirs, and a free kick is over, until the kick is
-    /// taken (see `kick_taken`). Our own NORMAL_START is play: our kicker takes the kick.
+    /// taken (see `KickWatch`). Our own NORMAL_START is play: our kicker takes the kick.
     pub fn state(&self, us: TeamColor) -> vocab::GameState {
-        use vocab::GameState as S;
-        let theirs = |c: RefereeCommand| c.team().is_some_and(|t| t != us);
+        let theirs = self.previous_command.team().is_some_and(|t| t != us);
         match self.command {
-            RefereeCommand::NormalStart
-                if !self.kick_taken
-                    && matches!(
-                        self.previous_command,
-                        RefereeCommand::PrepareKickoff(_) | RefereeCommand::PreparePenalty(_)
-                    )
-                    && theirs(self.previous_command) =>
-            {
+            RefereeCommand::NormalStart if self.awaits_kick() && !self.kick.taken && theirs => {
                 self.previous_command.game_state(us)
             }
-            RefereeCommand::DirectFree(_) if self.kick_taken => S::Running,
+            RefereeCommand::DirectFree(_) if self.kick.taken => vocab::GameState::Running,
             command => command.game_state(us),
         }
     }
 
-    /// Whether the current command is a kick that ends when the ball moves (see `kick_spot`).
+    /// Whether the current command is a kick that ends when the ball moves (see `KickWatch`).
     fn awaits_kick(&self) -> bool {
         match self.command {
             RefereeCommand::NormalStart => matches!(
@@ -102,27 +121,10 @@ impl GameState {
         }
     }
 
-    /// The ball seen at `ball` this frame: the kick's spot is where it first lay, the kick taken
-    /// once it has moved `BALL_IN_PLAY_DISTANCE` from there.
+    /// The ball seen at `ball` this frame, while a kick is awaited.
     fn watch_kick(&mut self, ball: Option<Vec2>) {
-        if !self.awaits_kick() || self.kick_taken {
-            return;
-        }
-        let Some(ball) = ball else {
-            return;
-        };
-        // A ball that jumped from one frame to the next was put down (a simulator's teleport as
-        // it gives the free kick, the tracker taking up a ball it had lost): where it lies now
-        // is the spot.
-        let jumped = self
-            .kick_last_seen
-            .is_some_and(|last| (ball - last).norm() > BALL_PUT_DOWN_JUMP);
-        self.kick_last_seen = Some(ball);
-        match self.kick_spot {
-            Some(spot) if !jumped => {
-                self.kick_taken = (ball - spot).norm() > vocab::rules::BALL_IN_PLAY_DISTANCE;
-            }
-            _ => self.kick_spot = Some(ball),
+        if let (true, Some(ball)) = (self.awaits_kick(), ball) {
+            self.kick.watch(ball);
         }
     }
 
@@ -249,16 +251,11 @@ impl WorldModel {
         );
         let command = RefereeCommand::from_wire(referee.command).unwrap_or(RefereeCommand::Halt);
         // A new command (its counter moved): what came before, and a new kick to watch.
-        let (previous_command, kick_spot, kick_taken, kick_last_seen) =
+        let (previous_command, kick) =
             if referee.command_counter != self.game.command_counter || !self.game.from_referee {
-                (self.game.command, None, false, None)
+                (self.game.command, KickWatch::default())
             } else {
-                (
-                    self.game.previous_command,
-                    self.game.kick_spot,
-                    self.game.kick_taken,
-                    self.game.kick_last_seen,
-                )
+                (self.game.previous_command, self.game.kick)
             };
         self.game = GameState {
             command,
@@ -274,9 +271,7 @@ impl WorldModel {
             ),
             stage_time_left: referee.stage_time_left,
             previous_command,
-            kick_spot,
-            kick_taken,
-            kick_last_seen,
+            kick,
             from_referee: true,
         };
         self.blue_on_positive_half = referee.blue_on_positive_half;
@@ -350,15 +345,15 @@ impl WorldModel {
                 velocity,
                 seen_at,
             });
-        let awaited = !self.game.kick_taken;
+        let awaited = !self.game.kick.taken;
         self.game.watch_kick(ball.map(|b| b.position));
-        if awaited && self.game.kick_taken {
+        if awaited && self.game.kick.taken {
             tracing::debug!(
                 "t={now:.2}: {}: {} taken, the ball at {:?}, kick spot {:?}",
                 self.color.name(),
                 self.game.command,
                 ball.map(|b| b.position),
-                self.game.kick_spot
+                self.game.kick.spot
             );
         }
         let sent: &[SentCommand] = self.sent.make_contiguous();
@@ -467,7 +462,7 @@ mod tests {
         model.game.watch_kick(Some(Vec2::zeros()));
         // The same state again (a retransmission): still the same kick.
         model.on_referee(&state(RefereeCommand::NormalStart, 2));
-        assert_eq!(model.game.kick_spot, Some(Vec2::zeros()));
+        assert_eq!(model.game.kick.spot, Some(Vec2::zeros()));
         assert_eq!(model.game.state(TeamColor::Yellow), S::KickoffTheirs);
     }
 }
