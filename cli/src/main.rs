@@ -17,6 +17,7 @@ mod script_config;
 mod script_train;
 mod selfcheck;
 mod sim_cmd;
+mod sim_ssl_args;
 mod spy;
 mod ssl_bridge_cmd;
 mod train_cmd;

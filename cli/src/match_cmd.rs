@@ -235,12 +235,7 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<MatchReport> {
         half_seconds: None,
         json: None,
         retransmit_ms: 20,
-        ssl: false,
-        ssl_interface: std::net::Ipv4Addr::LOCALHOST,
-        ssl_tournament: false,
-        ssl_vision: ssl_bridge::serve::server::SIM_VISION_GROUP,
-        ssl_referee: ssl_bridge::bridge::REFEREE_GROUP,
-        ssl_control_ports: vec![],
+        ssl: Default::default(),
     };
     let mut config = crate::sim_cmd::load_config(&sim_args)?;
     let half = args.minutes * 30.0;

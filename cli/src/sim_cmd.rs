@@ -59,28 +59,8 @@ pub struct SimArgs {
     /// many milliseconds (a lost packet), repeatedly until the lockstep timeout; 0: never.
     #[arg(long, default_value_t = 20)]
     pub retransmit_ms: u64,
-    /// Serve the SSL world too: camera detection frames and geometry on 224.5.23.2:10020, the
-    /// referee on 224.5.23.1:10003, robot control taken on UDP 10301 (blue) and 10302 (yellow)
-    /// and answered. Runs in real time unless --mode says otherwise.
-    #[arg(long)]
-    pub ssl: bool,
-    /// The interface the SSL side binds and sends on (its IPv4 address); 127.0.0.1 keeps it on
-    /// this machine.
-    #[arg(long, default_value_t = std::net::Ipv4Addr::LOCALHOST)]
-    pub ssl_interface: std::net::Ipv4Addr,
-    /// Tournament mode: each team's robot control is taken from the first address that sends
-    /// it only.
-    #[arg(long)]
-    pub ssl_tournament: bool,
-    /// The SSL vision group and port.
-    #[arg(long, default_value_t = ssl_bridge::serve::server::SIM_VISION_GROUP)]
-    pub ssl_vision: std::net::SocketAddrV4,
-    /// The SSL referee group and port.
-    #[arg(long, default_value_t = ssl_bridge::bridge::REFEREE_GROUP)]
-    pub ssl_referee: std::net::SocketAddrV4,
-    /// The robot control ports: blue,yellow.
-    #[arg(long, value_delimiter = ',', default_values_t = [ssl_bridge::bridge::BLUE_CONTROL_PORT, ssl_bridge::bridge::YELLOW_CONTROL_PORT])]
-    pub ssl_control_ports: Vec<u16>,
+    #[command(flatten)]
+    pub ssl: crate::sim_ssl_args::SslServeArgs,
 }
 
 /// The SSL server pumped on the simulator's thread, shared so the run can report on it.
@@ -104,7 +84,7 @@ pub fn load_config(args: &SimArgs) -> Result<SimConfig> {
         Some(path) => SimConfig::load(path)?,
         None => SimConfig::builtin()?,
     };
-    if args.ssl && args.mode.is_none() {
+    if args.ssl.ssl && args.mode.is_none() {
         // An SSL AI answers in its own time: lockstep would wait for it every frame.
         config.mode = StepMode::Realtime;
     }
@@ -157,38 +137,14 @@ pub fn run(args: &SimArgs) -> Result<()> {
         max_sim_time: args.seconds,
         max_frames: None,
     };
-    let ssl = if args.ssl {
-        let server = ssl_bridge::serve::server::SslServer::new(
-            ssl_bridge::serve::server::ServerConfig {
-                interface: args.ssl_interface,
-                vision: args.ssl_vision,
-                referee: args.ssl_referee,
-                control_ports: match args.ssl_control_ports.as_slice() {
-                    [blue, yellow] => [*blue, *yellow],
-                    _ => anyhow::bail!("--ssl-control-ports takes two ports: blue,yellow"),
-                },
-                field: config.field.clone(),
-                robot: config.robot.clone(),
-                tournament: args.ssl_tournament,
-            },
-            lcm.clone(),
-        )
-        .map_err(anyhow::Error::msg)?;
-        eprintln!(
-            "stp sim: SSL on {}: vision {}, referee {}, robot control (blue, yellow) {:?}{}",
-            args.ssl_interface,
-            args.ssl_vision,
-            args.ssl_referee,
-            args.ssl_control_ports,
-            if args.ssl_tournament {
-                ", tournament mode"
-            } else {
-                ""
-            }
-        );
-        Some(std::sync::Arc::new(std::sync::Mutex::new(server)))
-    } else {
-        None
+    let ssl = match args.ssl.server_config(&config.field, &config.robot)? {
+        Some(server_config) => {
+            let server = ssl_bridge::serve::server::SslServer::new(server_config, lcm.clone())
+                .map_err(anyhow::Error::msg)?;
+            eprintln!("stp sim: {}", args.ssl.describe());
+            Some(std::sync::Arc::new(std::sync::Mutex::new(server)))
+        }
+        None => None,
     };
     let mut node =
         SimNode::new(Simulator::new(config), lcm, options).context("starting the simulator")?;

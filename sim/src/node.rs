@@ -20,7 +20,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use lcm_rs::{Lcm, LcmError, Message, Received, Subscription};
 use msgs::channels;
-use msgs::stp::{SimControl, TeamCommands};
+use msgs::stp::{SimControl, SimControlResult, TeamCommands};
 use tracing::{info, warn};
 
 use lockstep::{AnswerLog, ResendClock, SentFrame};
@@ -236,13 +236,15 @@ impl SimNode {
         let mut realtime_clock: Option<(Instant, f64)> = None;
         let frames_at_start = self.sim.stats().frames;
         while !self.finished(frames_at_start) {
-            self.take_controls();
+            self.take_controls()?;
             // A reset took simulation time back: the wall clock starts again from it.
             if matches!(realtime_clock, Some((_, t0)) if self.sim.time() + 1e-9 < t0) {
                 realtime_clock = None;
             }
             if self.sim.paused() {
                 self.lcm.handle_timeout(Duration::from_millis(20))?;
+                // Peers may carry the request that resumes.
+                self.pump_peers()?;
                 self.take_commands();
                 realtime_clock = None;
                 continue;
@@ -319,12 +321,36 @@ impl SimNode {
         Ok(sent)
     }
 
-    fn take_controls(&mut self) {
+    /// Applies the waiting `SIM_CONTROL` requests in order and answers each on
+    /// `SIM_CONTROL_RESULT`.
+    fn take_controls(&mut self) -> Result<(), NodeError> {
         for request in self.control.drain() {
-            if self.sim.apply_control(&request.message).is_ok() {
-                info!("SIM_CONTROL request {} applied", request.message.request_id);
-            }
+            let request_id = request.message.request_id;
+            let result = match self.sim.apply_control(&request.message) {
+                Ok(()) => {
+                    info!("SIM_CONTROL request {request_id} applied");
+                    SimControlResult {
+                        request_id,
+                        applied: true,
+                        field: String::new(),
+                        message: String::new(),
+                    }
+                }
+                Err(e) => SimControlResult {
+                    request_id,
+                    applied: false,
+                    field: e.field,
+                    message: e.message,
+                },
+            };
+            self.lcm
+                .publish_message(channels::SIM_CONTROL_RESULT, &result)
+                .map_err(|source| NodeError::Publish {
+                    channel: channels::SIM_CONTROL_RESULT,
+                    source,
+                })?;
         }
+        Ok(())
     }
 
     /// Hands received commands to the simulator; marks teams that answered the current frame.
@@ -409,7 +435,7 @@ impl SimNode {
             let wait = (budget - elapsed).min(resend.until_next(now).unwrap_or(Duration::MAX));
             self.lcm.handle_timeout(wait)?;
         }
-        self.take_controls();
+        self.take_controls()?;
         self.sim.advance();
         Ok(())
     }
@@ -461,7 +487,7 @@ impl SimNode {
             }
             self.lcm.handle_timeout(due - now)?;
         }
-        self.take_controls();
+        self.take_controls()?;
         self.sim.advance();
         self.publish_frame()?;
         self.pump_peers()

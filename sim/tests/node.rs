@@ -270,10 +270,13 @@ fn in_realtime_a_robot_without_fresh_commands_brakes_to_a_stop() {
 }
 
 #[test]
-fn sim_control_over_lcm_teleports_pauses_and_refuses_bad_requests() {
+fn sim_control_over_lcm_teleports_pauses_refuses_bad_requests_and_answers_each() {
     let config = support::config(ModelKind::Ideal, 2, 0);
     let lcm = Lcm::new("memq://").expect("memq");
     let vision = vision_queue(&lcm);
+    let results = lcm
+        .subscribe_message::<msgs::stp::SimControlResult>(channels::SIM_CONTROL_RESULT)
+        .expect("SIM_CONTROL_RESULT");
     let options = NodeOptions {
         wait_for: WaitFor::Auto,
         max_frames: Some(40),
@@ -319,4 +322,19 @@ fn sim_control_over_lcm_teleports_pauses_and_refuses_bad_requests() {
         "the refused teleport moved robot 0"
     );
     assert_eq!(node.simulator().realism_name(), "none");
+    lcm.handle_timeout(std::time::Duration::from_millis(20))
+        .expect("LCM");
+    let answers: Vec<_> = results
+        .drain()
+        .into_iter()
+        .map(|r| (r.message.request_id, r.message.applied, r.message.field))
+        .collect();
+    assert_eq!(
+        answers,
+        [
+            (1, true, String::new()),
+            (2, false, "teleports[0]".to_string()),
+            (3, false, "realism_profile".to_string())
+        ]
+    );
 }

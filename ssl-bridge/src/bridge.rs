@@ -31,6 +31,8 @@ pub const REFEREE_GROUP: SocketAddrV4 = SocketAddrV4::new(Ipv4Addr::new(224, 5, 
 /// The simulation protocol's robot control ports.
 pub const BLUE_CONTROL_PORT: u16 = 10301;
 pub const YELLOW_CONTROL_PORT: u16 = 10302;
+/// The simulation protocol's simulator control port.
+pub const SIMULATOR_CONTROL_PORT: u16 = 10300;
 /// grSim's command port.
 pub const GRSIM_PORT: u16 = 20011;
 /// Datagrams read from one socket in one turn at most.

@@ -102,6 +102,17 @@ pub fn stage_from_wire(code: i32) -> Option<Stage> {
     SslStage::try_from(code).ok().map(stage_from_ssl)
 }
 
+/// The project's team for the game controller's team number (`ssl_gc_common.proto`'s `Team`:
+/// 1 yellow, 2 blue); `None` for unknown.
+pub fn team_from_wire(code: i32) -> Option<TeamColor> {
+    use crate::simulation::Team;
+    match Team::try_from(code).ok()? {
+        Team::Yellow => Some(TeamColor::Yellow),
+        Team::Blue => Some(TeamColor::Blue),
+        Team::Unknown => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -184,5 +195,14 @@ mod tests {
         for stage in Stage::ALL {
             assert_eq!(stage_from_ssl(stage_to_ssl(stage)), stage);
         }
+    }
+
+    #[test]
+    fn teams_by_the_common_number() {
+        assert_eq!(team_from_wire(1), Some(TeamColor::Yellow));
+        assert_eq!(team_from_wire(2), Some(TeamColor::Blue));
+        assert_eq!(team_from_wire(0), None);
+        assert_eq!(team_from_wire(3), None);
+        assert_eq!(team_from_wire(-1), None);
     }
 }

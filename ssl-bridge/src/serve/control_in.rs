@@ -4,18 +4,11 @@
 //! league's, a number that is not finite) is left out and answered with an error naming it.
 
 use msgs::stp::{RobotCommand as StpCommand, TeamCommands, Twist2d};
-use ssl_proto::simulation::{
-    robot_move_command, RobotControl, RobotControlResponse, SimulatorError,
-};
+use ssl_proto::simulation::{robot_move_command, RobotControl, RobotControlResponse};
 use vocab::rules::MAX_ROBOT_ID;
 use vocab::{RobotConfig, TeamColor};
 
-fn error(code: &str, message: String) -> SimulatorError {
-    SimulatorError {
-        code: Some(code.into()),
-        message: Some(message),
-    }
-}
+use crate::serve::simulator_error as error;
 
 /// `control` from `team` as the team's commands for frame `frame_number`, and the response.
 pub fn team_commands(

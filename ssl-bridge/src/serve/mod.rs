@@ -5,6 +5,9 @@
 //! - [`referee_out`]: `referee_state` as the game controller's referee message.
 //! - [`control_in`]: the simulation protocol's robot control read into `team_commands`, with
 //!   the response that names what is not supported.
+//! - [`sim_command_in`]: the simulator command (teleports, pause, config) read into a
+//!   `SIM_CONTROL` request, with errors for what is not supported.
+//! - [`simulator_port`]: the simulator control port that takes those commands and answers them.
 //! - [`server`]: the sockets and the simulator node's peer that runs them.
 
 pub mod cameras;
@@ -12,3 +15,16 @@ pub mod control_in;
 pub mod geometry;
 pub mod referee_out;
 pub mod server;
+pub mod sim_command_in;
+pub mod simulator_port;
+
+/// A simulation protocol error: a code a program can act on, a message a person can.
+pub(crate) fn simulator_error(
+    code: &str,
+    message: impl Into<String>,
+) -> ssl_proto::simulation::SimulatorError {
+    ssl_proto::simulation::SimulatorError {
+        code: Some(code.into()),
+        message: Some(message.into()),
+    }
+}

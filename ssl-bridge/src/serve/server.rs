@@ -2,8 +2,10 @@
 //! the cameras' detection frames (with the geometry every so often) on the vision group, every
 //! `REFEREE` state as a referee message on the referee group, and robot control arriving on the
 //! teams' ports goes in as `COMMANDS_<TEAM>`, each answered with a robot control response.
-//! Sockets bind to the configured interface (127.0.0.1 unless told otherwise). In tournament
-//! mode a team's control is taken from the first address that sent it only.
+//! Simulator commands (teleports, pause) are taken on the simulator control port when it is
+//! asked for ([`crate::serve::simulator_port`]). Sockets bind to the configured interface
+//! (127.0.0.1 unless told otherwise). In tournament mode a team's control is taken from the
+//! first address that sent it only.
 
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
 
@@ -22,6 +24,7 @@ use crate::serve::cameras::{detection_frames, Camera};
 use crate::serve::control_in::team_commands;
 use crate::serve::geometry::geometry;
 use crate::serve::referee_out::referee_message;
+use crate::serve::simulator_port::{SimulatorControlFrom, SimulatorPort};
 
 /// Where simulators send vision.
 pub const SIM_VISION_GROUP: SocketAddrV4 = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), 10020);
@@ -40,6 +43,8 @@ pub struct ServerConfig {
     pub field: FieldConfig,
     pub robot: RobotConfig,
     pub tournament: bool,
+    /// The simulator control port, when simulator commands are taken at all, and from whom.
+    pub simulator_control: Option<(u16, SimulatorControlFrom)>,
 }
 
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
@@ -48,6 +53,8 @@ pub struct ServerTraffic {
     pub referee_sent: u64,
     pub controls_received: u64,
     pub control_errors: u64,
+    pub simulator_commands: u64,
+    pub simulator_errors: u64,
 }
 
 pub struct SslServer {
@@ -61,6 +68,9 @@ pub struct SslServer {
     control: [UdpSocket; 2],
     /// In tournament mode, the address each team's control comes from.
     sources: [Option<SocketAddr>; 2],
+    simulator: Option<SimulatorPort>,
+    /// The newest frame the cameras sent: what a teleport leaves unset keeps its value.
+    seen: Option<VisionFrame>,
     last_capture_us: Option<i64>,
     last_frame_number: i64,
     camera_frames: u32,
@@ -106,8 +116,19 @@ impl SslServer {
             bind(config.control_ports[0])?,
             bind(config.control_ports[1])?,
         ];
+        let simulator = match &config.simulator_control {
+            Some((port, from)) => Some(SimulatorPort::bind(
+                config.interface,
+                *port,
+                from.clone(),
+                &lcm,
+            )?),
+            None => None,
+        };
         Ok(SslServer {
             cameras: Camera::for_field(&config.field),
+            simulator,
+            seen: None,
             out: multicast_sender(config.interface)?,
             config,
             lcm,
@@ -126,7 +147,17 @@ impl SslServer {
     }
 
     pub fn traffic(&self) -> ServerTraffic {
-        self.traffic
+        let mut traffic = self.traffic;
+        if let Some(port) = &self.simulator {
+            traffic.simulator_commands = port.commands;
+            traffic.simulator_errors = port.errors;
+        }
+        traffic
+    }
+
+    /// The simulator control port actually bound, when there is one.
+    pub fn simulator_address(&self) -> Option<SocketAddr> {
+        self.simulator.as_ref().and_then(SimulatorPort::local_addr)
     }
 
     pub fn refusals(&self) -> &Refusals {
@@ -142,10 +173,17 @@ impl SslServer {
     }
 
     pub fn status_line(&self) -> String {
-        let t = self.traffic;
+        let t = self.traffic();
+        let simulator = match &self.simulator {
+            Some(_) => format!(
+                "{} simulator commands ({} errors answered); ",
+                t.simulator_commands, t.simulator_errors
+            ),
+            None => String::new(),
+        };
         format!(
             "ssl: {} camera frames, {} referee messages sent; {} robot controls received ({} \
-             errors answered); {}",
+             errors answered); {simulator}{}",
             t.camera_frames_sent,
             t.referee_sent,
             t.controls_received,
@@ -163,9 +201,22 @@ impl SslServer {
             self.on_referee(&received.message)?;
         }
         let mut buffer = std::mem::take(&mut self.buffer);
-        let result = self.take_control(&mut buffer);
+        let result = self
+            .take_control(&mut buffer)
+            .and_then(|()| self.take_simulator_commands(&mut buffer));
         self.buffer = buffer;
         result
+    }
+
+    fn take_simulator_commands(&mut self, buffer: &mut [u8]) -> Result<(), String> {
+        let Some(port) = &mut self.simulator else {
+            return Ok(());
+        };
+        let vision_port = port.pump(&self.lcm, self.seen.as_ref(), buffer, &mut self.refusals)?;
+        if let Some(vision_port) = vision_port {
+            self.config.vision = SocketAddrV4::new(*self.config.vision.ip(), vision_port);
+        }
+        Ok(())
     }
 
     fn send(&mut self, bytes: &[u8], to: SocketAddrV4) -> Result<(), String> {
@@ -182,6 +233,7 @@ impl SslServer {
             return Ok(());
         }
         self.last_capture_us = Some(frame.capture_time_us);
+        self.seen = Some(frame.clone());
         let detections = detection_frames(frame, &self.cameras, self.camera_frames);
         for (k, detection) in detections.into_iter().enumerate() {
             let with_geometry = k == 0 && self.camera_frames % GEOMETRY_EVERY == 0;

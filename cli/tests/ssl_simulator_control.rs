@@ -1,0 +1,148 @@
+//! `stp sim --ssl --ssl-simulator-control` as an SSL AI drives it, over real UDP on loopback:
+//! a teleport is answered without errors and the cameras then see the ball where it was put;
+//! a pause stops the cameras, a resume starts them again; an unsupported field is answered with
+//! its error code.
+
+mod support;
+
+use std::net::{Ipv4Addr, SocketAddrV4, UdpSocket};
+use std::process::{Child, Stdio};
+use std::time::{Duration, Instant};
+
+use prost::Message;
+use ssl_bridge::net::join_multicast;
+use ssl_proto::simulation::{SimulatorCommand, SimulatorControl, SimulatorResponse, TeleportBall};
+use ssl_proto::vision::SslWrapperPacket;
+use support::stp_in_repo as stp;
+
+fn free_port() -> u16 {
+    UdpSocket::bind("127.0.0.1:0")
+        .and_then(|s| s.local_addr())
+        .map(|a| a.port())
+        .expect("an ephemeral port")
+}
+
+struct Killed(Child);
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn ask(client: &UdpSocket, to: SocketAddrV4, command: &SimulatorCommand) -> SimulatorResponse {
+    client.send_to(&command.encode_to_vec(), to).expect("sent");
+    let mut buffer = [0u8; 4096];
+    let (len, _) = client.recv_from(&mut buffer).expect("a simulator response");
+    SimulatorResponse::decode(&buffer[..len]).expect("a response")
+}
+
+fn speed(speed: f32) -> SimulatorCommand {
+    SimulatorCommand {
+        control: Some(SimulatorControl {
+            simulation_speed: Some(speed),
+            ..Default::default()
+        }),
+        config: None,
+    }
+}
+
+/// The ball positions (mm) of the detection packets that arrive within `window`.
+fn balls_seen(vision: &UdpSocket, window: Duration) -> Vec<(f32, f32)> {
+    let mut buffer = vec![0u8; 65_536];
+    let until = Instant::now() + window;
+    let mut seen = Vec::new();
+    while Instant::now() < until {
+        let Ok(len) = vision.recv(&mut buffer) else {
+            continue;
+        };
+        let Ok(packet) = SslWrapperPacket::decode(&buffer[..len]) else {
+            continue;
+        };
+        for ball in packet.detection.iter().flat_map(|d| &d.balls) {
+            seen.push((ball.x, ball.y));
+        }
+    }
+    seen
+}
+
+#[test]
+fn an_ssl_ai_teleports_the_ball_pauses_and_resumes_the_simulator() {
+    let vision_group = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), free_port());
+    let control = SocketAddrV4::new(Ipv4Addr::LOCALHOST, free_port());
+    let _sim = Killed(
+        stp()
+            .args(["sim", "--ssl", "--url", "memq://", "--seconds", "30"])
+            .args(["--no-referee", "--realism", "none"])
+            .args(["--ssl-vision", &vision_group.to_string()])
+            .args(["--ssl-referee", &format!("224.5.23.1:{}", free_port())])
+            .args([
+                "--ssl-control-ports",
+                &format!("{},{}", free_port(), free_port()),
+            ])
+            .args(["--ssl-simulator-control", &control.port().to_string()])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("stp sim starts"),
+    );
+    let vision = join_multicast(vision_group, Ipv4Addr::LOCALHOST).expect("joined on loopback");
+    vision.set_nonblocking(false).expect("blocking");
+    vision
+        .set_read_timeout(Some(Duration::from_millis(50)))
+        .expect("a timeout");
+    let started = Instant::now();
+    while balls_seen(&vision, Duration::from_millis(100)).is_empty() {
+        assert!(
+            started.elapsed() < Duration::from_secs(20),
+            "the simulator never sent vision"
+        );
+    }
+    let client = UdpSocket::bind("127.0.0.1:0").expect("a socket");
+    client
+        .set_read_timeout(Some(Duration::from_secs(2)))
+        .expect("a timeout");
+    let teleport = SimulatorCommand {
+        control: Some(SimulatorControl {
+            teleport_ball: Some(TeleportBall {
+                x: Some(2.0),
+                y: Some(-1.0),
+                vx: Some(0.0),
+                vy: Some(0.0),
+                ..Default::default()
+            }),
+            ..Default::default()
+        }),
+        config: None,
+    };
+    let answer = ask(&client, control, &teleport);
+    assert!(answer.errors.is_empty(), "{answer:?}");
+    let seen = balls_seen(&vision, Duration::from_millis(300));
+    let last = *seen.last().expect("the ball is seen after the teleport");
+    assert!(
+        (last.0 - 2000.0).abs() < 20.0 && (last.1 + 1000.0).abs() < 20.0,
+        "the ball is at {last:?} mm"
+    );
+
+    assert!(ask(&client, control, &speed(0.0)).errors.is_empty());
+    // What was on its way when the pause came may still arrive; then nothing.
+    let _ = balls_seen(&vision, Duration::from_millis(100));
+    assert!(
+        balls_seen(&vision, Duration::from_millis(400)).is_empty(),
+        "the cameras go on while paused"
+    );
+    assert!(ask(&client, control, &speed(1.0)).errors.is_empty());
+    assert!(
+        !balls_seen(&vision, Duration::from_millis(400)).is_empty(),
+        "the cameras do not start again after a resume"
+    );
+
+    let answer = ask(&client, control, &speed(3.0));
+    let codes: Vec<_> = answer
+        .errors
+        .iter()
+        .filter_map(|e| e.code.clone())
+        .collect();
+    assert_eq!(codes, ["UNSUPPORTED_SIMULATION_SPEED"]);
+}
