@@ -1,4 +1,5 @@
-//! `stp log show`: print the messages of an LCM log file (as `lcm-logger` writes it).
+//! `stp log show`: print the messages of an LCM log file (as `lcm-logger` writes it), or the
+//! records of a league log file (`SSL_LOG_FILE`, plain or gzip).
 
 use std::io::Write;
 
@@ -9,9 +10,9 @@ use crate::describe::describe;
 
 #[derive(Debug, clap::Args)]
 pub struct LogShowArgs {
-    /// The log file.
+    /// The log file: an LCM log, or a league log (recognised by its header).
     pub file: std::path::PathBuf,
-    /// Only channels matching this regular expression (whole name).
+    /// Only channels matching this regular expression (whole name; LCM logs).
     #[arg(long)]
     pub channel: Option<String>,
     /// One JSON object per message instead of a readable line.
@@ -20,6 +21,15 @@ pub struct LogShowArgs {
 }
 
 pub fn run(args: &LogShowArgs) -> anyhow::Result<()> {
+    if crate::ssl_log_show::is_ssl_log(&args.file) {
+        if args.channel.is_some() {
+            anyhow::bail!(
+                "--channel filters LCM logs; {} is a league log",
+                args.file.display()
+            );
+        }
+        return crate::ssl_log_show::run(&args.file, args.json);
+    }
     let filter = args
         .channel
         .as_deref()

@@ -20,6 +20,7 @@ mod sim_cmd;
 mod sim_ssl_args;
 mod spy;
 mod ssl_bridge_cmd;
+mod ssl_log_show;
 mod train_cmd;
 
 use clap::{Parser, Subcommand};
@@ -99,7 +100,7 @@ enum Command {
 
 #[derive(Debug, Subcommand)]
 enum LogCommand {
-    /// Print the messages of a log written by lcm-logger, decoded.
+    /// Print the messages of a log, decoded: an LCM log (lcm-logger) or a league log file.
     Show(log_show::LogShowArgs),
 }
 

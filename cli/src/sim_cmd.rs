@@ -172,8 +172,11 @@ pub fn run(args: &SimArgs) -> Result<()> {
         stats.controls_rejected
     );
     if let Some(server) = &ssl {
-        if let Ok(server) = server.lock() {
+        if let Ok(mut server) = server.lock() {
             println!("{}", server.status_line());
+            if let Some(records) = server.finish_recording().map_err(anyhow::Error::msg)? {
+                println!("recorded {records} SSL packets");
+            }
         }
     }
     if let Some(path) = &args.json {

@@ -41,6 +41,10 @@ pub struct SslServeArgs {
     /// Tournament mode: the addresses simulator commands are taken from (comma-separated).
     #[arg(long, value_delimiter = ',', default_values_t = [Ipv4Addr::LOCALHOST])]
     pub ssl_simulator_control_from: Vec<Ipv4Addr>,
+    /// Write every SSL vision and referee packet sent into this league log file (gzip when
+    /// the name ends in .gz); `stp log show` reads it, `stp ssl-bridge --replay` plays it.
+    #[arg(long)]
+    pub record: Option<std::path::PathBuf>,
 }
 
 impl Default for SslServeArgs {
@@ -54,6 +58,7 @@ impl Default for SslServeArgs {
             ssl_control_ports: vec![BLUE_CONTROL_PORT, YELLOW_CONTROL_PORT],
             ssl_simulator_control: None,
             ssl_simulator_control_from: vec![Ipv4Addr::LOCALHOST],
+            record: None,
         }
     }
 }
@@ -68,6 +73,9 @@ impl SslServeArgs {
         if !self.ssl {
             if self.ssl_simulator_control.is_some() {
                 bail!("--ssl-simulator-control needs --ssl");
+            }
+            if self.record.is_some() {
+                bail!("--record writes the SSL side's packets: it needs --ssl");
             }
             return Ok(None);
         }
@@ -89,6 +97,7 @@ impl SslServeArgs {
             robot: robot.clone(),
             tournament: self.ssl_tournament,
             simulator_control: self.ssl_simulator_control.map(|port| (port, from)),
+            record: self.record.clone(),
         }))
     }
 
@@ -102,8 +111,12 @@ impl SslServeArgs {
             Some(port) => format!(", simulator control {port}"),
             None => String::new(),
         };
+        let record = match &self.record {
+            Some(path) => format!(", recording to {}", path.display()),
+            None => String::new(),
+        };
         format!(
-            "SSL on {}: vision {}, referee {}, robot control (blue, yellow) {:?}{simulator}{}",
+            "SSL on {}: vision {}, referee {}, robot control (blue, yellow) {:?}{simulator}{record}{}",
             self.ssl_interface,
             self.ssl_vision,
             self.ssl_referee,

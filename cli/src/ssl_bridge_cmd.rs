@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use ssl_bridge::bridge::{
-    Bridge, BridgeConfig, CommandSink, BLUE_CONTROL_PORT, GRSIM_PORT, REFEREE_GROUP, VISION_GROUP,
-    YELLOW_CONTROL_PORT,
+    Bridge, BridgeConfig, CommandSink, PacketSource, BLUE_CONTROL_PORT, GRSIM_PORT, REFEREE_GROUP,
+    VISION_GROUP, YELLOW_CONTROL_PORT,
 };
 use vocab::TeamColor;
 
@@ -55,7 +55,17 @@ pub struct SslBridgeArgs {
     /// Seconds between status lines (0: only on exit).
     #[arg(long, default_value_t = 5.0)]
     pub status_every: f64,
+    /// Play this league log file (plain or gzip) into the team's world instead of listening on
+    /// the groups; the bridge ends after its last record.
+    #[arg(long)]
+    pub replay: Option<std::path::PathBuf>,
+    /// With --replay: times the recorded pace (2: twice as fast).
+    #[arg(long, default_value_t = 1.0, requires = "replay")]
+    pub speed: f64,
 }
+
+/// After a replay's last record, the team's last commands still come through this long.
+const REPLAY_TAIL: Duration = Duration::from_millis(300);
 
 fn simulator_address(args: &SslBridgeArgs, team: TeamColor) -> Result<SocketAddr> {
     let port = match (args.commands, team) {
@@ -95,8 +105,16 @@ pub fn run(args: &SslBridgeArgs) -> Result<()> {
         CommandsArg::Off => CommandSink::Off,
     };
     let lcm = lcm_rs::Lcm::new(&args.url)?;
+    let source = match &args.replay {
+        Some(path) => PacketSource::Replay {
+            path: path.clone(),
+            speed: args.speed,
+        },
+        None => PacketSource::Multicast,
+    };
     let config = BridgeConfig {
         team,
+        source: source.clone(),
         vision: args.vision,
         referee: args.referee,
         interface: args.interface,
@@ -105,17 +123,30 @@ pub fn run(args: &SslBridgeArgs) -> Result<()> {
         robot,
     };
     let mut bridge = Bridge::new(config, lcm).map_err(anyhow::Error::msg)?;
+    let input = match &source {
+        PacketSource::Multicast => format!(
+            "vision {}, referee {} on {}",
+            args.vision, args.referee, args.interface
+        ),
+        PacketSource::Replay { path, speed } => {
+            format!("replaying {} at {speed}x", path.display())
+        }
+    };
     eprintln!(
-        "stp ssl-bridge: {} team; vision {}, referee {} on {}; commands {:?}; LCM {}",
+        "stp ssl-bridge: {} team; {input}; commands {:?}; LCM {}",
         team.name(),
-        args.vision,
-        args.referee,
-        args.interface,
         commands,
         args.url
     );
     let mut last_status = Instant::now();
+    let mut replay_ended: Option<Instant> = None;
     while !crate::interrupt::requested() {
+        if bridge.replay_finished() {
+            let ended = *replay_ended.get_or_insert_with(Instant::now);
+            if ended.elapsed() >= REPLAY_TAIL {
+                break;
+            }
+        }
         bridge
             .turn(ssl_bridge::net::POLL)
             .map_err(anyhow::Error::msg)?;

@@ -110,3 +110,58 @@ fn shows_a_log_recorded_by_lcm_logger() {
     // Consecutive frame numbers: nothing lost or reordered once the logger listened.
     assert!(frames.windows(2).all(|w| w[1] == w[0] + 1), "{frames:?}");
 }
+
+#[test]
+fn shows_a_league_log_recorded_by_the_ssl_simulator_and_names_damage() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("match.log.gz");
+    let port = support::free_udp_port;
+    support::succeeds(
+        support::stp_in_repo()
+            .args(["sim", "--ssl", "--url", "memq://", "--seconds", "0.5"])
+            .args(["--ssl-vision", &format!("224.5.23.2:{}", port())])
+            .args(["--ssl-referee", &format!("224.5.23.1:{}", port())])
+            .args(["--ssl-control-ports", &format!("{},{}", port(), port())])
+            .arg("--record")
+            .arg(&path),
+    );
+    let out = support::succeeds(
+        Command::new(env!("CARGO_BIN_EXE_stp"))
+            .args(["log", "show", "--json"])
+            .arg(&path),
+    );
+    let records = support::json_lines(out.stdout);
+    let vision: Vec<_> = records.iter().filter(|r| r["type"] == "vision").collect();
+    let referee: Vec<_> = records.iter().filter(|r| r["type"] == "referee").collect();
+    // Four cameras a frame, 50 frames; the referee at least every 100 ms.
+    assert_eq!(vision.len(), 200);
+    assert!(referee.len() >= 5, "{} referee records", referee.len());
+    assert_eq!(vision[0]["message"]["geometry"]["field_length_mm"], 9000);
+    let cameras: std::collections::BTreeSet<_> = vision
+        .iter()
+        .map(|r| r["message"]["camera_id"].as_u64().unwrap())
+        .collect();
+    assert_eq!(cameras.len(), 4);
+    assert!(referee[0]["message"]["command"].is_string());
+
+    // Cut inside a record: the records before it are shown, then the error names the file,
+    // the record and the byte.
+    let plain = dir.path().join("cut.log");
+    let mut bytes = b"SSL_LOG_FILE\0\0\0\x01".to_vec();
+    bytes.extend_from_slice(&7i64.to_be_bytes());
+    bytes.extend_from_slice(&4i32.to_be_bytes());
+    bytes.extend_from_slice(&100i32.to_be_bytes());
+    bytes.extend_from_slice(&[0; 10]);
+    std::fs::write(&plain, &bytes).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_stp"))
+        .args(["log", "show"])
+        .arg(&plain)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("cut.log") && err.contains("record 1") && err.contains("byte 16"),
+        "{err}"
+    );
+}

@@ -6,40 +6,20 @@
 
 mod support;
 
-use std::net::UdpSocket;
-use std::process::{Child, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use support::stp_in_repo as stp;
+use support::{free_udp_port, stp_in_repo as stp, Killed};
 
 const SECONDS: f64 = 30.0;
-
-/// A UDP port nothing on this machine uses now.
-fn free_port() -> u16 {
-    UdpSocket::bind("127.0.0.1:0")
-        .and_then(|s| s.local_addr())
-        .map(|a| a.port())
-        .expect("an ephemeral port")
-}
-
-struct Killed(Vec<Child>);
-
-impl Drop for Killed {
-    fn drop(&mut self) {
-        for child in &mut self.0 {
-            let _ = child.kill();
-            let _ = child.wait();
-        }
-    }
-}
 
 #[test]
 fn two_teams_play_through_their_bridges_against_the_ssl_simulator() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let summary = dir.path().join("sim.json");
-    let vision = format!("224.5.23.2:{}", free_port());
-    let referee = format!("224.5.23.1:{}", free_port());
-    let (blue, yellow) = (free_port(), free_port());
+    let vision = format!("224.5.23.2:{}", free_udp_port());
+    let referee = format!("224.5.23.1:{}", free_udp_port());
+    let (blue, yellow) = (free_udp_port(), free_udp_port());
     let mut sim = stp()
         .args([
             "sim",
@@ -66,7 +46,7 @@ fn two_teams_play_through_their_bridges_against_the_ssl_simulator() {
         .expect("stp sim starts");
     let mut others = Killed(Vec::new());
     for (team, port) in [("yellow", yellow), ("blue", blue)] {
-        let url = format!("udpm://239.255.76.67:{}?ttl=0", free_port());
+        let url = format!("udpm://239.255.76.67:{}?ttl=0", free_udp_port());
         others.0.push(
             stp()
                 .args(["ssl-bridge", "--team", team, "--interface", "127.0.0.1"])

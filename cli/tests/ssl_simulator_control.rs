@@ -6,30 +6,14 @@
 mod support;
 
 use std::net::{Ipv4Addr, SocketAddrV4, UdpSocket};
-use std::process::{Child, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 use prost::Message;
 use ssl_bridge::net::join_multicast;
 use ssl_proto::simulation::{SimulatorCommand, SimulatorControl, SimulatorResponse, TeleportBall};
 use ssl_proto::vision::SslWrapperPacket;
-use support::stp_in_repo as stp;
-
-fn free_port() -> u16 {
-    UdpSocket::bind("127.0.0.1:0")
-        .and_then(|s| s.local_addr())
-        .map(|a| a.port())
-        .expect("an ephemeral port")
-}
-
-struct Killed(Child);
-
-impl Drop for Killed {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
+use support::{free_udp_port, stp_in_repo as stp, Killed};
 
 fn ask(client: &UdpSocket, to: SocketAddrV4, command: &SimulatorCommand) -> SimulatorResponse {
     client.send_to(&command.encode_to_vec(), to).expect("sent");
@@ -69,24 +53,22 @@ fn balls_seen(vision: &UdpSocket, window: Duration) -> Vec<(f32, f32)> {
 
 #[test]
 fn an_ssl_ai_teleports_the_ball_pauses_and_resumes_the_simulator() {
-    let vision_group = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), free_port());
-    let control = SocketAddrV4::new(Ipv4Addr::LOCALHOST, free_port());
-    let _sim = Killed(
-        stp()
-            .args(["sim", "--ssl", "--url", "memq://", "--seconds", "30"])
-            .args(["--no-referee", "--realism", "none"])
-            .args(["--ssl-vision", &vision_group.to_string()])
-            .args(["--ssl-referee", &format!("224.5.23.1:{}", free_port())])
-            .args([
-                "--ssl-control-ports",
-                &format!("{},{}", free_port(), free_port()),
-            ])
-            .args(["--ssl-simulator-control", &control.port().to_string()])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("stp sim starts"),
-    );
+    let vision_group = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), free_udp_port());
+    let control = SocketAddrV4::new(Ipv4Addr::LOCALHOST, free_udp_port());
+    let _sim = Killed(vec![stp()
+        .args(["sim", "--ssl", "--url", "memq://", "--seconds", "30"])
+        .args(["--no-referee", "--realism", "none"])
+        .args(["--ssl-vision", &vision_group.to_string()])
+        .args(["--ssl-referee", &format!("224.5.23.1:{}", free_udp_port())])
+        .args([
+            "--ssl-control-ports",
+            &format!("{},{}", free_udp_port(), free_udp_port()),
+        ])
+        .args(["--ssl-simulator-control", &control.port().to_string()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("stp sim starts")]);
     let vision = join_multicast(vision_group, Ipv4Addr::LOCALHOST).expect("joined on loopback");
     vision.set_nonblocking(false).expect("blocking");
     vision

@@ -1,10 +1,10 @@
-//! The bridge at work: each turn it reads what arrived on the vision and referee groups and
-//! publishes it on `VISION` and `REFEREE`, forwards the team's `COMMANDS_<TEAM>` to the
+//! The bridge at work: each turn it reads what arrived on the vision and referee groups (or,
+//! replaying a league log, what is due) and publishes it on `VISION` and `REFEREE`, forwards the team's `COMMANDS_<TEAM>` to the
 //! simulator, and reads the simulator's answers. Bad input is refused and counted; nothing
 //! stops the bridge but its sockets failing.
 
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use lcm_rs::{Lcm, Received, Subscription};
 use msgs::channels;
@@ -21,6 +21,7 @@ use crate::commands_out::{grsim_packet, robot_control};
 use crate::net::{drain, join_multicast, sender, MAX_DATAGRAM};
 use crate::referee_in::RefereeReader;
 use crate::refusals::Refusals;
+use crate::replay::{Due, Replay};
 use crate::vision_in::read_frame;
 use crate::vision_out::vision_frame;
 
@@ -37,6 +38,10 @@ pub const SIMULATOR_CONTROL_PORT: u16 = 10300;
 pub const GRSIM_PORT: u16 = 20011;
 /// Datagrams read from one socket in one turn at most.
 const DATAGRAMS_PER_TURN: usize = 256;
+/// After vision arrives, the socket is read again this often while more keeps coming ...
+const SETTLE_STEP: Duration = Duration::from_micros(200);
+/// ... for this long at most (cameras at different phases send every few milliseconds).
+const SETTLE_MAX: Duration = Duration::from_millis(2);
 
 /// Where the team's commands go.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,9 +54,22 @@ pub enum CommandSink {
     Off,
 }
 
+/// Where the vision and referee packets come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PacketSource {
+    /// The multicast groups, joined on the interface.
+    Multicast,
+    /// A league log file, played at `speed` times its recorded pace.
+    Replay {
+        path: std::path::PathBuf,
+        speed: f64,
+    },
+}
+
 #[derive(Debug, Clone)]
 pub struct BridgeConfig {
     pub team: TeamColor,
+    pub source: PacketSource,
     pub vision: SocketAddrV4,
     pub referee: SocketAddrV4,
     /// The interface the groups are joined on and commands sent from.
@@ -73,11 +91,18 @@ pub struct Traffic {
     pub ball_contacts: u64,
 }
 
+enum Input {
+    Sockets {
+        vision: UdpSocket,
+        referee: UdpSocket,
+    },
+    Replay(Replay),
+}
+
 pub struct Bridge {
     config: BridgeConfig,
     lcm: Lcm,
-    vision: UdpSocket,
-    referee: UdpSocket,
+    input: Input,
     out: Option<UdpSocket>,
     commands: Subscription<Received<TeamCommands>>,
     merge: CameraMerge,
@@ -93,8 +118,13 @@ pub struct Bridge {
 
 impl Bridge {
     pub fn new(config: BridgeConfig, lcm: Lcm) -> Result<Bridge, String> {
-        let vision = join_multicast(config.vision, config.interface)?;
-        let referee = join_multicast(config.referee, config.interface)?;
+        let input = match &config.source {
+            PacketSource::Multicast => Input::Sockets {
+                vision: join_multicast(config.vision, config.interface)?,
+                referee: join_multicast(config.referee, config.interface)?,
+            },
+            PacketSource::Replay { path, speed } => Input::Replay(Replay::open(path, *speed)?),
+        };
         let out = match config.commands {
             CommandSink::Off => None,
             _ => Some(sender(config.interface)?),
@@ -107,8 +137,7 @@ impl Bridge {
         Ok(Bridge {
             config,
             lcm,
-            vision,
-            referee,
+            input,
             out,
             commands,
             merge: CameraMerge::default(),
@@ -128,6 +157,44 @@ impl Bridge {
 
     pub fn traffic(&self) -> Traffic {
         self.traffic
+    }
+
+    /// True when a replayed log has been played to its end (never for live input).
+    pub fn replay_finished(&self) -> bool {
+        matches!(&self.input, Input::Replay(replay) if replay.finished())
+    }
+
+    /// The vision and referee packets that arrived (or, replaying, are due).
+    fn take_input(&mut self, buffer: &mut [u8]) -> Result<Due, String> {
+        let mut due = Due::default();
+        match &mut self.input {
+            Input::Sockets { vision, referee } => {
+                let mut read = |due: &mut Due| {
+                    drain(vision, buffer, DATAGRAMS_PER_TURN, |data, _| {
+                        due.vision.push(data.to_vec())
+                    })
+                    .map_err(|e| format!("reading vision on {}: {e}", self.config.vision))
+                };
+                // The cameras of one capture arrive microseconds apart: once a packet is in,
+                // the rest of its moment is waited for briefly, so that a turn does not cut a
+                // capture in two (robots of the late cameras would be reported unseen).
+                if read(&mut due)? > 0 {
+                    let settle_until = Instant::now() + SETTLE_MAX;
+                    while Instant::now() < settle_until {
+                        std::thread::sleep(SETTLE_STEP);
+                        if read(&mut due)? == 0 {
+                            break;
+                        }
+                    }
+                }
+                drain(referee, buffer, DATAGRAMS_PER_TURN, |data, _| {
+                    due.referee.push(data.to_vec())
+                })
+                .map_err(|e| format!("reading the referee on {}: {e}", self.config.referee))?;
+            }
+            Input::Replay(replay) => due = replay.due(Instant::now(), &mut self.refusals),
+        }
+        Ok(due)
     }
 
     /// One line for people: what went through and what was refused.
@@ -156,13 +223,14 @@ impl Bridge {
     }
 
     fn turn_with(&mut self, buffer: &mut [u8], wait: Duration) -> Result<(), String> {
-        let mut packets = Vec::new();
-        drain(&self.vision, buffer, DATAGRAMS_PER_TURN, |data, _| {
-            packets.push(data.to_vec())
-        })
-        .map_err(|e| format!("reading vision on {}: {e}", self.config.vision))?;
-        for data in packets.drain(..) {
-            self.on_vision(&data);
+        let due = self.take_input(buffer)?;
+        for data in &due.vision {
+            self.on_vision(data);
+        }
+        // The referee first: a team reading both in one go applies the state before the frame
+        // either way, and one reading between them does too (the order of one LCM URL holds).
+        for data in &due.referee {
+            self.on_referee(data)?;
         }
         // After every frame that arrived: cameras triggered together make one view.
         for view in self.merge.take_views() {
@@ -176,16 +244,17 @@ impl Bridge {
                 .publish_message(channels::VISION, &frame)
                 .map_err(|e| format!("publishing VISION: {e}"))?;
         }
-        drain(&self.referee, buffer, DATAGRAMS_PER_TURN, |data, _| {
-            packets.push(data.to_vec())
-        })
-        .map_err(|e| format!("reading the referee on {}: {e}", self.config.referee))?;
-        for data in packets.drain(..) {
-            self.on_referee(&data)?;
-        }
+        // Replaying, wait no longer than until the next record is due.
+        let wait = match &mut self.input {
+            Input::Replay(replay) => replay
+                .until_next(Instant::now(), &mut self.refusals)
+                .map_or(wait, |next| next.min(wait)),
+            Input::Sockets { .. } => wait,
+        };
         self.lcm
             .handle_timeout(wait)
             .map_err(|e| format!("LCM: {e}"))?;
+        let mut packets = Vec::new();
         for received in self.commands.drain() {
             self.on_commands(&received.message)?;
         }

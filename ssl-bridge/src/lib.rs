@@ -11,9 +11,11 @@
 pub mod bridge;
 pub mod camera_merge;
 pub mod commands_out;
+pub mod log_file;
 pub mod net;
 pub mod referee_in;
 pub mod refusals;
+pub mod replay;
 pub mod serve;
 pub mod units;
 pub mod vision_in;

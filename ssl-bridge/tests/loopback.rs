@@ -104,6 +104,7 @@ fn packets_in_come_out_on_lcm_and_commands_go_to_the_simulator() {
         .expect("REFEREE");
     let mut bridge = Bridge::new(
         BridgeConfig {
+            source: ssl_bridge::bridge::PacketSource::Multicast,
             team: TeamColor::Yellow,
             vision,
             referee: referee_group,

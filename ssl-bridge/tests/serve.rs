@@ -159,6 +159,7 @@ fn robot_control_is_taken_answered_and_in_tournament_mode_from_one_address_only(
             robot: vocab::robot::builtin().clone(),
             tournament: true,
             simulator_control: None,
+            record: None,
         },
         lcm.clone(),
     )

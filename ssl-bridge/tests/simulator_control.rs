@@ -38,6 +38,7 @@ fn server(lcm: &Lcm, from: SimulatorControlFrom) -> SslServer {
             robot: vocab::robot::builtin().clone(),
             tournament: matches!(from, SimulatorControlFrom::Only(_)),
             simulator_control: Some((0, from)),
+            record: None,
         },
         lcm.clone(),
     )

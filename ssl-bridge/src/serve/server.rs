@@ -18,6 +18,7 @@ use ssl_proto::simulation::RobotControl;
 use ssl_proto::vision::SslWrapperPacket;
 use vocab::{FieldConfig, RobotConfig, TeamColor};
 
+use crate::log_file::{now_ns, LogWriter, MessageType};
 use crate::net::{drain, MAX_DATAGRAM};
 use crate::refusals::Refusals;
 use crate::serve::cameras::{detection_frames, Camera};
@@ -45,6 +46,8 @@ pub struct ServerConfig {
     pub tournament: bool,
     /// The simulator control port, when simulator commands are taken at all, and from whom.
     pub simulator_control: Option<(u16, SimulatorControlFrom)>,
+    /// Write every vision and referee packet sent into this league log file.
+    pub record: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
@@ -71,6 +74,7 @@ pub struct SslServer {
     simulator: Option<SimulatorPort>,
     /// The newest frame the cameras sent: what a teleport leaves unset keeps its value.
     seen: Option<VisionFrame>,
+    recorder: Option<LogWriter>,
     last_capture_us: Option<i64>,
     last_frame_number: i64,
     camera_frames: u32,
@@ -125,9 +129,14 @@ impl SslServer {
             )?),
             None => None,
         };
+        let recorder = match &config.record {
+            Some(path) => Some(LogWriter::create(path)?),
+            None => None,
+        };
         Ok(SslServer {
             cameras: Camera::for_field(&config.field),
             simulator,
+            recorder,
             seen: None,
             out: multicast_sender(config.interface)?,
             config,
@@ -219,7 +228,18 @@ impl SslServer {
         Ok(())
     }
 
-    fn send(&mut self, bytes: &[u8], to: SocketAddrV4) -> Result<(), String> {
+    /// Ends the recording, writing what is buffered; returns the records written.
+    pub fn finish_recording(&mut self) -> Result<Option<u64>, String> {
+        match &mut self.recorder {
+            Some(recorder) => recorder.finish().map(|()| Some(recorder.records)),
+            None => Ok(None),
+        }
+    }
+
+    fn send(&mut self, bytes: &[u8], to: SocketAddrV4, kind: MessageType) -> Result<(), String> {
+        if let Some(recorder) = &mut self.recorder {
+            recorder.write(now_ns(), kind, bytes)?;
+        }
         self.out
             .send_to(bytes, to)
             .map(|_| ())
@@ -242,7 +262,11 @@ impl SslServer {
                 geometry: with_geometry.then(|| geometry(&self.config.field, &self.cameras)),
                 ..Default::default()
             };
-            self.send(&packet.encode_to_vec(), self.config.vision)?;
+            self.send(
+                &packet.encode_to_vec(),
+                self.config.vision,
+                MessageType::Vision2014,
+            )?;
             self.traffic.camera_frames_sent += 1;
         }
         self.camera_frames = self.camera_frames.wrapping_add(1);
@@ -263,7 +287,11 @@ impl SslServer {
                 .count("referee: a state with an unknown command or stage");
             return Ok(());
         };
-        self.send(&msg.encode_to_vec(), self.config.referee)?;
+        self.send(
+            &msg.encode_to_vec(),
+            self.config.referee,
+            MessageType::Referee2013,
+        )?;
         self.traffic.referee_sent += 1;
         Ok(())
     }
