@@ -91,6 +91,7 @@ pub fn play_matches(plan: &MatchPlan<'_>) -> Result<Vec<Value>> {
                     json: None,
                     url: "memq://".into(),
                     retransmit_ms: 20,
+                    ssl: false,
                 },
                 false,
             )?)?;

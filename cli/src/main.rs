@@ -10,6 +10,7 @@ mod describe;
 mod interrupt;
 mod log_show;
 mod match_cmd;
+mod match_nodes;
 mod match_report;
 mod plots;
 mod script;

@@ -45,6 +45,10 @@ pub struct MatchArgs {
     /// within this many milliseconds (a lost packet); 0: never.
     #[arg(long, default_value_t = 20)]
     pub retransmit_ms: u64,
+    /// The full circle over the league's protocols, in real time: `stp sim --ssl` and, per
+    /// team, `stp ssl-bridge` and `stp ai` on a URL of its own, over loopback multicast.
+    #[arg(long, conflicts_with = "url")]
+    pub ssl: bool,
 }
 
 /// A team node for `color` from its team file, on the simulator's field with the simulator's
@@ -82,10 +86,12 @@ impl sim::Peer for Embedded {
 }
 
 pub fn run(args: &MatchArgs) -> Result<()> {
-    let report = if args.url.starts_with("memq") {
+    let report = if args.ssl {
+        crate::match_nodes::play_over_ssl(args)?
+    } else if args.url.starts_with("memq") {
         play(args, true)?
     } else {
-        play_as_nodes(args)?
+        crate::match_nodes::play_as_nodes(args)?
     };
     print!("{}", report.table());
     if let Some(path) = &args.json {
@@ -96,124 +102,18 @@ pub fn run(args: &MatchArgs) -> Result<()> {
     Ok(())
 }
 
-/// The same match as separate processes on `args.url`: `stp sim` and one `stp ai` per team.
-fn play_as_nodes(args: &MatchArgs) -> Result<MatchReport> {
-    let exe = std::env::current_exe().context("finding the stp program")?;
-    let mut ais = Vec::new();
-    for (color, path) in [("yellow", &args.yellow), ("blue", &args.blue)] {
-        // Refused here, before any process starts, when the file is bad.
-        roles::team_file::read(path).map_err(anyhow::Error::msg)?;
-        let mut command = std::process::Command::new(&exe);
-        let report = std::env::temp_dir().join(format!(
-            "stp-match-{}-{color}-arrivals.json",
-            std::process::id()
-        ));
-        command
-            .args(["ai", "--team", color, "--url", &args.url, "--config"])
-            .arg(path)
-            .arg("--report")
-            .arg(&report)
-            .stdin(std::process::Stdio::piped());
-        let mut child = command
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .context("starting stp ai")?;
-        // `stp ai` prints its start line once it has subscribed: only then may the simulator
-        // send its first frame, or that frame is lost and the game starts with a timeout.
-        let Some(stderr) = child.stderr.take() else {
-            anyhow::bail!("stp ai: no error stream");
-        };
-        let mut lines = std::io::BufRead::lines(std::io::BufReader::new(stderr));
-        let mut said = Vec::new();
-        loop {
-            match lines.next() {
-                Some(Ok(line)) if line.starts_with("stp ai:") && line.contains(" team on ") => {
-                    break
-                }
-                Some(Ok(line)) => said.push(line),
-                _ => {
-                    let _ = child.kill();
-                    anyhow::bail!("stp ai ({color}) did not start: {}", said.join(" / "));
-                }
-            }
-        }
-        // Keep reading, so its warnings never block it on a full pipe.
-        std::thread::spawn(move || for _ in lines {});
-        ais.push((child, report));
-    }
-    let half = args.minutes * 30.0;
-    let summary_file = std::env::temp_dir().join(format!("stp-match-{}.json", std::process::id()));
-    let started = Instant::now();
-    let status = std::process::Command::new(&exe)
-        .args([
-            "sim",
-            "--url",
-            &args.url,
-            "--wait-for",
-            "yellow,blue",
-            "--mode",
-            "lockstep",
-        ])
-        .args(["--seed", &args.seed.to_string(), "--realism", &args.realism])
-        .args(["--retransmit-ms", &args.retransmit_ms.to_string()])
-        .args(["--model", &format!("{:?}", args.model).to_lowercase()])
-        .args([
-            "--half-seconds",
-            &half.to_string(),
-            "--seconds",
-            &(2.0 * half + 2.5).to_string(),
-        ])
-        .arg("--json")
-        .arg(&summary_file)
-        .stdout(std::process::Stdio::null())
-        .status()
-        .context("running stp sim");
-    // Closing an AI's input ends it: it writes its time-to-position figures and exits.
-    let mut arrivals = [None, None];
-    for (i, (mut ai, report)) in ais.into_iter().enumerate() {
-        drop(ai.stdin.take());
-        let ended = wait_for(&mut ai, std::time::Duration::from_secs(5));
-        if !ended {
-            let _ = ai.kill();
-            let _ = ai.wait();
-        }
-        if let Ok(text) = std::fs::read_to_string(&report) {
-            arrivals[i] = serde_json::from_str(&text).ok();
-        }
-        let _ = std::fs::remove_file(&report);
-    }
-    if !status?.success() {
-        anyhow::bail!("stp sim failed");
-    }
-    let wall = started.elapsed().as_secs_f64();
-    let text = std::fs::read_to_string(&summary_file)
-        .with_context(|| format!("{}", summary_file.display()))?;
-    let _ = std::fs::remove_file(&summary_file);
-    let summary: SimSummary = serde_json::from_str(&text)
-        .with_context(|| format!("{}: the simulator's summary", summary_file.display()))?;
-    Ok(MatchReport::new(&setup(args), &summary, arrivals, wall))
-}
-
-/// Waits up to `limit` for `child` to exit; whether it did.
-fn wait_for(child: &mut std::process::Child, limit: std::time::Duration) -> bool {
-    let started = Instant::now();
-    while started.elapsed() < limit {
-        if let Ok(Some(_)) = child.try_wait() {
-            return true;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    false
-}
-
-fn setup(args: &MatchArgs) -> Setup<'_> {
+pub(crate) fn setup(args: &MatchArgs) -> Setup<'_> {
     Setup {
         configs: [&args.yellow, &args.blue],
         minutes: args.minutes,
         seed: args.seed,
         model: format!("{:?}", args.model).to_lowercase(),
         realism: args.realism.clone(),
-        url: args.url.clone(),
+        url: if args.ssl {
+            "ssl: stp sim --ssl, a bridge and an AI per team, over loopback multicast".into()
+        } else {
+            args.url.clone()
+        },
     }
 }
 

@@ -154,6 +154,9 @@ pub struct MatchReport {
     pub wall_seconds: f64,
     pub frames: u64,
     pub lockstep_timeouts: u64,
+    /// Robot commands the simulator applied, both teams (12 a frame when neither misses one).
+    #[serde(default)]
+    pub commands_applied: u64,
     pub commands_rejected: u64,
     pub version: String,
 }
@@ -210,6 +213,7 @@ impl MatchReport {
             wall_seconds,
             frames: sim.frames,
             lockstep_timeouts: sim.lockstep_timeouts,
+            commands_applied: sim.commands_applied,
             commands_rejected: sim.commands_rejected,
             version: env!("CARGO_PKG_VERSION").into(),
         }
@@ -258,13 +262,14 @@ impl MatchReport {
             );
         }
         out += &format!(
-            "{:.1} simulated minutes in {:.1} s wall; {} balls out, {} no-progress restarts, {} robot collisions, {} frames, {} lockstep timeouts\n",
+            "{:.1} simulated minutes in {:.1} s wall; {} balls out, {} no-progress restarts, {} robot collisions, {} frames, {:.1} robot commands a frame, {} lockstep timeouts\n",
             self.sim_seconds / 60.0,
             self.wall_seconds,
             self.balls_out,
             self.no_progress,
             self.robot_collisions,
             self.frames,
+            self.commands_applied as f64 / self.frames.max(1) as f64,
             self.lockstep_timeouts
         );
         out

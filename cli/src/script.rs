@@ -71,6 +71,7 @@ fn match_args(table: Option<Table>) -> mlua::Result<MatchArgs> {
         json: None,
         url: "memq://".into(),
         retransmit_ms: 20,
+        ssl: false,
     };
     let Some(t) = table else {
         return Ok(args);
