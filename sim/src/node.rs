@@ -106,6 +106,9 @@ fn wait_of(seconds: f64) -> Duration {
         .min(MAX_WAIT)
 }
 
+/// How often peers are pumped while a real-time period runs.
+const PEER_POLL: Duration = Duration::from_millis(1);
+
 /// Per-team lockstep bookkeeping.
 #[derive(Debug, Clone, Copy, Default)]
 struct TeamLink {
@@ -480,12 +483,21 @@ impl SimNode {
             .checked_add(Duration::try_from_secs_f64(next - sim_origin).unwrap_or(Duration::ZERO))
             .unwrap_or(origin);
         loop {
+            // A peer with sockets of its own (the SSL server) hears its commands only when
+            // pumped: pumped while the period runs, what arrives in it is applied with it, not
+            // one period later.
+            self.pump_peers()?;
             self.take_commands();
             let now = Instant::now();
             if now >= due {
                 break;
             }
-            self.lcm.handle_timeout(due - now)?;
+            let wait = if self.peers.is_empty() {
+                due - now
+            } else {
+                (due - now).min(PEER_POLL)
+            };
+            self.lcm.handle_timeout(wait)?;
         }
         self.take_controls()?;
         self.sim.advance();
