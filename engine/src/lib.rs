@@ -4,6 +4,7 @@
 pub mod arrivals;
 pub mod assign;
 pub mod ball_path;
+pub mod field_message;
 pub mod frame_check;
 pub mod geometry;
 pub mod guard;

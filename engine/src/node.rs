@@ -20,9 +20,10 @@ use std::time::{Duration, Instant};
 use lcm_rs::{HandleOutcome, Lcm, LcmError, Received, Subscription};
 use msgs::channels;
 use msgs::stp::{
-    PolicyAnnouncement, RefereeState, SkillRequest, TeamCommands, Telemetry, VisionFrame,
+    FieldGeometry, PolicyAnnouncement, RefereeState, SkillRequest, TeamCommands, Telemetry,
+    VisionFrame,
 };
-use tracing::warn;
+use tracing::{info, warn};
 
 use vocab::log_gate::{shorten, LogGate};
 use vocab::warn_limited;
@@ -52,6 +53,7 @@ pub struct TeamNode<C: Command, R: RoleSpec> {
     /// Reload changed play files this often (wall clock: editing happens outside the game).
     watch: Option<(std::time::Duration, std::time::Instant)>,
     policies: Subscription<Received<PolicyAnnouncement>>,
+    fields: Subscription<Received<FieldGeometry>>,
     /// Told about every `POLICY` announcement (e.g. `gp_move`'s policy store).
     on_policy: Option<PolicyListener>,
     counts: NodeCounts,
@@ -99,6 +101,8 @@ pub struct NodeCounts {
     pub policies_refused: u64,
     /// Frames answered after waiting in vain for the referee state they name.
     pub frames_without_referee: u64,
+    /// `FIELD` messages whose sizes are not a field.
+    pub fields_refused: u64,
 }
 
 /// Rate limits of the node's repeated warnings.
@@ -108,6 +112,7 @@ struct Gates {
     requests: LogGate,
     policies: LogGate,
     referee: LogGate,
+    fields: LogGate,
 }
 
 /// The most LCM messages one turn of `run` dispatches before the team answers (a flood must not
@@ -132,6 +137,8 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
         let requests = lcm.subscribe_message::<SkillRequest>(channels::SKILL_REQUEST)?;
         requests.set_queue_capacity(OTHER_QUEUE);
         let policies = lcm.subscribe_message::<PolicyAnnouncement>(channels::POLICY)?;
+        let fields = lcm.subscribe_message::<FieldGeometry>(channels::FIELD)?;
+        fields.keep_newest(OTHER_QUEUE);
         let (commands_channel, telemetry_channel) = match team.color() {
             TeamColor::Yellow => (channels::COMMANDS_YELLOW, channels::TELEMETRY_YELLOW),
             TeamColor::Blue => (channels::COMMANDS_BLUE, channels::TELEMETRY_BLUE),
@@ -147,6 +154,7 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
             frames: 0,
             watch: None,
             policies,
+            fields,
             on_policy: None,
             counts: NodeCounts::default(),
             gates: Gates {
@@ -155,12 +163,37 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                 requests: LogGate::every_few_seconds(),
                 policies: LogGate::every_few_seconds(),
                 referee: LogGate::every_few_seconds(),
+                fields: LogGate::every_few_seconds(),
             },
             last_answer: None,
             last_refused: None,
             referee_wait: RefereeWait::default(),
             last_taken_at: None,
         })
+    }
+
+    /// A `FIELD` message: the team plays on it from the next frame (a changed one is logged);
+    /// one whose sizes are not a field is refused and counted.
+    fn on_field(&mut self, message: &FieldGeometry) {
+        match crate::field_message::field_of(message, self.team.field()) {
+            Ok(field) if &field == self.team.field() => {}
+            Ok(field) => {
+                info!(
+                    "FIELD: playing on {} ({} x {} m; was {}, {} x {} m)",
+                    field.name,
+                    field.length,
+                    field.width,
+                    self.team.field().name,
+                    self.team.field().length,
+                    self.team.field().width
+                );
+                self.team.set_field(field);
+            }
+            Err(e) => {
+                self.counts.fields_refused += 1;
+                warn_limited!(self.gates.fields, "FIELD: {e}: refused");
+            }
+        }
     }
 
     /// Calls `listener` with every `POLICY` announcement.
@@ -207,6 +240,9 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
     /// the frame answered last is answered again with the same commands (when no new frame
     /// came), a copy of an older frame dropped. Returns the number of frames answered (0 or 1).
     pub fn pump(&mut self) -> Result<usize, NodeError> {
+        for field in self.fields.drain() {
+            self.on_field(&field.message);
+        }
         for referee in self.referee.drain() {
             self.referee_wait.received(referee.message.frame_number);
             self.team.on_referee(&referee.message);

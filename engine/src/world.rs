@@ -236,6 +236,15 @@ impl WorldModel {
         }
     }
 
+    /// The field played on; a new one (from `FIELD`) takes effect with the next frame.
+    pub fn field(&self) -> &FieldConfig {
+        &self.field
+    }
+
+    pub fn set_field(&mut self, field: FieldConfig) {
+        self.field = Arc::new(field);
+    }
+
     pub fn color(&self) -> TeamColor {
         self.color
     }

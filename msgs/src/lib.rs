@@ -33,6 +33,7 @@ pub mod channels {
     pub const COMMANDS_BLUE: &str = "COMMANDS_BLUE";
     pub const SIM_CONTROL: &str = "SIM_CONTROL";
     pub const SIM_CONTROL_RESULT: &str = "SIM_CONTROL_RESULT";
+    pub const FIELD: &str = "FIELD";
     pub const SAMPLES: &str = "SAMPLES";
     pub const POLICY: &str = "POLICY";
     pub const SKILL_REQUEST: &str = "SKILL_REQUEST";

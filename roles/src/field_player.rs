@@ -118,7 +118,7 @@ pub struct Attacker {
 /// seen a millimetre left and then right, turned the kicker from corner to corner every few
 /// frames and it never lined up: an 11 s kickoff through the SSL bridge, where positions are
 /// rounded to float millimetres.
-const AIM_SWITCH_M: f64 = 0.05;
+const AIM_SWITCH_M: f64 = 0.02;
 
 /// The attacker waits for a leaving ball, or chases it again, for at least this long, s (a
 /// ball's velocity estimate wobbles; a deflection changes it for real).

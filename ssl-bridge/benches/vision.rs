@@ -50,8 +50,53 @@ fn packets(field: &FieldConfig, k: usize) -> Vec<Vec<u8>> {
         .collect()
 }
 
+/// One moment's packets in, its frame out, as the bridge does it: the elapsed time.
+fn one_moment(
+    packets: &[Vec<u8>],
+    field: &FieldConfig,
+    merge: &mut CameraMerge,
+    refusals: &mut Refusals,
+    number: &mut i64,
+) -> std::time::Duration {
+    let start = std::time::Instant::now();
+    for data in packets {
+        let packet = SslWrapperPacket::decode(data.as_slice()).expect("a packet");
+        let detection = packet.detection.expect("a detection");
+        let frame = read_frame(&detection, field, refusals).expect("a frame");
+        merge.insert(frame);
+    }
+    for view in merge.take_views() {
+        *number += 1;
+        let frame = vision_frame(&view, *number, 0.0);
+        std::hint::black_box(frame.encode().expect("encodes"));
+    }
+    start.elapsed()
+}
+
+/// The percentiles criterion does not print, over 20,000 moments of advancing time.
+fn percentiles(field: &FieldConfig) {
+    let moments: Vec<Vec<Vec<u8>>> = (0..20_000).map(|k| packets(field, k)).collect();
+    let mut merge = CameraMerge::default();
+    let mut refusals = Refusals::default();
+    let mut number = 0;
+    let mut times: Vec<f64> = moments
+        .iter()
+        .map(|m| one_moment(m, field, &mut merge, &mut refusals, &mut number).as_secs_f64() * 1e6)
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let at = |q: f64| times[((times.len() - 1) as f64 * q) as usize];
+    eprintln!(
+        "four camera packets to one frame, {} moments: median {:.1} us, 99th percentile {:.1} us, max {:.1} us",
+        times.len(),
+        at(0.5),
+        at(0.99),
+        at(1.0)
+    );
+}
+
 fn bench(c: &mut Criterion) {
     let field = FieldConfig::division_b();
+    percentiles(&field);
     let moments: Vec<Vec<Vec<u8>>> = (0..1000).map(|k| packets(&field, k)).collect();
     let mut merge = CameraMerge::default();
     let mut refusals = Refusals::default();
@@ -59,18 +104,9 @@ fn bench(c: &mut Criterion) {
     let mut number = 0i64;
     c.bench_function("vision_four_camera_packets_to_one_frame", |b| {
         b.iter(|| {
-            for data in &moments[k % moments.len()] {
-                let packet = SslWrapperPacket::decode(data.as_slice()).expect("a packet");
-                let detection = packet.detection.expect("a detection");
-                let frame = read_frame(&detection, &field, &mut refusals).expect("a frame");
-                merge.insert(frame);
-            }
+            let moment = &moments[k % moments.len()];
             k += 1;
-            for view in merge.take_views() {
-                number += 1;
-                let frame = vision_frame(&view, number, 0.0);
-                std::hint::black_box(frame.encode().expect("encodes"));
-            }
+            one_moment(moment, &field, &mut merge, &mut refusals, &mut number)
         })
     });
 }

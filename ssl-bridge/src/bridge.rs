@@ -12,7 +12,7 @@ use msgs::stp::TeamCommands;
 use prost::Message;
 use ssl_proto::referee::Referee;
 use ssl_proto::simulation::RobotControlResponse;
-use ssl_proto::vision::SslWrapperPacket;
+use ssl_proto::vision::{SslGeometryFieldSize, SslWrapperPacket};
 use vocab::log_gate::LogGate;
 use vocab::{FieldConfig, RobotConfig, TeamColor};
 
@@ -22,8 +22,9 @@ use crate::net::{drain, join_multicast, sender, MAX_DATAGRAM};
 use crate::referee_in::RefereeReader;
 use crate::refusals::Refusals;
 use crate::replay::{Due, Replay};
+use crate::serve::geometry::field_from_geometry;
 use crate::vision_in::read_frame;
-use crate::vision_out::vision_frame;
+use crate::vision_out::{field_geometry, vision_frame};
 
 /// SSL-Vision's group; simulators send on port 10020 of it.
 pub const VISION_GROUP: SocketAddrV4 = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), 10006);
@@ -36,6 +37,8 @@ pub const YELLOW_CONTROL_PORT: u16 = 10302;
 pub const SIMULATOR_CONTROL_PORT: u16 = 10300;
 /// grSim's command port.
 pub const GRSIM_PORT: u16 = 20011;
+/// The name a field from SSL-Vision's geometry goes by.
+const GEOMETRY_FIELD_NAME: &str = "ssl-vision";
 /// Datagrams read from one socket in one turn at most.
 const DATAGRAMS_PER_TURN: usize = 256;
 /// After vision arrives, the socket is read again this often while more keeps coming ...
@@ -114,6 +117,7 @@ pub struct Bridge {
     clock_origin: Option<f64>,
     buffer: Vec<u8>,
     simulator_errors: LogGate,
+    geometry_errors: LogGate,
 }
 
 impl Bridge {
@@ -148,6 +152,7 @@ impl Bridge {
             clock_origin: None,
             buffer: vec![0; MAX_DATAGRAM],
             simulator_errors: LogGate::every_few_seconds(),
+            geometry_errors: LogGate::every_few_seconds(),
         })
     }
 
@@ -276,8 +281,9 @@ impl Bridge {
             return;
         };
         self.traffic.vision_packets += 1;
-        if packet.geometry.is_some() {
+        if let Some(geometry) = &packet.geometry {
             self.traffic.geometry_packets += 1;
+            self.on_geometry(&geometry.field);
         }
         let Some(detection) = packet.detection else {
             return;
@@ -297,6 +303,34 @@ impl Bridge {
             Inserted::Restarted => {
                 tracing::info!("vision: the cameras' clock started again");
                 self.clock_origin = None;
+            }
+        }
+    }
+
+    /// SSL-Vision's field: the bridge bounds detections by it and tells the team (`FIELD`),
+    /// every time it comes (a team started later learns it too); one that is not a field is
+    /// refused and counted.
+    fn on_geometry(&mut self, size: &SslGeometryFieldSize) {
+        match field_from_geometry(size, &self.config.field, GEOMETRY_FIELD_NAME) {
+            Ok(field) => {
+                if field != self.config.field {
+                    tracing::info!(
+                        "geometry: the field is {} x {} m (was {} x {} m)",
+                        field.length,
+                        field.width,
+                        self.config.field.length,
+                        self.config.field.width
+                    );
+                }
+                let message = field_geometry(&field);
+                self.config.field = field;
+                if let Err(e) = self.lcm.publish_message(channels::FIELD, &message) {
+                    tracing::warn!("publishing FIELD: {e}");
+                }
+            }
+            Err(e) => {
+                vocab::warn_limited!(self.geometry_errors, "{e}: refused");
+                self.refusals.count("vision: geometry that is not a field");
             }
         }
     }

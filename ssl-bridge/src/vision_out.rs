@@ -37,3 +37,19 @@ pub fn vision_frame(view: &Merged, frame_number: i64, origin: f64) -> VisionFram
         robots,
     }
 }
+
+/// `field` as a `FIELD` message.
+pub fn field_geometry(field: &vocab::FieldConfig) -> msgs::stp::FieldGeometry {
+    msgs::stp::FieldGeometry {
+        name: field.name.clone(),
+        length: field.length,
+        width: field.width,
+        boundary_width: field.boundary_width,
+        goal_width: field.goal_width,
+        goal_depth: field.goal_depth,
+        goal_height: field.goal_height,
+        penalty_area_depth: field.penalty_area_depth,
+        penalty_area_width: field.penalty_area_width,
+        center_circle_radius: field.center_circle_radius,
+    }
+}

@@ -206,3 +206,55 @@ fn packets_in_come_out_on_lcm_and_commands_go_to_the_simulator() {
         bridge.status_line()
     );
 }
+
+#[test]
+fn the_geometry_packet_names_the_teams_field_and_a_broken_one_is_refused() {
+    let vision = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), free_port());
+    let lcm = Lcm::new("memq://").expect("memq");
+    let fields = lcm
+        .subscribe_message::<msgs::stp::FieldGeometry>(channels::FIELD)
+        .expect("FIELD");
+    let mut bridge = Bridge::new(
+        BridgeConfig {
+            source: ssl_bridge::bridge::PacketSource::Multicast,
+            team: TeamColor::Blue,
+            vision,
+            referee: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), free_port()),
+            interface: LOOPBACK,
+            commands: CommandSink::Off,
+            field: FieldConfig::division_b(),
+            robot: RobotConfig::clone(vocab::robot::builtin()),
+        },
+        lcm.clone(),
+    )
+    .expect("the bridge joins on loopback");
+    let division_a = FieldConfig::division_a();
+    let cameras = ssl_bridge::serve::cameras::Camera::for_field(&division_a);
+    let geometry = ssl_bridge::serve::geometry::geometry(&division_a, &cameras);
+    let packet = |geometry| {
+        SslWrapperPacket {
+            geometry: Some(geometry),
+            ..Default::default()
+        }
+        .encode_to_vec()
+    };
+    let out = multicast_sender();
+    out.send_to(&packet(geometry.clone()), vision)
+        .expect("sent");
+    let mut field = None;
+    assert!(turn_until(&mut bridge, |_| {
+        field = field.take().or_else(|| fields.try_recv());
+        field.is_some()
+    }));
+    let field = field.expect("a FIELD message").message;
+    assert_eq!((field.length, field.width), (12.0, 9.0));
+    assert_eq!(field.goal_width, division_a.goal_width);
+    assert_eq!(field.penalty_area_depth, division_a.penalty_area_depth);
+    let mut broken = geometry;
+    broken.field.field_width = 0;
+    out.send_to(&packet(broken), vision).expect("sent");
+    assert!(turn_until(&mut bridge, |b| b
+        .refusals()
+        .get("vision: geometry that is not a field")
+        == 1));
+}

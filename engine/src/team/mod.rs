@@ -212,6 +212,16 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
         &self.config
     }
 
+    /// The field the team plays on.
+    pub fn field(&self) -> &vocab::FieldConfig {
+        self.model.field()
+    }
+
+    /// Plays on `field` from the next frame (the SSL bridge names it from SSL-Vision).
+    pub fn set_field(&mut self, field: vocab::FieldConfig) {
+        self.model.set_field(field);
+    }
+
     pub fn on_referee(&mut self, referee: &RefereeState) {
         self.model.on_referee(referee);
     }

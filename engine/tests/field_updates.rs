@@ -1,0 +1,63 @@
+//! A `FIELD` message (the SSL bridge's field from SSL-Vision's geometry) moves the team onto
+//! that field from the next frame: the world its roles see has the new sizes; one whose sizes
+//! are not a field is refused and counted, and the team stays where it was.
+
+mod support;
+
+use engine::node::TeamNode;
+use lcm_rs::Lcm;
+use msgs::channels;
+use msgs::stp::FieldGeometry;
+use vocab::FieldConfig;
+
+fn message_of(field: &FieldConfig) -> FieldGeometry {
+    FieldGeometry {
+        name: "ssl-vision".into(),
+        length: field.length,
+        width: field.width,
+        boundary_width: field.boundary_width,
+        goal_width: field.goal_width,
+        goal_depth: field.goal_depth,
+        goal_height: field.goal_height,
+        penalty_area_depth: field.penalty_area_depth,
+        penalty_area_width: field.penalty_area_width,
+        center_circle_radius: field.center_circle_radius,
+    }
+}
+
+#[test]
+fn a_field_message_moves_the_team_and_a_broken_one_is_refused() {
+    let lcm = Lcm::new("memq://").expect("memq");
+    let mut node = TeamNode::new(support::waiting_team(), lcm.clone()).expect("node");
+    assert_eq!(node.team().field().length, 9.0);
+    let send = |message: &FieldGeometry| {
+        lcm.publish_message(channels::FIELD, message)
+            .expect("published");
+        lcm.handle_timeout(std::time::Duration::from_millis(20))
+            .expect("LCM");
+    };
+    let division_a = FieldConfig::division_a();
+    send(&message_of(&division_a));
+    node.pump().expect("a pump");
+    assert_eq!(
+        (node.team().field().length, node.team().field().width),
+        (12.0, 9.0)
+    );
+    assert_eq!(node.team().field().name, "ssl-vision");
+    lcm.publish_message(channels::VISION, &support::one_robot_frame(1, 0.01, 0.0))
+        .expect("VISION");
+    lcm.handle_timeout(std::time::Duration::from_millis(20))
+        .expect("LCM");
+    assert_eq!(node.pump().expect("a pump"), 1);
+
+    let mut broken = message_of(&FieldConfig::division_b());
+    broken.width = f64::INFINITY;
+    send(&broken);
+    node.pump().expect("a pump");
+    assert_eq!(node.counts().fields_refused, 1);
+    assert_eq!(
+        node.team().field().length,
+        12.0,
+        "the team stays on Division A"
+    );
+}
