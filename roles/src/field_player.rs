@@ -108,17 +108,10 @@ pub struct Attacker {
     /// `leaving`): where it leaves, and since when the attacker has waited or chased.
     waiting: Option<Vec2>,
     decided_at: f64,
-    /// The side of their goal the shot goes to (+1: +y), kept until their keeper is clearly on
-    /// it (see `AIM_SWITCH_M`).
-    aim_side: f64,
+    /// The side of their goal the shot goes to (+1: +y), kept while the robot is at the ball.
+    aim_side: Option<f64>,
 }
 
-/// Their keeper must stand this far to one side of the goal's middle before the shot goes to
-/// the other side, m. Chosen by the sign alone, a keeper in the middle (as at every kickoff),
-/// seen a millimetre left and then right, turned the kicker from corner to corner every few
-/// frames and it never lined up: an 11 s kickoff through the SSL bridge, where positions are
-/// rounded to float millimetres.
-const AIM_SWITCH_M: f64 = 0.02;
 
 /// The attacker waits for a leaving ball, or chases it again, for at least this long, s (a
 /// ball's velocity estimate wobbles; a deflection changes it for real).
@@ -149,7 +142,7 @@ impl Attacker {
             committed: None,
             waiting: None,
             decided_at: f64::NEG_INFINITY,
-            aim_side: 1.0,
+            aim_side: None,
         }
     }
 
@@ -189,9 +182,12 @@ impl Attacker {
         }))
     }
 
-    /// Where to shoot: the side of their goal farther from their nearest robot; the side
-    /// shot at last while that robot stands near the middle.
-    fn aim(&mut self, world: &World) -> Vec2 {
+    /// Where to shoot: the side of their goal farther from their nearest robot, chosen afresh
+    /// until the robot is at the ball (`near`), then kept. Chosen every frame, a keeper in the
+    /// middle (as at every kickoff), seen a millimetre left and then right, turned the kicker
+    /// from corner to corner every few frames and it never lined up: an 11 s kickoff through the
+    /// SSL bridge, where positions are rounded to float millimetres.
+    fn aim(&mut self, world: &World, near: bool) -> Vec2 {
         let goal = world.their_goal();
         let half = world.field.goal_width / 2.0 - 0.12;
         let keeper = world
@@ -202,13 +198,15 @@ impl Attacker {
                 let db = (b.pose.position() - goal).norm();
                 da.total_cmp(&db)
             })
-            .map(|r| r.pose.y - goal.y);
-        match keeper {
-            Some(y) if y > AIM_SWITCH_M => self.aim_side = -1.0,
-            Some(y) if y < -AIM_SWITCH_M => self.aim_side = 1.0,
-            _ => {}
-        }
-        Vec2::new(goal.x - world.our_side * 0.1, goal.y + self.aim_side * half)
+            .map(|r| r.pose.y)
+            .unwrap_or(0.0);
+        let fresh = if keeper > 0.0 { -1.0 } else { 1.0 };
+        let side = match self.aim_side {
+            Some(side) if near => side,
+            _ => fresh,
+        };
+        self.aim_side = Some(side);
+        Vec2::new(goal.x - world.our_side * 0.1, side * half)
     }
 }
 
@@ -236,7 +234,7 @@ impl Role<SkillCommand, RoleSpec> for Attacker {
         if !near {
             self.committed = None;
         }
-        let aim = self.aim(ctx.world);
+        let aim = self.aim(ctx.world, near);
         let choice = self.committed.unwrap_or_else(|| match ctx.world.ball {
             // The shot is blocked and a team-mate is open ahead: pass to it.
             Some(ball) if lane_blocked(ctx.world, ball.position, aim) => {
@@ -462,7 +460,7 @@ mod tests {
     }
 
     #[test]
-    fn the_shot_keeps_its_side_while_their_keeper_stands_near_the_middle() {
+    fn the_shot_keeps_its_side_while_the_robot_is_at_the_ball() {
         let keeper = |y: f64| {
             let goal = world_with_ball(Vec2::zeros()).their_goal();
             engine::test_world::with_opponents(vec![engine::tracker::Estimate {
@@ -478,17 +476,17 @@ mod tests {
             }])
         };
         let mut attacker = Attacker::new();
-        let first = attacker.aim(&keeper(1e-9)).y;
-        // Seen a millimetre either side of the middle, in turn: the shot stays where it was.
+        let first = attacker.aim(&keeper(0.001), true).y;
+        assert!(first < 0.0, "away from the keeper");
+        // At the ball, a keeper seen a millimetre either side of the middle in turn, or even
+        // moving across: the shot stays where it was.
         for k in 0..20 {
-            let y = if k % 2 == 0 { -0.001 } else { 0.001 };
-            assert_eq!(attacker.aim(&keeper(y)).y, first, "keeper at {y}");
+            let y = if k % 2 == 0 { -0.001 } else { 0.2 };
+            assert_eq!(attacker.aim(&keeper(y), true).y, first, "keeper at {y}");
         }
-        // Clearly on the side shot at: the other side.
-        let y = 0.2 * first.signum();
-        assert_eq!(attacker.aim(&keeper(y)).y, -first);
-        assert_eq!(attacker.aim(&keeper(0.0)).y, -first);
-        assert_eq!(attacker.aim(&keeper(-y)).y, first);
+        // Away from the ball, the side is chosen afresh.
+        assert_eq!(attacker.aim(&keeper(-0.001), false).y, -first);
+        assert_eq!(attacker.aim(&keeper(0.001), false).y, first);
     }
 
     fn attacker_command(world: &World, at: Vec2) -> SkillCommand {
