@@ -112,7 +112,6 @@ pub struct Attacker {
     aim_side: Option<f64>,
 }
 
-
 /// The attacker waits for a leaving ball, or chases it again, for at least this long, s (a
 /// ball's velocity estimate wobbles; a deflection changes it for real).
 const LEAVING_HOLD_S: f64 = 0.3;

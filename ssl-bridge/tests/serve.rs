@@ -212,3 +212,49 @@ fn robot_control_is_taken_answered_and_in_tournament_mode_from_one_address_only(
         "{published:?}"
     );
 }
+
+#[test]
+fn a_capture_repeated_with_a_wobbling_wall_clock_goes_out_once() {
+    let lcm = Lcm::new("memq://").expect("memq");
+    let mut server = SslServer::new(
+        ServerConfig {
+            interface: Ipv4Addr::LOCALHOST,
+            vision: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), free_port()),
+            referee: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), free_port()),
+            control_ports: [0, 0],
+            field: FieldConfig::division_b(),
+            robot: vocab::robot::builtin().clone(),
+            tournament: false,
+            simulator_control: None,
+            record: None,
+        },
+        lcm.clone(),
+    )
+    .expect("the server binds on loopback");
+    // The simulator sends the newest capture every period until the camera takes the next;
+    // in real time the capture's wall clock is worked out afresh each time.
+    for (sim_time, wall_us) in [
+        (1.0, 1_000_000),
+        (1.0, 1_000_003),
+        (1.0, 999_998),
+        (1.016, 1_016_001),
+    ] {
+        let frame = VisionFrame {
+            sim_time,
+            capture_time_us: 1_700_000_000_000_000 + wall_us,
+            ball_visible: true,
+            robots: vec![robot_at(1, 0.0, 0.0)],
+            num_robots: 1,
+            ..Default::default()
+        };
+        lcm.publish_message(channels::VISION, &frame)
+            .expect("VISION");
+        lcm.handle_timeout(Duration::from_millis(20)).expect("LCM");
+        server.pump().expect("a pump");
+    }
+    assert_eq!(
+        server.traffic().camera_frames_sent,
+        2 * 4,
+        "two captures, four cameras"
+    );
+}

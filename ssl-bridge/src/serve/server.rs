@@ -76,6 +76,9 @@ pub struct SslServer {
     seen: Option<VisionFrame>,
     recorder: Option<LogWriter>,
     last_capture_us: Option<i64>,
+    /// The simulation time of the last capture sent: a capture is the same capture while it
+    /// is (its wall clock is recomputed every frame and wobbles by microseconds).
+    last_capture_sim_time: Option<f64>,
     last_frame_number: i64,
     camera_frames: u32,
     command_since: Option<(i32, u64)>,
@@ -146,6 +149,7 @@ impl SslServer {
             control,
             sources: [None; 2],
             last_capture_us: None,
+            last_capture_sim_time: None,
             last_frame_number: 0,
             camera_frames: 0,
             command_since: None,
@@ -249,10 +253,11 @@ impl SslServer {
     fn on_frame(&mut self, frame: &VisionFrame) -> Result<(), String> {
         self.last_frame_number = frame.frame_number;
         // The simulator repeats a capture until its camera takes the next one.
-        if self.last_capture_us == Some(frame.capture_time_us) {
+        if self.last_capture_sim_time == Some(frame.sim_time) {
             return Ok(());
         }
         self.last_capture_us = Some(frame.capture_time_us);
+        self.last_capture_sim_time = Some(frame.sim_time);
         self.seen = Some(frame.clone());
         let detections = detection_frames(frame, &self.cameras, self.camera_frames);
         for (k, detection) in detections.into_iter().enumerate() {
