@@ -94,9 +94,67 @@ fn percentiles(field: &FieldConfig) {
     );
 }
 
+/// From the four packets of a capture on the bridge's socket (loopback multicast) to its
+/// `VISION` frame published: one turn of the real bridge, settling wait included.
+fn turn_percentiles(field: &FieldConfig) {
+    use std::net::{Ipv4Addr, SocketAddrV4, UdpSocket};
+    let port = UdpSocket::bind((Ipv4Addr::LOCALHOST, 0))
+        .and_then(|s| s.local_addr())
+        .map(|a| a.port())
+        .expect("a port");
+    let group = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), port);
+    let lcm = lcm_rs::Lcm::new("memq://").expect("memq");
+    let frames = lcm
+        .subscribe_message::<VisionFrame>(msgs::channels::VISION)
+        .expect("VISION");
+    frames.keep_newest(4);
+    let mut bridge = ssl_bridge::bridge::Bridge::new(
+        ssl_bridge::bridge::BridgeConfig {
+            team: vocab::TeamColor::Yellow,
+            source: ssl_bridge::bridge::PacketSource::Multicast,
+            vision: group,
+            referee: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), port.wrapping_add(1)),
+            interface: Ipv4Addr::LOCALHOST,
+            commands: ssl_bridge::bridge::CommandSink::Off,
+            field: field.clone(),
+            robot: vocab::robot::builtin().clone(),
+        },
+        lcm.clone(),
+    )
+    .expect("the bridge joins on loopback");
+    let out = UdpSocket::bind((Ipv4Addr::LOCALHOST, 0)).expect("a socket");
+    out.set_multicast_loop_v4(true).expect("loop");
+    let mut times = Vec::new();
+    for k in 0..2_000 {
+        for data in packets(field, k) {
+            out.send_to(&data, group).expect("sent");
+        }
+        let start = std::time::Instant::now();
+        loop {
+            bridge.turn(std::time::Duration::ZERO).expect("a turn");
+            if frames.try_recv().is_some() {
+                break;
+            }
+        }
+        times.push(start.elapsed().as_secs_f64() * 1e6);
+        // Cameras at 100 Hz.
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    times.sort_by(f64::total_cmp);
+    let at = |q: f64| times[((times.len() - 1) as f64 * q) as usize];
+    eprintln!(
+        "four packets on the socket to VISION published, {} captures: median {:.0} us, 99th percentile {:.0} us, max {:.0} us",
+        times.len(),
+        at(0.5),
+        at(0.99),
+        at(1.0)
+    );
+}
+
 fn bench(c: &mut Criterion) {
     let field = FieldConfig::division_b();
     percentiles(&field);
+    turn_percentiles(&field);
     let moments: Vec<Vec<Vec<u8>>> = (0..1000).map(|k| packets(&field, k)).collect();
     let mut merge = CameraMerge::default();
     let mut refusals = Refusals::default();

@@ -41,9 +41,9 @@ pub const GRSIM_PORT: u16 = 20011;
 const GEOMETRY_FIELD_NAME: &str = "ssl-vision";
 /// Datagrams read from one socket in one turn at most.
 const DATAGRAMS_PER_TURN: usize = 256;
-/// After vision arrives, the socket is read again this often while more keeps coming ...
-const SETTLE_STEP: Duration = Duration::from_micros(200);
-/// ... for this long at most (cameras at different phases send every few milliseconds).
+/// After vision arrives, the socket is watched until it has been quiet this long ...
+const SETTLE_QUIET: Duration = Duration::from_micros(50);
+/// ... or this long has passed (cameras at different phases send every few milliseconds).
 const SETTLE_MAX: Duration = Duration::from_millis(2);
 
 /// Where the team's commands go.
@@ -181,14 +181,17 @@ impl Bridge {
                     .map_err(|e| format!("reading vision on {}: {e}", self.config.vision))
                 };
                 // The cameras of one capture arrive microseconds apart: once a packet is in,
-                // the rest of its moment is waited for briefly, so that a turn does not cut a
-                // capture in two (robots of the late cameras would be reported unseen).
+                // the socket is watched until it has been quiet for `SETTLE_QUIET`, so that a
+                // turn does not cut a capture in two (robots of the late cameras would be
+                // reported unseen). Polled, not slept: a sleep takes 60 us or more on Linux.
                 if read(&mut due)? > 0 {
-                    let settle_until = Instant::now() + SETTLE_MAX;
-                    while Instant::now() < settle_until {
-                        std::thread::sleep(SETTLE_STEP);
-                        if read(&mut due)? == 0 {
-                            break;
+                    let started = Instant::now();
+                    let mut last = started;
+                    while last.elapsed() < SETTLE_QUIET && started.elapsed() < SETTLE_MAX {
+                        if read(&mut due)? > 0 {
+                            last = Instant::now();
+                        } else {
+                            std::hint::spin_loop();
                         }
                     }
                 }
