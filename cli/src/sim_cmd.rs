@@ -84,7 +84,12 @@ pub fn load_config(args: &SimArgs) -> Result<SimConfig> {
         Some(path) => SimConfig::load(path)?,
         None => SimConfig::builtin()?,
     };
-    if args.ssl.ssl && args.mode.is_none() {
+    if args.ssl.ssl_sync.is_some() {
+        if matches!(args.mode, Some(ModeArg::Realtime)) {
+            anyhow::bail!("--ssl-sync steps on request: it runs in lockstep, not --mode realtime");
+        }
+        config.mode = StepMode::Lockstep;
+    } else if args.ssl.ssl && args.mode.is_none() {
         // An SSL AI answers in its own time: lockstep would wait for it every frame.
         config.mode = StepMode::Realtime;
     }
@@ -133,11 +138,19 @@ pub fn run(args: &SimArgs) -> Result<()> {
         config.field.name, config.model, config.realism_name, config.mode, config.seed, args.url
     );
     let options = NodeOptions {
-        wait_for,
+        // Synchronous: the requests drive the robots; no team is waited for.
+        wait_for: if args.ssl.ssl_sync.is_some() {
+            WaitFor::Teams(Vec::new())
+        } else {
+            wait_for
+        },
         max_sim_time: args.seconds,
         max_frames: None,
     };
-    let ssl = match args.ssl.server_config(&config.field, &config.robot)? {
+    let ssl = match args
+        .ssl
+        .server_config(&config.field, &config.robot, config.control_period_s)?
+    {
         Some(server_config) => {
             let server = ssl_bridge::serve::server::SslServer::new(server_config, lcm.clone())
                 .map_err(anyhow::Error::msg)?;
@@ -146,11 +159,17 @@ pub fn run(args: &SimArgs) -> Result<()> {
         }
         None => None,
     };
-    let mut node =
-        SimNode::new(Simulator::new(config), lcm, options).context("starting the simulator")?;
+    let mut simulator = Simulator::new(config);
+    if args.ssl.ssl_sync.is_some() {
+        // Steps come from the sync requests only.
+        simulator.set_paused(true);
+    }
+    let unpaced = args.ssl.ssl_sync.is_some();
+    let mut node = SimNode::new(simulator, lcm, options).context("starting the simulator")?;
     if let Some(server) = &ssl {
         node.add_peer(Box::new(SslPeer(server.clone())));
     }
+    node.set_unpaced(unpaced);
     node.set_retransmit_after(Some(std::time::Duration::from_millis(args.retransmit_ms)));
     let mut watch = sim::watch::MatchWatch::default();
     // Ctrl-C ends the run after the current frame; the summary is printed as after any end.

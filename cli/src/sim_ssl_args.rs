@@ -8,7 +8,8 @@ use clap::Args;
 use ssl_bridge::bridge::{BLUE_CONTROL_PORT, REFEREE_GROUP, YELLOW_CONTROL_PORT};
 use ssl_bridge::serve::server::{ServerConfig, SIM_VISION_GROUP};
 use ssl_bridge::serve::simulator_port::SimulatorControlFrom;
-use vocab::{FieldConfig, RobotConfig};
+use ssl_bridge::serve::sync_port::SyncConfig;
+use vocab::{FieldConfig, RobotConfig, TeamColor};
 
 #[derive(Debug, Clone, Args)]
 pub struct SslServeArgs {
@@ -45,6 +46,14 @@ pub struct SslServeArgs {
     /// the name ends in .gz); `stp log show` reads it, `stp ssl-bridge --replay` plays it.
     #[arg(long)]
     pub record: Option<std::path::PathBuf>,
+    /// The synchronous protocol on this UDP port: the simulator starts paused and steps only
+    /// when a SimulationSyncRequest asks, answering with the cameras' detections (lockstep,
+    /// waiting for no team). Off unless given.
+    #[arg(long)]
+    pub ssl_sync: Option<u16>,
+    /// With --ssl-sync: the team whose robots the requests' robot control drives.
+    #[arg(long, default_value = "blue")]
+    pub ssl_sync_team: TeamColor,
 }
 
 impl Default for SslServeArgs {
@@ -59,6 +68,8 @@ impl Default for SslServeArgs {
             ssl_simulator_control: None,
             ssl_simulator_control_from: vec![Ipv4Addr::LOCALHOST],
             record: None,
+            ssl_sync: None,
+            ssl_sync_team: TeamColor::Blue,
         }
     }
 }
@@ -69,6 +80,7 @@ impl SslServeArgs {
         &self,
         field: &FieldConfig,
         robot: &RobotConfig,
+        control_period_s: f64,
     ) -> Result<Option<ServerConfig>> {
         if !self.ssl {
             if self.ssl_simulator_control.is_some() {
@@ -76,6 +88,9 @@ impl SslServeArgs {
             }
             if self.record.is_some() {
                 bail!("--record writes the SSL side's packets: it needs --ssl");
+            }
+            if self.ssl_sync.is_some() {
+                bail!("--ssl-sync needs --ssl");
             }
             return Ok(None);
         }
@@ -98,6 +113,11 @@ impl SslServeArgs {
             tournament: self.ssl_tournament,
             simulator_control: self.ssl_simulator_control.map(|port| (port, from)),
             record: self.record.clone(),
+            sync: self.ssl_sync.map(|port| SyncConfig {
+                port,
+                team: self.ssl_sync_team,
+                period_s: control_period_s,
+            }),
         }))
     }
 
@@ -111,12 +131,19 @@ impl SslServeArgs {
             Some(port) => format!(", simulator control {port}"),
             None => String::new(),
         };
+        let sync = match self.ssl_sync {
+            Some(port) => format!(
+                ", synchronous on {port} ({} robots)",
+                self.ssl_sync_team.name()
+            ),
+            None => String::new(),
+        };
         let record = match &self.record {
             Some(path) => format!(", recording to {}", path.display()),
             None => String::new(),
         };
         format!(
-            "SSL on {}: vision {}, referee {}, robot control (blue, yellow) {:?}{simulator}{record}{}",
+            "SSL on {}: vision {}, referee {}, robot control (blue, yellow) {:?}{simulator}{sync}{record}{}",
             self.ssl_interface,
             self.ssl_vision,
             self.ssl_referee,

@@ -80,6 +80,15 @@ impl Simulator {
                 ));
             }
         }
+        if control.run_periods < 0 || (control.run_periods > 0 && control.pause != RESUME) {
+            return Err(fail(
+                "run_periods".into(),
+                format!(
+                    "{}: a number of periods to run after a RESUME (0: run on)",
+                    control.run_periods
+                ),
+            ));
+        }
         if !matches!(control.pause, PAUSE_NO_CHANGE | PAUSE | RESUME) {
             return Err(fail(
                 "pause".into(),
@@ -192,6 +201,7 @@ impl Simulator {
         }
         match control.pause {
             PAUSE => self.set_paused(true),
+            RESUME if control.run_periods > 0 => self.run_then_pause(control.run_periods as u32),
             RESUME => self.set_paused(false),
             _ => {}
         }

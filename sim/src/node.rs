@@ -137,6 +137,8 @@ pub struct SimNode {
     /// Lockstep: send an unanswered frame again this often (`None`: never).
     retransmit_after: Option<Duration>,
     lockstep_counts: LockstepCounts,
+    /// Lockstep with no team to wait for: step at once instead of on the wall clock.
+    unpaced: bool,
 }
 
 impl SimNode {
@@ -167,7 +169,14 @@ impl SimNode {
             peers: Vec::new(),
             retransmit_after: Some(DEFAULT_RETRANSMIT_AFTER),
             lockstep_counts: LockstepCounts::default(),
+            unpaced: false,
         })
+    }
+
+    /// Lockstep with no team to wait for: step as fast as the simulator goes (the synchronous
+    /// protocol, whose requests pace it), not one period per period of wall clock.
+    pub fn set_unpaced(&mut self, unpaced: bool) {
+        self.unpaced = unpaced;
     }
 
     /// Adds a peer stepped on the node's thread after every frame.
@@ -245,7 +254,13 @@ impl SimNode {
                 realtime_clock = None;
             }
             if self.sim.paused() {
-                self.lcm.handle_timeout(Duration::from_millis(20))?;
+                // Peers hear their own sockets only when pumped: poll them often.
+                let wait = if self.peers.is_empty() {
+                    Duration::from_millis(20)
+                } else {
+                    PEER_POLL
+                };
+                self.lcm.handle_timeout(wait)?;
                 // Peers may carry the request that resumes.
                 self.pump_peers()?;
                 self.take_commands();
@@ -406,6 +421,8 @@ impl SimNode {
         // No team to wait for: pace frames on the wall clock instead of racing.
         let budget = if any_active {
             timeout
+        } else if self.unpaced {
+            Duration::ZERO
         } else {
             wait_of(self.sim.config().control_period_s)
         };
@@ -440,6 +457,11 @@ impl SimNode {
         }
         self.take_controls()?;
         self.sim.advance();
+        if self.sim.paused() {
+            // Paused after the periods a request asked for: the state it ran to goes out.
+            self.publish_frame()?;
+            self.pump_peers()?;
+        }
         Ok(())
     }
 

@@ -64,6 +64,8 @@ pub struct Simulator {
     frame_number: i64,
     seed: u64,
     paused: bool,
+    /// Periods left to run before pausing again (`run_then_pause`).
+    run_periods_left: Option<u64>,
     mode: StepMode,
     /// Wall clock (µs since the epoch) at simulation time 0, for `capture_time_us`; 0 in lockstep
     /// so frames depend on nothing but config, seed and commands.
@@ -107,6 +109,7 @@ impl Simulator {
             frame_number: 0,
             seed,
             paused: false,
+            run_periods_left: None,
             mode,
             wall_epoch_us: 0,
             pending: VecDeque::new(),
@@ -135,6 +138,7 @@ impl Simulator {
     }
     pub fn set_paused(&mut self, paused: bool) {
         self.paused = paused;
+        self.run_periods_left = None;
     }
     pub fn mode(&self) -> StepMode {
         self.mode
@@ -367,6 +371,20 @@ impl Simulator {
         for _ in 0..self.config.steps_per_period() {
             self.step_physics();
         }
+        if let Some(left) = self.run_periods_left {
+            if left <= 1 {
+                self.run_periods_left = None;
+                self.paused = true;
+            } else {
+                self.run_periods_left = Some(left - 1);
+            }
+        }
+    }
+
+    /// Runs `periods` control periods from now, then pauses.
+    pub fn run_then_pause(&mut self, periods: u32) {
+        self.paused = false;
+        self.run_periods_left = Some(u64::from(periods));
     }
 
     /// The vision frame to send now; every call is a new frame number.

@@ -30,6 +30,48 @@ fn pause_stops_time_and_resume_continues() {
 }
 
 #[test]
+fn a_resume_for_some_periods_runs_them_and_pauses_again() {
+    let mut sim = simulator(ModelKind::Wheels, 1, 0);
+    sim.set_paused(true);
+    let t = sim.time();
+    let run = |periods: i32, pause: i8| SimControl {
+        pause,
+        run_periods: periods,
+        ..SimControl::default()
+    };
+    sim.apply_control(&run(3, SimControl::RESUME))
+        .expect("three periods");
+    for _ in 0..10 {
+        sim.advance();
+    }
+    let period = sim.config().control_period_s;
+    assert!(
+        (sim.time() - t - 3.0 * period).abs() < 1e-9,
+        "{}",
+        sim.time() - t
+    );
+    assert!(sim.paused());
+    // Periods without a resume, or a negative number: refused, nothing changes.
+    assert!(sim
+        .apply_control(&run(2, SimControl::PAUSE_NO_CHANGE))
+        .is_err());
+    assert!(sim.apply_control(&run(-1, SimControl::RESUME)).is_err());
+    assert!(sim.paused());
+    // A plain pause ends a run early.
+    sim.apply_control(&run(100, SimControl::RESUME))
+        .expect("a run");
+    sim.advance();
+    sim.apply_control(&run(0, SimControl::PAUSE))
+        .expect("a pause");
+    sim.apply_control(&run(0, SimControl::RESUME))
+        .expect("resume");
+    for _ in 0..200 {
+        sim.advance();
+    }
+    assert!(!sim.paused(), "a plain resume runs on");
+}
+
+#[test]
 fn realism_and_mode_change_while_running() {
     let mut sim = simulator(ModelKind::Ideal, 2, 0);
     let exact = sim.vision_frame();

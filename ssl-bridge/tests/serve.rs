@@ -160,6 +160,7 @@ fn robot_control_is_taken_answered_and_in_tournament_mode_from_one_address_only(
             tournament: true,
             simulator_control: None,
             record: None,
+            sync: None,
         },
         lcm.clone(),
     )
@@ -227,6 +228,7 @@ fn a_capture_repeated_with_a_wobbling_wall_clock_goes_out_once() {
             tournament: false,
             simulator_control: None,
             record: None,
+            sync: None,
         },
         lcm.clone(),
     )

@@ -39,6 +39,7 @@ fn server(lcm: &Lcm, from: SimulatorControlFrom) -> SslServer {
             tournament: matches!(from, SimulatorControlFrom::Only(_)),
             simulator_control: Some((0, from)),
             record: None,
+            sync: None,
         },
         lcm.clone(),
     )

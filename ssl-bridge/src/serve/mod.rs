@@ -17,6 +17,7 @@ pub mod referee_out;
 pub mod server;
 pub mod sim_command_in;
 pub mod simulator_port;
+pub mod sync_port;
 
 /// A simulation protocol error: a code a program can act on, a message a person can.
 pub(crate) fn simulator_error(

@@ -26,6 +26,7 @@ use crate::serve::control_in::team_commands;
 use crate::serve::geometry::geometry;
 use crate::serve::referee_out::referee_message;
 use crate::serve::simulator_port::{SimulatorControlFrom, SimulatorPort};
+use crate::serve::sync_port::{SyncConfig, SyncPort};
 
 /// Where simulators send vision.
 pub const SIM_VISION_GROUP: SocketAddrV4 = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), 10020);
@@ -48,6 +49,8 @@ pub struct ServerConfig {
     pub simulator_control: Option<(u16, SimulatorControlFrom)>,
     /// Write every vision and referee packet sent into this league log file.
     pub record: Option<std::path::PathBuf>,
+    /// The synchronous protocol's port, when the simulator steps on request.
+    pub sync: Option<SyncConfig>,
 }
 
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
@@ -72,6 +75,7 @@ pub struct SslServer {
     /// In tournament mode, the address each team's control comes from.
     sources: [Option<SocketAddr>; 2],
     simulator: Option<SimulatorPort>,
+    sync: Option<SyncPort>,
     /// The newest frame the cameras sent: what a teleport leaves unset keeps its value.
     seen: Option<VisionFrame>,
     recorder: Option<LogWriter>,
@@ -132,6 +136,10 @@ impl SslServer {
             )?),
             None => None,
         };
+        let sync = match &config.sync {
+            Some(sync) => Some(SyncPort::bind(config.interface, sync.clone(), &lcm)?),
+            None => None,
+        };
         let recorder = match &config.record {
             Some(path) => Some(LogWriter::create(path)?),
             None => None,
@@ -139,6 +147,7 @@ impl SslServer {
         Ok(SslServer {
             cameras: Camera::for_field(&config.field),
             simulator,
+            sync,
             recorder,
             seen: None,
             out: multicast_sender(config.interface)?,
@@ -166,6 +175,11 @@ impl SslServer {
             traffic.simulator_errors = port.errors;
         }
         traffic
+    }
+
+    /// The sync port actually bound, when there is one.
+    pub fn sync_address(&self) -> Option<SocketAddr> {
+        self.sync.as_ref().and_then(SyncPort::local_addr)
     }
 
     /// The simulator control port actually bound, when there is one.
@@ -216,9 +230,23 @@ impl SslServer {
         let mut buffer = std::mem::take(&mut self.buffer);
         let result = self
             .take_control(&mut buffer)
-            .and_then(|()| self.take_simulator_commands(&mut buffer));
+            .and_then(|()| self.take_simulator_commands(&mut buffer))
+            .and_then(|()| self.take_sync_requests(&mut buffer));
         self.buffer = buffer;
         result
+    }
+
+    fn take_sync_requests(&mut self, buffer: &mut [u8]) -> Result<(), String> {
+        let Some(port) = &mut self.sync else {
+            return Ok(());
+        };
+        port.pump(
+            &self.lcm,
+            self.seen.as_ref(),
+            &self.config.robot,
+            buffer,
+            &mut self.refusals,
+        )
     }
 
     fn take_simulator_commands(&mut self, buffer: &mut [u8]) -> Result<(), String> {
@@ -252,6 +280,10 @@ impl SslServer {
 
     fn on_frame(&mut self, frame: &VisionFrame) -> Result<(), String> {
         self.last_frame_number = frame.frame_number;
+        if let Some(sync) = &mut self.sync {
+            sync.on_frame(frame, &self.cameras, self.camera_frames);
+            self.seen = Some(frame.clone());
+        }
         // The simulator repeats a capture until its camera takes the next one.
         if self.last_capture_sim_time == Some(frame.sim_time) {
             return Ok(());
