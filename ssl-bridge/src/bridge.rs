@@ -41,9 +41,7 @@ pub const GRSIM_PORT: u16 = 20011;
 const GEOMETRY_FIELD_NAME: &str = "ssl-vision";
 /// Datagrams read from one socket in one turn at most.
 const DATAGRAMS_PER_TURN: usize = 256;
-/// After vision arrives, the socket is watched until it has been quiet this long ...
-const SETTLE_QUIET: Duration = Duration::from_micros(50);
-/// ... or this long has passed (cameras at different phases send every few milliseconds).
+/// The longest a turn waits for the rest of a capture's cameras (a packet lost on the way).
 const SETTLE_MAX: Duration = Duration::from_millis(2);
 
 /// Where the team's commands go.
@@ -170,39 +168,56 @@ impl Bridge {
     }
 
     /// The vision and referee packets that arrived (or, replaying, are due).
+    /// Replaying: the packets due. Live: the vision packets that arrived.
     fn take_input(&mut self, buffer: &mut [u8]) -> Result<Due, String> {
-        let mut due = Due::default();
         match &mut self.input {
-            Input::Sockets { vision, referee } => {
-                let mut read = |due: &mut Due| {
-                    drain(vision, buffer, DATAGRAMS_PER_TURN, |data, _| {
-                        due.vision.push(data.to_vec())
-                    })
-                    .map_err(|e| format!("reading vision on {}: {e}", self.config.vision))
-                };
-                // The cameras of one capture arrive microseconds apart: once a packet is in,
-                // the socket is watched until it has been quiet for `SETTLE_QUIET`, so that a
-                // turn does not cut a capture in two (robots of the late cameras would be
-                // reported unseen). Polled, not slept: a sleep takes 60 us or more on Linux.
-                if read(&mut due)? > 0 {
-                    let started = Instant::now();
-                    let mut last = started;
-                    while last.elapsed() < SETTLE_QUIET && started.elapsed() < SETTLE_MAX {
-                        if read(&mut due)? > 0 {
-                            last = Instant::now();
-                        } else {
-                            std::hint::spin_loop();
-                        }
-                    }
-                }
-                drain(referee, buffer, DATAGRAMS_PER_TURN, |data, _| {
-                    due.referee.push(data.to_vec())
-                })
-                .map_err(|e| format!("reading the referee on {}: {e}", self.config.referee))?;
-            }
-            Input::Replay(replay) => due = replay.due(Instant::now(), &mut self.refusals),
+            Input::Sockets { .. } => Ok(Due {
+                vision: self.read_vision(buffer)?,
+                referee: Vec::new(),
+            }),
+            Input::Replay(replay) => Ok(replay.due(Instant::now(), &mut self.refusals)),
         }
-        Ok(due)
+    }
+
+    fn read_vision(&mut self, buffer: &mut [u8]) -> Result<Vec<Vec<u8>>, String> {
+        let mut packets = Vec::new();
+        if let Input::Sockets { vision, .. } = &self.input {
+            drain(vision, buffer, DATAGRAMS_PER_TURN, |data, _| {
+                packets.push(data.to_vec())
+            })
+            .map_err(|e| format!("reading vision on {}: {e}", self.config.vision))?;
+        }
+        Ok(packets)
+    }
+
+    fn read_referee(&mut self, buffer: &mut [u8]) -> Result<Vec<Vec<u8>>, String> {
+        let mut packets = Vec::new();
+        if let Input::Sockets { referee, .. } = &self.input {
+            drain(referee, buffer, DATAGRAMS_PER_TURN, |data, _| {
+                packets.push(data.to_vec())
+            })
+            .map_err(|e| format!("reading the referee on {}: {e}", self.config.referee))?;
+        }
+        Ok(packets)
+    }
+
+    /// Live: while the newest capture still lacks a camera that was triggered with its
+    /// cameras last time, the socket is polled for it (`SETTLE_MAX` at most), so that a turn
+    /// does not cut a capture in two (the late cameras' robots would be reported unseen). A
+    /// camera at its own phase is not waited for. Polled, not slept: a sleep takes 60 us or
+    /// more on Linux.
+    fn settle(&mut self, buffer: &mut [u8]) -> Result<(), String> {
+        let started = Instant::now();
+        while self.merge.moment_incomplete() && started.elapsed() < SETTLE_MAX {
+            let more = self.read_vision(buffer)?;
+            if more.is_empty() {
+                std::hint::spin_loop();
+            }
+            for data in &more {
+                self.on_vision(data);
+            }
+        }
+        Ok(())
     }
 
     /// One line for people: what went through and what was refused.
@@ -231,9 +246,14 @@ impl Bridge {
     }
 
     fn turn_with(&mut self, buffer: &mut [u8], wait: Duration) -> Result<(), String> {
-        let due = self.take_input(buffer)?;
+        let mut due = self.take_input(buffer)?;
         for data in &due.vision {
             self.on_vision(data);
+        }
+        if let Input::Sockets { .. } = self.input {
+            self.settle(buffer)?;
+            // After the vision: a referee message sent just after a capture comes with it.
+            due.referee = self.read_referee(buffer)?;
         }
         // The referee first: a team reading both in one go applies the state before the frame
         // either way, and one reading between them does too (the order of one LCM URL holds).

@@ -98,6 +98,8 @@ pub struct Merged {
 #[derive(Debug, Default, Clone)]
 pub struct CameraMerge {
     frames: BTreeMap<u32, CameraFrame>,
+    /// Each camera's capture before its newest: which cameras are triggered together.
+    previous: BTreeMap<u32, f64>,
     /// The time of the last view given.
     last_view: Option<f64>,
     /// Frames in a row far ahead of the last view.
@@ -150,8 +152,46 @@ impl CameraMerge {
         if older {
             return Inserted::Older;
         }
+        if outcome == Inserted::Restarted {
+            self.previous.clear();
+        }
+        if let Some(kept) = self.frames.get(&frame.camera) {
+            self.previous.insert(frame.camera, kept.capture);
+        }
         self.frames.insert(frame.camera, frame);
         outcome
+    }
+
+    /// Whether the newest capture, not yet viewed, still lacks a camera that is likely on its
+    /// way: one whose newest frame (fresh, but older than this moment) was captured with the
+    /// previous frame of a camera already in this moment. Cameras triggered together (as
+    /// simulators send them) are waited for; a camera at its own phase is not.
+    pub fn moment_incomplete(&self) -> bool {
+        let Some(newest) = self
+            .frames
+            .values()
+            .map(|f| f.capture)
+            .max_by(f64::total_cmp)
+        else {
+            return false;
+        };
+        if self.last_view.is_some_and(|last| newest <= last) {
+            return false;
+        }
+        let in_moment = |capture: f64| newest - capture <= SAME_CAPTURE_S;
+        let reported_before: Vec<f64> = self
+            .frames
+            .iter()
+            .filter(|(_, f)| in_moment(f.capture))
+            .filter_map(|(camera, _)| self.previous.get(camera).copied())
+            .collect();
+        self.frames.values().any(|f| {
+            !in_moment(f.capture)
+                && f.capture >= newest - FRESH_S
+                && reported_before
+                    .iter()
+                    .any(|&p| (p - f.capture).abs() <= SAME_CAPTURE_S)
+        })
     }
 
     /// The views of the moments the cameras' frames show since the last views were taken,

@@ -1,7 +1,8 @@
 //! A league log played back as if it arrived on the sockets: each record is due when its
 //! receive time, counted from the first record's and divided by the speed, has passed on the
 //! wall clock. The records of one moment (within `SAME_MOMENT_NS` of the first one due) come
-//! out together, so the cameras of one capture make one view as they do live.
+//! out together, so the cameras of one capture make one view as they do live, and one moment
+//! a turn: a replay that fell behind catches up turn by turn without losing a capture.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -82,9 +83,12 @@ impl Replay {
             };
             let time = record.receive_time_ns;
             let origin = *self.origin.get_or_insert((now, time));
-            let in_moment = moment.is_some_and(|m| (time - m).abs() <= SAME_MOMENT_NS);
-            if !in_moment && self.due_at(origin, time) > now {
-                break;
+            // One moment a turn, even when more are due (a late turn): the merge keeps each
+            // camera's newest frame only, so two moments in one turn would lose the older.
+            match moment {
+                Some(m) if (time - m).abs() > SAME_MOMENT_NS => break,
+                None if self.due_at(origin, time) > now => break,
+                _ => {}
             }
             moment.get_or_insert(time);
             let Some(record) = self.next.take() else {

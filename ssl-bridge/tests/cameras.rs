@@ -233,3 +233,53 @@ fn detections_that_cannot_be_true_are_refused_and_counted_and_the_rest_kept() {
     assert_eq!(refusals.get("vision: unknown camera id"), 1);
     assert_eq!(refusals.get("vision: non-finite time"), 1);
 }
+
+#[test]
+fn a_capture_waits_for_the_cameras_triggered_with_it_and_not_for_others() {
+    let mut merge = CameraMerge::default();
+    // Four cameras triggered together every 10 ms.
+    for k in 0..3 {
+        for camera in 0..4 {
+            merge.insert(frame(camera, 1.0 + 0.01 * f64::from(k), vec![]));
+        }
+        assert!(!merge.moment_incomplete(), "capture {k} has all four");
+        merge.take_views();
+    }
+    merge.insert(frame(0, 1.03, vec![]));
+    assert!(
+        merge.moment_incomplete(),
+        "three cameras of the capture are on their way"
+    );
+    merge.insert(frame(1, 1.03, vec![]));
+    merge.insert(frame(2, 1.03, vec![]));
+    assert!(merge.moment_incomplete());
+    merge.insert(frame(3, 1.03, vec![]));
+    assert!(!merge.moment_incomplete());
+    merge.take_views();
+    // Camera 3 stops: after the freshness window it is not waited for.
+    for k in 4..20 {
+        for camera in 0..3 {
+            merge.insert(frame(camera, 1.0 + 0.01 * f64::from(k), vec![]));
+        }
+        merge.take_views();
+    }
+    merge.insert(frame(0, 1.20, vec![]));
+    merge.insert(frame(1, 1.20, vec![]));
+    merge.insert(frame(2, 1.20, vec![]));
+    assert!(
+        !merge.moment_incomplete(),
+        "a camera gone quiet is not waited for"
+    );
+
+    // Two cameras at their own phases (16 ms apart, 5 ms out of step): nobody waits.
+    let mut merge = CameraMerge::default();
+    for k in 0..5 {
+        let t = 2.0 + 0.016 * f64::from(k);
+        merge.insert(frame(0, t, vec![]));
+        assert!(!merge.moment_incomplete(), "camera 0 at {t}");
+        merge.take_views();
+        merge.insert(frame(1, t + 0.005, vec![]));
+        assert!(!merge.moment_incomplete(), "camera 1 at {}", t + 0.005);
+        merge.take_views();
+    }
+}
