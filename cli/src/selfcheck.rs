@@ -63,6 +63,9 @@ pub fn run(args: &SelfcheckArgs) -> anyhow::Result<()> {
     }
 }
 
+/// The pause between two messages published over a network URL.
+const PUBLISH_GAP: std::time::Duration = std::time::Duration::from_millis(1);
+
 fn channel_for(type_name: &str) -> String {
     format!("SELFCHECK_{}", type_name.replace('.', "_").to_uppercase())
 }
@@ -87,6 +90,11 @@ fn check_url(url: &str, seed: u64, rounds: u32) -> anyhow::Result<Vec<Row>> {
                 .or_default()
                 .push(value.canonical_dump());
             lcm.publish(&channel, &bytes)?;
+            // A check, not a flood: a listener slower than this one (Python printing every
+            // message) lost one of 32 messages sent back to back.
+            if !url.starts_with("memq") {
+                std::thread::sleep(PUBLISH_GAP);
+            }
         }
         rows.push(Row {
             url: url.to_string(),
