@@ -29,24 +29,25 @@ pub fn field_of(message: &FieldGeometry, base: &FieldConfig) -> Result<FieldConf
     Ok(field)
 }
 
+/// `field` as a `FIELD` message (what a bridge publishes; tests build theirs with it).
+pub fn message_of(field: &FieldConfig) -> FieldGeometry {
+    FieldGeometry {
+        name: field.name.clone(),
+        length: field.length,
+        width: field.width,
+        boundary_width: field.boundary_width,
+        goal_width: field.goal_width,
+        goal_depth: field.goal_depth,
+        goal_height: field.goal_height,
+        penalty_area_depth: field.penalty_area_depth,
+        penalty_area_width: field.penalty_area_width,
+        center_circle_radius: field.center_circle_radius,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn message_of(field: &FieldConfig) -> FieldGeometry {
-        FieldGeometry {
-            name: field.name.clone(),
-            length: field.length,
-            width: field.width,
-            boundary_width: field.boundary_width,
-            goal_width: field.goal_width,
-            goal_depth: field.goal_depth,
-            goal_height: field.goal_height,
-            penalty_area_depth: field.penalty_area_depth,
-            penalty_area_width: field.penalty_area_width,
-            center_circle_radius: field.center_circle_radius,
-        }
-    }
 
     #[test]
     fn a_field_reads_back_and_a_broken_one_is_refused_by_name() {

@@ -13,15 +13,7 @@ use vocab::FieldConfig;
 fn message_of(field: &FieldConfig) -> FieldGeometry {
     FieldGeometry {
         name: "ssl-vision".into(),
-        length: field.length,
-        width: field.width,
-        boundary_width: field.boundary_width,
-        goal_width: field.goal_width,
-        goal_depth: field.goal_depth,
-        goal_height: field.goal_height,
-        penalty_area_depth: field.penalty_area_depth,
-        penalty_area_width: field.penalty_area_width,
-        center_circle_radius: field.center_circle_radius,
+        ..engine::field_message::message_of(field)
     }
 }
 

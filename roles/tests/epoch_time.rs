@@ -21,25 +21,18 @@ fn kickoff_taken_after(offset: f64, seconds: f64, bridged: bool) -> Option<f64> 
     let mut blue = support::team_with(TeamColor::Blue, None);
     let mut started = None;
     while sim.time() < seconds {
-        let mut frame = sim.vision_frame();
-        frame.sim_time += offset;
-        frame.send_time += offset;
-        if bridged {
-            // As the SSL bridge sends them: no velocities (the tracker estimates them).
-            frame.ball_velocity = [0.0; 3];
-            for r in &mut frame.robots {
-                r.velocity = Default::default();
+        support::game_step_seen(&mut sim, &mut yellow, &mut blue, |frame, referee| {
+            frame.sim_time += offset;
+            frame.send_time += offset;
+            referee.sim_time += offset;
+            if bridged {
+                // As the SSL bridge sends them: no velocities (the tracker estimates them).
+                frame.ball_velocity = [0.0; 3];
+                for r in &mut frame.robots {
+                    r.velocity = Default::default();
+                }
             }
-        }
-        let mut referee = sim.referee_state();
-        referee.sim_time += offset;
-        yellow.on_referee(&referee);
-        blue.on_referee(&referee);
-        let y = yellow.on_vision(&frame).expect("a good frame");
-        let b = blue.on_vision(&frame).expect("a good frame");
-        sim.receive_commands(TeamColor::Yellow, &y.commands);
-        sim.receive_commands(TeamColor::Blue, &b.commands);
-        sim.advance();
+        });
         if sim.referee.command == NORMAL_START && started.is_none() {
             started = Some(sim.time());
         }

@@ -2,6 +2,8 @@
 //! come out on `VISION` and `REFEREE` in the project's units; the team's commands come out as
 //! the simulation protocol's robot control at the simulator's address; garbage is counted.
 
+mod support;
+
 use std::net::{Ipv4Addr, SocketAddrV4, UdpSocket};
 use std::time::{Duration, Instant};
 
@@ -18,13 +20,6 @@ use vocab::{FieldConfig, RefereeCommand, RobotConfig, TeamColor};
 const LOOPBACK: Ipv4Addr = Ipv4Addr::LOCALHOST;
 
 /// A port nothing on this machine uses now.
-fn free_port() -> u16 {
-    UdpSocket::bind((LOOPBACK, 0))
-        .and_then(|s| s.local_addr())
-        .map(|a| a.port())
-        .expect("an ephemeral port")
-}
-
 fn multicast_sender() -> UdpSocket {
     let socket = UdpSocket::bind((LOOPBACK, 0)).expect("a socket");
     socket.set_multicast_loop_v4(true).expect("multicast loop");
@@ -89,8 +84,8 @@ fn turn_until(bridge: &mut Bridge, mut done: impl FnMut(&Bridge) -> bool) -> boo
 
 #[test]
 fn packets_in_come_out_on_lcm_and_commands_go_to_the_simulator() {
-    let vision = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), free_port());
-    let referee_group = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), free_port());
+    let vision = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), support::free_port());
+    let referee_group = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), support::free_port());
     let simulator = UdpSocket::bind((LOOPBACK, 0)).expect("the simulator's socket");
     simulator
         .set_read_timeout(Some(Duration::from_secs(2)))
@@ -209,7 +204,7 @@ fn packets_in_come_out_on_lcm_and_commands_go_to_the_simulator() {
 
 #[test]
 fn the_geometry_packet_names_the_teams_field_and_a_broken_one_is_refused() {
-    let vision = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), free_port());
+    let vision = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), support::free_port());
     let lcm = Lcm::new("memq://").expect("memq");
     let fields = lcm
         .subscribe_message::<msgs::stp::FieldGeometry>(channels::FIELD)
@@ -219,7 +214,7 @@ fn the_geometry_packet_names_the_teams_field_and_a_broken_one_is_refused() {
             source: ssl_bridge::bridge::PacketSource::Multicast,
             team: TeamColor::Blue,
             vision,
-            referee: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), free_port()),
+            referee: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), support::free_port()),
             interface: LOOPBACK,
             commands: CommandSink::Off,
             field: FieldConfig::division_b(),

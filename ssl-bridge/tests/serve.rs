@@ -1,7 +1,9 @@
 //! The simulator's SSL side: the cameras' split, the referee both ways, robot control taken and
 //! answered, tournament mode.
 
-use std::net::{Ipv4Addr, SocketAddrV4, UdpSocket};
+mod support;
+
+use std::net::{Ipv4Addr, UdpSocket};
 use std::time::Duration;
 
 use lcm_rs::Lcm;
@@ -136,13 +138,6 @@ fn control(id: u32, wheels: bool) -> RobotControl {
     }
 }
 
-fn free_port() -> u16 {
-    UdpSocket::bind((Ipv4Addr::LOCALHOST, 0))
-        .and_then(|s| s.local_addr())
-        .map(|a| a.port())
-        .expect("a port")
-}
-
 #[test]
 fn robot_control_is_taken_answered_and_in_tournament_mode_from_one_address_only() {
     let lcm = Lcm::new("memq://").expect("memq");
@@ -151,16 +146,9 @@ fn robot_control_is_taken_answered_and_in_tournament_mode_from_one_address_only(
         .expect("COMMANDS_BLUE");
     let mut server = SslServer::new(
         ServerConfig {
-            interface: Ipv4Addr::LOCALHOST,
-            vision: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), free_port()),
-            referee: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), free_port()),
-            control_ports: [0, 0],
-            field: FieldConfig::division_b(),
-            robot: vocab::robot::builtin().clone(),
             tournament: true,
             simulator_control: None,
-            record: None,
-            sync: None,
+            ..support::loopback_server()
         },
         lcm.clone(),
     )
@@ -219,16 +207,9 @@ fn a_capture_repeated_with_a_wobbling_wall_clock_goes_out_once() {
     let lcm = Lcm::new("memq://").expect("memq");
     let mut server = SslServer::new(
         ServerConfig {
-            interface: Ipv4Addr::LOCALHOST,
-            vision: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), free_port()),
-            referee: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), free_port()),
-            control_ports: [0, 0],
-            field: FieldConfig::division_b(),
-            robot: vocab::robot::builtin().clone(),
             tournament: false,
             simulator_control: None,
-            record: None,
-            sync: None,
+            ..support::loopback_server()
         },
         lcm.clone(),
     )

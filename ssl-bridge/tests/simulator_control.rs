@@ -3,6 +3,8 @@
 //! with an error for every unsupported field; the vision port can be changed; in tournament
 //! mode only the configured addresses are heard.
 
+mod support;
+
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
 use std::time::Duration;
 
@@ -18,28 +20,14 @@ use ssl_proto::simulation::{
     Team, TeleportBall, TeleportRobot,
 };
 use ssl_proto::vision::SslWrapperPacket;
-use vocab::{FieldConfig, TeamColor};
-
-fn free_port() -> u16 {
-    UdpSocket::bind((Ipv4Addr::LOCALHOST, 0))
-        .and_then(|s| s.local_addr())
-        .map(|a| a.port())
-        .expect("a port")
-}
+use vocab::TeamColor;
 
 fn server(lcm: &Lcm, from: SimulatorControlFrom) -> SslServer {
     SslServer::new(
         ServerConfig {
-            interface: Ipv4Addr::LOCALHOST,
-            vision: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), free_port()),
-            referee: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 1), free_port()),
-            control_ports: [0, 0],
-            field: FieldConfig::division_b(),
-            robot: vocab::robot::builtin().clone(),
             tournament: matches!(from, SimulatorControlFrom::Only(_)),
             simulator_control: Some((0, from)),
-            record: None,
-            sync: None,
+            ..support::loopback_server()
         },
         lcm.clone(),
     )
@@ -275,7 +263,7 @@ fn the_vision_port_moves_and_tournament_mode_hears_only_whom_it_is_told() {
     let mut server = server(&lcm, SimulatorControlFrom::Anyone);
     let address = server.simulator_address().expect("bound");
     let client = client();
-    let new_port = free_port();
+    let new_port = support::free_port();
     let move_vision = SimulatorCommand {
         control: None,
         config: Some(SimulatorConfig {

@@ -45,8 +45,20 @@ pub fn team_moving_with(color: TeamColor, play: Option<&str>, move_skill: MoveSk
 /// One period of a game between two teams: both read the referee and the frame, their
 /// commands go to the simulator, which advances.
 pub fn game_step(sim: &mut sim::Simulator, yellow: &mut Team, blue: &mut Team) -> GameStep {
-    let frame = sim.vision_frame();
-    let referee = sim.referee_state();
+    game_step_seen(sim, yellow, blue, |_, _| {})
+}
+
+/// `game_step` with the frame and referee state changed by `see` before the teams read them
+/// (another clock, what a bridge leaves out).
+pub fn game_step_seen(
+    sim: &mut sim::Simulator,
+    yellow: &mut Team,
+    blue: &mut Team,
+    see: impl FnOnce(&mut msgs::stp::VisionFrame, &mut msgs::stp::RefereeState),
+) -> GameStep {
+    let mut frame = sim.vision_frame();
+    let mut referee = sim.referee_state();
+    see(&mut frame, &mut referee);
     yellow.on_referee(&referee);
     blue.on_referee(&referee);
     let y = yellow.on_vision(&frame).expect("a good frame");

@@ -19,6 +19,32 @@ pub mod sim_command_in;
 pub mod simulator_port;
 pub mod sync_port;
 
+/// A non-blocking UDP socket on `interface:port`, `what` named in its errors.
+pub(crate) fn bind_port(
+    interface: std::net::Ipv4Addr,
+    port: u16,
+    what: &str,
+) -> Result<std::net::UdpSocket, String> {
+    let socket = std::net::UdpSocket::bind(std::net::SocketAddrV4::new(interface, port))
+        .map_err(|e| format!("{what} port {interface}:{port}: {e}"))?;
+    socket
+        .set_nonblocking(true)
+        .map_err(|e| format!("{what} port {port}: {e}"))?;
+    Ok(socket)
+}
+
+/// The simulator's answers to `SIM_CONTROL` requests, the newest `keep` of them.
+pub(crate) fn control_results(
+    lcm: &lcm_rs::Lcm,
+    keep: usize,
+) -> Result<lcm_rs::Subscription<lcm_rs::Received<msgs::stp::SimControlResult>>, String> {
+    let results = lcm
+        .subscribe_message::<msgs::stp::SimControlResult>(msgs::channels::SIM_CONTROL_RESULT)
+        .map_err(|e| format!("subscribing to SIM_CONTROL_RESULT: {e}"))?;
+    results.keep_newest(keep);
+    Ok(results)
+}
+
 /// A simulation protocol error: a code a program can act on, a message a person can.
 pub(crate) fn simulator_error(
     code: &str,

@@ -115,14 +115,7 @@ impl SslServer {
             .subscribe_message::<RefereeState>(channels::REFEREE)
             .map_err(|e| format!("subscribing to REFEREE: {e}"))?;
         states.keep_newest(16);
-        let bind = |port: u16| -> Result<UdpSocket, String> {
-            let socket = UdpSocket::bind(SocketAddrV4::new(config.interface, port))
-                .map_err(|e| format!("robot control port {}:{port}: {e}", config.interface))?;
-            socket
-                .set_nonblocking(true)
-                .map_err(|e| format!("robot control port {port}: {e}"))?;
-            Ok(socket)
-        };
+        let bind = |port: u16| crate::serve::bind_port(config.interface, port, "robot control");
         let control = [
             bind(config.control_ports[0])?,
             bind(config.control_ports[1])?,

@@ -7,7 +7,7 @@
 //! cannot move the ball in a tournament.
 
 use std::collections::VecDeque;
-use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
+use std::net::{Ipv4Addr, SocketAddr, UdpSocket};
 
 use lcm_rs::{Lcm, Received, Subscription};
 use msgs::channels;
@@ -18,7 +18,7 @@ use ssl_proto::simulation::{SimulatorCommand, SimulatorError, SimulatorResponse}
 use crate::net::drain;
 use crate::refusals::Refusals;
 use crate::serve::sim_command_in::simulator_request;
-use crate::serve::simulator_error;
+use crate::serve::{bind_port, control_results, simulator_error};
 
 /// The server's `SIM_CONTROL` request ids start here, far from the small ids of other
 /// requesters, so that it answers only its own requests ("SSL" in ASCII, shifted up).
@@ -70,15 +70,8 @@ impl SimulatorPort {
         allowed: SimulatorControlFrom,
         lcm: &Lcm,
     ) -> Result<SimulatorPort, String> {
-        let socket = UdpSocket::bind(SocketAddrV4::new(interface, port))
-            .map_err(|e| format!("simulator control port {interface}:{port}: {e}"))?;
-        socket
-            .set_nonblocking(true)
-            .map_err(|e| format!("simulator control port {port}: {e}"))?;
-        let results = lcm
-            .subscribe_message::<SimControlResult>(channels::SIM_CONTROL_RESULT)
-            .map_err(|e| format!("subscribing to SIM_CONTROL_RESULT: {e}"))?;
-        results.keep_newest(MAX_PENDING);
+        let socket = bind_port(interface, port, "simulator control")?;
+        let results = control_results(lcm, MAX_PENDING)?;
         Ok(SimulatorPort {
             socket,
             results,

@@ -6,7 +6,7 @@
 //! one request runs at a time. The request's robot control drives the team named at start
 //! (the message carries no colour).
 
-use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
+use std::net::{Ipv4Addr, SocketAddr, UdpSocket};
 
 use lcm_rs::{Lcm, Received, Subscription};
 use msgs::channels;
@@ -22,7 +22,7 @@ use crate::refusals::Refusals;
 use crate::serve::cameras::{detection_frames, Camera};
 use crate::serve::control_in::team_commands;
 use crate::serve::sim_command_in::simulator_request;
-use crate::serve::simulator_error;
+use crate::serve::{bind_port, control_results, simulator_error};
 
 /// The sync port's `SIM_CONTROL` request ids start here (apart from the control port's).
 pub const SYNC_REQUEST_ID_BASE: i64 = 0x5353_4C01_0000_0000;
@@ -57,15 +57,8 @@ pub struct SyncPort {
 
 impl SyncPort {
     pub fn bind(interface: Ipv4Addr, config: SyncConfig, lcm: &Lcm) -> Result<SyncPort, String> {
-        let socket = UdpSocket::bind(SocketAddrV4::new(interface, config.port))
-            .map_err(|e| format!("sync port {interface}:{}: {e}", config.port))?;
-        socket
-            .set_nonblocking(true)
-            .map_err(|e| format!("sync port {}: {e}", config.port))?;
-        let results = lcm
-            .subscribe_message::<SimControlResult>(channels::SIM_CONTROL_RESULT)
-            .map_err(|e| format!("subscribing to SIM_CONTROL_RESULT: {e}"))?;
-        results.keep_newest(16);
+        let socket = bind_port(interface, config.port, "sync")?;
+        let results = control_results(lcm, 16)?;
         Ok(SyncPort {
             socket,
             config,
