@@ -12,18 +12,20 @@
 //! `retransmit_after` (see [`lockstep`]): a lost packet costs a few milliseconds, not the
 //! lockstep timeout. Repeated answers are recognised and applied once.
 
+mod controls;
 mod lockstep;
+mod realtime;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+use std::time::{Duration, Instant};
 
 use lcm_rs::{Lcm, LcmError, Message, Received, Subscription};
 use msgs::channels;
-use msgs::stp::{SimControl, SimControlResult, TeamCommands};
+use msgs::stp::{SimControl, TeamCommands};
 use tracing::{info, warn};
 
-use lockstep::{AnswerLog, ResendClock, SentFrame};
+use lockstep::{AnswerLog, SentFrame};
 pub use lockstep::{LockstepCounts, DEFAULT_RETRANSMIT_AFTER};
 
 use crate::config::{StepMode, TeamColor};
@@ -339,38 +341,6 @@ impl SimNode {
         Ok(sent)
     }
 
-    /// Applies the waiting `SIM_CONTROL` requests in order and answers each on
-    /// `SIM_CONTROL_RESULT`.
-    fn take_controls(&mut self) -> Result<(), NodeError> {
-        for request in self.control.drain() {
-            let request_id = request.message.request_id;
-            let result = match self.sim.apply_control(&request.message) {
-                Ok(()) => {
-                    info!("SIM_CONTROL request {request_id} applied");
-                    SimControlResult {
-                        request_id,
-                        applied: true,
-                        field: String::new(),
-                        message: String::new(),
-                    }
-                }
-                Err(e) => SimControlResult {
-                    request_id,
-                    applied: false,
-                    field: e.field,
-                    message: e.message,
-                },
-            };
-            self.lcm
-                .publish_message(channels::SIM_CONTROL_RESULT, &result)
-                .map_err(|source| NodeError::Publish {
-                    channel: channels::SIM_CONTROL_RESULT,
-                    source,
-                })?;
-        }
-        Ok(())
-    }
-
     /// Hands received commands to the simulator; marks teams that answered the current frame.
     /// In lockstep an answer to a frame whose answer was already taken (a team answering a
     /// retransmitted frame again, a duplicated packet) is ignored: commands apply once.
@@ -403,128 +373,6 @@ impl SimNode {
             }
         }
         taken
-    }
-
-    fn waiting_for_someone(&self) -> bool {
-        self.links.iter().any(|l| l.active && !l.answered)
-    }
-
-    fn lockstep_frame(&mut self) -> Result<(), NodeError> {
-        for link in &mut self.links {
-            link.answered = false;
-        }
-        let sent = self.publish_frame()?;
-        self.pump_peers()?;
-        let started = Instant::now();
-        let timeout = wait_of(self.sim.config().lockstep_timeout_s);
-        let any_active = self.links.iter().any(|l| l.active);
-        // No team to wait for: pace frames on the wall clock instead of racing.
-        let budget = if any_active {
-            timeout
-        } else if self.unpaced {
-            Duration::ZERO
-        } else {
-            wait_of(self.sim.config().control_period_s)
-        };
-        // Only a frame someone is waited for is sent again.
-        let mut resend = ResendClock::new(
-            started,
-            if any_active {
-                self.retransmit_after
-            } else {
-                None
-            },
-        );
-        loop {
-            self.take_commands();
-            if any_active && !self.waiting_for_someone() {
-                break;
-            }
-            let now = Instant::now();
-            let elapsed = now.saturating_duration_since(started);
-            if elapsed >= budget {
-                if any_active {
-                    self.note_timeout();
-                }
-                break;
-            }
-            if resend.due(now) {
-                self.retransmit(&sent)?;
-                continue;
-            }
-            let wait = (budget - elapsed).min(resend.until_next(now).unwrap_or(Duration::MAX));
-            self.lcm.handle_timeout(wait)?;
-        }
-        self.take_controls()?;
-        self.sim.advance();
-        if self.sim.paused() {
-            // Paused after the periods a request asked for: the state it ran to goes out.
-            self.publish_frame()?;
-            self.pump_peers()?;
-        }
-        Ok(())
-    }
-
-    fn note_timeout(&mut self) {
-        self.sim.count_lockstep_timeout();
-        for team in TeamColor::BOTH {
-            let link = &mut self.links[team.index()];
-            if link.active && !link.answered {
-                link.timeouts_in_a_row += 1;
-                vocab::warn_limited!(
-                    link.timeouts_logged,
-                    "lockstep: {} team did not answer frame {} in time",
-                    team.name(),
-                    self.sim.next_frame_number() - 1
-                );
-                if self.options.wait_for == WaitFor::Auto
-                    && link.timeouts_in_a_row >= INACTIVE_AFTER_TIMEOUTS
-                {
-                    warn!("lockstep: no longer waiting for the {} team", team.name());
-                    link.active = false;
-                }
-            } else {
-                link.timeouts_in_a_row = 0;
-            }
-        }
-    }
-
-    /// One control period on the wall clock: `clock` pairs a wall instant with the simulation
-    /// time it stands for.
-    fn realtime_frame(&mut self, clock: (Instant, f64)) -> Result<(), NodeError> {
-        let (origin, sim_origin) = clock;
-        let now_us = SystemTime::now()
-            .duration_since(UNIX_EPOCH)
-            .map(|d| d.as_micros() as i64)
-            .unwrap_or(0);
-        let elapsed = origin.elapsed().as_secs_f64();
-        self.sim.wall_epoch_us = now_us - ((sim_origin + elapsed) * 1e6) as i64;
-        let period = self.sim.config().control_period_s;
-        let next = sim_origin + ((self.sim.time() - sim_origin) / period).round() * period + period;
-        let due = origin
-            .checked_add(Duration::try_from_secs_f64(next - sim_origin).unwrap_or(Duration::ZERO))
-            .unwrap_or(origin);
-        loop {
-            // A peer with sockets of its own (the SSL server) hears its commands only when
-            // pumped: pumped while the period runs, what arrives in it is applied with it, not
-            // one period later.
-            self.pump_peers()?;
-            self.take_commands();
-            let now = Instant::now();
-            if now >= due {
-                break;
-            }
-            let wait = if self.peers.is_empty() {
-                due - now
-            } else {
-                (due - now).min(PEER_POLL)
-            };
-            self.lcm.handle_timeout(wait)?;
-        }
-        self.take_controls()?;
-        self.sim.advance();
-        self.publish_frame()?;
-        self.pump_peers()
     }
 }
 

@@ -21,10 +21,12 @@ use crate::commands_out::{grsim_packet, robot_control};
 use crate::net::{drain, join_multicast, sender, MAX_DATAGRAM};
 use crate::referee_in::RefereeReader;
 use crate::refusals::Refusals;
-use crate::replay::{Due, Replay};
+use crate::replay::Replay;
 use crate::serve::geometry::field_from_geometry;
 use crate::vision_in::read_frame;
 use crate::vision_out::{field_geometry, vision_frame};
+
+mod input;
 
 /// SSL-Vision's group; simulators send on port 10020 of it.
 pub const VISION_GROUP: SocketAddrV4 = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), 10006);
@@ -168,58 +170,6 @@ impl Bridge {
     }
 
     /// The vision and referee packets that arrived (or, replaying, are due).
-    /// Replaying: the packets due. Live: the vision packets that arrived.
-    fn take_input(&mut self, buffer: &mut [u8]) -> Result<Due, String> {
-        match &mut self.input {
-            Input::Sockets { .. } => Ok(Due {
-                vision: self.read_vision(buffer)?,
-                referee: Vec::new(),
-            }),
-            Input::Replay(replay) => Ok(replay.due(Instant::now(), &mut self.refusals)),
-        }
-    }
-
-    fn read_vision(&mut self, buffer: &mut [u8]) -> Result<Vec<Vec<u8>>, String> {
-        let mut packets = Vec::new();
-        if let Input::Sockets { vision, .. } = &self.input {
-            drain(vision, buffer, DATAGRAMS_PER_TURN, |data, _| {
-                packets.push(data.to_vec())
-            })
-            .map_err(|e| format!("reading vision on {}: {e}", self.config.vision))?;
-        }
-        Ok(packets)
-    }
-
-    fn read_referee(&mut self, buffer: &mut [u8]) -> Result<Vec<Vec<u8>>, String> {
-        let mut packets = Vec::new();
-        if let Input::Sockets { referee, .. } = &self.input {
-            drain(referee, buffer, DATAGRAMS_PER_TURN, |data, _| {
-                packets.push(data.to_vec())
-            })
-            .map_err(|e| format!("reading the referee on {}: {e}", self.config.referee))?;
-        }
-        Ok(packets)
-    }
-
-    /// Live: while the newest capture still lacks a camera that was triggered with its
-    /// cameras last time, the socket is polled for it (`SETTLE_MAX` at most), so that a turn
-    /// does not cut a capture in two (the late cameras' robots would be reported unseen). A
-    /// camera at its own phase is not waited for. Polled, not slept: a sleep takes 60 us or
-    /// more on Linux.
-    fn settle(&mut self, buffer: &mut [u8]) -> Result<(), String> {
-        let started = Instant::now();
-        while self.merge.moment_incomplete() && started.elapsed() < SETTLE_MAX {
-            let more = self.read_vision(buffer)?;
-            if more.is_empty() {
-                std::hint::spin_loop();
-            }
-            for data in &more {
-                self.on_vision(data);
-            }
-        }
-        Ok(())
-    }
-
     /// One line for people: what went through and what was refused.
     pub fn status_line(&self) -> String {
         let t = self.traffic;

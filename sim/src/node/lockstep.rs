@@ -1,6 +1,6 @@
-//! Lockstep over a network that loses packets: the frame as it went out (to send it again,
-//! byte for byte) and the answers already taken (so that a team's repeated answer is applied
-//! once).
+//! Lockstep: one period (the frame out, the answers waited for, the step), and lockstep over a
+//! network that loses packets: the frame as it went out (to send it again, byte for byte) and
+//! the answers already taken (so that a team's repeated answer is applied once).
 //!
 //! A lost `VISION` frame or a lost answer would otherwise hold the game for the whole lockstep
 //! timeout. Instead, while a waited-for team has not answered, the node sends the same frame
@@ -14,9 +14,10 @@
 use std::time::{Duration, Instant};
 
 use msgs::channels;
-use tracing::debug;
+use tracing::{debug, warn};
 
-use super::{NodeError, SimNode};
+use super::{wait_of, NodeError, SimNode, WaitFor, INACTIVE_AFTER_TIMEOUTS};
+use crate::config::TeamColor;
 
 /// How long the node waits for an answer before sending the frame again: a few round trips of
 /// a local network, far below the lockstep timeout.
@@ -149,6 +150,93 @@ impl ResendClock {
     /// How long from `now` until the next resend (`None`: never).
     pub fn until_next(&self, now: Instant) -> Option<Duration> {
         self.next.map(|at| at.saturating_duration_since(now))
+    }
+}
+
+/// One lockstep period: the frame out, the answers waited for, the step.
+impl SimNode {
+    pub(super) fn waiting_for_someone(&self) -> bool {
+        self.links.iter().any(|l| l.active && !l.answered)
+    }
+
+    pub(super) fn lockstep_frame(&mut self) -> Result<(), NodeError> {
+        for link in &mut self.links {
+            link.answered = false;
+        }
+        let sent = self.publish_frame()?;
+        self.pump_peers()?;
+        let started = Instant::now();
+        let timeout = wait_of(self.sim.config().lockstep_timeout_s);
+        let any_active = self.links.iter().any(|l| l.active);
+        // No team to wait for: pace frames on the wall clock instead of racing.
+        let budget = if any_active {
+            timeout
+        } else if self.unpaced {
+            Duration::ZERO
+        } else {
+            wait_of(self.sim.config().control_period_s)
+        };
+        // Only a frame someone is waited for is sent again.
+        let mut resend = ResendClock::new(
+            started,
+            if any_active {
+                self.retransmit_after
+            } else {
+                None
+            },
+        );
+        loop {
+            self.take_commands();
+            if any_active && !self.waiting_for_someone() {
+                break;
+            }
+            let now = Instant::now();
+            let elapsed = now.saturating_duration_since(started);
+            if elapsed >= budget {
+                if any_active {
+                    self.note_timeout();
+                }
+                break;
+            }
+            if resend.due(now) {
+                self.retransmit(&sent)?;
+                continue;
+            }
+            let wait = (budget - elapsed).min(resend.until_next(now).unwrap_or(Duration::MAX));
+            self.lcm.handle_timeout(wait)?;
+        }
+        self.take_controls()?;
+        self.sim.advance();
+        if self.sim.paused() {
+            // Paused after the periods a request asked for: the state it ran to goes out.
+            self.publish_frame()?;
+            self.pump_peers()?;
+        }
+        Ok(())
+    }
+
+    pub(super) fn note_timeout(&mut self) {
+        self.sim.count_lockstep_timeout();
+        for team in TeamColor::BOTH {
+            let link = &mut self.links[team.index()];
+            if link.active && !link.answered {
+                link.timeouts_in_a_row += 1;
+                vocab::warn_limited!(
+                    link.timeouts_logged,
+                    "lockstep: {} team did not answer frame {} in time",
+                    team.name(),
+                    self.sim.next_frame_number() - 1
+                );
+                if self.options.wait_for == WaitFor::Auto
+                    && link.timeouts_in_a_row >= INACTIVE_AFTER_TIMEOUTS
+                {
+                    warn!("lockstep: no longer waiting for the {} team", team.name());
+                    link.active = false;
+                }
+            } else {
+                link.timeouts_in_a_row = 0;
+            }
+        }
     }
 }
 

@@ -1,0 +1,62 @@
+//! Where a turn's packets come from: the sockets (vision read, and polled again while a
+//! capture lacks a camera triggered with it; then the referee) or a replayed log.
+
+use std::time::Instant;
+
+use super::{Bridge, Input, DATAGRAMS_PER_TURN, SETTLE_MAX};
+use crate::net::drain;
+use crate::replay::Due;
+
+impl Bridge {
+    /// Replaying: the packets due. Live: the vision packets that arrived.
+    pub(super) fn take_input(&mut self, buffer: &mut [u8]) -> Result<Due, String> {
+        match &mut self.input {
+            Input::Sockets { .. } => Ok(Due {
+                vision: self.read_vision(buffer)?,
+                referee: Vec::new(),
+            }),
+            Input::Replay(replay) => Ok(replay.due(Instant::now(), &mut self.refusals)),
+        }
+    }
+
+    fn read_vision(&mut self, buffer: &mut [u8]) -> Result<Vec<Vec<u8>>, String> {
+        let mut packets = Vec::new();
+        if let Input::Sockets { vision, .. } = &self.input {
+            drain(vision, buffer, DATAGRAMS_PER_TURN, |data, _| {
+                packets.push(data.to_vec())
+            })
+            .map_err(|e| format!("reading vision on {}: {e}", self.config.vision))?;
+        }
+        Ok(packets)
+    }
+
+    pub(super) fn read_referee(&mut self, buffer: &mut [u8]) -> Result<Vec<Vec<u8>>, String> {
+        let mut packets = Vec::new();
+        if let Input::Sockets { referee, .. } = &self.input {
+            drain(referee, buffer, DATAGRAMS_PER_TURN, |data, _| {
+                packets.push(data.to_vec())
+            })
+            .map_err(|e| format!("reading the referee on {}: {e}", self.config.referee))?;
+        }
+        Ok(packets)
+    }
+
+    /// Live: while the newest capture still lacks a camera that was triggered with its
+    /// cameras last time, the socket is polled for it (`SETTLE_MAX` at most), so that a turn
+    /// does not cut a capture in two (the late cameras' robots would be reported unseen). A
+    /// camera at its own phase is not waited for. Polled, not slept: a sleep takes 60 us or
+    /// more on Linux.
+    pub(super) fn settle(&mut self, buffer: &mut [u8]) -> Result<(), String> {
+        let started = Instant::now();
+        while self.merge.moment_incomplete() && started.elapsed() < SETTLE_MAX {
+            let more = self.read_vision(buffer)?;
+            if more.is_empty() {
+                std::hint::spin_loop();
+            }
+            for data in &more {
+                self.on_vision(data);
+            }
+        }
+        Ok(())
+    }
+}
