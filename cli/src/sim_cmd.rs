@@ -174,7 +174,15 @@ pub fn run(args: &SimArgs) -> Result<()> {
     let mut watch = sim::watch::MatchWatch::default();
     // Ctrl-C ends the run after the current frame; the summary is printed as after any end.
     crate::interrupt::forward_to(node.stop_flag());
-    let stats = node.run_with(|sim| watch.observe(sim))?;
+    let stats = node.run_with(|sim| {
+        watch.observe(sim);
+        if let Some(server) = &ssl {
+            if let Ok(mut server) = server.lock() {
+                let holder = sim.world.held.and_then(|(i, _)| sim.world.robots.get(i));
+                server.set_ball_contact(holder.map(|r| (r.team, r.id)));
+            }
+        }
+    })?;
     let referee = &node.simulator().referee;
     println!(
         "{:.2} s simulated, {} frames, score yellow {} : {} blue, {} lockstep timeouts, \

@@ -1,5 +1,5 @@
 //! The simulator's SSL side: the cameras' split, the referee both ways, robot control taken and
-//! answered, tournament mode.
+//! answered (with the ball contact as feedback), tournament mode.
 
 mod support;
 
@@ -161,6 +161,7 @@ fn robot_control_is_taken_answered_and_in_tournament_mode_from_one_address_only(
     first
         .set_read_timeout(Some(Duration::from_secs(2)))
         .expect("a timeout");
+    server.set_ball_contact(Some((TeamColor::Blue, 3)));
     first
         .send_to(&control(3, false).encode_to_vec(), blue)
         .expect("sent");
@@ -174,6 +175,15 @@ fn robot_control_is_taken_answered_and_in_tournament_mode_from_one_address_only(
     let (len, _) = first.recv_from(&mut buffer).expect("an answer");
     let answer = RobotControlResponse::decode(&buffer[..len]).expect("a response");
     assert!(answer.errors.is_empty(), "{answer:?}");
+    // The ball is at robot 3's dribbler: the feedback says so.
+    assert_eq!(answer.feedback.len(), 1);
+    assert_eq!(
+        (
+            answer.feedback[0].id,
+            answer.feedback[0].dribbler_ball_contact
+        ),
+        (3, Some(true))
+    );
     // Wheel velocities: answered with an error that names them.
     first
         .send_to(&control(3, true).encode_to_vec(), blue)

@@ -14,7 +14,7 @@ use msgs::channels;
 use msgs::stp::{RefereeState, VisionFrame};
 use prost::Message;
 use socket2::{Domain, Protocol, Socket, Type};
-use ssl_proto::simulation::RobotControl;
+use ssl_proto::simulation::{RobotControl, RobotFeedback};
 use ssl_proto::vision::SslWrapperPacket;
 use vocab::{FieldConfig, RobotConfig, TeamColor};
 
@@ -79,6 +79,8 @@ pub struct SslServer {
     /// The newest frame the cameras sent: what a teleport leaves unset keeps its value.
     seen: Option<VisionFrame>,
     recorder: Option<LogWriter>,
+    /// The robot whose dribbler holds the ball, as the simulator last said.
+    ball_contact: Option<(TeamColor, u32)>,
     last_capture_us: Option<i64>,
     /// The simulation time of the last capture sent: a capture is the same capture while it
     /// is (its wall clock is recomputed every frame and wobbles by microseconds).
@@ -142,6 +144,7 @@ impl SslServer {
             simulator,
             sync,
             recorder,
+            ball_contact: None,
             seen: None,
             out: multicast_sender(config.interface)?,
             config,
@@ -168,6 +171,12 @@ impl SslServer {
             traffic.simulator_errors = port.errors;
         }
         traffic
+    }
+
+    /// The robot whose dribbler holds the ball now (the simulator's truth, for the robot
+    /// control responses' feedback).
+    pub fn set_ball_contact(&mut self, robot: Option<(TeamColor, u32)>) {
+        self.ball_contact = robot;
     }
 
     /// The sync port actually bound, when there is one.
@@ -349,8 +358,18 @@ impl SslServer {
                     continue;
                 };
                 self.traffic.controls_received += 1;
-                let (commands, response) =
+                let (commands, mut response) =
                     team_commands(&control, team, self.last_frame_number, &self.config.robot);
+                // Feedback for every robot commanded: whether the ball is at its dribbler.
+                response.feedback = commands
+                    .commands
+                    .iter()
+                    .map(|c| RobotFeedback {
+                        id: c.id as u32,
+                        dribbler_ball_contact: Some(self.ball_contact == Some((team, c.id as u32))),
+                        custom: None,
+                    })
+                    .collect();
                 self.traffic.control_errors += response.errors.len() as u64;
                 let channel = crate::commands_channel(team);
                 self.lcm
