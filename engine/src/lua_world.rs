@@ -137,6 +137,7 @@ mod tests {
             field: Arc::new(vocab::FieldConfig::division_b()),
             robot: Arc::new(vocab::robot::builtin().clone()),
             planned: Vec::new(),
+            ball_at_dribbler: None,
         };
         let lua = Lua::new();
         let builder = builder(&lua).expect("builder");

@@ -10,6 +10,7 @@
 //! the team has not received waits a little for it (see `referee_wait`).
 
 mod referee_wait;
+mod reports;
 
 pub use referee_wait::REFEREE_WAIT;
 
@@ -20,10 +21,10 @@ use std::time::{Duration, Instant};
 use lcm_rs::{HandleOutcome, Lcm, LcmError, Received, Subscription};
 use msgs::channels;
 use msgs::stp::{
-    FieldGeometry, PolicyAnnouncement, RefereeState, SkillRequest, TeamCommands, Telemetry,
-    VisionFrame,
+    FieldGeometry, PolicyAnnouncement, RefereeState, RobotFeedback, SkillRequest, TeamCommands,
+    Telemetry, VisionFrame,
 };
-use tracing::{info, warn};
+use tracing::warn;
 
 use vocab::log_gate::{shorten, LogGate};
 use vocab::warn_limited;
@@ -54,6 +55,7 @@ pub struct TeamNode<C: Command, R: RoleSpec> {
     watch: Option<(std::time::Duration, std::time::Instant)>,
     policies: Subscription<Received<PolicyAnnouncement>>,
     fields: Subscription<Received<FieldGeometry>>,
+    feedback: Subscription<Received<RobotFeedback>>,
     /// Told about every `POLICY` announcement (e.g. `gp_move`'s policy store).
     on_policy: Option<PolicyListener>,
     counts: NodeCounts,
@@ -103,6 +105,8 @@ pub struct NodeCounts {
     pub frames_without_referee: u64,
     /// `FIELD` messages whose sizes are not a field.
     pub fields_refused: u64,
+    /// `FEEDBACK_<TEAM>` messages of another team.
+    pub feedback_refused: u64,
 }
 
 /// Rate limits of the node's repeated warnings.
@@ -113,6 +117,7 @@ struct Gates {
     policies: LogGate,
     referee: LogGate,
     fields: LogGate,
+    feedback: LogGate,
 }
 
 /// The most LCM messages one turn of `run` dispatches before the team answers (a flood must not
@@ -139,10 +144,20 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
         let policies = lcm.subscribe_message::<PolicyAnnouncement>(channels::POLICY)?;
         let fields = lcm.subscribe_message::<FieldGeometry>(channels::FIELD)?;
         fields.keep_newest(OTHER_QUEUE);
-        let (commands_channel, telemetry_channel) = match team.color() {
-            TeamColor::Yellow => (channels::COMMANDS_YELLOW, channels::TELEMETRY_YELLOW),
-            TeamColor::Blue => (channels::COMMANDS_BLUE, channels::TELEMETRY_BLUE),
+        let (commands_channel, telemetry_channel, feedback_channel) = match team.color() {
+            TeamColor::Yellow => (
+                channels::COMMANDS_YELLOW,
+                channels::TELEMETRY_YELLOW,
+                channels::FEEDBACK_YELLOW,
+            ),
+            TeamColor::Blue => (
+                channels::COMMANDS_BLUE,
+                channels::TELEMETRY_BLUE,
+                channels::FEEDBACK_BLUE,
+            ),
         };
+        let feedback = lcm.subscribe_message::<RobotFeedback>(feedback_channel)?;
+        feedback.keep_newest(OTHER_QUEUE);
         Ok(TeamNode {
             lcm,
             team,
@@ -155,6 +170,7 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
             watch: None,
             policies,
             fields,
+            feedback,
             on_policy: None,
             counts: NodeCounts::default(),
             gates: Gates {
@@ -164,36 +180,13 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                 policies: LogGate::every_few_seconds(),
                 referee: LogGate::every_few_seconds(),
                 fields: LogGate::every_few_seconds(),
+                feedback: LogGate::every_few_seconds(),
             },
             last_answer: None,
             last_refused: None,
             referee_wait: RefereeWait::default(),
             last_taken_at: None,
         })
-    }
-
-    /// A `FIELD` message: the team plays on it from the next frame (a changed one is logged);
-    /// one whose sizes are not a field is refused and counted.
-    fn on_field(&mut self, message: &FieldGeometry) {
-        match crate::field_message::field_of(message, self.team.field()) {
-            Ok(field) if &field == self.team.field() => {}
-            Ok(field) => {
-                info!(
-                    "FIELD: playing on {} ({} x {} m; was {}, {} x {} m)",
-                    field.name,
-                    field.length,
-                    field.width,
-                    self.team.field().name,
-                    self.team.field().length,
-                    self.team.field().width
-                );
-                self.team.set_field(field);
-            }
-            Err(e) => {
-                self.counts.fields_refused += 1;
-                warn_limited!(self.gates.fields, "FIELD: {e}: refused");
-            }
-        }
     }
 
     /// Calls `listener` with every `POLICY` announcement.
@@ -240,9 +233,7 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
     /// the frame answered last is answered again with the same commands (when no new frame
     /// came), a copy of an older frame dropped. Returns the number of frames answered (0 or 1).
     pub fn pump(&mut self) -> Result<usize, NodeError> {
-        for field in self.fields.drain() {
-            self.on_field(&field.message);
-        }
+        self.take_reports();
         for referee in self.referee.drain() {
             self.referee_wait.received(referee.message.frame_number);
             self.team.on_referee(&referee.message);

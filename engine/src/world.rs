@@ -163,6 +163,9 @@ pub struct World {
     /// The ways our robots' move skills planned last frame, brought to now: each robot's
     /// planner keeps clear of its team-mates' (the team fills it in; empty elsewhere).
     pub planned: Vec<crate::planner::PlannedPath>,
+    /// The robot of ours whose dribbler has the ball, by the robots' own recent reports
+    /// (`FEEDBACK_<TEAM>`; `None`: no robot says so, or no reports).
+    pub ball_at_dribbler: Option<u32>,
 }
 
 impl World {
@@ -210,7 +213,12 @@ pub struct WorldModel {
     clock: FrameClock,
     field: Arc<FieldConfig>,
     robot: Arc<RobotConfig>,
+    /// The newest robot feedback: who has the ball at its dribbler, and after which frame.
+    feedback: Option<(Option<u32>, i64)>,
 }
+
+/// Robot feedback older than this many frames is not believed (the reports stopped).
+const FEEDBACK_FRAMES: i64 = 10;
 
 impl WorldModel {
     /// The world of the `color` team, playing on `field` with robots of spec `robot`.
@@ -233,7 +241,27 @@ impl WorldModel {
             clock: FrameClock::default(),
             field: Arc::new(field),
             robot: Arc::new(robot),
+            feedback: None,
         }
+    }
+
+    /// What our robots report (`FEEDBACK_<TEAM>`): refused when it is another team's.
+    pub fn on_feedback(&mut self, feedback: &msgs::stp::RobotFeedback) -> Result<(), String> {
+        if feedback.team != self.color.wire() {
+            return Err(format!(
+                "feedback of team {} on {}'s channel",
+                feedback.team,
+                self.color.name()
+            ));
+        }
+        let holder = feedback
+            .ids
+            .iter()
+            .zip(&feedback.dribbler_ball_contact)
+            .find(|(_, &contact)| contact)
+            .and_then(|(&id, _)| u32::try_from(id).ok());
+        self.feedback = Some((holder, feedback.frame_number));
+        Ok(())
     }
 
     /// The field played on; a new one (from `FIELD`) takes effect with the next frame.
@@ -381,6 +409,10 @@ impl WorldModel {
             field: self.field.clone(),
             robot: self.robot.clone(),
             planned: Vec::new(),
+            ball_at_dribbler: self
+                .feedback
+                .filter(|(_, after)| frame.frame_number - after <= FEEDBACK_FRAMES)
+                .and_then(|(holder, _)| holder),
         })
     }
 }
@@ -472,5 +504,83 @@ mod tests {
         model.on_referee(&state(RefereeCommand::NormalStart, 2));
         assert_eq!(model.game.kick.spot, Some(Vec2::zeros()));
         assert_eq!(model.game.state(TeamColor::Yellow), S::KickoffTheirs);
+    }
+
+    #[test]
+    fn the_robots_own_reports_name_the_robot_with_the_ball_while_they_are_fresh() {
+        let mut model = WorldModel::new(
+            TeamColor::Yellow,
+            Default::default(),
+            vocab::FieldConfig::division_b(),
+            vocab::robot::builtin().clone(),
+        );
+        let frame = |n: i64| VisionFrame {
+            frame_number: n,
+            sim_time: 0.01 * n as f64,
+            send_time: 0.01 * n as f64,
+            ..Default::default()
+        };
+        let report = |team: TeamColor, contact: [bool; 2], after: i64| msgs::stp::RobotFeedback {
+            team: team.wire(),
+            frame_number: after,
+            num_robots: 2,
+            ids: vec![2, 3],
+            dribbler_ball_contact: contact.to_vec(),
+        };
+        assert_eq!(
+            model
+                .on_vision(&frame(1))
+                .expect("a frame")
+                .ball_at_dribbler,
+            None
+        );
+        model
+            .on_feedback(&report(TeamColor::Yellow, [false, true], 1))
+            .expect("ours");
+        assert_eq!(
+            model
+                .on_vision(&frame(2))
+                .expect("a frame")
+                .ball_at_dribbler,
+            Some(3)
+        );
+        assert!(model
+            .on_feedback(&report(TeamColor::Blue, [true, false], 2))
+            .is_err());
+        assert_eq!(
+            model
+                .on_vision(&frame(3))
+                .expect("a frame")
+                .ball_at_dribbler,
+            Some(3)
+        );
+        // The reports stopped: after ten frames they are not believed.
+        assert_eq!(
+            model
+                .on_vision(&frame(12))
+                .expect("a frame")
+                .ball_at_dribbler,
+            None
+        );
+        model
+            .on_feedback(&report(TeamColor::Yellow, [true, false], 12))
+            .expect("ours");
+        assert_eq!(
+            model
+                .on_vision(&frame(13))
+                .expect("a frame")
+                .ball_at_dribbler,
+            Some(2)
+        );
+        model
+            .on_feedback(&report(TeamColor::Yellow, [false, false], 13))
+            .expect("ours");
+        assert_eq!(
+            model
+                .on_vision(&frame(14))
+                .expect("a frame")
+                .ball_at_dribbler,
+            None
+        );
     }
 }

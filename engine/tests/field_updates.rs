@@ -1,6 +1,7 @@
 //! A `FIELD` message (the SSL bridge's field from SSL-Vision's geometry) moves the team onto
 //! that field from the next frame: the world its roles see has the new sizes; one whose sizes
-//! are not a field is refused and counted, and the team stays where it was.
+//! are not a field is refused and counted, and the team stays where it was. Robot feedback of
+//! another team on a team's channel is refused and counted.
 
 mod support;
 
@@ -52,4 +53,25 @@ fn a_field_message_moves_the_team_and_a_broken_one_is_refused() {
         12.0,
         "the team stays on Division A"
     );
+}
+
+#[test]
+fn another_teams_robot_feedback_is_refused_and_counted() {
+    let lcm = Lcm::new("memq://").expect("memq");
+    let mut node = TeamNode::new(support::waiting_team(), lcm.clone()).expect("node");
+    let report = |team: vocab::TeamColor| msgs::stp::RobotFeedback {
+        team: team.wire(),
+        frame_number: 1,
+        num_robots: 1,
+        ids: vec![0],
+        dribbler_ball_contact: vec![true],
+    };
+    lcm.publish_message(channels::FEEDBACK_YELLOW, &report(vocab::TeamColor::Blue))
+        .expect("published");
+    lcm.publish_message(channels::FEEDBACK_YELLOW, &report(vocab::TeamColor::Yellow))
+        .expect("published");
+    lcm.handle_timeout(std::time::Duration::from_millis(20))
+        .expect("LCM");
+    node.pump().expect("a pump");
+    assert_eq!(node.counts().feedback_refused, 1);
 }

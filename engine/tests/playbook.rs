@@ -36,6 +36,7 @@ fn world_of(color: TeamColor, command: i8, ball_x: f64) -> World {
         field: std::sync::Arc::new(engine::world::FieldConfig::division_b()),
         robot: std::sync::Arc::new(vocab::robot::builtin().clone()),
         planned: Vec::new(),
+        ball_at_dribbler: None,
     }
 }
 

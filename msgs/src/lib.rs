@@ -34,6 +34,8 @@ pub mod channels {
     pub const SIM_CONTROL: &str = "SIM_CONTROL";
     pub const SIM_CONTROL_RESULT: &str = "SIM_CONTROL_RESULT";
     pub const FIELD: &str = "FIELD";
+    pub const FEEDBACK_YELLOW: &str = "FEEDBACK_YELLOW";
+    pub const FEEDBACK_BLUE: &str = "FEEDBACK_BLUE";
     pub const SAMPLES: &str = "SAMPLES";
     pub const POLICY: &str = "POLICY";
     pub const SKILL_REQUEST: &str = "SKILL_REQUEST";

@@ -11,7 +11,6 @@ use msgs::channels;
 use msgs::stp::TeamCommands;
 use prost::Message;
 use ssl_proto::referee::Referee;
-use ssl_proto::simulation::RobotControlResponse;
 use ssl_proto::vision::{SslGeometryFieldSize, SslWrapperPacket};
 use vocab::log_gate::LogGate;
 use vocab::{FieldConfig, RobotConfig, TeamColor};
@@ -26,6 +25,7 @@ use crate::serve::geometry::field_from_geometry;
 use crate::vision_in::read_frame;
 use crate::vision_out::{field_geometry, vision_frame};
 
+mod answers;
 mod input;
 
 /// SSL-Vision's group; simulators send on port 10020 of it.
@@ -357,29 +357,5 @@ impl Bridge {
             Err(e) => return Err(format!("sending commands to {to}: {e}")),
         }
         Ok(())
-    }
-
-    fn on_answer(&mut self, data: &[u8]) {
-        if matches!(self.config.commands, CommandSink::GrSim(_)) {
-            return;
-        }
-        let Ok(response) = RobotControlResponse::decode(data) else {
-            self.refusals.count("simulator: malformed answer");
-            return;
-        };
-        for error in &response.errors {
-            self.traffic.simulator_errors += 1;
-            vocab::warn_limited!(
-                self.simulator_errors,
-                "simulator error {}: {}",
-                error.code.as_deref().unwrap_or("(no code)"),
-                error.message.as_deref().unwrap_or("")
-            );
-        }
-        self.traffic.ball_contacts += response
-            .feedback
-            .iter()
-            .filter(|f| f.dribbler_ball_contact == Some(true))
-            .count() as u64;
     }
 }

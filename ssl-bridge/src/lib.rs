@@ -28,3 +28,11 @@ pub fn commands_channel(team: vocab::TeamColor) -> &'static str {
         vocab::TeamColor::Blue => msgs::channels::COMMANDS_BLUE,
     }
 }
+
+/// The channel a team's robots' own reports go on.
+pub fn feedback_channel(team: vocab::TeamColor) -> &'static str {
+    match team {
+        vocab::TeamColor::Yellow => msgs::channels::FEEDBACK_YELLOW,
+        vocab::TeamColor::Blue => msgs::channels::FEEDBACK_BLUE,
+    }
+}

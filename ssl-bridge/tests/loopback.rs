@@ -13,7 +13,9 @@ use msgs::stp::{RefereeState, RobotCommand, TeamCommands, Twist2d, VisionFrame};
 use prost::Message;
 use ssl_bridge::bridge::{Bridge, BridgeConfig, CommandSink};
 use ssl_proto::referee::{referee, Referee};
-use ssl_proto::simulation::{robot_move_command, RobotControl};
+use ssl_proto::simulation::{
+    robot_move_command, RobotControl, RobotControlResponse, RobotFeedback,
+};
 use ssl_proto::vision::{SslDetectionFrame, SslDetectionRobot, SslWrapperPacket};
 use vocab::{FieldConfig, RefereeCommand, RobotConfig, TeamColor};
 
@@ -171,9 +173,11 @@ fn packets_in_come_out_on_lcm_and_commands_go_to_the_simulator() {
         .expect("published");
     let mut buffer = [0u8; 2048];
     let mut got = None;
+    let mut bridge_address = None;
     assert!(turn_until(&mut bridge, |_| {
-        if let Ok((len, _)) = simulator.recv_from(&mut buffer) {
+        if let Ok((len, from)) = simulator.recv_from(&mut buffer) {
             got = Some(RobotControl::decode(&buffer[..len]).expect("robot control"));
+            bridge_address = Some(from);
         }
         got.is_some()
     }));
@@ -199,6 +203,48 @@ fn packets_in_come_out_on_lcm_and_commands_go_to_the_simulator() {
         1,
         "{}",
         bridge.status_line()
+    );
+
+    // The simulator's answer says the ball is at robot 4: the team's world hears it.
+    let feedback = lcm
+        .subscribe_message::<msgs::stp::RobotFeedback>(channels::FEEDBACK_YELLOW)
+        .expect("FEEDBACK_YELLOW");
+    let answer = RobotControlResponse {
+        errors: Vec::new(),
+        feedback: vec![
+            RobotFeedback {
+                id: 4,
+                dribbler_ball_contact: Some(true),
+                custom: None,
+            },
+            RobotFeedback {
+                id: 99,
+                dribbler_ball_contact: Some(true),
+                custom: None,
+            },
+        ],
+    };
+    simulator
+        .send_to(
+            &answer.encode_to_vec(),
+            bridge_address.expect("the bridge's address"),
+        )
+        .expect("answered");
+    let mut heard = None;
+    assert!(turn_until(&mut bridge, |_| {
+        heard = heard.take().or_else(|| feedback.try_recv());
+        heard.is_some()
+    }));
+    let heard = heard.expect("feedback").message;
+    assert_eq!(
+        (heard.ids, heard.dribbler_ball_contact),
+        (vec![4], vec![true])
+    );
+    assert_eq!(
+        bridge
+            .refusals()
+            .get("simulator: feedback for no robot of the league"),
+        1
     );
 }
 

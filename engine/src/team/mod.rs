@@ -222,6 +222,11 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
         self.model.set_field(field);
     }
 
+    /// What the robots report about themselves; another team's is refused.
+    pub fn on_feedback(&mut self, feedback: &msgs::stp::RobotFeedback) -> Result<(), String> {
+        self.model.on_feedback(feedback)
+    }
+
     pub fn on_referee(&mut self, referee: &RefereeState) {
         self.model.on_referee(referee);
     }
