@@ -45,6 +45,8 @@ const GEOMETRY_FIELD_NAME: &str = "ssl-vision";
 const DATAGRAMS_PER_TURN: usize = 256;
 /// The longest a turn waits for the rest of a capture's cameras (a packet lost on the way).
 const SETTLE_MAX: Duration = Duration::from_millis(2);
+/// Before the cameras' phases are known, a turn waits until the socket is quiet this long.
+const SETTLE_QUIET: Duration = Duration::from_micros(50);
 
 /// Where the team's commands go.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -94,6 +94,16 @@ pub struct Merged {
     pub robots: Vec<MergedRobot>,
 }
 
+/// What the newest capture still waits for (`CameraMerge::moment_wait`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MomentWait {
+    Complete,
+    /// A camera triggered with its cameras last time has not sent yet.
+    ForCameras,
+    /// Which cameras are triggered with it is not known yet.
+    Unknown,
+}
+
 /// The newest frame of every camera.
 #[derive(Debug, Default, Clone)]
 pub struct CameraMerge {
@@ -167,31 +177,50 @@ impl CameraMerge {
     /// previous frame of a camera already in this moment. Cameras triggered together (as
     /// simulators send them) are waited for; a camera at its own phase is not.
     pub fn moment_incomplete(&self) -> bool {
+        self.moment_wait() == MomentWait::ForCameras
+    }
+
+    /// Whether the newest capture, not yet viewed, is complete, lacks a camera triggered with
+    /// it (see `moment_incomplete`), or cannot tell yet: a camera in it has sent only this
+    /// frame, so which cameras are triggered with it is not known (the first frames).
+    pub fn moment_wait(&self) -> MomentWait {
         let Some(newest) = self
             .frames
             .values()
             .map(|f| f.capture)
             .max_by(f64::total_cmp)
         else {
-            return false;
+            return MomentWait::Complete;
         };
         if self.last_view.is_some_and(|last| newest <= last) {
-            return false;
+            return MomentWait::Complete;
         }
         let in_moment = |capture: f64| newest - capture <= SAME_CAPTURE_S;
-        let reported_before: Vec<f64> = self
+        let in_it: Vec<u32> = self
             .frames
             .iter()
             .filter(|(_, f)| in_moment(f.capture))
-            .filter_map(|(camera, _)| self.previous.get(camera).copied())
+            .map(|(camera, _)| *camera)
             .collect();
-        self.frames.values().any(|f| {
+        let reported_before: Vec<f64> = in_it
+            .iter()
+            .filter_map(|camera| self.previous.get(camera).copied())
+            .collect();
+        if reported_before.len() < in_it.len() {
+            return MomentWait::Unknown;
+        }
+        let lacking = self.frames.values().any(|f| {
             !in_moment(f.capture)
                 && f.capture >= newest - FRESH_S
                 && reported_before
                     .iter()
                     .any(|&p| (p - f.capture).abs() <= SAME_CAPTURE_S)
-        })
+        });
+        if lacking {
+            MomentWait::ForCameras
+        } else {
+            MomentWait::Complete
+        }
     }
 
     /// The views of the moments the cameras' frames show since the last views were taken,

@@ -237,6 +237,10 @@ fn detections_that_cannot_be_true_are_refused_and_counted_and_the_rest_kept() {
 #[test]
 fn a_capture_waits_for_the_cameras_triggered_with_it_and_not_for_others() {
     let mut merge = CameraMerge::default();
+    // A camera's first frame: which cameras go with it is not known yet.
+    merge.insert(frame(0, 0.99, vec![]));
+    assert_eq!(merge.moment_wait(), ssl_bridge::camera_merge::MomentWait::Unknown);
+    merge.take_views();
     // Four cameras triggered together every 10 ms.
     for k in 0..3 {
         for camera in 0..4 {

@@ -3,7 +3,8 @@
 
 use std::time::Instant;
 
-use super::{Bridge, Input, DATAGRAMS_PER_TURN, SETTLE_MAX};
+use super::{Bridge, Input, DATAGRAMS_PER_TURN, SETTLE_MAX, SETTLE_QUIET};
+use crate::camera_merge::MomentWait;
 use crate::net::drain;
 use crate::replay::Due;
 
@@ -44,14 +45,23 @@ impl Bridge {
     /// Live: while the newest capture still lacks a camera that was triggered with its
     /// cameras last time, the socket is polled for it (`SETTLE_MAX` at most), so that a turn
     /// does not cut a capture in two (the late cameras' robots would be reported unseen). A
-    /// camera at its own phase is not waited for. Polled, not slept: a sleep takes 60 us or
-    /// more on Linux.
+    /// camera at its own phase is not waited for. Before the phases are known (a camera's
+    /// first frame), the socket is polled until it has been quiet for `SETTLE_QUIET`. Polled,
+    /// not slept: a sleep takes 60 us or more on Linux.
     pub(super) fn settle(&mut self, buffer: &mut [u8]) -> Result<(), String> {
         let started = Instant::now();
-        while self.merge.moment_incomplete() && started.elapsed() < SETTLE_MAX {
+        let mut last_packet = started;
+        while started.elapsed() < SETTLE_MAX {
+            match self.merge.moment_wait() {
+                MomentWait::Complete => break,
+                MomentWait::Unknown if last_packet.elapsed() >= SETTLE_QUIET => break,
+                _ => {}
+            }
             let more = self.read_vision(buffer)?;
             if more.is_empty() {
                 std::hint::spin_loop();
+            } else {
+                last_packet = Instant::now();
             }
             for data in &more {
                 self.on_vision(data);
