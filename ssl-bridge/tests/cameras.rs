@@ -239,7 +239,10 @@ fn a_capture_waits_for_the_cameras_triggered_with_it_and_not_for_others() {
     let mut merge = CameraMerge::default();
     // A camera's first frame: which cameras go with it is not known yet.
     merge.insert(frame(0, 0.99, vec![]));
-    assert_eq!(merge.moment_wait(), ssl_bridge::camera_merge::MomentWait::Unknown);
+    assert_eq!(
+        merge.moment_wait(),
+        ssl_bridge::camera_merge::MomentWait::Unknown
+    );
     merge.take_views();
     // Four cameras triggered together every 10 ms.
     for k in 0..3 {
