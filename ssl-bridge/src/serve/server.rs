@@ -76,16 +76,13 @@ pub struct SslServer {
     sources: [Option<SocketAddr>; 2],
     simulator: Option<SimulatorPort>,
     sync: Option<SyncPort>,
-    /// The newest frame the cameras sent: what a teleport leaves unset keeps its value.
+    /// The simulator's newest frame: what a teleport leaves unset keeps its value; the frame
+    /// number commands answer; its capture (its simulation time) tells a new capture from a
+    /// repeat (the capture's wall clock is recomputed every frame and wobbles by microseconds).
     seen: Option<VisionFrame>,
     recorder: Option<LogWriter>,
     /// The robot whose dribbler holds the ball, as the simulator last said.
     ball_contact: Option<(TeamColor, u32)>,
-    last_capture_us: Option<i64>,
-    /// The simulation time of the last capture sent: a capture is the same capture while it
-    /// is (its wall clock is recomputed every frame and wobbles by microseconds).
-    last_capture_sim_time: Option<f64>,
-    last_frame_number: i64,
     camera_frames: u32,
     command_since: Option<(i32, u64)>,
     refusals: Refusals,
@@ -153,9 +150,6 @@ impl SslServer {
             states,
             control,
             sources: [None; 2],
-            last_capture_us: None,
-            last_capture_sim_time: None,
-            last_frame_number: 0,
             camera_frames: 0,
             command_since: None,
             refusals: Refusals::default(),
@@ -281,18 +275,18 @@ impl SslServer {
     }
 
     fn on_frame(&mut self, frame: &VisionFrame) -> Result<(), String> {
-        self.last_frame_number = frame.frame_number;
         if let Some(sync) = &mut self.sync {
             sync.on_frame(frame, &self.cameras, self.camera_frames);
-            self.seen = Some(frame.clone());
         }
         // The simulator repeats a capture until its camera takes the next one.
-        if self.last_capture_sim_time == Some(frame.sim_time) {
+        let repeated = self
+            .seen
+            .as_ref()
+            .is_some_and(|seen| seen.sim_time == frame.sim_time);
+        self.seen = Some(frame.clone());
+        if repeated {
             return Ok(());
         }
-        self.last_capture_us = Some(frame.capture_time_us);
-        self.last_capture_sim_time = Some(frame.sim_time);
-        self.seen = Some(frame.clone());
         let detections = detection_frames(frame, &self.cameras, self.camera_frames);
         for (k, detection) in detections.into_iter().enumerate() {
             let with_geometry = k == 0 && self.camera_frames % GEOMETRY_EVERY == 0;
@@ -313,7 +307,7 @@ impl SslServer {
     }
 
     fn on_referee(&mut self, state: &RefereeState) -> Result<(), String> {
-        let now = self.last_capture_us.unwrap_or(0).max(0) as u64;
+        let now = self.seen.as_ref().map_or(0, |f| f.capture_time_us).max(0) as u64;
         let since = match self.command_since {
             Some((counter, since)) if counter == state.command_counter => since,
             _ => {
@@ -336,6 +330,7 @@ impl SslServer {
     }
 
     fn take_control(&mut self, buffer: &mut [u8]) -> Result<(), String> {
+        let frame_number = self.seen.as_ref().map_or(0, |f| f.frame_number);
         for (k, team) in [TeamColor::Blue, TeamColor::Yellow].into_iter().enumerate() {
             let mut datagrams = Vec::new();
             drain(
@@ -359,7 +354,7 @@ impl SslServer {
                 };
                 self.traffic.controls_received += 1;
                 let (commands, mut response) =
-                    team_commands(&control, team, self.last_frame_number, &self.config.robot);
+                    team_commands(&control, team, frame_number, &self.config.robot);
                 // Feedback for every robot commanded: whether the ball is at its dribbler.
                 response.feedback = commands
                     .commands
