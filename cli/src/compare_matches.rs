@@ -92,6 +92,8 @@ pub fn play_matches(plan: &MatchPlan<'_>) -> Result<Vec<Value>> {
                     url: "memq://".into(),
                     retransmit_ms: 20,
                     ssl: false,
+                    robots: None,
+                    speed: 1.0,
                 },
                 false,
             )?)?;

@@ -49,6 +49,14 @@ pub struct MatchArgs {
     /// team, `stp ssl-bridge` and `stp ai` on a URL of its own, over loopback multicast.
     #[arg(long, conflicts_with = "url")]
     pub ssl: bool,
+    /// Robots per team, yellow,blue (at most the field's robots per team): a team short of
+    /// robots, as after a red card, or a sparring side.
+    #[arg(long, value_name = "YELLOW,BLUE", value_parser = crate::sim_cmd::parse_robot_counts)]
+    pub robots: Option<sim::config::RobotCounts>,
+    /// With --ssl: simulated seconds per wall second (the full circle runs in real time at this
+    /// pace; capture times follow it).
+    #[arg(long, default_value_t = 1.0, value_parser = crate::sim_cmd::parse_speed, requires = "ssl")]
+    pub speed: f64,
 }
 
 /// A team node for `color` from its team file, on the simulator's field with the simulator's
@@ -135,6 +143,8 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<MatchReport> {
         half_seconds: None,
         json: None,
         retransmit_ms: 20,
+        robots: args.robots.clone(),
+        speed: 1.0,
         ssl: Default::default(),
     };
     let mut config = crate::sim_cmd::load_config(&sim_args)?;

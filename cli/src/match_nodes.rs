@@ -114,7 +114,13 @@ fn sim_args(args: &MatchArgs) -> Vec<String> {
         &(2.0 * half + 2.5).to_string(),
     ]
     .map(String::from)
-    .to_vec()
+    .into_iter()
+    .chain(
+        args.robots
+            .iter()
+            .flat_map(|r| ["--robots".into(), format!("{},{}", r.yellow, r.blue)]),
+    )
+    .collect()
 }
 
 /// Runs the simulator with `extra` arguments to its end and reads its summary.
@@ -193,7 +199,7 @@ impl Drop for Bridges {
 
 /// The full circle: `stp sim --ssl` on its own groups and ports on 127.0.0.1; per team an `stp
 /// ssl-bridge` and an `stp ai` on a multicast URL of their own. Real time: a two-minute match
-/// takes two minutes.
+/// takes two minutes, or one at `--speed 2`.
 pub fn play_over_ssl(args: &MatchArgs) -> Result<MatchReport> {
     check_minutes(args)?;
     let exe = std::env::current_exe().context("finding the stp program")?;
@@ -236,6 +242,8 @@ pub fn play_over_ssl(args: &MatchArgs) -> Result<MatchReport> {
         "--ssl-control-ports",
         // Blue's port first, as the simulator takes them.
         &format!("{},{}", ports[1], ports[0]),
+        "--speed",
+        &args.speed.to_string(),
     ]
     .map(String::from);
     let summary = run_sim(&exe, args, &extra);

@@ -49,8 +49,19 @@ pub struct TeamReport {
     /// This team's ball placements.
     #[serde(default)]
     pub placements: PlacementReport,
+    /// Robots it fielded at the start.
+    #[serde(default = "six")]
+    pub robots: u32,
     /// The team file.
     pub config: String,
+}
+
+fn six() -> u32 {
+    6
+}
+
+fn six_each() -> [u32; 2] {
+    [6, 6]
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -67,6 +78,9 @@ pub struct SimSummary {
     pub frames: u64,
     /// Yellow, blue.
     pub score: [i32; 2],
+    /// Robots on the field at the start, yellow, blue.
+    #[serde(default = "six_each")]
+    pub robots: [u32; 2],
     pub kicks: [u64; 2],
     pub shots: [u64; 2],
     pub passes: [u64; 2],
@@ -111,6 +125,7 @@ impl SimSummary {
             sim_seconds: sim.time(),
             frames: stats.frames,
             score: sim.referee.score,
+            robots: [sim.config().robots.yellow, sim.config().robots.blue],
             kicks: events.kicks_by_team,
             shots: events.shots_by_team,
             passes: events.passes_by_team,
@@ -194,6 +209,7 @@ impl MatchReport {
             defense_area_robot_frames: sim.watch.defense_area_robot_frames[i],
             placement_interference_robot_frames: sim.watch.placement_interference_robot_frames[i],
             placements: sim.placements[i].clone(),
+            robots: sim.robots[i],
             config: setup.configs[i].display().to_string(),
         };
         MatchReport {

@@ -72,6 +72,8 @@ fn match_args(table: Option<Table>) -> mlua::Result<MatchArgs> {
         url: "memq://".into(),
         retransmit_ms: 20,
         ssl: false,
+        robots: None,
+        speed: 1.0,
     };
     let Some(t) = table else {
         return Ok(args);
@@ -101,6 +103,11 @@ fn match_args(table: Option<Table>) -> mlua::Result<MatchArgs> {
     }
     if let Some(v) = t.get::<Option<String>>("realism")? {
         args.realism = v;
+    }
+    if let Some(v) = t.get::<Option<String>>("robots")? {
+        let counts = crate::sim_cmd::parse_robot_counts(&v)
+            .map_err(|e| mlua::Error::runtime(format!("robots: {e}")))?;
+        args.robots = Some(counts);
     }
     Ok(args)
 }

@@ -59,8 +59,44 @@ pub struct SimArgs {
     /// many milliseconds (a lost packet), repeatedly until the lockstep timeout; 0: never.
     #[arg(long, default_value_t = 20)]
     pub retransmit_ms: u64,
+    /// Robots on the field per team, yellow,blue (overrides the config; at most the field's
+    /// robots per team): a team short of robots, as after a red card.
+    #[arg(long, value_name = "YELLOW,BLUE", value_parser = parse_robot_counts)]
+    pub robots: Option<sim::config::RobotCounts>,
+    /// Real time: simulated seconds per wall second, in [0.01, 100] (an SSL client sets it with
+    /// simulation_speed). Capture times run at the simulation's pace.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_speed)]
+    pub speed: f64,
     #[command(flatten)]
     pub ssl: crate::sim_ssl_args::SslServeArgs,
+}
+
+/// `--speed 2`: a real-time speed within the simulator's range.
+pub fn parse_speed(text: &str) -> Result<f64, String> {
+    let speed: f64 = text.parse().map_err(|e| format!("{text:?}: {e}"))?;
+    if !sim::simulator::SPEED_RANGE.contains(&speed) {
+        return Err(format!(
+            "{speed}: simulated seconds per wall second, in [0.01, 100]"
+        ));
+    }
+    Ok(speed)
+}
+
+/// `--robots 6,2`: yellow's and blue's robot counts.
+pub fn parse_robot_counts(text: &str) -> Result<sim::config::RobotCounts, String> {
+    let counts: Vec<&str> = text.split(',').collect();
+    let [yellow, blue] = counts.as_slice() else {
+        return Err(format!("{text:?}: two counts, yellow,blue (6,6)"));
+    };
+    let count = |team: &str, n: &str| {
+        n.trim()
+            .parse::<u32>()
+            .map_err(|e| format!("{team}'s count {n:?}: {e}"))
+    };
+    Ok(sim::config::RobotCounts {
+        yellow: count("yellow", yellow)?,
+        blue: count("blue", blue)?,
+    })
 }
 
 /// The SSL server pumped on the simulator's thread, shared so the run can report on it.
@@ -122,6 +158,10 @@ pub fn load_config(args: &SimArgs) -> Result<SimConfig> {
         config.referee.half_duration_s = half;
         config.referee.half_time_s = 2.0;
     }
+    if let Some(robots) = &args.robots {
+        config.robots = robots.clone();
+        config.check("--robots")?;
+    }
     Ok(config)
 }
 
@@ -134,8 +174,17 @@ pub fn run(args: &SimArgs) -> Result<()> {
         WaitFor::Teams(args.wait_for.clone())
     };
     eprintln!(
-        "stp sim: {} field, {:?} model, realism {:?}, {:?}, seed {}, on {}",
-        config.field.name, config.model, config.realism_name, config.mode, config.seed, args.url
+        "stp sim: {} field, {:?} model, realism {:?}, {:?}{}, seed {}, on {}",
+        config.field.name,
+        config.model,
+        config.realism_name,
+        config.mode,
+        match config.mode {
+            sim::StepMode::Realtime if args.speed != 1.0 => format!(" at speed {}", args.speed),
+            _ => String::new(),
+        },
+        config.seed,
+        args.url
     );
     let options = NodeOptions {
         // Synchronous: the requests drive the robots; no team is waited for.
@@ -160,6 +209,7 @@ pub fn run(args: &SimArgs) -> Result<()> {
         None => None,
     };
     let mut simulator = Simulator::new(config);
+    simulator.set_speed(args.speed);
     if args.ssl.ssl_sync.is_some() {
         // Steps come from the sync requests only.
         simulator.set_paused(true);

@@ -1,5 +1,6 @@
 //! `stp match`: a short embedded game runs from kickoff to full time, with the same report for
-//! the same seed; a broken play or team config fails with one clear line.
+//! the same seed; a team may field fewer robots; a broken play or team config fails with one
+//! clear line.
 
 mod support;
 
@@ -44,6 +45,39 @@ fn a_short_match_plays_to_full_time_and_repeats_exactly() {
         "nobody kicked: {first}"
     );
     assert_eq!(first, report("3", dir.path()));
+}
+
+#[test]
+fn a_team_short_of_robots_plays_with_what_it_has_and_a_count_the_field_forbids_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let short = report_with("2", dir.path(), "short", &["--robots", "6,2"]);
+    assert_eq!(
+        (
+            short["yellow"]["robots"].as_u64(),
+            short["blue"]["robots"].as_u64()
+        ),
+        (Some(6), Some(2))
+    );
+    // Two robots still make 8 commands a frame: the simulator has no more to apply.
+    let per_frame = short["commands_applied"].as_f64().expect("commands")
+        / short["frames"].as_f64().expect("frames");
+    assert!(
+        per_frame > 7.0 && per_frame <= 8.0,
+        "{per_frame} commands a frame"
+    );
+    for (bad, names) in [
+        ("6,7", "robots.blue"),
+        ("6", "yellow,blue"),
+        ("x,2", "yellow"),
+    ] {
+        let out = stp()
+            .args(["match", "--minutes", "0.5", "--robots", bad])
+            .output()
+            .expect("runs");
+        assert!(!out.status.success(), "{bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(names), "{bad}: {err}");
+    }
 }
 
 #[test]

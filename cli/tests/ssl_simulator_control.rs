@@ -1,7 +1,7 @@
 //! `stp sim --ssl --ssl-simulator-control` as an SSL AI drives it, over real UDP on loopback:
 //! a teleport is answered without errors and the cameras then see the ball where it was put;
-//! a pause stops the cameras, a resume starts them again; an unsupported field is answered with
-//! its error code.
+//! a pause stops the cameras, a resume starts them again, a speed of 3 runs the capture clock at
+//! three times the wall clock's; an unsupported field is answered with its error code.
 
 mod support;
 
@@ -46,6 +46,22 @@ fn balls_seen(vision: &UdpSocket, window: Duration) -> Vec<(f32, f32)> {
         };
         for ball in packet.detection.iter().flat_map(|d| &d.balls) {
             seen.push((ball.x, ball.y));
+        }
+    }
+    seen
+}
+
+/// The capture times (s) of the detection packets that arrive within `window`.
+fn captures_seen(vision: &UdpSocket, window: Duration) -> Vec<f64> {
+    let mut buffer = vec![0u8; 65_536];
+    let until = Instant::now() + window;
+    let mut seen = Vec::new();
+    while Instant::now() < until {
+        let Ok(len) = vision.recv(&mut buffer) else {
+            continue;
+        };
+        if let Ok(packet) = SslWrapperPacket::decode(&buffer[..len]) {
+            seen.extend(packet.detection.iter().map(|d| d.t_capture));
         }
     }
     seen
@@ -120,7 +136,24 @@ fn an_ssl_ai_teleports_the_ball_pauses_and_resumes_the_simulator() {
         "the cameras do not start again after a resume"
     );
 
-    let answer = ask(&client, control, &speed(3.0));
+    // Three times real time: the capture clock runs at the simulation's pace, three times the
+    // wall clock's (within a wide band: the machine may be busy).
+    assert!(ask(&client, control, &speed(3.0)).errors.is_empty());
+    let _ = captures_seen(&vision, Duration::from_millis(100));
+    let window = Duration::from_millis(600);
+    let captures = captures_seen(&vision, window);
+    let (first, last) = (captures[0], captures[captures.len() - 1]);
+    let pace = (last - first) / window.as_secs_f64();
+    assert!(
+        (2.0..=3.3).contains(&pace),
+        "captures run at {pace} times the wall clock"
+    );
+    assert!(
+        captures.windows(2).all(|w| w[1] >= w[0]),
+        "capture times went back"
+    );
+
+    let answer = ask(&client, control, &speed(1000.0));
     let codes: Vec<_> = answer
         .errors
         .iter()

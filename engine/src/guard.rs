@@ -30,7 +30,7 @@ const LOOK_M: f64 = 1.5;
 /// What the guard keeps between a robot's hull and a defense area it may not enter, m (4 cm
 /// let a robot fighting for a ball at the line go 1 mm past: carried on beside the ball, it
 /// did not follow the push back at once).
-const AREA_GAP_M: f64 = 0.06;
+pub const AREA_GAP_M: f64 = 0.06;
 /// Within this of a line the guard holds the turn rate, m.
 const NEAR_AREA_M: f64 = 0.5;
 /// The share of the firmware's acceleration a turn may take while the robot moves near a line.

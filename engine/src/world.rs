@@ -296,8 +296,8 @@ impl WorldModel {
             stage: referee.stage,
             our_score: referee.score[us],
             their_score: referee.score[them],
-            our_goalie: referee.goalie_id[us].max(0) as u32,
-            their_goalie: referee.goalie_id[them].max(0) as u32,
+            our_goalie: goalie_from(referee.goalie_id[us], self.game.our_goalie),
+            their_goalie: goalie_from(referee.goalie_id[them], self.game.their_goalie),
             designated_position: Vec2::new(
                 referee.designated_position[0],
                 referee.designated_position[1],
@@ -417,6 +417,16 @@ impl WorldModel {
     }
 }
 
+/// A goalkeeper id from the referee: -1 (the bridge's "not known") or an id no robot can have
+/// keeps the one before, which starts as robot 0. Read as robot 0, a goalkeeper id of 16 made
+/// robot 0 the goalie of the other team.
+fn goalie_from(wire: i32, before: u32) -> u32 {
+    u32::try_from(wire)
+        .ok()
+        .filter(|id| *id <= vocab::rules::MAX_ROBOT_ID)
+        .unwrap_or(before)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -504,6 +514,32 @@ mod tests {
         model.on_referee(&state(RefereeCommand::NormalStart, 2));
         assert_eq!(model.game.kick.spot, Some(Vec2::zeros()));
         assert_eq!(model.game.state(TeamColor::Yellow), S::KickoffTheirs);
+    }
+
+    #[test]
+    fn a_goalkeeper_id_no_robot_can_have_keeps_the_one_before() {
+        let mut model = WorldModel::new(
+            TeamColor::Yellow,
+            Default::default(),
+            vocab::FieldConfig::division_b(),
+            vocab::robot::builtin().clone(),
+        );
+        let goalies = |ids: [i32; 2]| msgs::stp::RefereeState {
+            goalie_id: ids,
+            ..Default::default()
+        };
+        model.on_referee(&goalies([3, 5]));
+        assert_eq!((model.game.our_goalie, model.game.their_goalie), (3, 5));
+        for bad in [[-1, 16], [99, i32::MIN], [16, -1]] {
+            model.on_referee(&goalies(bad));
+            assert_eq!(
+                (model.game.our_goalie, model.game.their_goalie),
+                (3, 5),
+                "{bad:?}"
+            );
+        }
+        model.on_referee(&goalies([15, 0]));
+        assert_eq!((model.game.our_goalie, model.game.their_goalie), (15, 0));
     }
 
     #[test]

@@ -120,14 +120,18 @@ impl Role<SkillCommand, RoleSpec> for Goalie {
     fn decide(&mut self, ctx: &RoleContext<'_>) -> SkillCommand {
         let world = ctx.world;
         // A ball lying in our area in open play: nobody else may take it (the rules), so the
-        // goalie chips it up the field, away from the middle of the goal.
+        // goalie chips it up the field, away from the middle of the goal. So too a ball just
+        // outside, where a field player's hull would cross the line to touch it: left there, it
+        // lay still for 10 s until the referee restarted the game (plus 1 cm for the ball's
+        // estimate wobbling across the edge).
         let running = world.game.state(world.color) == vocab::GameState::Running;
+        let band = skills::ball_skills::area_unreachable_band(world) + 0.01;
         if let Some(ball) = world.ball.filter(|b| {
             running
                 && b.velocity.norm() < CLEAR_BELOW
                 && world
                     .field
-                    .in_penalty_area(b.position.x, b.position.y, world.our_side, 0.0)
+                    .in_penalty_area(b.position.x, b.position.y, world.our_side, band)
         }) {
             let side = if ball.position.y >= 0.0 { 1.0 } else { -1.0 };
             let goal = world.our_goal();
@@ -169,6 +173,34 @@ mod tests {
         let mut world = engine::test_world::with_ball(Vec2::new(at.0, at.1), Vec2::new(v.0, v.1));
         world.our_side = -1.0;
         world
+    }
+
+    #[test]
+    fn the_goalie_clears_a_still_ball_just_outside_its_area_where_no_field_player_reaches() {
+        let decide = |outside: f64| {
+            let line = -(4.5 - 1.0);
+            let mut world = world_with_ball((line + outside, 0.3), (0.0, 0.0));
+            world.game.command = vocab::RefereeCommand::ForceStart;
+            let robot = engine::tracker::Estimate {
+                id: 0,
+                pose: engine::geometry::Pose::new(-4.3, 0.0, 0.0),
+                velocity: Vec2::zeros(),
+                angular: 0.0,
+                visible: true,
+            };
+            let mut goalie = Goalie { shot: false };
+            goalie.decide(&RoleContext {
+                world: &world,
+                robot: &robot,
+                move_skill: skills::MoveSkill::PdMove,
+                last: None,
+                dt: 0.01,
+            })
+        };
+        assert!(matches!(decide(-0.2), SkillCommand::Kick(_)), "inside");
+        assert!(matches!(decide(0.03), SkillCommand::Kick(_)), "on the line");
+        // Far enough out for a field player to take: the goalie stays in goal.
+        assert!(!matches!(decide(0.2), SkillCommand::Kick(_)));
     }
 
     #[test]

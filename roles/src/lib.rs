@@ -2,10 +2,12 @@
 //! `policy_trainer`, `kicker`, `receiver`. Their specs are one enum, [`RoleSpec`]; `registry_with` makes a registry of
 //! their factories under the names the specs carry.
 
+pub mod attacker;
 pub mod ball_placer;
 pub mod build;
 pub mod field_player;
 pub mod goalie;
+pub mod lanes;
 pub mod passing;
 pub mod policy_trainer;
 pub mod spec;
@@ -48,7 +50,7 @@ pub fn registry_with(
     registry.register("waiter", Arc::new(waiter::Waiter::factory));
     registry.register("goalie", Arc::new(goalie::Goalie::factory));
     registry.register("defender", Arc::new(field_player::Defender::factory));
-    registry.register("attacker", Arc::new(field_player::Attacker::factory));
+    registry.register("attacker", Arc::new(attacker::Attacker::factory));
     registry.register("supporter", Arc::new(field_player::Supporter::factory));
     registry.register("ball_placer", Arc::new(ball_placer::BallPlacer::factory));
     registry.register("kicker", Arc::new(passing::Kicker::factory));

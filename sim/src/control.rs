@@ -1,4 +1,5 @@
-//! `SIM_CONTROL` requests: reset, teleports, pause, realism profile and step mode. A request is
+//! `SIM_CONTROL` requests: reset, teleports, pause, realism profile, step mode and real-time
+//! speed. A request is
 //! checked as a whole first; one bad part refuses all of it, so nothing changes half-way.
 
 use msgs::stp::{RobotTeleport, SimControl};
@@ -104,6 +105,15 @@ impl Simulator {
                 format!("unknown value {}", control.step_mode),
             ));
         }
+        let speed = control.realtime_speed;
+        if speed != 0.0 && !crate::simulator::SPEED_RANGE.contains(&speed) {
+            return Err(fail(
+                "realtime_speed".into(),
+                format!(
+                    "{speed}: simulated seconds per wall second, in [0.01, 100] (0: no change)"
+                ),
+            ));
+        }
         if control.realism_profile.is_empty() {
             return Ok(None);
         }
@@ -204,6 +214,9 @@ impl Simulator {
             RESUME if control.run_periods > 0 => self.run_then_pause(control.run_periods as u32),
             RESUME => self.set_paused(false),
             _ => {}
+        }
+        if control.realtime_speed != 0.0 {
+            self.set_speed(control.realtime_speed);
         }
         match control.step_mode {
             MODE_LOCKSTEP => self.set_mode(StepMode::Lockstep),

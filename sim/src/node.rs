@@ -18,7 +18,7 @@ mod realtime;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use lcm_rs::{Lcm, LcmError, Message, Received, Subscription};
 use msgs::channels;
@@ -27,6 +27,7 @@ use tracing::{info, warn};
 
 use lockstep::{AnswerLog, SentFrame};
 pub use lockstep::{LockstepCounts, DEFAULT_RETRANSMIT_AFTER};
+use realtime::RealtimeClock;
 
 use crate::config::{StepMode, TeamColor};
 use crate::simulator::{SimStats, Simulator};
@@ -247,12 +248,16 @@ impl SimNode {
         &mut self,
         mut each_frame: impl FnMut(&Simulator),
     ) -> Result<SimStats, NodeError> {
-        let mut realtime_clock: Option<(Instant, f64)> = None;
+        let mut realtime_clock: Option<RealtimeClock> = None;
         let frames_at_start = self.sim.stats().frames;
         while !self.finished(frames_at_start) {
             self.take_controls()?;
             // A reset took simulation time back: the wall clock starts again from it.
-            if matches!(realtime_clock, Some((_, t0)) if self.sim.time() + 1e-9 < t0) {
+            if matches!(realtime_clock, Some(c) if self.sim.time() + 1e-9 < c.sim_origin) {
+                realtime_clock = None;
+            }
+            // A new speed: the wall clock starts again from here, at the new pace.
+            if matches!(realtime_clock, Some(c) if c.speed != self.sim.speed()) {
                 realtime_clock = None;
             }
             if self.sim.paused() {
@@ -277,7 +282,7 @@ impl SimNode {
                 }
                 StepMode::Realtime => {
                     let clock =
-                        realtime_clock.get_or_insert_with(|| (Instant::now(), self.sim.time()));
+                        realtime_clock.get_or_insert_with(|| RealtimeClock::start(&self.sim));
                     let clock = *clock;
                     self.realtime_frame(clock)?;
                     each_frame(&self.sim);

@@ -54,6 +54,9 @@ struct PendingCommand {
 /// The most game events kept for `take_events` between two reads.
 const MAX_EVENTS: usize = 256;
 
+/// Real-time speeds the simulator runs at (vocab's).
+pub const SPEED_RANGE: std::ops::RangeInclusive<f64> = vocab::SIM_SPEED_RANGE;
+
 #[derive(Debug, Clone)]
 pub struct Simulator {
     config: SimConfig,
@@ -67,6 +70,8 @@ pub struct Simulator {
     /// Periods left to run before pausing again (`run_then_pause`).
     run_periods_left: Option<u64>,
     mode: StepMode,
+    /// Real time: simulated seconds per wall second.
+    speed: f64,
     /// Wall clock (µs since the epoch) at simulation time 0, for `capture_time_us`; 0 in lockstep
     /// so frames depend on nothing but config, seed and commands.
     pub wall_epoch_us: i64,
@@ -111,6 +116,7 @@ impl Simulator {
             paused: false,
             run_periods_left: None,
             mode,
+            speed: 1.0,
             wall_epoch_us: 0,
             pending: VecDeque::new(),
             events: VecDeque::new(),
@@ -142,6 +148,18 @@ impl Simulator {
     }
     pub fn mode(&self) -> StepMode {
         self.mode
+    }
+    /// Real time: simulated seconds per wall second (1: real time).
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+    /// Sets the real-time speed; one outside `SPEED_RANGE` (or not finite) is clamped into it.
+    pub fn set_speed(&mut self, speed: f64) {
+        self.speed = if speed.is_finite() {
+            speed.clamp(*SPEED_RANGE.start(), *SPEED_RANGE.end())
+        } else {
+            1.0
+        };
     }
     pub fn set_mode(&mut self, mode: StepMode) {
         self.mode = mode;

@@ -94,6 +94,26 @@ fn realism_and_mode_change_while_running() {
 }
 
 #[test]
+fn a_realtime_speed_is_taken_within_its_range_and_refused_outside() {
+    let mut sim = simulator(ModelKind::Ideal, 1, 0);
+    assert_eq!(sim.speed(), 1.0);
+    let pace = |speed: f64| SimControl {
+        realtime_speed: speed,
+        ..SimControl::default()
+    };
+    sim.apply_control(&pace(4.0)).expect("four times real time");
+    assert_eq!(sim.speed(), 4.0);
+    // 0: no change.
+    sim.apply_control(&pace(0.0)).expect("no change");
+    assert_eq!(sim.speed(), 4.0);
+    for bad in [-1.0, 0.001, 101.0, f64::NAN, f64::INFINITY] {
+        let refused = sim.apply_control(&pace(bad)).expect_err("out of range");
+        assert_eq!(refused.field, "realtime_speed", "{bad}");
+        assert_eq!(sim.speed(), 4.0, "{bad}");
+    }
+}
+
+#[test]
 fn reset_restores_the_start_and_takes_a_new_seed() {
     let mut config = support::config(ModelKind::Wheels, 2, 2);
     config.realism = config.realism_source.load("realistic").expect("profile");

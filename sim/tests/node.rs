@@ -204,6 +204,43 @@ fn embedded_peers_answer_every_frame_and_see_what_threaded_teams_see() {
 }
 
 #[test]
+fn at_five_times_real_time_the_capture_clock_keeps_the_simulations_pace() {
+    let mut config = support::config(ModelKind::Ideal, 1, 0);
+    config.mode = StepMode::Realtime;
+    let lcm = Lcm::new("memq://").expect("memq");
+    let vision = vision_queue(&lcm);
+    let options = NodeOptions {
+        wait_for: WaitFor::Auto,
+        max_sim_time: Some(1.0),
+        max_frames: None,
+    };
+    let mut simulator = Simulator::new(config);
+    simulator.set_speed(5.0);
+    let mut node = SimNode::new(simulator, lcm, options).expect("node");
+    let started = Instant::now();
+    let stats = thread::spawn(move || node.run().expect("run"))
+        .join()
+        .expect("sim thread");
+    let wall = started.elapsed();
+    assert!(stats.frames >= 99, "{} frames", stats.frames);
+    // Paced (not as fast as it can), and faster than real time.
+    assert!(
+        wall > Duration::from_millis(150) && wall < Duration::from_millis(900),
+        "1 s simulated in {wall:?}"
+    );
+    let frames: Vec<VisionFrame> = std::iter::from_fn(|| vision.try_recv())
+        .map(|r| r.message)
+        .collect();
+    let (first, last) = (&frames[0], &frames[frames.len() - 1]);
+    let captured = (last.capture_time_us - first.capture_time_us) as f64 / 1e6;
+    let simulated = last.sim_time - first.sim_time;
+    assert!(
+        (captured - simulated).abs() < 0.005,
+        "captures {captured} s apart over {simulated} simulated s"
+    );
+}
+
+#[test]
 fn in_realtime_a_robot_without_fresh_commands_brakes_to_a_stop() {
     let mut config = support::config(ModelKind::Wheels, 1, 0);
     config.mode = StepMode::Realtime;

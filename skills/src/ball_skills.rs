@@ -18,6 +18,13 @@ pub(crate) fn front_to_ball(world: &World) -> f64 {
     world.robot.front_to_ball(vocab::ball::builtin().radius)
 }
 
+/// How far outside a defense area's line a ball still lies beyond a field player's reach, m: its
+/// front would touch the ball only with the hull within the guard's gap of the area, so `kick`
+/// waits outside. The goalie takes such a ball (it may leave its area), or nobody would.
+pub fn area_unreachable_band(world: &World) -> f64 {
+    (world.robot.radius + engine::guard::AREA_GAP_M - front_to_ball(world)).max(0.0)
+}
+
 /// Within this of the ball a ball skill drives straight at other robots and the walls (the
 /// planner keeps it out of the defense areas and the ball's circle only): the others near the
 /// ball are what it fights for the ball with, and a ball at the wall must be fetched, m.

@@ -5,6 +5,7 @@
 
 use engine::geometry::{to_robot_frame, wrap_angle, Pose, Vec2};
 use engine::skill::{MoveParams, Skill, SkillContext, SkillError, SkillOutput, SkillStatus};
+use engine::world::World;
 use serde::{Deserialize, Serialize};
 
 use crate::command::SkillCommand;
@@ -52,6 +53,39 @@ const PULL_OUT_M: f64 = 0.4;
 /// How far beyond touching a ball it cannot reach (in a defense area or on its line) the robot
 /// waits outside, m.
 const WAIT_OUTSIDE_M: f64 = 0.15;
+
+/// Where the robot stands to kick the ball at `ball` towards `target`: behind it on the line.
+pub fn approach_spot(world: &World, ball: Vec2, target: Vec2) -> Vec2 {
+    let line = target - ball;
+    let direction = if line.norm() > 1e-6 {
+        line.normalize()
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    ball - direction * (front_to_ball(world) + BEHIND)
+}
+
+/// Whether robot `me` can stand at the approach spot for a kick from `ball` to `target`: no
+/// other robot's hull on it, its hull inside the walls, outside the defense areas `me` may not
+/// enter. A ball pressed against a robot that stands still cannot be kicked away from it: the
+/// attacker waited behind it until the referee restarted the game 10 s later.
+pub fn approach_free(world: &World, me: u32, ball: Vec2, target: Vec2) -> bool {
+    let spot = approach_spot(world, ball, target);
+    let clear = 2.0 * world.robot.radius + 0.01;
+    let taken = world
+        .ours
+        .iter()
+        .filter(|r| r.id != me)
+        .chain(world.theirs.iter())
+        .any(|r| (r.pose.position() - spot).norm() < clear);
+    !taken
+        && world.field.in_playing_area(
+            spot.x,
+            spot.y,
+            world.robot.radius - world.field.boundary_width,
+        )
+        && engine::guard::area_blocks(world, me, spot).is_none()
+}
 
 impl Kick {
     pub fn factory(command: &SkillCommand) -> Result<Box<dyn Skill<SkillCommand>>, SkillError> {

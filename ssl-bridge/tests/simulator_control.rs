@@ -112,7 +112,8 @@ fn a_teleport_goes_to_the_simulator_and_is_answered_with_its_result_and_the_unsu
                 y: Some(0.25),
                 ..Default::default()
             }],
-            simulation_speed: Some(2.0),
+            // Faster than the simulator runs.
+            simulation_speed: Some(500.0),
         }),
         config: Some(SimulatorConfig {
             robot_specs: vec![RobotSpecs::default()],
@@ -207,13 +208,19 @@ fn pause_resume_and_a_ball_nobody_sees() {
         }),
         config: None,
     };
-    for (value, pause) in [(0.0, SimControl::PAUSE), (1.0, SimControl::RESUME)] {
+    // A speed resumes at that pace; 0 pauses and keeps the pace.
+    for (value, pause, pace) in [
+        (0.0, SimControl::PAUSE, 0.0),
+        (1.0, SimControl::RESUME, 1.0),
+        (2.5, SimControl::RESUME, 2.5),
+    ] {
         client
             .send_to(&speed(value).encode_to_vec(), address)
             .expect("sent");
         pump(&mut server, &lcm);
         let request = requests.try_recv().expect("a request").message;
         assert_eq!(request.pause, pause);
+        assert_eq!(request.realtime_speed, pace);
         assert!(!request.teleport_ball);
         lcm.publish_message(
             channels::SIM_CONTROL_RESULT,

@@ -24,3 +24,7 @@ pub use referee::{GameState, RefereeCommand};
 pub use robot::RobotConfig;
 pub use stage::Stage;
 pub use team::TeamColor;
+
+/// The real-time speeds a simulator runs at, simulated seconds per wall second (1: real time);
+/// `stp sim --speed`, `SIM_CONTROL` and the simulation protocol's `simulation_speed` all read it.
+pub const SIM_SPEED_RANGE: std::ops::RangeInclusive<f64> = 0.01..=100.0;

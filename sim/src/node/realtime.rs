@@ -4,21 +4,63 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use super::{NodeError, SimNode, PEER_POLL};
 
+/// A wall instant, the simulation time it stands for, and the pace from there.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct RealtimeClock {
+    pub(super) origin: Instant,
+    pub(super) sim_origin: f64,
+    /// Simulated seconds per wall second.
+    pub(super) speed: f64,
+    /// Away from real time, the capture clock's epoch, kept for the clock's life.
+    epoch_us: i64,
+}
+
+fn now_us() -> i64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map(|d| d.as_micros() as i64)
+        .unwrap_or(0)
+}
+
+impl RealtimeClock {
+    /// A clock from now at the simulator's time and speed. Capture times (the epoch plus
+    /// simulation time) never go back: a clock after a faster one keeps the epoch it had.
+    pub(super) fn start(sim: &crate::Simulator) -> RealtimeClock {
+        let sim_us = (sim.time() * 1e6) as i64;
+        RealtimeClock {
+            origin: Instant::now(),
+            sim_origin: sim.time(),
+            speed: sim.speed(),
+            epoch_us: sim.wall_epoch_us.max(now_us() - sim_us),
+        }
+    }
+}
+
 impl SimNode {
-    /// One control period on the wall clock: `clock` pairs a wall instant with the simulation
-    /// time it stands for.
-    pub(super) fn realtime_frame(&mut self, clock: (Instant, f64)) -> Result<(), NodeError> {
-        let (origin, sim_origin) = clock;
-        let now_us = SystemTime::now()
-            .duration_since(UNIX_EPOCH)
-            .map(|d| d.as_micros() as i64)
-            .unwrap_or(0);
-        let elapsed = origin.elapsed().as_secs_f64();
-        self.sim.wall_epoch_us = now_us - ((sim_origin + elapsed) * 1e6) as i64;
+    /// One control period on the wall clock, at the clock's speed.
+    pub(super) fn realtime_frame(&mut self, clock: RealtimeClock) -> Result<(), NodeError> {
+        let RealtimeClock {
+            origin,
+            sim_origin,
+            speed,
+            ..
+        } = clock;
+        let elapsed = origin.elapsed().as_secs_f64() * speed;
+        // Capture times are the epoch plus simulation time. In real time they follow the wall
+        // clock; at another speed the epoch stays, so they run at the simulation's pace (twice
+        // the wall clock's at speed 2) and a tracker sees the simulated motion, not a doubled one.
+        self.sim.wall_epoch_us = if speed == 1.0 {
+            let wall = now_us() - ((sim_origin + elapsed) * 1e6) as i64;
+            wall.max(clock.epoch_us)
+        } else {
+            clock.epoch_us
+        };
         let period = self.sim.config().control_period_s;
         let next = sim_origin + ((self.sim.time() - sim_origin) / period).round() * period + period;
         let due = origin
-            .checked_add(Duration::try_from_secs_f64(next - sim_origin).unwrap_or(Duration::ZERO))
+            .checked_add(
+                Duration::try_from_secs_f64((next - sim_origin) / speed).unwrap_or(Duration::ZERO),
+            )
             .unwrap_or(origin);
         loop {
             // A peer with sockets of its own (the SSL server) hears its commands only when

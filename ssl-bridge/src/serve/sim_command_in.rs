@@ -1,7 +1,7 @@
 //! The simulation protocol's simulator command (port 10300) read into a `SIM_CONTROL` request.
 //!
 //! Supported: teleporting the ball and robots (adding and removing robots), pausing
-//! (`simulation_speed` 0) and resuming (1), and the vision port. Everything else is answered
+//! (`simulation_speed` 0), resuming at a speed (1: real time), and the vision port. Everything else is answered
 //! with an error naming the field, as the protocol asks, and the rest of the command still
 //! applies. The protocol reads an unset field as "unchanged": the server fills it from the
 //! newest frame the cameras saw, so a ball or robot the cameras do not see cannot be moved
@@ -56,17 +56,19 @@ pub fn simulator_request(
         control.num_teleports = control.teleports.len() as i32;
         asks |= !control.teleports.is_empty();
         if let Some(speed) = c.simulation_speed {
+            let speed = f64::from(speed);
             if speed == 0.0 {
                 control.pause = SimControl::PAUSE;
                 asks = true;
-            } else if speed == 1.0 {
+            } else if vocab::SIM_SPEED_RANGE.contains(&speed) {
                 control.pause = SimControl::RESUME;
+                control.realtime_speed = speed;
                 asks = true;
             } else {
                 request.errors.push(error(
                     "UNSUPPORTED_SIMULATION_SPEED",
                     format!(
-                        "simulation_speed {speed}: only 0 (pause) and 1 (real time) are supported"
+                        "simulation_speed {speed}: 0 (pause) or a speed in [0.01, 100] (1: real time)"
                     ),
                 ));
             }
