@@ -10,7 +10,7 @@
 mod support;
 
 #[test]
-fn a_two_minute_match_over_the_leagues_protocols_reports_as_the_embedded_one() {
+fn a_match_over_the_leagues_protocols_scores_and_reports_as_the_embedded_one() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let path = dir.path().join("match.json");
     let out = support::succeeds(

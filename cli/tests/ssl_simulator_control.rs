@@ -32,27 +32,12 @@ fn speed(speed: f32) -> SimulatorCommand {
     }
 }
 
-/// The ball positions (mm) of the detection packets that arrive within `window`.
-fn balls_seen(vision: &UdpSocket, window: Duration) -> Vec<(f32, f32)> {
-    let mut buffer = vec![0u8; 65_536];
-    let until = Instant::now() + window;
-    let mut seen = Vec::new();
-    while Instant::now() < until {
-        let Ok(len) = vision.recv(&mut buffer) else {
-            continue;
-        };
-        let Ok(packet) = SslWrapperPacket::decode(&buffer[..len]) else {
-            continue;
-        };
-        for ball in packet.detection.iter().flat_map(|d| &d.balls) {
-            seen.push((ball.x, ball.y));
-        }
-    }
-    seen
-}
-
-/// The capture times (s) of the detection packets that arrive within `window`.
-fn captures_seen(vision: &UdpSocket, window: Duration) -> Vec<f64> {
+/// What `read` takes from each detection packet that arrives within `window`.
+fn seen<T>(
+    vision: &UdpSocket,
+    window: Duration,
+    read: impl Fn(&ssl_proto::vision::SslDetectionFrame) -> Vec<T>,
+) -> Vec<T> {
     let mut buffer = vec![0u8; 65_536];
     let until = Instant::now() + window;
     let mut seen = Vec::new();
@@ -61,10 +46,22 @@ fn captures_seen(vision: &UdpSocket, window: Duration) -> Vec<f64> {
             continue;
         };
         if let Ok(packet) = SslWrapperPacket::decode(&buffer[..len]) {
-            seen.extend(packet.detection.iter().map(|d| d.t_capture));
+            seen.extend(packet.detection.iter().flat_map(&read));
         }
     }
     seen
+}
+
+/// The ball positions (mm) of the detection packets that arrive within `window`.
+fn balls_seen(vision: &UdpSocket, window: Duration) -> Vec<(f32, f32)> {
+    seen(vision, window, |d| {
+        d.balls.iter().map(|b| (b.x, b.y)).collect()
+    })
+}
+
+/// The capture times (s) of the detection packets that arrive within `window`.
+fn captures_seen(vision: &UdpSocket, window: Duration) -> Vec<f64> {
+    seen(vision, window, |d| vec![d.t_capture])
 }
 
 #[test]

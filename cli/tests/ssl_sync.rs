@@ -134,4 +134,21 @@ fn each_request_steps_the_simulator_as_far_as_it_asks_and_no_further() {
         .collect();
     assert_eq!(codes, ["INVALID_VALUE"]);
     assert!(bad.detection.is_empty());
+    // Garbage and a request cut short: refused (counted, not answered); the port goes on.
+    let whole = SimulationSyncRequest {
+        sim_step: Some(0.1),
+        simulator_command: None,
+        robot_control: Some(drive(1.0)),
+    }
+    .encode_to_vec();
+    for junk in [&[0xff, 0xff, 0xff][..], &whole[..whole.len() - 3]] {
+        client.send_to(junk, sync).expect("sent");
+    }
+    let mut buffer = [0u8; 64];
+    assert!(
+        client.recv_from(&mut buffer).is_err(),
+        "garbage was answered"
+    );
+    let after = step(&client, sync, 0.1).expect("answered after the garbage");
+    assert!((state(&after).0 - state(&long).0 - 0.1).abs() < 1e-3);
 }
