@@ -430,6 +430,16 @@ fn goalie_from(wire: i32, before: u32) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Yellow's world model on Division B with the built-in robot.
+    fn yellow_model() -> WorldModel {
+        WorldModel::new(
+            TeamColor::Yellow,
+            Default::default(),
+            vocab::FieldConfig::division_b(),
+            vocab::robot::builtin().clone(),
+        )
+    }
     use vocab::GameState as S;
 
     /// The game after `previous` then `command` (a new command), the ball first seen at `at`.
@@ -492,12 +502,7 @@ mod tests {
 
     #[test]
     fn a_new_command_remembers_the_one_before_and_a_repeated_state_keeps_the_kick() {
-        let mut model = WorldModel::new(
-            TeamColor::Yellow,
-            Default::default(),
-            vocab::FieldConfig::division_b(),
-            vocab::robot::builtin().clone(),
-        );
+        let mut model = yellow_model();
         let state = |command: RefereeCommand, counter: i32| msgs::stp::RefereeState {
             command: command.wire(),
             command_counter: counter,
@@ -518,12 +523,7 @@ mod tests {
 
     #[test]
     fn a_goalkeeper_id_no_robot_can_have_keeps_the_one_before() {
-        let mut model = WorldModel::new(
-            TeamColor::Yellow,
-            Default::default(),
-            vocab::FieldConfig::division_b(),
-            vocab::robot::builtin().clone(),
-        );
+        let mut model = yellow_model();
         let goalies = |ids: [i32; 2]| msgs::stp::RefereeState {
             goalie_id: ids,
             ..Default::default()
@@ -544,12 +544,7 @@ mod tests {
 
     #[test]
     fn the_robots_own_reports_name_the_robot_with_the_ball_while_they_are_fresh() {
-        let mut model = WorldModel::new(
-            TeamColor::Yellow,
-            Default::default(),
-            vocab::FieldConfig::division_b(),
-            vocab::robot::builtin().clone(),
-        );
+        let mut model = yellow_model();
         let frame = |n: i64| VisionFrame {
             frame_number: n,
             sim_time: 0.01 * n as f64,
