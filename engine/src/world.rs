@@ -430,6 +430,7 @@ fn goalie_from(wire: i32, before: u32) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use vocab::GameState as S;
 
     /// Yellow's world model on Division B with the built-in robot.
     fn yellow_model() -> WorldModel {
@@ -440,7 +441,6 @@ mod tests {
             vocab::robot::builtin().clone(),
         )
     }
-    use vocab::GameState as S;
 
     /// The game after `previous` then `command` (a new command), the ball first seen at `at`.
     fn after(previous: RefereeCommand, command: RefereeCommand, at: Vec2) -> GameState {
