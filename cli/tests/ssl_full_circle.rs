@@ -1,7 +1,7 @@
 //! The full circle on real sockets over loopback, started with one command: `stp match --ssl`
 //! runs `stp sim --ssl` and, per team, an `stp ssl-bridge` and an `stp ai` on a URL of its own,
-//! and prints the embedded match's report. Two minutes of wall time: an eight-minute match at
-//! four times real time (capture times run at the simulation's pace), six robots against two,
+//! and prints the embedded match's report. One minute of wall time: an eight-minute match at
+//! eight times real time (capture times run at the simulation's pace), six robots against two,
 //! so that goals come (the embedded match with these settings scores 3 to 11 over 24 seeds;
 //! six against six scores about 0.4 a minute, none at all in some two-minute matches). Nearly
 //! every camera frame is answered by every robot's command, both teams kick, both get to their
@@ -15,7 +15,7 @@ fn a_match_over_the_leagues_protocols_scores_and_reports_as_the_embedded_one() {
     let path = dir.path().join("match.json");
     let out = support::succeeds(
         support::stp_in_repo()
-            .args(["match", "--ssl", "--minutes", "8", "--speed", "4"])
+            .args(["match", "--ssl", "--minutes", "8", "--speed", "8"])
             .args(["--robots", "6,2", "--json"])
             .arg(&path),
     );
