@@ -173,20 +173,17 @@ impl Role<SkillCommand, RoleSpec> for Attacker {
         if let Some(wait) = self.leaving(ctx) {
             return wait;
         }
-        let near = ctx
+        let to_ball = ctx
             .world
             .ball
-            .is_some_and(|b| (b.position - ctx.robot.pose.position()).norm() < COMMIT_DISTANCE);
+            .map(|b| (b.position - ctx.robot.pose.position()).norm());
+        let near = to_ball.is_some_and(|d| d < COMMIT_DISTANCE);
         if !near {
             self.committed = None;
         }
-        let near_enough = ctx
-            .world
-            .ball
-            .is_some_and(|b| (b.position - ctx.robot.pose.position()).norm() < STUCK_DISTANCE);
+        let near_enough = to_ball.is_some_and(|d| d < STUCK_DISTANCE);
         let aim = self.aim(ctx.world, near);
         let choice = self.committed.unwrap_or_else(|| match ctx.world.ball {
-            // The shot is blocked and a team-mate is open ahead: pass to it.
             // The shot is blocked: a pass to a team-mate open ahead, else a chip over the
             // robots in the way when they stand where it clears them. Shot along the ground
             // into a wall 0.5 m off at a free kick, the ball came back off it and out, and the
