@@ -23,6 +23,7 @@ mod spy;
 mod ssl_bridge_cmd;
 mod ssl_log_show;
 mod train_cmd;
+mod view_cmd;
 
 use clap::{Parser, Subcommand};
 
@@ -97,6 +98,8 @@ enum Command {
     /// Connect one team's LCM world to an SSL field: SSL-Vision and the game controller in,
     /// commands out to an SSL simulator (the simulation protocol or grSim).
     SslBridge(ssl_bridge_cmd::SslBridgeArgs),
+    /// Watch a field in the browser, live from LCM or from a log (http://127.0.0.1:8080/).
+    View(view_cmd::ViewArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -131,6 +134,7 @@ fn main() {
         Command::Train(args) => train_cmd::run(args),
         Command::Compare(args) => compare_cmd::run(args),
         Command::SslBridge(args) => ssl_bridge_cmd::run(args),
+        Command::View(args) => view_cmd::run(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

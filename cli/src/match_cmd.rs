@@ -53,10 +53,13 @@ pub struct MatchArgs {
     /// robots, as after a red card, or a sparring side.
     #[arg(long, value_name = "YELLOW,BLUE", value_parser = crate::sim_cmd::parse_robot_counts)]
     pub robots: Option<sim::config::RobotCounts>,
-    /// With --ssl: simulated seconds per wall second (the full circle runs in real time at this
-    /// pace; capture times follow it).
-    #[arg(long, default_value_t = 1.0, value_parser = crate::sim_cmd::parse_speed, requires = "ssl")]
+    /// With --ssl or --view: simulated seconds per wall second (the full circle and a watched
+    /// match run in real time at this pace; capture times follow it).
+    #[arg(long, default_value_t = 1.0, value_parser = crate::sim_cmd::parse_speed)]
     pub speed: f64,
+    /// With --view the embedded match runs in real time (at --speed) and serves the viewer.
+    #[command(flatten)]
+    pub view: crate::view_cmd::EmbeddedViewArgs,
 }
 
 /// A team node for `color` from its team file, on the simulator's field with the simulator's
@@ -130,10 +133,20 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<MatchReport> {
     if !(args.minutes > 0.0 && args.minutes <= 60.0) {
         anyhow::bail!("--minutes must lie in (0, 60], is {}", args.minutes);
     }
+    if args.speed != 1.0 && args.view.view.is_none() {
+        anyhow::bail!(
+            "--speed needs --ssl or --view: the embedded match runs in lockstep, as fast as it can"
+        );
+    }
     let sim_args = SimArgs {
         config: None,
         url: "memq://".into(),
-        mode: Some(ModeArg::Lockstep),
+        // Watched, the match runs at the wall clock's pace (times --speed).
+        mode: Some(if args.view.view.is_some() {
+            ModeArg::Realtime
+        } else {
+            ModeArg::Lockstep
+        }),
         model: Some(args.model),
         realism: Some(args.realism.clone()),
         seed: Some(args.seed),
@@ -144,14 +157,16 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<MatchReport> {
         json: None,
         retransmit_ms: 20,
         robots: args.robots.clone(),
-        speed: 1.0,
+        speed: args.speed,
         ssl: Default::default(),
+        view: Default::default(),
     };
     let mut config = crate::sim_cmd::load_config(&sim_args)?;
     let half = args.minutes * 30.0;
     config.referee.half_duration_s = half;
     config.referee.half_time_s = 2.0;
     let lcm = lcm_rs::Lcm::new("memq://")?;
+    let _view = crate::view_cmd::EmbeddedView::start(&args.view, &lcm, config.field.clone())?;
     let yellow =
         team_node(&args.yellow, TeamColor::Yellow, &lcm, &config).context("yellow team")?;
     let blue = team_node(&args.blue, TeamColor::Blue, &lcm, &config).context("blue team")?;

@@ -69,6 +69,8 @@ pub struct SimArgs {
     pub speed: f64,
     #[command(flatten)]
     pub ssl: crate::sim_ssl_args::SslServeArgs,
+    #[command(flatten)]
+    pub view: crate::view_cmd::EmbeddedViewArgs,
 }
 
 /// `--speed 2`: a real-time speed within the simulator's range.
@@ -208,6 +210,7 @@ pub fn run(args: &SimArgs) -> Result<()> {
         }
         None => None,
     };
+    let _view = crate::view_cmd::EmbeddedView::start(&args.view, &lcm, config.field.clone())?;
     let mut simulator = Simulator::new(config);
     simulator.set_speed(args.speed);
     if args.ssl.ssl_sync.is_some() {

@@ -4,11 +4,13 @@
 pub mod arrivals;
 pub mod assign;
 pub mod ball_path;
+pub mod draw;
 pub mod field_message;
 pub mod frame_check;
 pub mod geometry;
 pub mod guard;
 pub mod lua_modules;
+pub mod lua_vis;
 pub mod lua_world;
 pub mod node;
 pub mod planner;

@@ -68,6 +68,8 @@ pub struct TeamNode<C: Command, R: RoleSpec> {
     referee_wait: RefereeWait,
     /// When the team last took a frame: after a stall the team is told how long it was away.
     last_taken_at: Option<Instant>,
+    /// Whether the last answer carried debug shapes (the next one is sent even without).
+    drew_last: bool,
 }
 
 /// A frame and what the node answered to it.
@@ -186,6 +188,7 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
             last_refused: None,
             referee_wait: RefereeWait::default(),
             last_taken_at: None,
+            drew_last: false,
         })
     }
 
@@ -302,6 +305,11 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
                         .publish_message(self.commands_channel, &out.commands)?;
                     self.lcm
                         .publish_message(self.telemetry_channel, &out.telemetry)?;
+                    // A frame without shapes is sent only to end the last frame's.
+                    if out.drawing.num_shapes > 0 || out.drawing.clear_kept || self.drew_last {
+                        self.lcm.publish_message(channels::DEBUG, &out.drawing)?;
+                    }
+                    self.drew_last = out.drawing.num_shapes > 0;
                     self.referee_wait.answered();
                     self.last_answer = Some(LastAnswer {
                         frame: frame.clone(),

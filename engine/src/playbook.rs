@@ -84,6 +84,8 @@ pub struct Playbook<R> {
     /// failed, with the modification time they failed at (reported once per version).
     dir: Option<PathBuf>,
     failed_new: std::collections::BTreeMap<PathBuf, Option<SystemTime>>,
+    /// What the plays drew with `vis` since the team last took it.
+    drawing: crate::lua_vis::VisBuffer,
     roles: std::marker::PhantomData<fn() -> R>,
 }
 
@@ -139,6 +141,7 @@ impl<R: RoleSpec> Playbook<R> {
             .call((MAX_DEPTH, MAX_VALUES))
             .map_err(lua_error)?;
         let world_builder = crate::lua_world::builder(&lua).map_err(lua_error)?;
+        let drawing = crate::lua_vis::install(&lua).map_err(lua_error)?;
         let instructions = Arc::new(AtomicU64::new(0));
         let mut book = Playbook {
             lua,
@@ -152,6 +155,7 @@ impl<R: RoleSpec> Playbook<R> {
             world_builder,
             dir: None,
             failed_new: Default::default(),
+            drawing,
             roles: std::marker::PhantomData,
         };
         book.install_hook().map_err(lua_error)?;
@@ -160,6 +164,11 @@ impl<R: RoleSpec> Playbook<R> {
             book.plays.push(play);
         }
         Ok(book)
+    }
+
+    /// What the plays drew (Lua's `vis`) since the last call.
+    pub fn take_drawing(&mut self) -> crate::draw::Drawing {
+        crate::lua_vis::take(&self.drawing)
     }
 
     /// What plays read as `world.vars` (a table of numbers).

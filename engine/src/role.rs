@@ -83,6 +83,8 @@ pub trait Role<C: Command, R>: Send {
     fn is_goalie(&self) -> bool {
         false
     }
+    /// Debug shapes of this frame's decision for `stp view` (by default none).
+    fn draw(&self, _ctx: &RoleContext<'_, C>, _out: &mut crate::draw::Drawing) {}
 }
 
 /// Makes a role from its spec.

@@ -107,6 +107,16 @@ pub trait Skill<C>: Send {
     fn plan(&self) -> Option<&crate::planner::Plan> {
         None
     }
+    /// Debug shapes of this frame's tick for `stp view`, with the path the team worked out
+    /// from [`Skill::plan`] (empty when the skill planned nothing this frame). By default a
+    /// planning skill draws its plan.
+    fn draw(&self, ctx: &SkillContext<'_>, path: &[[f64; 2]], out: &mut crate::draw::Drawing) {
+        if let Some(plan) = self.plan().filter(|_| !path.is_empty()) {
+            let t = plan.target;
+            let id = ctx.robot.id;
+            crate::draw::plan(out, ctx.world.color, id, path, [t.x, t.y, t.theta]);
+        }
+    }
 }
 
 /// The parameters every move skill takes, so that a role can use any of them.

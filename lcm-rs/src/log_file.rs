@@ -1,6 +1,6 @@
 //! Reader of LCM log files as `lcm-logger` (or the `file://` provider) writes them.
 
-use std::io::Read;
+use std::io::{Read, Write};
 
 const SYNC_WORD: u32 = 0xEDA1_DA01;
 
@@ -67,6 +67,21 @@ impl<R: Read> LogReader<R> {
         }
         self.offset += buf.len() as u64;
         Ok(true)
+    }
+
+    /// The byte offset of the next event (after the events read so far).
+    pub fn offset(&self) -> u64 {
+        self.offset
+    }
+
+    /// A reader that starts at byte `offset` of a log (`input` already positioned there), so
+    /// errors name offsets in the whole file.
+    pub fn starting_at(input: R, offset: u64) -> Self {
+        LogReader {
+            input,
+            offset,
+            failed: false,
+        }
     }
 
     fn next_event(&mut self) -> Result<Option<LogEvent>, LogError> {
@@ -141,6 +156,55 @@ impl<R: Read> Iterator for LogReader<R> {
     }
 }
 
+/// Writes an LCM log as `lcm-logger` does: events numbered from 0 in the order written.
+pub struct LogWriter<W: Write> {
+    output: W,
+    next_event: i64,
+}
+
+impl<W: Write> LogWriter<W> {
+    pub fn new(output: W) -> Self {
+        LogWriter {
+            output,
+            next_event: 0,
+        }
+    }
+
+    /// Appends one event; a channel or payload longer than a log may hold is refused.
+    pub fn write(&mut self, timestamp_us: i64, channel: &str, data: &[u8]) -> std::io::Result<()> {
+        if channel.len() > 256 || data.len() > crate::MAX_MESSAGE_SIZE {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                format!(
+                    "channel {channel:?}: a {}-byte channel or {}-byte payload is too long for a log",
+                    channel.len(),
+                    data.len()
+                ),
+            ));
+        }
+        let mut header = [0u8; 28];
+        header[..4].copy_from_slice(&SYNC_WORD.to_be_bytes());
+        header[4..12].copy_from_slice(&self.next_event.to_be_bytes());
+        header[12..20].copy_from_slice(&timestamp_us.to_be_bytes());
+        header[20..24].copy_from_slice(&(channel.len() as u32).to_be_bytes());
+        header[24..28].copy_from_slice(&(data.len() as u32).to_be_bytes());
+        self.output.write_all(&header)?;
+        self.output.write_all(channel.as_bytes())?;
+        self.output.write_all(data)?;
+        self.next_event += 1;
+        Ok(())
+    }
+
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.output.flush()
+    }
+
+    /// Events written so far.
+    pub fn events(&self) -> i64 {
+        self.next_event
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -172,6 +236,17 @@ mod tests {
             results.last(),
             Some(Err(LogError::Truncated { .. }))
         ));
+
+        let mut written = Vec::new();
+        let mut writer = LogWriter::new(&mut written);
+        writer.write(1000, "A", b"xy").unwrap();
+        writer.write(1001, "BB", b"").unwrap();
+        assert!(writer.write(0, &"C".repeat(257), b"").is_err());
+        assert_eq!(writer.events(), 2);
+        assert_eq!(written, log);
+        let mut reader = LogReader::new(&written[..]);
+        reader.next();
+        assert_eq!(reader.offset(), 28 + 1 + 2);
 
         let mut bad = log.clone();
         bad[0] = 0;

@@ -41,4 +41,6 @@ pub mod channels {
     pub const SKILL_REQUEST: &str = "SKILL_REQUEST";
     pub const TELEMETRY_YELLOW: &str = "TELEMETRY_YELLOW";
     pub const TELEMETRY_BLUE: &str = "TELEMETRY_BLUE";
+    /// Debug drawings (`stp.debug_shapes`) from teams and scripts, for `stp view`.
+    pub const DEBUG: &str = "DEBUG";
 }

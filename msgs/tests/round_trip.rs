@@ -62,7 +62,7 @@ proptest! {
 
 #[test]
 fn every_listed_type_round_trips_dynamically() {
-    assert_eq!(msgs::ALL_TYPES.len(), 17);
+    assert_eq!(msgs::ALL_TYPES.len(), 19);
     for info in msgs::ALL_TYPES {
         for seed in 0..50 {
             let (bytes, value) = (info.sample)(&mut SampleGen::new(seed, 4));

@@ -79,6 +79,8 @@ struct ActiveRole<C: Command, R> {
 pub struct FrameOutput {
     pub commands: TeamCommands,
     pub telemetry: Telemetry,
+    /// This frame's debug shapes (for `DEBUG`).
+    pub drawing: msgs::stp::DebugShapes,
     pub world: World,
 }
 
@@ -254,6 +256,12 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
         if game_changed {
             self.last_game = (self.play.clone(), world.game.command);
         }
+        let mut drawing = self
+            .playbook
+            .as_mut()
+            .map(Playbook::take_drawing)
+            .unwrap_or_default();
+        drawing.own_robots(self.config.color);
         let mut commands = Vec::with_capacity(world.ours.len());
         let mut robots = Vec::with_capacity(world.ours.len());
         for robot in &world.ours {
@@ -280,13 +288,15 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                             command: &slot.command,
                             status: &slot.status,
                         });
-                        let command = active.role.decide(&RoleContext {
+                        let ctx = RoleContext {
                             world: &world,
                             robot,
                             move_skill: self.config.move_skill,
                             last,
                             dt: self.config.control_period_s,
-                        });
+                        };
+                        let command = active.role.decide(&ctx);
+                        active.role.draw(&ctx, &mut drawing);
                         slot.ensure_or_idle(&self.registry, &command, &self.config.idle, robot.id);
                         slot.role = Some(name);
                     }
@@ -301,11 +311,12 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
                     }
                 }
             }
-            let out = slot.skill.tick(&SkillContext {
+            let skill_ctx = SkillContext {
                 world: &world,
                 robot,
                 dt: self.config.control_period_s,
-            });
+            };
+            let out = slot.skill.tick(&skill_ctx);
             slot.status = out.status.clone();
             // This tick's plan (not one an earlier tick left), unless the robot is to stand.
             let plan = slot
@@ -316,6 +327,8 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             if let Some(plan) = plan {
                 self.last_plans.push((robot.id, plan.clone()));
             }
+            let drawn_path: Vec<[f64; 2]> = path.iter().map(|p| [p.x, p.y]).collect();
+            slot.skill.draw(&skill_ctx, &drawn_path, &mut drawing);
             // HALT stops every robot, requested ones too, whatever its skill says: the
             // firmware brakes at its deceleration limit, well within the rules' time.
             let out = if world.game.referee_halts() {
@@ -391,7 +404,10 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             });
         }
         let team = self.config.color.wire();
+        let drawing =
+            drawing.into_message(frame.frame_number, world.time, self.config.color.name());
         Ok(FrameOutput {
+            drawing,
             commands: TeamCommands {
                 frame_number: frame.frame_number,
                 team,
