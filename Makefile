@@ -3,10 +3,12 @@
 # make test  - what CI runs: setup, the whole test suite, fmt and clippy
 # make bench - criterion benchmarks
 # make soak  - not CI: simulator and two AIs for 30 minutes of real time, memory sampled (SOAK_MINUTES)
-# make setup - system packages and the Python LCM client used by the interop tests
+# make setup - system packages, the Python LCM client used by the interop tests, and the
+#              browser test's driver (playwright-core, driving Debian's chromium)
 
 SHELL := /bin/bash
-APT_PACKAGES := liblcm-dev liblcm-bin libglib2.0-dev pkg-config gcc
+APT_PACKAGES := liblcm-dev liblcm-bin libglib2.0-dev pkg-config gcc chromium
+BROWSER_TEST := view/tests/browser
 VENV := .venv
 PY_LCM := lcm==1.5.3
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -25,11 +27,16 @@ setup:
 	  echo "setup: creating $(VENV) with $(PY_LCM)"; \
 	  python3 -m venv $(VENV) && $(VENV)/bin/pip install -q $(PY_LCM); \
 	fi
+	@if [ ! -d $(BROWSER_TEST)/node_modules/playwright-core ]; then \
+	  echo "setup: installing playwright-core for the browser test"; \
+	  npm ci --prefix $(BROWSER_TEST) --no-audit --no-fund --loglevel=error --omit-lockfile-registry-resolved; \
+	fi
 
 test: setup
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets -- -D warnings
 	cargo test --workspace
+	node --test $(BROWSER_TEST)/view.test.mjs
 
 demo: setup
 	cargo run --quiet --release -p stp-cli -- selfcheck

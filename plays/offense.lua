@@ -18,13 +18,20 @@ return {
     local ahead = team.x(world, world.ball.x) + 1.5
     ahead = math.max(-3.5, math.min(3.5, ahead))
     if world.ball.y * away > SIDE_HYSTERESIS then away = -away end
+    local wait_at = team.at(world, ahead + 1.0, -away * 0.5)
+    -- For stp view: the line the supporter is sent to, and the waiter's spot.
+    local line_x = team.x(world, ahead)
+    local half_width = world.field.width / 2
+    vis.line{ from = { line_x, -half_width }, to = { line_x, half_width }, layer = "play",
+              colour = "#ffffff50", key = "offense.ahead" }
+    vis.circle{ at = wait_at, radius = 0.15, layer = "play", colour = "grey", key = "offense.waiter" }
     return {
       { role = "goalie" },
       { role = "attacker" },
       { role = "defender", params = { offset = -0.3 } },
       { role = "defender", params = { offset = 0.3 } },
       { role = "supporter" },
-      { role = "waiter", params = { at = team.at(world, ahead + 1.0, -away * 0.5) } },
+      { role = "waiter", params = { at = wait_at } },
     }
   end,
 }

@@ -94,6 +94,7 @@ pub fn play_matches(plan: &MatchPlan<'_>) -> Result<Vec<Value>> {
                     ssl: false,
                     robots: None,
                     speed: 1.0,
+                    record: None,
                     view: Default::default(),
                 },
                 false,

@@ -11,6 +11,7 @@ mod interrupt;
 mod log_show;
 mod match_cmd;
 mod match_nodes;
+mod match_record;
 mod match_report;
 mod plots;
 mod script;

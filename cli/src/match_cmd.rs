@@ -57,6 +57,10 @@ pub struct MatchArgs {
     /// match run in real time at this pace; capture times follow it).
     #[arg(long, default_value_t = 1.0, value_parser = crate::sim_cmd::parse_speed)]
     pub speed: f64,
+    /// Write every message of the embedded match to this LCM log, stamped with simulated time
+    /// (for `stp view --log`, `stp log show`).
+    #[arg(long, conflicts_with_all = ["ssl", "url"])]
+    pub record: Option<PathBuf>,
     /// With --view the embedded match runs in real time (at --speed) and serves the viewer.
     #[command(flatten)]
     pub view: crate::view_cmd::EmbeddedViewArgs,
@@ -167,6 +171,7 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<MatchReport> {
     config.referee.half_time_s = 2.0;
     let lcm = lcm_rs::Lcm::new("memq://")?;
     let _view = crate::view_cmd::EmbeddedView::start(&args.view, &lcm, config.field.clone())?;
+    let recording_lcm = lcm.clone();
     let yellow =
         team_node(&args.yellow, TeamColor::Yellow, &lcm, &config).context("yellow team")?;
     let blue = team_node(&args.blue, TeamColor::Blue, &lcm, &config).context("blue team")?;
@@ -183,6 +188,12 @@ pub fn play(args: &MatchArgs, progress: bool) -> Result<MatchReport> {
         arrivals[0].clone(),
     )));
     node.add_peer(Box::new(Embedded(blue, "blue team", arrivals[1].clone())));
+    if let Some(path) = &args.record {
+        node.add_peer(Box::new(crate::match_record::MatchRecorder::start(
+            &recording_lcm,
+            path,
+        )?));
+    }
     let total = 2.0 * half + 2.0;
     let bar = if progress {
         indicatif::ProgressBar::new(total.ceil() as u64)

@@ -74,6 +74,7 @@ fn match_args(table: Option<Table>) -> mlua::Result<MatchArgs> {
         ssl: false,
         robots: None,
         speed: 1.0,
+        record: None,
         view: Default::default(),
     };
     let Some(t) = table else {

@@ -278,22 +278,26 @@ impl Drawing {
     }
 }
 
-/// Draws a planned way: the path, and the target with its heading (layer `plan`, keyed by
-/// robot so a replay shows one plan a robot).
-pub fn plan(out: &mut Drawing, team: TeamColor, id: u32, path: &[[f64; 2]], target: [f64; 3]) {
+/// Draws a plan (layer `plan`): a line from the robot to where it steers now, and the target
+/// with its heading.
+pub fn plan(
+    out: &mut Drawing,
+    team: TeamColor,
+    id: u32,
+    from: [f64; 2],
+    steer_to: [f64; 2],
+    target: [f64; 3],
+) {
     let colour = match team {
         TeamColor::Yellow => Colour::YELLOW,
         TeamColor::Blue => Colour::CYAN,
     }
     .with_alpha(0.8);
-    if path.len() >= 2 {
-        out.add(
-            Shape::polyline("plan", path)
-                .colour(colour)
-                .owner(team, id)
-                .size(0.01),
-        );
-    }
+    out.add(
+        Shape::line("plan", from, steer_to)
+            .colour(colour.with_alpha(0.5))
+            .owner(team, id),
+    );
     let [x, y, theta] = target;
     out.add(
         Shape::circle("plan", [x, y], 0.03)

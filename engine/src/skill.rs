@@ -107,14 +107,22 @@ pub trait Skill<C>: Send {
     fn plan(&self) -> Option<&crate::planner::Plan> {
         None
     }
-    /// Debug shapes of this frame's tick for `stp view`, with the path the team worked out
-    /// from [`Skill::plan`] (empty when the skill planned nothing this frame). By default a
-    /// planning skill draws its plan.
-    fn draw(&self, ctx: &SkillContext<'_>, path: &[[f64; 2]], out: &mut crate::draw::Drawing) {
-        if let Some(plan) = self.plan().filter(|_| !path.is_empty()) {
-            let t = plan.target;
-            let id = ctx.robot.id;
-            crate::draw::plan(out, ctx.world.color, id, path, [t.x, t.y, t.theta]);
+    /// Debug shapes of this frame's tick for `stp view`; `planned` says whether the skill
+    /// planned this frame. By default a planning skill draws its plan: where it steers now (the
+    /// planner's sub-target, the detour point when the direct way is blocked) and its target.
+    /// (The planned path itself travels in telemetry.)
+    fn draw(&self, ctx: &SkillContext<'_>, planned: bool, out: &mut crate::draw::Drawing) {
+        if let Some(plan) = self.plan().filter(|_| planned) {
+            let (s, t) = (plan.sub_target, plan.target);
+            let from = ctx.robot.pose.position();
+            crate::draw::plan(
+                out,
+                ctx.world.color,
+                ctx.robot.id,
+                [from.x, from.y],
+                [s.x, s.y],
+                [t.x, t.y, t.theta],
+            );
         }
     }
 }

@@ -1,6 +1,6 @@
 //! Policy evaluation for one robot, and one whole REPS iteration at growing sample counts.
 
-#[path = "../tests/support/mod.rs"]
+#[path = "../tests/learn_checks/support/mod.rs"]
 mod support;
 
 use std::time::{Duration, Instant};

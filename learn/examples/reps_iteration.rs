@@ -1,7 +1,7 @@
 //! One REPS iteration on synthetic robot samples (the paper's damped velocity model), with the
 //! report a training run logs: `cargo run --release -p learn --example reps_iteration -- 2000`.
 
-#[path = "../tests/support/mod.rs"]
+#[path = "../tests/learn_checks/support/mod.rs"]
 mod support;
 
 use std::time::Instant;

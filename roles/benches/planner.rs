@@ -2,7 +2,7 @@
 //! planning): every robot of yellow planned on every frame, with its target where the game's
 //! roles sent it.
 
-#[path = "../tests/support/mod.rs"]
+#[path = "../tests/roles_scenarios/support/mod.rs"]
 mod support;
 
 use criterion::{criterion_group, criterion_main, Criterion};

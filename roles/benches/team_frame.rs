@@ -1,7 +1,7 @@
 //! One AI frame of a six-robot team (tracker, Lua play selection, role assignment, roles and
 //! skills) on frames of a real game.
 
-#[path = "../tests/support/mod.rs"]
+#[path = "../tests/roles_scenarios/support/mod.rs"]
 mod support;
 
 use criterion::{criterion_group, criterion_main, Criterion};

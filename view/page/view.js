@@ -22,7 +22,7 @@ let selected = null; // { team, id }
 let plotSamples = []; // { t, cmd: [vx, vy], meas: [vx, vy], dist }
 let view = { scale: 1, ox: 0, oy: 0 };
 let drag = null; // { kind: "robot"|"ball", team, id, x, y }
-let drawn = { frames: 0, since: performance.now(), fps: 0 };
+let drawn = { frames: 0, since: performance.now(), fps: 0, byLayer: {} };
 
 // ---- connection -------------------------------------------------------------------------------
 
@@ -377,6 +377,16 @@ function drawTelemetry(f) {
   for (const t of f.telemetry) {
     const colour = TEAM_COLOURS[t.team];
     for (const r of t.robots) {
+      if (r.path.length >= 2) {
+        ctx.strokeStyle = colour;
+        ctx.globalAlpha = 0.5;
+        ctx.lineWidth = Math.max(1, 0.01 * view.scale);
+        ctx.beginPath();
+        ctx.moveTo(px(r.path[0][0]), py(r.path[0][1]));
+        for (const p of r.path) ctx.lineTo(px(p[0]), py(p[1]));
+        ctx.stroke();
+        ctx.globalAlpha = 1;
+      }
       if (!r.target) continue;
       ctx.strokeStyle = colour;
       ctx.globalAlpha = 0.6;
@@ -437,11 +447,14 @@ function render() {
   ctx.fillRect(0, 0, canvas.width, canvas.height);
   drawField(f.field);
   let shapes = 0;
+  const byLayer = {};
   for (const s of f.shapes) {
     if (layers[s.layer] === false) continue;
     drawShape(s);
     shapes += 1;
+    byLayer[s.layer] = (byLayer[s.layer] || 0) + 1;
   }
+  drawn.byLayer = byLayer;
   canvas.dataset.shapes = String(shapes);
   if (layers.telemetry !== false) drawTelemetry(f);
   const radius = f.meta.robot_radius || 0.09;
@@ -509,7 +522,7 @@ window.addEventListener("keydown", (e) => {
 });
 
 // The page's own hooks for tests and scripts: what a page can ask, without a mouse.
-window.stpView = { send, layers: () => ({ ...layers }), select: (team, id) => { selected = { team, id }; plotSamples = []; } };
+window.stpView = { send, layers: () => ({ ...layers }), drawnByLayer: () => ({ ...drawn.byLayer }), select: (team, id) => { selected = { team, id }; plotSamples = []; } };
 
 for (const name of fixedLayers) addLayer(name, true);
 showBookmarks();

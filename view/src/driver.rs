@@ -18,7 +18,7 @@ use crate::protocol::Request;
 use crate::record::Recorder;
 use crate::replay::{Replay, ReplayError};
 use crate::server::{Incoming, Server};
-use crate::snapshot::{frame_json, Meta, ReplayMeta};
+use crate::snapshot::{frame_text, Meta, ReplayMeta};
 use crate::state::ViewState;
 
 /// Frames a second sent to pages.
@@ -271,7 +271,7 @@ impl Viewer {
             self.changed = true;
         }
         if self.changed && self.server.hub.clients() > 0 {
-            let text = frame_json(self.state(), &self.meta()).to_string();
+            let text = frame_text(self.state(), &self.meta());
             self.server.hub.publish(text);
             self.rates.frames_sent += 1;
             self.changed = false;

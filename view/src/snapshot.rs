@@ -71,34 +71,85 @@ fn stage_label(code: i8) -> String {
         .unwrap_or_else(|| format!("unknown ({code})"))
 }
 
-fn shape_json(source: &str, s: &DebugShape) -> Value {
-    let kind = match s.kind {
-        DebugShape::LINE => "line",
-        DebugShape::CIRCLE => "circle",
-        DebugShape::POLYLINE => "polyline",
-        DebugShape::POLYGON => "polygon",
-        DebugShape::TEXT => "text",
-        _ => "cells",
+/// A shape as the page reads it, serialised straight from the store (a frame can carry
+/// thousands: no intermediate JSON values).
+struct ShapeOut<'a> {
+    source: &'a str,
+    shape: &'a DebugShape,
+}
+
+/// Points as `[[x, y], ...]`.
+struct Points<'a>(&'a [f32], &'a [f32]);
+
+impl Serialize for Points<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().zip(self.1).map(|(x, y)| [*x, *y]))
+    }
+}
+
+impl Serialize for ShapeOut<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let d = self.shape;
+        let kind = match d.kind {
+            DebugShape::LINE => "line",
+            DebugShape::CIRCLE => "circle",
+            DebugShape::POLYLINE => "polyline",
+            DebugShape::POLYGON => "polygon",
+            DebugShape::TEXT => "text",
+            _ => "cells",
+        };
+        let mut m = s.serialize_map(Some(12))?;
+        m.serialize_entry("kind", kind)?;
+        m.serialize_entry("source", self.source)?;
+        m.serialize_entry("layer", &d.layer)?;
+        m.serialize_entry("colour", &format!("#{:08x}", d.colour as u32))?;
+        m.serialize_entry("filled", &d.filled)?;
+        m.serialize_entry("team", team_name(d.team))?;
+        m.serialize_entry("robot", &d.robot)?;
+        m.serialize_entry("size", &d.size)?;
+        m.serialize_entry("radius", &d.radius)?;
+        m.serialize_entry("points", &Points(&d.x, &d.y))?;
+        m.serialize_entry("values", &d.values)?;
+        m.serialize_entry("text", &d.text)?;
+        m.end()
+    }
+}
+
+/// Every shape of the store.
+struct ShapesOut<'a>(&'a crate::shapes::ShapeStore);
+
+impl Serialize for ShapesOut<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(
+            self.0
+                .all()
+                .map(|(source, shape)| ShapeOut { source, shape }),
+        )
+    }
+}
+
+#[derive(Serialize)]
+struct FrameOut<'a> {
+    #[serde(flatten)]
+    game: Value,
+    shapes: ShapesOut<'a>,
+}
+
+/// The frame message, as the text sent.
+pub fn frame_text(state: &ViewState, meta: &Meta) -> String {
+    let out = FrameOut {
+        game: frame_json(state, meta),
+        shapes: ShapesOut(&state.shapes),
     };
-    let points: Vec<[f32; 2]> = s.x.iter().zip(&s.y).map(|(x, y)| [*x, *y]).collect();
-    json!({
-        "kind": kind,
-        "source": source,
-        "layer": s.layer,
-        "colour": format!("#{:08x}", s.colour as u32),
-        "filled": s.filled,
-        "team": team_name(s.team),
-        "robot": s.robot,
-        "size": s.size,
-        "radius": s.radius,
-        "points": points,
-        "values": s.values,
-        "text": s.text,
+    serde_json::to_string(&out).unwrap_or_else(|e| {
+        json!({ "type": "error", "message": format!("a frame that does not serialise: {e}") })
+            .to_string()
     })
 }
 
-/// The frame message.
-pub fn frame_json(state: &ViewState, meta: &Meta) -> Value {
+/// The frame message without its shapes.
+fn frame_json(state: &ViewState, meta: &Meta) -> Value {
     let f = &state.field;
     let field = json!({
         "name": f.name, "length": f.length, "width": f.width,
@@ -176,7 +227,6 @@ pub fn frame_json(state: &ViewState, meta: &Meta) -> Value {
             "blue_on_positive_half": r.blue_on_positive_half,
         })
     });
-    let shapes: Vec<Value> = state.shapes.all().map(|(s, d)| shape_json(s, d)).collect();
     let counts: Vec<Value> = state
         .counts
         .iter()
@@ -192,7 +242,6 @@ pub fn frame_json(state: &ViewState, meta: &Meta) -> Value {
         "telemetry": telemetry,
         "commands": commands,
         "referee": referee,
-        "shapes": shapes,
         "counts": counts,
         "last_refusal": state.last_refusal,
         "meta": meta,

@@ -327,8 +327,7 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             if let Some(plan) = plan {
                 self.last_plans.push((robot.id, plan.clone()));
             }
-            let drawn_path: Vec<[f64; 2]> = path.iter().map(|p| [p.x, p.y]).collect();
-            slot.skill.draw(&skill_ctx, &drawn_path, &mut drawing);
+            slot.skill.draw(&skill_ctx, plan.is_some(), &mut drawing);
             // HALT stops every robot, requested ones too, whatever its skill says: the
             // firmware brakes at its deceleration limit, well within the rules' time.
             let out = if world.game.referee_halts() {

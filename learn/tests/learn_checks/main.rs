@@ -1,0 +1,9 @@
+//! The learn crate's scenario and integration tests, one binary (each test binary links the whole
+//! stack: one instead of 4 saves most of their build time).
+
+mod support;
+
+mod advantage;
+mod gp;
+mod policy_file;
+mod reps;

@@ -1,0 +1,8 @@
+//! The train crate's scenario and integration tests, one binary (each test binary links the whole
+//! stack: one instead of 5 saves most of their build time).
+
+mod base_law;
+mod config_values;
+mod law_search;
+mod learning_from_scratch;
+mod sampler_limit;
