@@ -17,7 +17,7 @@ let frame = null; // the newest frame message
 let hello = { mode: "live", bookmarks: [], control: false };
 let received = 0;
 let layers = {}; // name -> shown
-const fixedLayers = ["robots", "ball", "telemetry", "vision"];
+const fixedLayers = ["robots", "ball", "telemetry", "tracked", "vision"];
 let selected = null; // { team, id }
 let plotSamples = []; // { t, cmd: [vx, vy], meas: [vx, vy], dist }
 let view = { scale: 1, ox: 0, oy: 0 };
@@ -401,6 +401,23 @@ function drawTelemetry(f) {
   }
 }
 
+// Where each team's tracker has its robots: an outline over the raw detection drawn beneath.
+function drawTracked(f, radius) {
+  ctx.lineWidth = 1.5;
+  for (const t of f.telemetry) {
+    ctx.strokeStyle = TEAM_COLOURS[t.team];
+    for (const r of t.robots) {
+      if (!r.tracked) continue;
+      const x = px(r.tracked.x), y = py(r.tracked.y);
+      ctx.beginPath();
+      ctx.arc(x, y, Math.max(3, radius * view.scale) + 2, 0, 2 * Math.PI);
+      ctx.moveTo(x, y);
+      ctx.lineTo(x + radius * view.scale * Math.cos(r.tracked.theta), y - radius * view.scale * Math.sin(r.tracked.theta));
+      ctx.stroke();
+    }
+  }
+}
+
 function drawVisionMarks(f) {
   // The raw detections as sent (the robots above are drawn from them; this layer marks the
   // ones not seen this frame and each robot's velocity).
@@ -459,6 +476,7 @@ function render() {
   if (layers.telemetry !== false) drawTelemetry(f);
   const radius = f.meta.robot_radius || 0.09;
   if (layers.robots !== false) for (const r of f.robots) drawRobot(r, radius);
+  if (layers.tracked !== false) drawTracked(f, radius);
   if (layers.vision !== false) drawVisionMarks(f);
   if (layers.ball !== false) drawBall(f.ball, f.meta.ball_radius || 0.0215);
   if (drag) {

@@ -62,7 +62,7 @@ pub struct ServerStats {
 
 /// What the driver publishes and the pages' threads send.
 pub struct Hub {
-    frame: Mutex<(u64, Arc<str>)>,
+    frame: Mutex<(u64, Arc<String>)>,
     new_frame: Condvar,
     hello: Mutex<Arc<str>>,
     /// Replies for one page (an error it caused), by client id.
@@ -76,7 +76,7 @@ pub struct Hub {
 impl Hub {
     fn new() -> Hub {
         Hub {
-            frame: Mutex::new((0, Arc::from(""))),
+            frame: Mutex::new((0, Arc::new(String::new()))),
             new_frame: Condvar::new(),
             hello: Mutex::new(Arc::from("")),
             replies: Mutex::new(Vec::new()),
@@ -91,7 +91,7 @@ impl Hub {
     pub fn publish(&self, text: String) {
         if let Ok(mut frame) = self.frame.lock() {
             frame.0 += 1;
-            frame.1 = Arc::from(text);
+            frame.1 = Arc::new(text);
         }
         self.new_frame.notify_all();
     }
@@ -351,7 +351,7 @@ fn websocket(stream: TcpStream, hub: &Hub, inbox: &Sender<Incoming>) -> std::io:
             (guard.0 != sent && !guard.1.is_empty()).then(|| (guard.0, guard.1.clone()))
         };
         if let Some((seq, text)) = next {
-            send(&mut ws, hub, &text)?;
+            send(&mut ws, hub, text.as_str())?;
             sent = seq;
         }
         match ws.read() {
@@ -384,8 +384,8 @@ fn refuse(hub: &Hub, client: u64, reason: &str) {
     hub.reply(client, text);
 }
 
-fn send(ws: &mut WebSocket<TcpStream>, hub: &Hub, text: &Arc<str>) -> std::io::Result<()> {
-    ws.send(Message::text(text.to_string()))
+fn send(ws: &mut WebSocket<TcpStream>, hub: &Hub, text: &str) -> std::io::Result<()> {
+    ws.send(Message::text(text))
         .map_err(std::io::Error::other)?;
     hub.stats.frames_sent.fetch_add(1, Ordering::Relaxed);
     hub.stats

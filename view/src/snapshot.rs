@@ -1,7 +1,7 @@
 //! The frame message the page draws: the view state as JSON (docs/viewer.md, "Messages").
 
 use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use msgs::stp::DebugShape;
 use vocab::{RefereeCommand, Stage, TeamColor};
@@ -78,6 +78,16 @@ struct ShapeOut<'a> {
     shape: &'a DebugShape,
 }
 
+/// `#rrggbbaa`, without an allocation (a frame can carry thousands of shapes).
+fn hex_colour(colour: u32) -> [u8; 9] {
+    const DIGITS: &[u8; 16] = b"0123456789abcdef";
+    let mut out = [b'#'; 9];
+    for (i, byte) in out[1..].iter_mut().enumerate() {
+        *byte = DIGITS[(colour >> (28 - 4 * i) & 0xf) as usize];
+    }
+    out
+}
+
 /// Points as `[[x, y], ...]`.
 struct Points<'a>(&'a [f32], &'a [f32]);
 
@@ -99,19 +109,36 @@ impl Serialize for ShapeOut<'_> {
             DebugShape::TEXT => "text",
             _ => "cells",
         };
-        let mut m = s.serialize_map(Some(12))?;
+        // Fields at their default are left out: a frame can carry thousands of shapes.
+        let mut m = s.serialize_map(None)?;
         m.serialize_entry("kind", kind)?;
         m.serialize_entry("source", self.source)?;
         m.serialize_entry("layer", &d.layer)?;
-        m.serialize_entry("colour", &format!("#{:08x}", d.colour as u32))?;
-        m.serialize_entry("filled", &d.filled)?;
-        m.serialize_entry("team", team_name(d.team))?;
-        m.serialize_entry("robot", &d.robot)?;
-        m.serialize_entry("size", &d.size)?;
-        m.serialize_entry("radius", &d.radius)?;
+        let colour = hex_colour(d.colour as u32);
+        m.serialize_entry(
+            "colour",
+            std::str::from_utf8(&colour).unwrap_or("#ffffffff"),
+        )?;
+        if d.filled {
+            m.serialize_entry("filled", &true)?;
+        }
+        if d.robot >= 0 {
+            m.serialize_entry("team", team_name(d.team))?;
+            m.serialize_entry("robot", &d.robot)?;
+        }
+        if d.size != 0.0 {
+            m.serialize_entry("size", &d.size)?;
+        }
+        if d.radius != 0.0 {
+            m.serialize_entry("radius", &d.radius)?;
+        }
         m.serialize_entry("points", &Points(&d.x, &d.y))?;
-        m.serialize_entry("values", &d.values)?;
-        m.serialize_entry("text", &d.text)?;
+        if !d.values.is_empty() {
+            m.serialize_entry("values", &d.values)?;
+        }
+        if !d.text.is_empty() {
+            m.serialize_entry("text", &d.text)?;
+        }
         m.end()
     }
 }
@@ -130,127 +157,268 @@ impl Serialize for ShapesOut<'_> {
 }
 
 #[derive(Serialize)]
+struct FieldOut<'a> {
+    name: &'a str,
+    length: f64,
+    width: f64,
+    boundary_width: f64,
+    goal_width: f64,
+    goal_depth: f64,
+    penalty_area_depth: f64,
+    penalty_area_width: f64,
+    center_circle_radius: f64,
+}
+
+#[derive(Serialize)]
+struct BallOut {
+    visible: bool,
+    x: f64,
+    y: f64,
+    z: f64,
+    vx: f64,
+    vy: f64,
+}
+
+#[derive(Serialize)]
+struct RobotOut {
+    team: &'static str,
+    id: i32,
+    visible: bool,
+    x: f64,
+    y: f64,
+    theta: f64,
+    vx: f64,
+    vy: f64,
+    omega: f64,
+}
+
+#[derive(Serialize)]
+struct PoseOut {
+    x: f64,
+    y: f64,
+    theta: f64,
+}
+
+#[derive(Serialize)]
+struct TrackedOut {
+    x: f64,
+    y: f64,
+    theta: f64,
+    vx: f64,
+    vy: f64,
+}
+
+#[derive(Serialize)]
+struct RobotTelemetryOut<'a> {
+    id: i32,
+    role: &'a str,
+    skill: &'a str,
+    status: i8,
+    tracked: TrackedOut,
+    target: Option<PoseOut>,
+    path: Points<'a>,
+}
+
+#[derive(Serialize)]
+struct TelemetryOut<'a> {
+    team: &'static str,
+    play: &'a str,
+    frame: i64,
+    robots: Vec<RobotTelemetryOut<'a>>,
+}
+
+#[derive(Serialize)]
+struct CommandOut {
+    id: i32,
+    vx: f64,
+    vy: f64,
+    omega: f64,
+}
+
+#[derive(Serialize)]
+struct CommandsOut {
+    team: &'static str,
+    frame: i64,
+    robots: Vec<CommandOut>,
+}
+
+#[derive(Serialize)]
+struct ScoreOut {
+    yellow: i32,
+    blue: i32,
+}
+
+#[derive(Serialize)]
+struct RefereeOut {
+    command: String,
+    counter: i32,
+    stage: String,
+    stage_time_left: f64,
+    score: ScoreOut,
+    designated: [f64; 2],
+    blue_on_positive_half: bool,
+}
+
+#[derive(Serialize)]
+struct CountOut<'a> {
+    channel: &'a str,
+    messages: u64,
+    refused: u64,
+}
+
+#[derive(Serialize)]
 struct FrameOut<'a> {
-    #[serde(flatten)]
-    game: Value,
+    #[serde(rename = "type")]
+    kind: &'static str,
+    frame: i64,
+    time: f64,
+    field: FieldOut<'a>,
+    ball: Option<BallOut>,
+    robots: Vec<RobotOut>,
+    telemetry: Vec<TelemetryOut<'a>>,
+    commands: Vec<CommandsOut>,
+    referee: Option<RefereeOut>,
     shapes: ShapesOut<'a>,
+    counts: Vec<CountOut<'a>>,
+    last_refusal: Option<&'a str>,
+    meta: &'a Meta,
 }
 
 /// The frame message, as the text sent.
 pub fn frame_text(state: &ViewState, meta: &Meta) -> String {
+    let f = &state.field;
+    let vision = state.vision.as_ref();
     let out = FrameOut {
-        game: frame_json(state, meta),
+        kind: "frame",
+        frame: vision.map_or(0, |v| v.frame_number),
+        time: vision.map_or(0.0, |v| v.send_time),
+        field: FieldOut {
+            name: &f.name,
+            length: f.length,
+            width: f.width,
+            boundary_width: f.boundary_width,
+            goal_width: f.goal_width,
+            goal_depth: f.goal_depth,
+            penalty_area_depth: f.penalty_area_depth,
+            penalty_area_width: f.penalty_area_width,
+            center_circle_radius: f.center_circle_radius,
+        },
+        ball: vision.map(|v| BallOut {
+            visible: v.ball_visible,
+            x: v.ball_position[0],
+            y: v.ball_position[1],
+            z: v.ball_position[2],
+            vx: v.ball_velocity[0],
+            vy: v.ball_velocity[1],
+        }),
+        robots: vision.map_or_else(Vec::new, |v| {
+            v.robots
+                .iter()
+                .map(|r| RobotOut {
+                    team: team_name(r.team),
+                    id: r.id,
+                    visible: r.visible,
+                    x: r.pose.x,
+                    y: r.pose.y,
+                    theta: r.pose.theta,
+                    vx: r.velocity.vx,
+                    vy: r.velocity.vy,
+                    omega: r.velocity.omega,
+                })
+                .collect()
+        }),
+        telemetry: state
+            .telemetry
+            .iter()
+            .flatten()
+            .map(|t| TelemetryOut {
+                team: team_name(t.team),
+                play: &t.play,
+                frame: t.frame_number,
+                robots: t
+                    .robots
+                    .iter()
+                    .map(|r| RobotTelemetryOut {
+                        id: r.id,
+                        role: &r.role,
+                        skill: &r.skill,
+                        status: r.status,
+                        tracked: TrackedOut {
+                            x: r.pose.x,
+                            y: r.pose.y,
+                            theta: r.pose.theta,
+                            vx: r.velocity.vx,
+                            vy: r.velocity.vy,
+                        },
+                        target: r.has_target.then_some(PoseOut {
+                            x: r.target.x,
+                            y: r.target.y,
+                            theta: r.target.theta,
+                        }),
+                        path: Points(&r.path_x, &r.path_y),
+                    })
+                    .collect(),
+            })
+            .collect(),
+        commands: state
+            .commands
+            .iter()
+            .flatten()
+            .map(|c| CommandsOut {
+                team: team_name(c.team),
+                frame: c.frame_number,
+                robots: c
+                    .commands
+                    .iter()
+                    .map(|r| CommandOut {
+                        id: r.id,
+                        vx: r.velocity.vx,
+                        vy: r.velocity.vy,
+                        omega: r.velocity.omega,
+                    })
+                    .collect(),
+            })
+            .collect(),
+        referee: state.referee.as_ref().map(|r| RefereeOut {
+            command: command_label(r.command),
+            counter: r.command_counter,
+            stage: stage_label(r.stage),
+            stage_time_left: r.stage_time_left,
+            score: ScoreOut {
+                yellow: r.score[0],
+                blue: r.score[1],
+            },
+            designated: [r.designated_position[0], r.designated_position[1]],
+            blue_on_positive_half: r.blue_on_positive_half,
+        }),
         shapes: ShapesOut(&state.shapes),
+        counts: state
+            .counts
+            .iter()
+            .map(|(c, n)| CountOut {
+                channel: c,
+                messages: n.messages,
+                refused: n.refused,
+            })
+            .collect(),
+        last_refusal: state.last_refusal.as_deref(),
+        meta,
     };
     serde_json::to_string(&out).unwrap_or_else(|e| {
-        json!({ "type": "error", "message": format!("a frame that does not serialise: {e}") })
+        serde_json::json!({ "type": "error", "message": format!("a frame that does not serialise: {e}") })
             .to_string()
-    })
-}
-
-/// The frame message without its shapes.
-fn frame_json(state: &ViewState, meta: &Meta) -> Value {
-    let f = &state.field;
-    let field = json!({
-        "name": f.name, "length": f.length, "width": f.width,
-        "boundary_width": f.boundary_width, "goal_width": f.goal_width,
-        "goal_depth": f.goal_depth, "penalty_area_depth": f.penalty_area_depth,
-        "penalty_area_width": f.penalty_area_width,
-        "center_circle_radius": f.center_circle_radius,
-    });
-    let (ball, robots, time, frame) = match &state.vision {
-        None => (Value::Null, Vec::new(), 0.0, 0),
-        Some(v) => {
-            let ball = json!({
-                "visible": v.ball_visible,
-                "x": v.ball_position[0], "y": v.ball_position[1], "z": v.ball_position[2],
-                "vx": v.ball_velocity[0], "vy": v.ball_velocity[1],
-            });
-            let robots: Vec<Value> = v
-                .robots
-                .iter()
-                .map(|r| {
-                    json!({
-                        "team": team_name(r.team), "id": r.id, "visible": r.visible,
-                        "x": r.pose.x, "y": r.pose.y, "theta": r.pose.theta,
-                        "vx": r.velocity.vx, "vy": r.velocity.vy, "omega": r.velocity.omega,
-                    })
-                })
-                .collect();
-            (ball, robots, v.send_time, v.frame_number)
-        }
-    };
-    let telemetry: Vec<Value> = state
-        .telemetry
-        .iter()
-        .flatten()
-        .map(|t| {
-            let robots: Vec<Value> = t
-                .robots
-                .iter()
-                .map(|r| {
-                    let path: Vec<[f32; 2]> =
-                        r.path_x.iter().zip(&r.path_y).map(|(x, y)| [*x, *y]).collect();
-                    json!({
-                        "id": r.id, "role": r.role, "skill": r.skill, "status": r.status,
-                        "target": r.has_target.then(|| json!({
-                            "x": r.target.x, "y": r.target.y, "theta": r.target.theta,
-                        })),
-                        "path": path,
-                    })
-                })
-                .collect();
-            json!({ "team": team_name(t.team), "play": t.play, "frame": t.frame_number, "robots": robots })
-        })
-        .collect();
-    let commands: Vec<Value> = state
-        .commands
-        .iter()
-        .flatten()
-        .map(|c| {
-            let robots: Vec<Value> = c
-                .commands
-                .iter()
-                .map(|r| json!({ "id": r.id, "vx": r.velocity.vx, "vy": r.velocity.vy, "omega": r.velocity.omega }))
-                .collect();
-            json!({ "team": team_name(c.team), "frame": c.frame_number, "robots": robots })
-        })
-        .collect();
-    let referee = state.referee.as_ref().map(|r| {
-        json!({
-            "command": command_label(r.command),
-            "counter": r.command_counter,
-            "stage": stage_label(r.stage),
-            "stage_time_left": r.stage_time_left,
-            "score": { "yellow": r.score[0], "blue": r.score[1] },
-            "designated": [r.designated_position[0], r.designated_position[1]],
-            "blue_on_positive_half": r.blue_on_positive_half,
-        })
-    });
-    let counts: Vec<Value> = state
-        .counts
-        .iter()
-        .map(|(c, n)| json!({ "channel": c, "messages": n.messages, "refused": n.refused }))
-        .collect();
-    json!({
-        "type": "frame",
-        "frame": frame,
-        "time": time,
-        "field": field,
-        "ball": ball,
-        "robots": robots,
-        "telemetry": telemetry,
-        "commands": commands,
-        "referee": referee,
-        "counts": counts,
-        "last_refusal": state.last_refusal,
-        "meta": meta,
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn colours_are_written_as_hex() {
+        assert_eq!(&hex_colour(0x1a2b_3cff), b"#1a2b3cff");
+        assert_eq!(&hex_colour(0), b"#00000000");
+    }
 
     #[test]
     fn referee_commands_and_stages_are_named_from_the_vocabulary() {

@@ -384,6 +384,16 @@ impl<C: Command, R: RoleSpec> Team<C, R> {
             let shown = target.unwrap_or_default();
             robots.push(RobotTelemetry {
                 id: robot.id as i32,
+                pose: Pose2d {
+                    x: robot.pose.x,
+                    y: robot.pose.y,
+                    theta: robot.pose.theta,
+                },
+                velocity: Twist2d {
+                    vx: robot.velocity.x,
+                    vy: robot.velocity.y,
+                    omega: robot.angular,
+                },
                 role: match (slot.role, slot.requested) {
                     (_, true) => "requested".into(),
                     (Some(role), false) => role.into(),

@@ -173,7 +173,7 @@ test("twelve robots and 500 shapes: the page's frame rate and the server's CPU (
     const cpu0 = cpuSeconds(child.pid);
     const received0 = await number(page, "received");
     const t0 = Date.now();
-    await page.waitForTimeout(5000);
+    await page.waitForTimeout(1000 * Number(process.env.VIEW_MEASURE_SECONDS || 5));
     const seconds = (Date.now() - t0) / 1000;
     speed.server_core_share = (cpuSeconds(child.pid) - cpu0) / seconds;
     speed.frames_received_per_s = ((await number(page, "received")) - received0) / seconds;
