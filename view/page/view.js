@@ -95,7 +95,7 @@ function onFrame() {
   $("live").classList.toggle("hidden", !!replay);
   document.querySelector(".control").classList.toggle("hidden", !f.meta.control);
   if (replay) {
-    $("play").textContent = replay.playing ? "⏸" : "▶";
+    $("play").textContent = replay.playing ? "pause" : "▶ play";
     const seek = $("seek");
     seek.max = String(replay.frames - 1);
     if (document.activeElement !== seek) seek.value = String(replay.index);

@@ -93,6 +93,8 @@ struct Rates {
     frames_sent: u64,
     shown: Vec<(String, f64)>,
     sent_fps: f64,
+    /// The replay's time at the last renewal.
+    clock: Option<f64>,
 }
 
 impl Viewer {
@@ -168,6 +170,7 @@ impl Viewer {
                 frames_sent: 0,
                 shown: Vec::new(),
                 sent_fps: 0.0,
+                clock: None,
             },
         };
         viewer.server.hub.set_hello(viewer.hello());
@@ -267,7 +270,7 @@ impl Viewer {
                 }
             }
         }
-        if self.rates.update(&self.source, &self.server) {
+        if self.rates.update(&self.source) {
             self.changed = true;
         }
         if self.changed && self.server.hub.clients() > 0 {
@@ -403,15 +406,14 @@ impl Playback {
                 .map_err(|e| e.to_string())
             }
             Request::Bookmark { index } => {
-                let Some(b) = self.replay.bookmarks().get(index) else {
-                    return Err(format!(
+                self.playing = false;
+                match self.replay.seek_bookmark(index) {
+                    None => Err(format!(
                         "no bookmark {index}: the log has {}",
                         self.replay.bookmarks().len()
-                    ));
-                };
-                let at = b.index;
-                self.playing = false;
-                self.replay.seek(at).map_err(|e| e.to_string())
+                    )),
+                    Some(result) => result.map_err(|e| e.to_string()),
+                }
             }
             _ => Err("a replay cannot record or control a simulator".into()),
         };
@@ -421,34 +423,46 @@ impl Playback {
 }
 
 impl Rates {
-    /// Once a second: the rates of the last second. True when they were renewed.
-    fn update(&mut self, source: &Source, server: &Server) -> bool {
-        let dt = self.since.elapsed().as_secs_f64();
-        if dt < 1.0 {
+    /// Once a second of wall time: the message rates since the last renewal, per second of the
+    /// source's clock (the wall clock live, the log's time in a replay, so a replay at 4x shows
+    /// the game's rates), and the frames sent per wall second. True when they were renewed.
+    fn update(&mut self, source: &Source) -> bool {
+        let wall = self.since.elapsed().as_secs_f64();
+        if wall < 1.0 {
             return false;
         }
-        let counts = match source {
-            Source::Live(live) => &live.state.counts,
-            Source::Replay(p) => &p.replay.state().counts,
+        let (counts, clock) = match source {
+            Source::Live(live) => (&live.state.counts, None),
+            Source::Replay(p) => (
+                &p.replay.state().counts,
+                Some(p.replay.time_of(p.replay.index())),
+            ),
+        };
+        let elapsed = match (clock, self.clock) {
+            (None, _) => Some(wall),
+            // A seek or a pause: no rate over the jump.
+            (Some(now), Some(before)) if now > before && now - before < 60.0 => Some(now - before),
+            _ => None,
         };
         self.shown = counts
             .iter()
             .map(|(channel, c)| {
                 let before = self.counts.get(channel).copied().unwrap_or(0);
-                (
-                    channel.clone(),
-                    c.messages.saturating_sub(before) as f64 / dt,
-                )
+                let rate = match elapsed {
+                    Some(dt) if c.messages >= before => (c.messages - before) as f64 / dt,
+                    _ => 0.0,
+                };
+                (channel.clone(), rate)
             })
             .collect();
         self.counts = counts
             .iter()
             .map(|(k, c)| (k.clone(), c.messages))
             .collect();
-        self.sent_fps = self.frames_sent as f64 / dt;
+        self.clock = clock;
+        self.sent_fps = self.frames_sent as f64 / wall;
         self.frames_sent = 0;
         self.since = Instant::now();
-        let _ = server;
         true
     }
 }

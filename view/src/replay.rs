@@ -64,6 +64,9 @@ pub struct Replay {
     /// The state shown: everything up to the start of frame `index + 1`.
     state: ViewState,
     index: usize,
+    /// The bookmark last jumped to, while the frame shown is its frame (several can share one:
+    /// a goal and the STOP after it).
+    jumped_to: Option<usize>,
     /// Events seen in the index pass, and the damage that ended it, if any.
     pub events: u64,
     pub damage: Option<String>,
@@ -141,6 +144,7 @@ impl Replay {
             end,
             state: ViewState::new(state.field.clone()),
             index: 0,
+            jumped_to: None,
             events,
             damage,
         };
@@ -193,9 +197,20 @@ impl Replay {
             .saturating_sub(1)
     }
 
-    /// The last bookmark at or before the frame shown.
+    /// The bookmark jumped to while its frame is shown, else the last at or before the frame.
     pub fn current_bookmark(&self) -> Option<usize> {
-        self.bookmarks.iter().rposition(|b| b.index <= self.index)
+        match self.jumped_to {
+            Some(k) if self.bookmarks.get(k).is_some_and(|b| b.index == self.index) => Some(k),
+            _ => self.bookmarks.iter().rposition(|b| b.index <= self.index),
+        }
+    }
+
+    /// Shows bookmark `k`'s frame; `None` when there is no such bookmark.
+    pub fn seek_bookmark(&mut self, k: usize) -> Option<Result<(), LogError>> {
+        let index = self.bookmarks.get(k)?.index;
+        let result = self.seek(index);
+        self.jumped_to = Some(k);
+        Some(result)
     }
 
     /// Shows frame `index` (clamped to the log).

@@ -120,6 +120,13 @@ fn a_seek_lands_where_playing_from_the_start_arrives() {
     assert_eq!(replay.state().referee.as_ref().unwrap().score, [0, 1]);
     replay.seek(goal - 1).unwrap();
     assert_eq!(replay.state().referee.as_ref().unwrap().score, [0, 0]);
+    // Jumping to a bookmark makes it the current one, also where another shares its frame.
+    let kinds: Vec<_> = replay.bookmarks().iter().map(|b| b.kind).collect();
+    for k in 0..kinds.len() {
+        replay.seek_bookmark(k).unwrap().unwrap();
+        assert_eq!(replay.current_bookmark(), Some(k), "{kinds:?}");
+    }
+    assert!(replay.seek_bookmark(kinds.len()).is_none());
 }
 
 #[test]

@@ -48,7 +48,8 @@ function serve(args) {
     child.stdout.on("data", look);
     child.stderr.on("data", look);
     child.on("exit", (code) => reject(new Error(`stp ${args.join(" ")} ended (${code}) before serving:\n${seen}`)));
-    setTimeout(() => reject(new Error(`no address from stp ${args.join(" ")} in 60 s:\n${seen}`)), 60000);
+    // unref: a pending timer must not keep the test process alive once the server answered.
+    setTimeout(() => reject(new Error(`no address from stp ${args.join(" ")} in 60 s:\n${seen}`)), 60000).unref();
   });
 }
 
