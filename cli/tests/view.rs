@@ -48,7 +48,16 @@ fn frame_with(addr: &str, check: impl Fn(&serde_json::Value) -> bool) -> serde_j
 fn a_simulator_node_serves_the_viewer_and_a_recorded_match_replays_with_its_goals() {
     let mut children = Killed::default();
     let sim = stp()
-        .args(["sim", "--url", "memq://", "--view", "0", "--seconds", "60"])
+        .args([
+            "sim",
+            "--url",
+            "memq://",
+            "--view",
+            "0",
+            "--view-control",
+            "--seconds",
+            "60",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -59,7 +68,24 @@ fn a_simulator_node_serves_the_viewer_and_a_recorded_match_replays_with_its_goal
         f["robots"].as_array().is_some_and(|r| r.len() == 12)
     });
     assert_eq!(frame["meta"]["mode"], "live");
-    assert_eq!(frame["meta"]["control"], false);
+    assert_eq!(frame["meta"]["control"], true);
+    // A robot dragged on the page is teleported by the simulator (no team moves it away).
+    let (mut ws, _) = tungstenite::connect(format!("ws://{addr}/ws")).unwrap();
+    ws.send(tungstenite::Message::text(
+        r#"{"type":"teleport_robot","team":"blue","id":4,"x":1.25,"y":-2.0,"theta":0.5}"#,
+    ))
+    .unwrap();
+    let placed = |f: &serde_json::Value| {
+        f["robots"].as_array().is_some_and(|robots| {
+            robots.iter().any(|r| {
+                r["team"] == "blue"
+                    && r["id"] == 4
+                    && (r["x"].as_f64().unwrap() - 1.25).abs() < 0.05
+                    && (r["y"].as_f64().unwrap() + 2.0).abs() < 0.05
+            })
+        })
+    };
+    frame_with(&addr, placed);
     // The page comes from the same port.
     let mut s = TcpStream::connect(&addr).unwrap();
     s.write_all(b"GET / HTTP/1.1\r\n\r\n").unwrap();
@@ -112,6 +138,46 @@ fn a_simulator_node_serves_the_viewer_and_a_recorded_match_replays_with_its_goal
     let frame = frame_with(&addr, |_| true);
     let duration = frame["meta"]["replay"]["duration"].as_f64().unwrap();
     assert!((duration - 62.0).abs() < 1.5, "{duration}");
+}
+
+/// A log `lcm-logger` (LCM's own tool) wrote of a live simulator replays.
+#[test]
+fn a_log_lcm_logger_wrote_replays() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("logger.lcm");
+    let port = support::free_udp_port();
+    let url = format!("udpm://239.255.76.98:{port}?ttl=0");
+    let mut children = Killed::default();
+    children.0.push(
+        std::process::Command::new("lcm-logger")
+            .arg(format!("--lcm-url={url}"))
+            .arg("--quiet")
+            .arg(&log)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("lcm-logger (liblcm-bin, installed by make setup)"),
+    );
+    std::thread::sleep(Duration::from_millis(300));
+    succeeds(stp().args([
+        "sim",
+        "--url",
+        &url,
+        "--mode",
+        "realtime",
+        "--seconds",
+        "1.5",
+    ]));
+    std::thread::sleep(Duration::from_millis(300));
+    drop(children);
+    let replay = view::replay::Replay::open(&log, vocab::FieldConfig::division_b()).unwrap();
+    assert!(replay.frames() > 100, "{} frames", replay.frames());
+    assert!(
+        replay.duration() > 1.0 && replay.duration() < 2.5,
+        "{}",
+        replay.duration()
+    );
+    assert!(!replay.bookmarks().is_empty());
 }
 
 #[test]

@@ -104,6 +104,7 @@ function onFrame() {
     document.querySelectorAll("#bookmarks li").forEach((li, i) =>
       li.classList.toggle("current", i === replay.bookmark));
   } else {
+    $("record").classList.toggle("hidden", !f.meta.control);
     $("record").textContent = f.meta.recording ? "■ stop" : "● record";
     $("recording").textContent = f.meta.recording || "";
   }

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{channel, Receiver};
+use std::sync::mpsc::{sync_channel, Receiver};
 use std::time::{Duration, Instant};
 
 use lcm_rs::{Lcm, RawMessage, Subscription};
@@ -23,6 +23,8 @@ use crate::state::ViewState;
 
 /// Frames a second sent to pages.
 pub const FRAME_HZ: f64 = 60.0;
+/// The work one tick spends on pages' requests; the rest wait for the next.
+const REQUEST_BUDGET: Duration = Duration::from_millis(20);
 /// Messages a live viewer's subscription holds between two of its ticks.
 const LIVE_QUEUE: usize = 8192;
 
@@ -82,6 +84,8 @@ pub struct Viewer {
     source: Source,
     options: ViewOptions,
     changed: bool,
+    /// Requests left over from the last tick.
+    pending: Vec<Incoming>,
     last_tick: Instant,
     rates: Rates,
 }
@@ -152,7 +156,7 @@ impl Viewer {
     }
 
     fn start(source: Source, options: ViewOptions) -> Result<Viewer, ViewError> {
-        let (tx, inbox) = channel();
+        let (tx, inbox) = sync_channel(crate::server::INBOX);
         let server = Server::start(options.addr, tx).map_err(|source| ViewError::Bind {
             addr: options.addr,
             source,
@@ -163,6 +167,7 @@ impl Viewer {
             source,
             options,
             changed: true,
+            pending: Vec::new(),
             last_tick: Instant::now(),
             rates: Rates {
                 since: Instant::now(),
@@ -222,20 +227,7 @@ impl Viewer {
 
     /// One turn: requests, the source, a frame to the pages when something changed.
     pub fn tick(&mut self) {
-        while let Ok(incoming) = self.inbox.try_recv() {
-            if let Err(e) = self.handle(&incoming.request) {
-                warn!("stp view: page {}: {e}", incoming.client);
-                self.server.hub.reply(
-                    incoming.client,
-                    json!({ "type": "error", "message": e }).to_string(),
-                );
-                self.server
-                    .hub
-                    .stats
-                    .refused_requests
-                    .fetch_add(1, Ordering::Relaxed);
-            }
-        }
+        self.take_requests();
         let now = Instant::now();
         let dt = now.duration_since(self.last_tick).as_secs_f64();
         self.last_tick = now;
@@ -279,6 +271,44 @@ impl Viewer {
             self.rates.frames_sent += 1;
             self.changed = false;
         }
+    }
+
+    /// What pages asked since the last tick, in order, within [`REQUEST_BUDGET`] of work: a
+    /// seek that a later seek in the same batch replaces is skipped, and what is left over
+    /// waits for the next tick (the inbox is bounded: a page that floods it is refused).
+    fn take_requests(&mut self) {
+        let started = Instant::now();
+        let mut batch: Vec<Incoming> = self.pending.drain(..).collect();
+        while batch.len() < crate::server::INBOX {
+            match self.inbox.try_recv() {
+                Ok(incoming) => batch.push(incoming),
+                Err(_) => break,
+            }
+        }
+        let jumps = |r: &Request| matches!(r, Request::Seek { .. } | Request::Bookmark { .. });
+        let last_jump = batch.iter().rposition(|i| jumps(&i.request));
+        let mut rest = batch.into_iter().enumerate();
+        for (k, incoming) in rest.by_ref() {
+            if jumps(&incoming.request) && Some(k) != last_jump {
+                continue;
+            }
+            if let Err(e) = self.handle(&incoming.request) {
+                warn!("stp view: page {}: {e}", incoming.client);
+                self.server.hub.reply(
+                    incoming.client,
+                    json!({ "type": "error", "message": e }).to_string(),
+                );
+                self.server
+                    .hub
+                    .stats
+                    .refused_requests
+                    .fetch_add(1, Ordering::Relaxed);
+            }
+            if started.elapsed() > REQUEST_BUDGET {
+                break;
+            }
+        }
+        self.pending = rest.map(|(_, i)| i).collect();
     }
 
     fn state(&self) -> &ViewState {
@@ -347,6 +377,9 @@ impl Viewer {
         self.changed = true;
         match (&mut self.source, request) {
             (Source::Replay(p), r) => p.handle(r),
+            (Source::Live(_), Request::Record { .. }) if !self.options.control => {
+                Err("recording is off: start stp view with --control to write logs".into())
+            }
             (Source::Live(live), Request::Record { on }) => {
                 live.record(*on, &self.options.record_dir)
             }

@@ -360,6 +360,24 @@ fn a_live_view_draws_what_arrives_and_controls_only_when_asked() {
         send(&mut ws, r#"{"type":"step","delta":1}"#);
         let e = next(&mut ws, "error", |_| true);
         if control {
+            // The record button: what arrives meanwhile becomes a log a replay opens.
+            send(&mut ws, r#"{"type":"record","on":true}"#);
+            let f = next(&mut ws, "frame", |f| !f["meta"]["recording"].is_null());
+            let recording = std::path::PathBuf::from(f["meta"]["recording"].as_str().unwrap());
+            for frame in 5..15 {
+                lcm.publish(
+                    msgs::channels::VISION,
+                    &support::vision(frame).encode().unwrap(),
+                )
+                .unwrap();
+            }
+            next(&mut ws, "frame", |f| f["frame"] == 15);
+            send(&mut ws, r#"{"type":"record","on":false}"#);
+            next(&mut ws, "frame", |f| f["meta"]["recording"].is_null());
+            let replay = Replay::open(&recording, FieldConfig::division_b()).unwrap();
+            assert_eq!(replay.frames(), 10);
+            assert_eq!(replay.frame_number(0), Some(6));
+            std::fs::remove_file(&recording).unwrap();
             assert!(e["message"].as_str().unwrap().contains("replay"), "{e}");
             let sent = (0..50)
                 .find_map(|_| {
@@ -374,7 +392,87 @@ fn a_live_view_draws_what_arrives_and_controls_only_when_asked() {
         } else {
             assert!(e["message"].as_str().unwrap().contains("--control"), "{e}");
             next(&mut ws, "error", |_| true);
+            send(&mut ws, r#"{"type":"record","on":true}"#);
+            let e = next(&mut ws, "error", |_| true);
+            assert!(e["message"].as_str().unwrap().contains("--control"), "{e}");
             assert!(controls.try_recv().is_none());
         }
     }
+}
+
+/// One page sending seeks as fast as it can neither stops the frames to another page nor
+/// leaves a backlog: the last seek is shown soon after the flood ends. (Found by hostile
+/// testing: the driver used to work through every queued seek before sending a frame.)
+#[test]
+fn a_page_flooding_seeks_does_not_stop_the_others() {
+    let dir = tempfile::tempdir().unwrap();
+    let viewer = Viewer::replay(&log(&dir), FieldConfig::division_b(), options(false)).unwrap();
+    let running = Running::start(viewer);
+    let mut flooder = connect(running.addr);
+    let mut watcher = connect(running.addr);
+    next(&mut watcher, "frame", |_| true);
+    if let MaybeTlsStream::Plain(s) = flooder.get_ref() {
+        s.set_read_timeout(Some(Duration::from_millis(1))).unwrap();
+    }
+    let flood = std::thread::spawn(move || {
+        let started = Instant::now();
+        let mut k = 0;
+        while started.elapsed() < Duration::from_secs(2) {
+            let index = [249, 1199, 500, 999][k % 4];
+            flooder
+                .send(tungstenite::Message::text(format!(
+                    r#"{{"type":"seek","index":{index}}}"#
+                )))
+                .unwrap();
+            k += 1;
+            // It reads what it is sent (a page that does not is dropped, rightly).
+            if k % 8 == 0 {
+                while flooder.read().is_ok() {}
+            }
+        }
+        flooder
+            .send(tungstenite::Message::text(r#"{"type":"seek","index":777}"#))
+            .unwrap();
+        (k, flooder)
+    });
+    // Frames keep coming while it floods.
+    let during = Instant::now();
+    let mut frames = 0;
+    while during.elapsed() < Duration::from_millis(1500) {
+        if let Ok(tungstenite::Message::Text(t)) = watcher.read() {
+            frames += usize::from(t.as_str().contains(r#""type":"frame""#));
+        }
+    }
+    let (sent, _flooder) = flood.join().unwrap();
+    assert!(sent > 1000, "{sent} seeks sent");
+    assert!(frames > 20, "{frames} frames in 1.5 s of the flood");
+    let started = Instant::now();
+    next(&mut watcher, "frame", |f| replay_index(f) == 777);
+    assert!(started.elapsed() < Duration::from_secs(3));
+}
+
+/// A message far over the limit is refused as it arrives, the connection closed, and the
+/// server goes on serving.
+#[test]
+fn an_oversized_message_closes_its_page_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let viewer = Viewer::replay(&log(&dir), FieldConfig::division_b(), options(false)).unwrap();
+    let running = Running::start(viewer);
+    let mut big = connect(running.addr);
+    next(&mut big, "hello", |_| true);
+    let _ = big.send(tungstenite::Message::text("x".repeat(1 << 20)));
+    let deadline = Instant::now() + Duration::from_secs(5);
+    let mut closed = false;
+    while Instant::now() < deadline {
+        match big.read() {
+            Ok(tungstenite::Message::Close(_)) | Err(_) => {
+                closed = true;
+                break;
+            }
+            Ok(_) => {}
+        }
+    }
+    assert!(closed, "the oversized page was not closed");
+    let mut other = connect(running.addr);
+    next(&mut other, "frame", |_| true);
 }

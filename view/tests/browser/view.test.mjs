@@ -153,6 +153,17 @@ test("a recorded match: a seek to the goal's bookmark lands on it, a step moves 
     await page.keyboard.press("ArrowRight");
     await until(page, "index", (v) => Number(v) === at + 1, "one frame on by key");
     await page.screenshot({ path: join(target, "view-replay.png") });
+    // The server restarts on its port: the page left open reconnects by itself.
+    const port = new URL(url).port;
+    child.kill("SIGKILL");
+    await until(page, "connected", (v) => v === "false", "the page sees the server gone", 10);
+    const again = await serve(["view", "--log", log, "--port", port]);
+    try {
+      await until(page, "connected", (v) => v === "true", "the page reconnected", 15);
+      await until(page, "index", (v) => Number(v) === 0, "the restarted server's first frame", 10);
+    } finally {
+      again.child.kill("SIGKILL");
+    }
   } finally {
     await b.close();
     child.kill("SIGKILL");
