@@ -49,6 +49,7 @@ function connect() {
       showBookmarks();
     } else if (message.type === "frame") {
       received += 1;
+      canvas.dataset.bytes = String(event.data.length);
       frame = message;
       onFrame();
     } else if (message.type === "error") {
@@ -111,6 +112,7 @@ function onFrame() {
   const rates = f.meta.rates.map(([c, r]) => `${c.padEnd(18)} ${r.toFixed(1).padStart(7)}/s`);
   rates.push(`${"page frames".padEnd(18)} ${drawn.fps.toFixed(1).padStart(7)}/s`);
   rates.push(`${"frames sent".padEnd(18)} ${f.meta.sent_fps.toFixed(1).padStart(7)}/s`);
+  rates.push(`${"frame size".padEnd(18)} ${(Number(canvas.dataset.bytes) / 1000).toFixed(1).padStart(7)} KB`);
   $("rates").textContent = rates.join("\n");
   if (f.last_refusal) showError(f.last_refusal);
   samplePlot();
@@ -311,7 +313,10 @@ function drawShape(s) {
   ctx.strokeStyle = colour;
   ctx.fillStyle = colour;
   ctx.lineWidth = Math.max(1, (s.size || 0.01) * view.scale);
-  const p = s.points;
+  // Points come flat, in millimetres: [x0, y0, x1, y1, ...].
+  const mm = s.mm;
+  const p = [];
+  for (let i = 0; i + 1 < mm.length; i += 2) p.push([mm[i] / 1000, mm[i + 1] / 1000]);
   switch (s.kind) {
     case "line":
     case "polyline":

@@ -88,6 +88,24 @@ fn hex_colour(colour: u32) -> [u8; 9] {
     out
 }
 
+/// A shape's points as `[x0, y0, x1, y1, ...]` in whole millimetres: a frame carries
+/// thousands, and integers are written (and read by the page) far faster than floats, at a
+/// precision beyond what a field view shows.
+struct Millimetres<'a>(&'a [f32], &'a [f32]);
+
+impl Serialize for Millimetres<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        // The store keeps coordinates finite; a cast saturates anything else.
+        let mm = |v: f32| (f64::from(v) * 1000.0).round() as i32;
+        s.collect_seq(
+            self.0
+                .iter()
+                .zip(self.1)
+                .flat_map(|(x, y)| [mm(*x), mm(*y)]),
+        )
+    }
+}
+
 /// Points as `[[x, y], ...]`.
 struct Points<'a>(&'a [f32], &'a [f32]);
 
@@ -132,7 +150,7 @@ impl Serialize for ShapeOut<'_> {
         if d.radius != 0.0 {
             m.serialize_entry("radius", &d.radius)?;
         }
-        m.serialize_entry("points", &Points(&d.x, &d.y))?;
+        m.serialize_entry("mm", &Millimetres(&d.x, &d.y))?;
         if !d.values.is_empty() {
             m.serialize_entry("values", &d.values)?;
         }

@@ -192,6 +192,7 @@ test("twelve robots and 500 shapes: the page's frame rate and the server's CPU (
     speed.page_fps = await number(page, "fps");
     speed.robots = await number(page, "robots");
     speed.shapes = await number(page, "shapes");
+    speed.frame_bytes = await number(page, "bytes");
     assert.equal(speed.robots, 12);
     writeFileSync(join(target, "view-speed.json"), JSON.stringify(speed, null, 2) + "\n");
     console.log(`view speed: ${JSON.stringify(speed)}`);
