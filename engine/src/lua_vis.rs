@@ -10,8 +10,8 @@
 //! ```
 //! Every call takes `layer` (default `play`), `colour` (a name or `#rrggbb[aa]`), `key`, `keep`,
 //! `width`/`size`, and `robot` (an id of ours: the page shows the shape with it). A point is
-//! `{x = .., y = ..}` or `{x, y}`. A bad argument is a Lua error naming the call and the field,
-//! reported with the play's file and line like any other.
+//! `{x = .., y = ..}` or `{x, y}`. A bad argument or a field the call does not take is a Lua
+//! error naming the call and the field, reported with the play's file and line like any other.
 
 use std::sync::{Arc, Mutex};
 
@@ -26,16 +26,16 @@ pub type VisBuffer = Arc<Mutex<Drawing>>;
 pub fn install(lua: &Lua) -> mlua::Result<VisBuffer> {
     let buffer: VisBuffer = Arc::default();
     let vis = lua.create_table()?;
-    type Build = fn(&str, &Table) -> mlua::Result<Shape>;
-    let kinds: [(&str, Build); 6] = [
-        ("line", |call, t| {
+    type Build = fn(&str, &Args) -> mlua::Result<Shape>;
+    let kinds: [(&str, &[&str], Build); 6] = [
+        ("line", &["from", "to"], |call, t| {
             Ok(Shape::line(
                 &layer(t)?,
                 point(call, "from", t.get("from")?)?,
                 point(call, "to", t.get("to")?)?,
             ))
         }),
-        ("circle", |call, t| {
+        ("circle", &["at", "radius"], |call, t| {
             let radius = number(call, "radius", t.get("radius")?)?;
             Ok(Shape::circle(
                 &layer(t)?,
@@ -43,13 +43,13 @@ pub fn install(lua: &Lua) -> mlua::Result<VisBuffer> {
                 radius,
             ))
         }),
-        ("polyline", |call, t| {
+        ("polyline", &["points"], |call, t| {
             Ok(Shape::polyline(&layer(t)?, &points(call, t)?))
         }),
-        ("polygon", |call, t| {
+        ("polygon", &["points"], |call, t| {
             Ok(Shape::polygon(&layer(t)?, &points(call, t)?))
         }),
-        ("text", |call, t| {
+        ("text", &["at", "text"], |call, t| {
             let text: Value = t.get("text")?;
             let text = match text {
                 Value::String(s) => s.to_string_lossy(),
@@ -62,7 +62,7 @@ pub fn install(lua: &Lua) -> mlua::Result<VisBuffer> {
                 &text,
             ))
         }),
-        ("cells", |call, t| {
+        ("cells", &["side", "cells"], |call, t| {
             let side = number(call, "side", t.get("side")?)?;
             let list: Table = match t.get("cells")? {
                 Value::Table(list) => list,
@@ -82,7 +82,7 @@ pub fn install(lua: &Lua) -> mlua::Result<VisBuffer> {
             Ok(Shape::cells(&layer(t)?, side, &cells))
         }),
     ];
-    for (name, build) in kinds {
+    for (name, keys, build) in kinds {
         let buffer = buffer.clone();
         let call = format!("vis.{name}");
         let f = lua.create_function(move |_, args: Value| {
@@ -92,6 +92,7 @@ pub fn install(lua: &Lua) -> mlua::Result<VisBuffer> {
                     args.type_name()
                 )));
             };
+            let t = Args::of(&call, &t, keys)?;
             let shape = styled(&call, &t, build(&call, &t)?)?;
             buffer
                 .lock()
@@ -122,6 +123,52 @@ pub fn take(buffer: &VisBuffer) -> Drawing {
         .unwrap_or_default()
 }
 
+/// The options every call takes.
+const COMMON: [&str; 8] = [
+    "layer", "colour", "key", "keep", "filled", "width", "size", "robot",
+];
+
+/// A call's table, read in one pass (one crossing into Lua rather than one a field); a key the
+/// call does not take is refused, so a typo (`color`, `center`) is an error, not a silent
+/// default.
+struct Args {
+    fields: Vec<(String, Value)>,
+}
+
+impl Args {
+    fn of(call: &str, t: &Table, own: &[&str]) -> mlua::Result<Args> {
+        let mut fields = Vec::new();
+        for pair in t.pairs::<Value, Value>() {
+            let (k, v) = pair?;
+            let Value::String(name) = &k else {
+                return Err(mlua::Error::runtime(format!(
+                    "{call}: takes named fields only, got a {} key",
+                    k.type_name()
+                )));
+            };
+            let name = name.to_string_lossy();
+            if !own.contains(&name.as_str()) && !COMMON.contains(&name.as_str()) {
+                let mut known: Vec<&str> = own.to_vec();
+                known.extend(COMMON);
+                return Err(mlua::Error::runtime(format!(
+                    "{call}: no field {name:?} (known: {})",
+                    known.join(", ")
+                )));
+            }
+            fields.push((name, v));
+        }
+        Ok(Args { fields })
+    }
+
+    fn get(&self, key: &str) -> mlua::Result<Value> {
+        Ok(self
+            .fields
+            .iter()
+            .find(|(k, _)| k == key)
+            .map_or(Value::Nil, |(_, v)| v.clone()))
+    }
+}
+
 fn field_error(call: &str, field: &str, wanted: &str, got: &Value) -> mlua::Error {
     mlua::Error::runtime(format!(
         "{call}: {field} must be {wanted}, got {}",
@@ -148,7 +195,7 @@ fn point(call: &str, field: &str, value: Value) -> mlua::Result<[f64; 2]> {
     let Value::Table(t) = value else {
         return Err(field_error(call, field, "a point {x = .., y = ..}", &value));
     };
-    let (x, y): (Value, Value) = match t.get::<Value>("x")? {
+    let (x, y): (Value, Value) = match t.get("x")? {
         Value::Nil => (t.get(1)?, t.get(2)?),
         x => (x, t.get("y")?),
     };
@@ -158,7 +205,7 @@ fn point(call: &str, field: &str, value: Value) -> mlua::Result<[f64; 2]> {
     ])
 }
 
-fn points(call: &str, t: &Table) -> mlua::Result<Vec<[f64; 2]>> {
+fn points(call: &str, t: &Args) -> mlua::Result<Vec<[f64; 2]>> {
     let list: Table = match t.get("points")? {
         Value::Table(list) => list,
         other => return Err(field_error(call, "points", "a list of points", &other)),
@@ -169,16 +216,16 @@ fn points(call: &str, t: &Table) -> mlua::Result<Vec<[f64; 2]>> {
         .collect()
 }
 
-fn layer(t: &Table) -> mlua::Result<String> {
-    Ok(match t.get::<Value>("layer")? {
+fn layer(t: &Args) -> mlua::Result<String> {
+    Ok(match t.get("layer")? {
         Value::String(s) => s.to_string_lossy(),
         _ => "play".to_string(),
     })
 }
 
 /// The options every call takes.
-fn styled(call: &str, t: &Table, mut shape: Shape) -> mlua::Result<Shape> {
-    match t.get::<Value>("colour")? {
+fn styled(call: &str, t: &Args, mut shape: Shape) -> mlua::Result<Shape> {
+    match t.get("colour")? {
         Value::Nil => {}
         Value::String(s) => {
             let colour = Colour::parse(&s.to_string_lossy())
@@ -187,26 +234,26 @@ fn styled(call: &str, t: &Table, mut shape: Shape) -> mlua::Result<Shape> {
         }
         other => return Err(field_error(call, "colour", "a string", &other)),
     }
-    match t.get::<Value>("key")? {
+    match t.get("key")? {
         Value::Nil => {}
         Value::String(s) => shape = shape.key(&s.to_string_lossy()),
         other => return Err(field_error(call, "key", "a string", &other)),
     }
-    match t.get::<Value>("keep")? {
+    match t.get("keep")? {
         Value::Nil | Value::Boolean(false) => {}
         Value::Boolean(true) => shape = shape.keep(),
         other => return Err(field_error(call, "keep", "a boolean", &other)),
     }
-    if let Value::Boolean(true) = t.get::<Value>("filled")? {
+    if let Value::Boolean(true) = t.get("filled")? {
         shape = shape.filled();
     }
     for field in ["width", "size"] {
-        match t.get::<Value>(field)? {
+        match t.get(field)? {
             Value::Nil => {}
             v => shape = shape.size(number(call, field, v)?),
         }
     }
-    match t.get::<Value>("robot")? {
+    match t.get("robot")? {
         Value::Nil => {}
         v => {
             let id = number(call, "robot", v)?;
