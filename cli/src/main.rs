@@ -17,6 +17,7 @@ mod plots;
 mod script;
 mod script_config;
 mod script_train;
+mod script_vis;
 mod selfcheck;
 mod sim_cmd;
 mod sim_ssl_args;

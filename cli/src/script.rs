@@ -106,6 +106,16 @@ fn match_args(table: Option<Table>) -> mlua::Result<MatchArgs> {
     if let Some(v) = t.get::<Option<String>>("realism")? {
         args.realism = v;
     }
+    if let Some(v) = t.get::<Option<String>>("record")? {
+        args.record = Some(v.into());
+    }
+    if let Some(port) = t.get::<Option<u16>>("view")? {
+        args.view.view = Some(port);
+    }
+    if let Some(v) = t.get::<Option<f64>>("speed")? {
+        args.speed = crate::sim_cmd::parse_speed(&v.to_string())
+            .map_err(|e| mlua::Error::runtime(format!("speed: {e}")))?;
+    }
     if let Some(v) = t.get::<Option<String>>("robots")? {
         let counts = crate::sim_cmd::parse_robot_counts(&v)
             .map_err(|e| mlua::Error::runtime(format!("robots: {e}")))?;
@@ -206,6 +216,7 @@ pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
         })?,
     )?;
     crate::script_train::install(&lua, &stp)?;
+    crate::script_vis::install(&lua)?;
     lua.globals().set("stp", stp)?;
     Ok(lua)
 }

@@ -207,3 +207,43 @@ fn bad_viewer_arguments_are_refused_naming_them() {
         );
     }
 }
+
+/// A script draws with the plays' `vis` calls and sends its drawing to a field a viewer
+/// watches.
+#[test]
+fn a_script_sends_its_drawing() {
+    let port = support::free_udp_port();
+    let url = format!("udpm://239.255.76.97:{port}?ttl=0");
+    let lcm = lcm_rs::Lcm::new(&url).unwrap();
+    let sub = lcm
+        .subscribe_message::<msgs::stp::DebugShapes>(msgs::channels::DEBUG)
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let script = dir.path().join("draw.lua");
+    std::fs::write(
+        &script,
+        r#"
+        vis.circle{ at = {1, 2}, radius = 0.5, keep = true, key = "zone", colour = "green" }
+        vis.text{ at = {0, 0}, text = "hello" }
+        local sent = vis.send{ url = stp.args[1], source = "experiment" }
+        assert(sent == 2, "sent " .. tostring(sent))
+        assert(vis.send{ url = stp.args[1] } == 0)
+        local ok, e = pcall(vis.send, { adress = "x" })
+        assert(not ok and tostring(e):find("no field"), tostring(e))
+        "#,
+    )
+    .unwrap();
+    succeeds(stp().arg("run").arg(&script).arg(&url));
+    let mut got = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(5);
+    while got.len() < 2 && Instant::now() < deadline {
+        lcm.handle_timeout(Duration::from_millis(50)).unwrap();
+        got.extend(sub.drain());
+    }
+    assert_eq!(got.len(), 2);
+    assert_eq!(got[0].message.source, "experiment");
+    assert_eq!(got[0].message.num_shapes, 2);
+    assert!(got[0].message.shapes[0].keep);
+    assert_eq!(got[1].message.source, "script");
+    assert_eq!(got[1].message.num_shapes, 0);
+}

@@ -546,7 +546,25 @@ window.addEventListener("keydown", (e) => {
 });
 
 // The page's own hooks for tests and scripts: what a page can ask, without a mouse.
-window.stpView = { send, layers: () => ({ ...layers }), drawnByLayer: () => ({ ...drawn.byLayer }), select: (team, id) => { selected = { team, id }; plotSamples = []; } };
+window.stpView = {
+  send,
+  layers: () => ({ ...layers }),
+  drawnByLayer: () => ({ ...drawn.byLayer }),
+  select: (team, id) => { selected = { team, id }; plotSamples = []; },
+  selected: () => selected && { ...selected },
+  plotSamples: () => plotSamples.length,
+  // A robot as drawn, with where it is on the page (CSS pixels), for tests that click it.
+  robot: (team, id) => {
+    const r = robotOf(team, id);
+    if (!r) return null;
+    const rect = canvas.getBoundingClientRect();
+    return { ...r, pageX: rect.left + px(r.x) / view.dpr, pageY: rect.top + py(r.y) / view.dpr };
+  },
+  pageOf: (x, y) => {
+    const rect = canvas.getBoundingClientRect();
+    return { pageX: rect.left + px(x) / view.dpr, pageY: rect.top + py(y) / view.dpr };
+  },
+};
 
 for (const name of fixedLayers) addLayer(name, true);
 showBookmarks();

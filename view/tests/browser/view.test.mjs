@@ -121,6 +121,43 @@ test("a live match: both teams drawn, frames advance, the play's shapes appear",
   }
 });
 
+test("a simulator with --view-control: a robot dragged is placed there, its move plotted", async () => {
+  const { child, url } = await serve(["sim", "--url", "memq://", "--view", "0", "--view-control", "--seconds", "120"]);
+  const b = await browser();
+  try {
+    const page = await b.newPage({ viewport: { width: 1400, height: 800 } });
+    await page.goto(url);
+    await until(page, "robots", (v) => Number(v) === 12, "twelve robots");
+    const robot = await page.evaluate(() => window.stpView.robot("blue", 4));
+    assert.ok(robot, "blue 4 drawn");
+    const to = await page.evaluate(() => window.stpView.pageOf(1.25, -2.0));
+    await page.mouse.move(robot.pageX, robot.pageY);
+    await page.mouse.down();
+    await page.mouse.move((robot.pageX + to.pageX) / 2, (robot.pageY + to.pageY) / 2);
+    await page.mouse.move(to.pageX, to.pageY);
+    await page.mouse.up();
+    // Clicking it selected it; the simulator placed it where it was dropped.
+    assert.deepEqual(await page.evaluate(() => window.stpView.selected()), { team: "blue", id: 4 });
+    const deadline = Date.now() + 10000;
+    let placed = null;
+    while (Date.now() < deadline) {
+      placed = await page.evaluate(() => window.stpView.robot("blue", 4));
+      if (Math.hypot(placed.x - 1.25, placed.y + 2.0) < 0.05) break;
+      await page.waitForTimeout(50);
+    }
+    assert.ok(Math.hypot(placed.x - 1.25, placed.y + 2.0) < 0.05, `placed at ${placed.x}, ${placed.y}`);
+    // The plot collects the selected robot's samples, one a frame.
+    const before = await page.evaluate(() => window.stpView.plotSamples());
+    await page.waitForTimeout(500);
+    const after = await page.evaluate(() => window.stpView.plotSamples());
+    assert.ok(after > before, `plot samples ${before} then ${after}`);
+    await page.screenshot({ path: join(target, "view-control.png") });
+  } finally {
+    await b.close();
+    child.kill("SIGKILL");
+  }
+});
+
 test("a recorded match: a seek to the goal's bookmark lands on it, a step moves one frame", async () => {
   const log = join(work, "match.lcm");
   await run(stpBin, ["match", "--minutes", "1", "--robots", "6,0", "--seed", "2", "--record", log]);
