@@ -480,16 +480,17 @@ function render() {
   drawn.byLayer = byLayer;
   canvas.dataset.shapes = String(shapes);
   if (layers.telemetry !== false) drawTelemetry(f);
-  const radius = f.meta.robot_radius || 0.09;
+  // The radii come from the configs the server read (one source of the facts).
+  const radius = f.meta.robot_radius;
   if (layers.robots !== false) for (const r of f.robots) drawRobot(r, radius);
   if (layers.tracked !== false) drawTracked(f, radius);
   if (layers.vision !== false) drawVisionMarks(f);
-  if (layers.ball !== false) drawBall(f.ball, f.meta.ball_radius || 0.0215);
+  if (layers.ball !== false) drawBall(f.ball, f.meta.ball_radius);
   if (drag) {
     ctx.strokeStyle = "#f7fafc";
     ctx.setLineDash([4, 4]);
     ctx.beginPath();
-    ctx.arc(px(drag.x), py(drag.y), Math.max(4, (drag.kind === "ball" ? 0.03 : radius) * view.scale), 0, 2 * Math.PI);
+    ctx.arc(px(drag.x), py(drag.y), Math.max(4, (drag.kind === "ball" ? f.meta.ball_radius : radius) * view.scale), 0, 2 * Math.PI);
     ctx.stroke();
     ctx.setLineDash([]);
   }
@@ -500,7 +501,7 @@ function render() {
 
 function hit(x, y) {
   if (!frame) return null;
-  const radius = frame.meta.robot_radius || 0.09;
+  const radius = frame.meta.robot_radius;
   const b = frame.ball;
   if (b && Math.hypot(b.x - x, b.y - y) < 0.08) return { kind: "ball" };
   for (const r of frame.robots) {

@@ -62,6 +62,20 @@ async function browser() {
   });
 }
 
+/** Serves `args`, opens the page in a fresh browser, runs `body(page, server)`; closes both. */
+async function withPage(args, body) {
+  const server = await serve(args);
+  const b = await browser();
+  try {
+    const page = await b.newPage({ viewport: { width: 1400, height: 800 } });
+    await page.goto(server.url);
+    await body(page, server);
+  } finally {
+    await b.close();
+    server.child.kill("SIGKILL");
+  }
+}
+
 const field = (page, name) => page.$eval("#field", (el, n) => el.dataset[n], name);
 const number = async (page, name) => Number(await field(page, name));
 
@@ -86,11 +100,7 @@ function cpuSeconds(pid) {
 const speed = {};
 
 test("a live match: both teams drawn, frames advance, the play's shapes appear", async () => {
-  const { child, url } = await serve(["match", "--minutes", "2", "--view", "0", "--speed", "2", "--seed", "3"]);
-  const b = await browser();
-  try {
-    const page = await b.newPage({ viewport: { width: 1400, height: 800 } });
-    await page.goto(url);
+  await withPage(["match", "--minutes", "2", "--view", "0", "--speed", "2", "--seed", "3"], async (page) => {
     await until(page, "connected", (v) => v === "true", "connected");
     await until(page, "robots", (v) => Number(v) === 12, "twelve robots");
     const first = await number(page, "frame");
@@ -115,18 +125,11 @@ test("a live match: both teams drawn, frames advance, the play's shapes appear",
     await page.click('input[data-layer="play"]');
     await page.waitForTimeout(200);
     await page.screenshot({ path: join(target, "view-live.png") });
-  } finally {
-    await b.close();
-    child.kill("SIGKILL");
-  }
+  });
 });
 
 test("a simulator with --view-control: a robot dragged is placed there, its move plotted", async () => {
-  const { child, url } = await serve(["sim", "--url", "memq://", "--view", "0", "--view-control", "--seconds", "120"]);
-  const b = await browser();
-  try {
-    const page = await b.newPage({ viewport: { width: 1400, height: 800 } });
-    await page.goto(url);
+  await withPage(["sim", "--url", "memq://", "--view", "0", "--view-control", "--seconds", "120"], async (page) => {
     await until(page, "robots", (v) => Number(v) === 12, "twelve robots");
     const robot = await page.evaluate(() => window.stpView.robot("blue", 4));
     assert.ok(robot, "blue 4 drawn");
@@ -152,21 +155,14 @@ test("a simulator with --view-control: a robot dragged is placed there, its move
     const after = await page.evaluate(() => window.stpView.plotSamples());
     assert.ok(after > before, `plot samples ${before} then ${after}`);
     await page.screenshot({ path: join(target, "view-control.png") });
-  } finally {
-    await b.close();
-    child.kill("SIGKILL");
-  }
+  });
 });
 
 test("a recorded match: a seek to the goal's bookmark lands on it, a step moves one frame", async () => {
   const log = join(work, "match.lcm");
   await run(stpBin, ["match", "--minutes", "1", "--robots", "6,0", "--seed", "2", "--record", log]);
   assert.ok(existsSync(log));
-  const { child, url } = await serve(["view", "--log", log, "--port", "0"]);
-  const b = await browser();
-  try {
-    const page = await b.newPage({ viewport: { width: 1400, height: 800 } });
-    await page.goto(url);
+  await withPage(["view", "--log", log, "--port", "0"], async (page, { child, url }) => {
     await until(page, "index", (v) => Number(v) >= 0, "a replay frame");
     // The first frames come before the robots are placed on the field.
     await page.click("#step-forward");
@@ -201,20 +197,13 @@ test("a recorded match: a seek to the goal's bookmark lands on it, a step moves 
     } finally {
       again.child.kill("SIGKILL");
     }
-  } finally {
-    await b.close();
-    child.kill("SIGKILL");
-  }
+  });
 });
 
 test("twelve robots and 500 shapes: the page's frame rate and the server's CPU (measured)", async () => {
   const log = join(work, "synthetic.lcm");
   await run(synthetic, [log, "3000", "250"]);
-  const { child, url } = await serve(["view", "--log", log, "--port", "0"]);
-  const b = await browser();
-  try {
-    const page = await b.newPage({ viewport: { width: 1400, height: 800 } });
-    await page.goto(url);
+  await withPage(["view", "--log", log, "--port", "0"], async (page, { child }) => {
     await until(page, "index", (v) => Number(v) >= 0, "a replay frame");
     await page.evaluate(() => window.stpView.send({ type: "play" }));
     await until(page, "shapes", (v) => Number(v) >= 500, "500 shapes drawn");
@@ -233,8 +222,5 @@ test("twelve robots and 500 shapes: the page's frame rate and the server's CPU (
     assert.equal(speed.robots, 12);
     writeFileSync(join(target, "view-speed.json"), JSON.stringify(speed, null, 2) + "\n");
     console.log(`view speed: ${JSON.stringify(speed)}`);
-  } finally {
-    await b.close();
-    child.kill("SIGKILL");
-  }
+  });
 });
