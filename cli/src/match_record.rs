@@ -2,34 +2,32 @@
 //! with simulated time (so a replay plays at the game's pace however fast the match ran, and the
 //! same seed writes the same file).
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use lcm_rs::log_file::LogWriter;
 use lcm_rs::{Lcm, Message, RawMessage, Subscription};
 use msgs::channels;
 use msgs::stp::VisionFrame;
+use view::record::LogFile;
 
 /// A peer of the simulator node that writes what it receives.
 pub struct MatchRecorder {
     subscription: Subscription<RawMessage>,
-    writer: LogWriter<BufWriter<File>>,
-    path: String,
+    log: LogFile,
     /// The simulated time of the newest vision frame, µs.
     now_us: i64,
 }
 
 impl MatchRecorder {
     pub fn start(lcm: &Lcm, path: &Path) -> Result<MatchRecorder> {
-        let file = File::create(path).with_context(|| format!("--record {}", path.display()))?;
+        let log = LogFile::create(path)
+            .map_err(anyhow::Error::msg)
+            .context("--record")?;
         let subscription = lcm.subscribe(".*")?;
         subscription.set_queue_capacity(4096);
         Ok(MatchRecorder {
             subscription,
-            writer: LogWriter::new(BufWriter::new(file)),
-            path: path.display().to_string(),
+            log,
             now_us: 0,
         })
     }
@@ -43,22 +41,21 @@ impl sim::Peer for MatchRecorder {
                     self.now_us = (frame.send_time * 1e6).round() as i64;
                 }
             }
-            self.writer
-                .write(self.now_us, &message.channel, &message.data)
-                .map_err(|e| format!("{}: {e}", self.path))?;
+            self.log
+                .write(self.now_us, &message.channel, &message.data)?;
         }
         Ok(())
     }
 
     fn name(&self) -> String {
-        format!("recording {}", self.path)
+        format!("recording {}", self.log.path().display())
     }
 }
 
 impl Drop for MatchRecorder {
     fn drop(&mut self) {
-        if let Err(e) = self.writer.flush() {
-            tracing::warn!("{}: {e}", self.path);
+        if let Err(e) = self.log.flush() {
+            tracing::warn!("{e}");
         }
     }
 }

@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
-use mlua::{Lua, Table, Value};
+use mlua::{Lua, Table};
 
 /// Installs `vis` with `send` in a script's Lua.
 pub fn install(lua: &Lua) -> mlua::Result<()> {
@@ -19,16 +19,7 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
         let (url, source) = match &options {
             None => (crate::DEFAULT_URL.to_string(), "script".to_string()),
             Some(t) => {
-                for pair in t.pairs::<Value, Value>() {
-                    let (k, _) = pair?;
-                    let known = matches!(&k, Value::String(s) if matches!(s.to_string_lossy().as_str(), "url" | "source"));
-                    if !known {
-                        return Err(mlua::Error::runtime(format!(
-                            "vis.send: no field {} (known: url, source)",
-                            k.to_string().unwrap_or_else(|_| k.type_name().to_string())
-                        )));
-                    }
-                }
+                engine::lua_vis::named_fields("vis.send", t, &["url", "source"])?;
                 (
                     t.get::<Option<String>>("url")?
                         .unwrap_or_else(|| crate::DEFAULT_URL.to_string()),

@@ -137,27 +137,11 @@ struct Args {
 
 impl Args {
     fn of(call: &str, t: &Table, own: &[&str]) -> mlua::Result<Args> {
-        let mut fields = Vec::new();
-        for pair in t.pairs::<Value, Value>() {
-            let (k, v) = pair?;
-            let Value::String(name) = &k else {
-                return Err(mlua::Error::runtime(format!(
-                    "{call}: takes named fields only, got a {} key",
-                    k.type_name()
-                )));
-            };
-            let name = name.to_string_lossy();
-            if !own.contains(&name.as_str()) && !COMMON.contains(&name.as_str()) {
-                let mut known: Vec<&str> = own.to_vec();
-                known.extend(COMMON);
-                return Err(mlua::Error::runtime(format!(
-                    "{call}: no field {name:?} (known: {})",
-                    known.join(", ")
-                )));
-            }
-            fields.push((name, v));
-        }
-        Ok(Args { fields })
+        let mut known: Vec<&str> = own.to_vec();
+        known.extend(COMMON);
+        Ok(Args {
+            fields: named_fields(call, t, &known)?,
+        })
     }
 
     fn get(&self, key: &str) -> mlua::Result<Value> {
@@ -167,6 +151,30 @@ impl Args {
             .find(|(k, _)| k == key)
             .map_or(Value::Nil, |(_, v)| v.clone()))
     }
+}
+
+/// A call's table as (name, value) pairs, read in one pass; a key that is not a name, or a
+/// name not in `known`, is refused naming the call (scripts' `vis.send` reads its options so).
+pub fn named_fields(call: &str, t: &Table, known: &[&str]) -> mlua::Result<Vec<(String, Value)>> {
+    let mut fields = Vec::new();
+    for pair in t.pairs::<Value, Value>() {
+        let (k, v) = pair?;
+        let Value::String(name) = &k else {
+            return Err(mlua::Error::runtime(format!(
+                "{call}: takes named fields only, got a {} key",
+                k.type_name()
+            )));
+        };
+        let name = name.to_string_lossy();
+        if !known.contains(&name.as_str()) {
+            return Err(mlua::Error::runtime(format!(
+                "{call}: no field {name:?} (known: {})",
+                known.join(", ")
+            )));
+        }
+        fields.push((name, v));
+    }
+    Ok(fields)
 }
 
 fn field_error(call: &str, field: &str, wanted: &str, got: &Value) -> mlua::Error {

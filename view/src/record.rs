@@ -9,9 +9,48 @@ use lcm_rs::log_file::LogWriter;
 use lcm_rs::RawMessage;
 use tracing::{info, warn};
 
-pub struct Recorder {
+/// An LCM log being written to a file; errors name the file. (The record button's log, and
+/// `stp match --record`'s.)
+pub struct LogFile {
     path: PathBuf,
     writer: LogWriter<BufWriter<File>>,
+}
+
+impl LogFile {
+    pub fn create(path: &Path) -> Result<LogFile, String> {
+        let file = File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(LogFile {
+            path: path.to_path_buf(),
+            writer: LogWriter::new(BufWriter::new(file)),
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Appends one event stamped `timestamp_us`.
+    pub fn write(&mut self, timestamp_us: i64, channel: &str, data: &[u8]) -> Result<(), String> {
+        self.writer
+            .write(timestamp_us, channel, data)
+            .map_err(|e| format!("{}: {e}", self.path.display()))
+    }
+
+    pub fn flush(&mut self) -> Result<(), String> {
+        self.writer
+            .flush()
+            .map_err(|e| format!("{}: {e}", self.path.display()))
+    }
+
+    /// Events written so far.
+    pub fn events(&self) -> i64 {
+        self.writer.events()
+    }
+}
+
+/// The record button's log: what a live viewer receives, stamped with its receive time.
+pub struct Recorder {
+    log: LogFile,
     failed: bool,
 }
 
@@ -27,17 +66,13 @@ impl Recorder {
             path = dir.join(format!("stp-view-{seconds}-{n}.lcm"));
             n += 1;
         }
-        let file = File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let log = LogFile::create(&path)?;
         info!("stp view: recording to {}", path.display());
-        Ok(Recorder {
-            path,
-            writer: LogWriter::new(BufWriter::new(file)),
-            failed: false,
-        })
+        Ok(Recorder { log, failed: false })
     }
 
     pub fn path(&self) -> &Path {
-        &self.path
+        self.log.path()
     }
 
     /// Writes one message; after the first failure (a full disk) the log stops, once reported.
@@ -46,22 +81,22 @@ impl Recorder {
             return;
         }
         if let Err(e) = self
-            .writer
+            .log
             .write(message.recv_utime, &message.channel, &message.data)
         {
-            warn!("stp view: recording {}: {e}; stopped", self.path.display());
+            warn!("stp view: recording {e}; stopped");
             self.failed = true;
         }
     }
 
     pub fn finish(mut self) {
-        if let Err(e) = self.writer.flush() {
-            warn!("stp view: recording {}: {e}", self.path.display());
+        if let Err(e) = self.log.flush() {
+            warn!("stp view: recording {e}");
         }
         info!(
             "stp view: recorded {} events to {}",
-            self.writer.events(),
-            self.path.display()
+            self.log.events(),
+            self.log.path().display()
         );
     }
 }

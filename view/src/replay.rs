@@ -286,8 +286,9 @@ fn bookmark(
     let (counter, score) = (r.command_counter, r.score);
     match *last {
         Some((c, s)) => {
-            for (team, name) in [(0, "yellow"), (1, "blue")] {
-                if score[team] > s[team] {
+            for team in vocab::TeamColor::BOTH {
+                let (i, name) = (team.index(), team.name());
+                if score[i] > s[i] {
                     bookmarks.push(Bookmark {
                         index,
                         kind: "goal",

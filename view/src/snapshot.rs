@@ -41,11 +41,7 @@ pub struct ReplayMeta {
 }
 
 fn team_name(team: i8) -> &'static str {
-    match team {
-        0 => TeamColor::Yellow.name(),
-        1 => TeamColor::Blue.name(),
-        _ => "none",
-    }
+    TeamColor::from_wire(team).map_or("none", TeamColor::name)
 }
 
 /// A referee command as the page shows it: `stop`, `direct_free blue`.
