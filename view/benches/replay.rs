@@ -49,6 +49,34 @@ fn bench(c: &mut Criterion) {
     c.bench_function("replay/frame_message", |b| {
         b.iter(|| black_box(frame_text(replay.state(), &meta)))
     });
+    busy_frames(c, dir.path());
+}
+
+/// The browser test's game: 250 shapes a team and frame, 500 drawn at once. The viewer steps
+/// 100 of these frames a second and sends 60 frame messages.
+fn busy_frames(c: &mut Criterion, dir: &std::path::Path) {
+    let path = dir.join("busy.lcm");
+    let game = support::Game {
+        frames: 1000,
+        command_every: 500,
+        goal_at: 501,
+        shapes: 250,
+    };
+    support::write(&game, &path);
+    let mut replay = Replay::open(&path, FieldConfig::division_b()).unwrap();
+    replay.seek(10).unwrap();
+    c.bench_function("replay_500_shapes/step_forward", |b| {
+        b.iter(|| {
+            if replay.index() + 1 >= game.frames {
+                replay.seek(0).unwrap();
+            }
+            replay.step_forward().unwrap();
+        })
+    });
+    let meta = Meta::default();
+    c.bench_function("replay_500_shapes/frame_message", |b| {
+        b.iter(|| black_box(frame_text(replay.state(), &meta)))
+    });
 }
 
 criterion_group!(benches, bench);

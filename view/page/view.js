@@ -83,7 +83,7 @@ function onFrame() {
   canvas.dataset.index = replay ? String(replay.index) : "-1";
   canvas.dataset.bookmark = replay && replay.bookmark != null ? String(replay.bookmark) : "-1";
   canvas.dataset.received = String(received);
-  for (const s of f.shapes) if (!(s.layer in layers)) addLayer(s.layer, true);
+  for (const run of f.shapes) if (!(run.layer in layers)) addLayer(run.layer, true);
   const r = f.referee;
   if (r) {
     $("score").textContent = `yellow ${r.score.yellow} : ${r.score.blue} blue`;
@@ -302,14 +302,19 @@ function drawField(f) {
   }
 }
 
-function colourOf(hex) {
-  // #rrggbbaa -> rgba()
-  const v = parseInt(hex.slice(1), 16) >>> 0;
-  return `rgba(${(v >>> 24) & 255},${(v >>> 16) & 255},${(v >>> 8) & 255},${((v & 255) / 255).toFixed(3)})`;
+// A frame has few colours and many shapes: each 0xRRGGBBAA is turned into CSS once.
+const colours = new Map();
+function colourOf(v) {
+  let css = colours.get(v);
+  if (css === undefined) {
+    css = `rgba(${(v >>> 24) & 255},${(v >>> 16) & 255},${(v >>> 8) & 255},${((v & 255) / 255).toFixed(3)})`;
+    if (colours.size < 4096) colours.set(v, css);
+  }
+  return css;
 }
 
 function drawShape(s) {
-  const colour = colourOf(s.colour);
+  const colour = colourOf(s.rgba >>> 0);
   ctx.strokeStyle = colour;
   ctx.fillStyle = colour;
   ctx.lineWidth = Math.max(1, (s.size || 0.01) * view.scale);
@@ -471,11 +476,12 @@ function render() {
   drawField(f.field);
   let shapes = 0;
   const byLayer = {};
-  for (const s of f.shapes) {
-    if (layers[s.layer] === false) continue;
-    drawShape(s);
-    shapes += 1;
-    byLayer[s.layer] = (byLayer[s.layer] || 0) + 1;
+  // Shapes come in runs of one source and layer, in drawing order.
+  for (const run of f.shapes) {
+    if (layers[run.layer] === false) continue;
+    for (const s of run.shapes) drawShape(s);
+    shapes += run.shapes.length;
+    byLayer[run.layer] = (byLayer[run.layer] || 0) + run.shapes.length;
   }
   drawn.byLayer = byLayer;
   canvas.dataset.shapes = String(shapes);

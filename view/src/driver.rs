@@ -18,7 +18,7 @@ use crate::protocol::Request;
 use crate::record::Recorder;
 use crate::replay::{Replay, ReplayError};
 use crate::server::{Incoming, Server};
-use crate::snapshot::{frame_text, Meta, ReplayMeta};
+use crate::snapshot::{frame_text_sized, Meta, ReplayMeta};
 use crate::state::ViewState;
 
 /// Frames a second sent to pages.
@@ -84,6 +84,8 @@ pub struct Viewer {
     source: Source,
     options: ViewOptions,
     changed: bool,
+    /// The size of the last frame sent, to size the next one's buffer.
+    last_frame_bytes: usize,
     /// Requests left over from the last tick.
     pending: Vec<Incoming>,
     last_tick: Instant,
@@ -167,6 +169,7 @@ impl Viewer {
             source,
             options,
             changed: true,
+            last_frame_bytes: 0,
             pending: Vec::new(),
             last_tick: Instant::now(),
             rates: Rates {
@@ -266,7 +269,8 @@ impl Viewer {
             self.changed = true;
         }
         if self.changed && self.server.hub.clients() > 0 {
-            let text = frame_text(self.state(), &self.meta());
+            let text = frame_text_sized(self.state(), &self.meta(), self.last_frame_bytes + 1024);
+            self.last_frame_bytes = text.len();
             self.server.hub.publish(text);
             self.rates.frames_sent += 1;
             self.changed = false;

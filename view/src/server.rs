@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 use tracing::{debug, info, warn};
 use tungstenite::protocol::WebSocketConfig;
-use tungstenite::{Message, WebSocket};
+use tungstenite::{Message, Utf8Bytes, WebSocket};
 
 use crate::protocol::{Request, MAX_MESSAGE};
 
@@ -72,7 +72,8 @@ pub struct ServerStats {
 
 /// What the driver publishes and the pages' threads send.
 pub struct Hub {
-    frame: Mutex<(u64, Arc<String>)>,
+    /// Shared by every page's thread without a copy (`Utf8Bytes` is reference counted).
+    frame: Mutex<(u64, Utf8Bytes)>,
     new_frame: Condvar,
     hello: Mutex<Arc<str>>,
     /// Replies for one page (an error it caused), by client id.
@@ -87,7 +88,7 @@ pub struct Hub {
 impl Hub {
     fn new() -> Hub {
         Hub {
-            frame: Mutex::new((0, Arc::new(String::new()))),
+            frame: Mutex::new((0, Utf8Bytes::default())),
             new_frame: Condvar::new(),
             hello: Mutex::new(Arc::from("")),
             replies: Mutex::new(Vec::new()),
@@ -103,7 +104,7 @@ impl Hub {
     pub fn publish(&self, text: String) {
         if let Ok(mut frame) = self.frame.lock() {
             frame.0 += 1;
-            frame.1 = Arc::new(text);
+            frame.1 = Utf8Bytes::from(text);
         }
         self.new_frame.notify_all();
     }
@@ -405,11 +406,11 @@ fn websocket(
         }
         let hello = hub.hello.lock().map(|h| h.clone()).unwrap_or_default();
         if !hello.is_empty() && !Arc::ptr_eq(&hello, &hello_sent) {
-            send(&mut ws, hub, &hello)?;
+            send(&mut ws, hub, Utf8Bytes::from(hello.to_string()))?;
             hello_sent = hello;
         }
         for reply in hub.take_replies(client) {
-            send(&mut ws, hub, &reply)?;
+            send(&mut ws, hub, Utf8Bytes::from(reply.to_string()))?;
         }
         let next = {
             let guard = hub
@@ -423,7 +424,7 @@ fn websocket(
             (guard.0 != sent && !guard.1.is_empty()).then(|| (guard.0, guard.1.clone()))
         };
         if let Some((seq, text)) = next {
-            send(&mut ws, hub, text.as_str())?;
+            send(&mut ws, hub, text)?;
             sent = seq;
         }
         // Everything the page sent meanwhile (up to a bound, so its frames still go out).
@@ -458,7 +459,7 @@ fn websocket(
                     // The stream is not at a message boundary any more: say why, then close.
                     refuse(hub, client, &e.to_string());
                     for reply in hub.take_replies(client) {
-                        let _ = send(&mut ws, hub, &reply);
+                        let _ = send(&mut ws, hub, Utf8Bytes::from(reply.to_string()));
                     }
                     let _ = ws.close(None);
                     let _ = ws.flush();
@@ -477,13 +478,12 @@ fn refuse(hub: &Hub, client: u64, reason: &str) {
     hub.reply(client, text);
 }
 
-fn send(ws: &mut WebSocket<TcpStream>, hub: &Hub, text: &str) -> std::io::Result<()> {
-    ws.send(Message::text(text))
+fn send(ws: &mut WebSocket<TcpStream>, hub: &Hub, text: Utf8Bytes) -> std::io::Result<()> {
+    let bytes = text.len() as u64;
+    ws.send(Message::Text(text))
         .map_err(std::io::Error::other)?;
     hub.stats.frames_sent.fetch_add(1, Ordering::Relaxed);
-    hub.stats
-        .bytes_sent
-        .fetch_add(text.len() as u64, Ordering::Relaxed);
+    hub.stats.bytes_sent.fetch_add(bytes, Ordering::Relaxed);
     Ok(())
 }
 

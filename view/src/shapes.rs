@@ -95,19 +95,36 @@ impl ShapeStore {
             });
         }
         let source = self.sources.entry(drawing.source).or_default();
-        source.frame.clear();
         if drawing.clear_kept {
             source.kept.clear();
         }
-        for shape in drawing.shapes {
-            if !shape.key.is_empty() {
-                source.kept.retain(|s| s.key != shape.key);
-                source.frame.retain(|s| s.key != shape.key);
+        // Most drawings have no keys: their kept shapes join the kept ones and the rest become
+        // the frame in place (a team draws hundreds of shapes a frame, a hundred frames a
+        // second).
+        if drawing.shapes.iter().all(|s| s.key.is_empty()) {
+            let mut shapes = drawing.shapes;
+            if shapes.iter().any(|s| s.keep) {
+                shapes.retain_mut(|s| {
+                    let keep = s.keep;
+                    if keep {
+                        source.kept.push(std::mem::take(s));
+                    }
+                    !keep
+                });
             }
-            if shape.keep {
-                source.kept.push(shape);
-            } else {
-                source.frame.push(shape);
+            source.frame = shapes;
+        } else {
+            source.frame.clear();
+            for shape in drawing.shapes {
+                if !shape.key.is_empty() {
+                    source.kept.retain(|s| s.key != shape.key);
+                    source.frame.retain(|s| s.key != shape.key);
+                }
+                if shape.keep {
+                    source.kept.push(shape);
+                } else {
+                    source.frame.push(shape);
+                }
             }
         }
         if source.kept.len() > MAX_KEPT {
@@ -200,6 +217,29 @@ mod tests {
         clear.clear_kept = true;
         store.apply(clear).unwrap();
         assert_eq!(xs(&store), vec![5.0]);
+    }
+
+    #[test]
+    fn unkeyed_kept_and_frame_shapes_mixed_in_one_drawing_go_each_their_way() {
+        let mut store = ShapeStore::default();
+        store
+            .apply(drawing(
+                "yellow",
+                vec![
+                    shape("", false, 1.0),
+                    shape("", true, 2.0),
+                    shape("", false, 3.0),
+                    shape("", true, 4.0),
+                ],
+            ))
+            .unwrap();
+        assert_eq!(xs(&store), vec![2.0, 4.0, 1.0, 3.0]);
+        store
+            .apply(drawing("yellow", vec![shape("", false, 5.0)]))
+            .unwrap();
+        assert_eq!(xs(&store), vec![2.0, 4.0, 5.0]);
+        store.apply(drawing("yellow", vec![])).unwrap();
+        assert_eq!(xs(&store), vec![2.0, 4.0]);
     }
 
     #[test]

@@ -67,22 +67,9 @@ fn stage_label(code: i8) -> String {
         .unwrap_or_else(|| format!("unknown ({code})"))
 }
 
-/// A shape as the page reads it, serialised straight from the store (a frame can carry
-/// thousands: no intermediate JSON values).
-struct ShapeOut<'a> {
-    source: &'a str,
-    shape: &'a DebugShape,
-}
-
-/// `#rrggbbaa`, without an allocation (a frame can carry thousands of shapes).
-fn hex_colour(colour: u32) -> [u8; 9] {
-    const DIGITS: &[u8; 16] = b"0123456789abcdef";
-    let mut out = [b'#'; 9];
-    for (i, byte) in out[1..].iter_mut().enumerate() {
-        *byte = DIGITS[(colour >> (28 - 4 * i) & 0xf) as usize];
-    }
-    out
-}
+/// One shape as the page reads it, serialised straight from the store (a frame can carry
+/// thousands: no intermediate JSON values). Its source and layer are its run's.
+struct ShapeOut<'a>(&'a DebugShape);
 
 /// A shape's points as `[x0, y0, x1, y1, ...]` in whole millimetres: a frame carries
 /// thousands, and integers are written (and read by the page) far faster than floats, at a
@@ -114,7 +101,7 @@ impl Serialize for Points<'_> {
 impl Serialize for ShapeOut<'_> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
-        let d = self.shape;
+        let d = self.0;
         let kind = match d.kind {
             DebugShape::LINE => "line",
             DebugShape::CIRCLE => "circle",
@@ -123,16 +110,11 @@ impl Serialize for ShapeOut<'_> {
             DebugShape::TEXT => "text",
             _ => "cells",
         };
-        // Fields at their default are left out: a frame can carry thousands of shapes.
+        // Fields at their default are left out, and the colour is the wire's 0xRRGGBBAA as a
+        // number: a frame can carry thousands of shapes, and strings cost most to write.
         let mut m = s.serialize_map(None)?;
         m.serialize_entry("kind", kind)?;
-        m.serialize_entry("source", self.source)?;
-        m.serialize_entry("layer", &d.layer)?;
-        let colour = hex_colour(d.colour as u32);
-        m.serialize_entry(
-            "colour",
-            std::str::from_utf8(&colour).unwrap_or("#ffffffff"),
-        )?;
+        m.serialize_entry("rgba", &(d.colour as u32))?;
         if d.filled {
             m.serialize_entry("filled", &true)?;
         }
@@ -157,15 +139,40 @@ impl Serialize for ShapeOut<'_> {
     }
 }
 
-/// Every shape of the store.
-struct ShapesOut<'a>(&'a crate::shapes::ShapeStore);
+/// Shapes drawn one after another with the same source and layer.
+struct RunOut<'a>(&'a [(&'a str, &'a DebugShape)]);
+
+impl Serialize for RunOut<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let (source, layer) = self.0.first().map_or(("", ""), |(s, d)| (*s, &d.layer));
+        let mut m = s.serialize_map(Some(3))?;
+        m.serialize_entry("source", source)?;
+        m.serialize_entry("layer", layer)?;
+        m.serialize_entry("shapes", &ShapesOfRun(self.0))?;
+        m.end()
+    }
+}
+
+struct ShapesOfRun<'a>(&'a [(&'a str, &'a DebugShape)]);
+
+impl Serialize for ShapesOfRun<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(|(_, d)| ShapeOut(d)))
+    }
+}
+
+/// Every shape of the store in drawing order (sources in name order, kept shapes before the
+/// frame's: see `ShapeStore::all`), as runs of one source and layer, which each shape would
+/// otherwise repeat.
+struct ShapesOut<'a>(Vec<(&'a str, &'a DebugShape)>);
 
 impl Serialize for ShapesOut<'_> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.collect_seq(
             self.0
-                .all()
-                .map(|(source, shape)| ShapeOut { source, shape }),
+                .chunk_by(|(a, x), (b, y)| a == b && x.layer == y.layer)
+                .map(RunOut),
         )
     }
 }
@@ -300,6 +307,12 @@ struct FrameOut<'a> {
 
 /// The frame message, as the text sent.
 pub fn frame_text(state: &ViewState, meta: &Meta) -> String {
+    frame_text_sized(state, meta, 0)
+}
+
+/// The frame message, written into a buffer of `size_hint` bytes to start with (the last
+/// frame's size: a frame of thousands of shapes would otherwise grow its buffer a dozen times).
+pub fn frame_text_sized(state: &ViewState, meta: &Meta, size_hint: usize) -> String {
     let f = &state.field;
     let vision = state.vision.as_ref();
     let out = FrameOut {
@@ -405,7 +418,7 @@ pub fn frame_text(state: &ViewState, meta: &Meta) -> String {
             designated: [r.designated_position[0], r.designated_position[1]],
             blue_on_positive_half: r.blue_on_positive_half,
         }),
-        shapes: ShapesOut(&state.shapes),
+        shapes: ShapesOut(state.shapes.all().collect()),
         counts: state
             .counts
             .iter()
@@ -418,21 +431,18 @@ pub fn frame_text(state: &ViewState, meta: &Meta) -> String {
         last_refusal: state.last_refusal.as_deref(),
         meta,
     };
-    serde_json::to_string(&out).unwrap_or_else(|e| {
-        serde_json::json!({ "type": "error", "message": format!("a frame that does not serialise: {e}") })
-            .to_string()
-    })
+    let mut buffer = Vec::with_capacity(size_hint);
+    match serde_json::to_writer(&mut buffer, &out) {
+        // serde_json writes only valid UTF-8.
+        Ok(()) => String::from_utf8(buffer).unwrap_or_default(),
+        Err(e) => serde_json::json!({ "type": "error", "message": format!("a frame that does not serialise: {e}") })
+            .to_string(),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn colours_are_written_as_hex() {
-        assert_eq!(&hex_colour(0x1a2b_3cff), b"#1a2b3cff");
-        assert_eq!(&hex_colour(0), b"#00000000");
-    }
 
     #[test]
     fn referee_commands_and_stages_are_named_from_the_vocabulary() {

@@ -245,7 +245,13 @@ fn a_page_steps_seeks_and_jumps_to_bookmarks_over_the_websocket() {
     let frame = next(&mut ws, "frame", |_| true);
     assert_eq!(replay_index(&frame), 0);
     assert_eq!(frame["robots"].as_array().unwrap().len(), 12);
-    assert_eq!(frame["shapes"].as_array().unwrap().len(), 6);
+    let shapes: usize = frame["shapes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|run| run["shapes"].as_array().unwrap().len())
+        .sum();
+    assert_eq!(shapes, 6);
     assert_eq!(frame["telemetry"].as_array().unwrap().len(), 2);
 
     send(&mut ws, r#"{"type":"step","delta":1}"#);

@@ -128,7 +128,7 @@ test("a live match: both teams drawn, frames advance, the play's shapes appear",
   });
 });
 
-test("a simulator with --view-control: a robot dragged is placed there, its move plotted", async () => {
+test("a simulator with --view-control: a robot dragged is placed there, its move plotted, pause and resume", async () => {
   await withPage(["sim", "--url", "memq://", "--view", "0", "--view-control", "--seconds", "120"], async (page) => {
     await until(page, "robots", (v) => Number(v) === 12, "twelve robots");
     const robot = await page.evaluate(() => window.stpView.robot("blue", 4));
@@ -155,6 +155,18 @@ test("a simulator with --view-control: a robot dragged is placed there, its move
     const after = await page.evaluate(() => window.stpView.plotSamples());
     assert.ok(after > before, `plot samples ${before} then ${after}`);
     await page.screenshot({ path: join(target, "view-control.png") });
+    // Pause stops the simulator (no more frames), resume starts it again.
+    await page.click("#sim-pause");
+    let still = false;
+    for (let tries = 0; tries < 20 && !still; tries++) {
+      const a = await number(page, "frame");
+      await page.waitForTimeout(300);
+      still = (await number(page, "frame")) === a;
+    }
+    assert.ok(still, "the paused simulator sends no new frames");
+    const paused = await number(page, "frame");
+    await page.click("#sim-resume");
+    await until(page, "frame", (v) => Number(v) > paused, "frames again after resume", 10);
   });
 });
 
