@@ -9,8 +9,11 @@
 //! state); a copy of an older frame arriving late is dropped. A frame naming a referee state
 //! the team has not received waits a little for it (see `referee_wait`).
 
+mod node_team;
 mod referee_wait;
 mod reports;
+
+pub use node_team::NodeTeam;
 
 pub use referee_wait::REFEREE_WAIT;
 
@@ -30,9 +33,6 @@ use vocab::log_gate::{shorten, LogGate};
 use vocab::warn_limited;
 
 use crate::frame_check::RESET_BACK_S;
-use crate::role::RoleSpec;
-use crate::skill::Command;
-use crate::team::Team;
 use crate::world::TeamColor;
 use referee_wait::{RefereeWait, Verdict};
 
@@ -42,9 +42,9 @@ pub enum NodeError {
     Lcm(#[from] LcmError),
 }
 
-pub struct TeamNode<C: Command, R: RoleSpec> {
+pub struct TeamNode<T: NodeTeam> {
     lcm: Lcm,
-    team: Team<C, R>,
+    team: T,
     vision: Subscription<Received<VisionFrame>>,
     referee: Subscription<Received<RefereeState>>,
     requests: Subscription<Received<SkillRequest>>,
@@ -134,8 +134,8 @@ const STALL_FRAMES: u64 = 5;
 /// What a team does with a `POLICY` announcement; an error is logged.
 pub type PolicyListener = Box<dyn FnMut(&PolicyAnnouncement) -> Result<(), String> + Send>;
 
-impl<C: Command, R: RoleSpec> TeamNode<C, R> {
-    pub fn new(team: Team<C, R>, lcm: Lcm) -> Result<TeamNode<C, R>, NodeError> {
+impl<T: NodeTeam> TeamNode<T> {
+    pub fn new(team: T, lcm: Lcm) -> Result<TeamNode<T>, NodeError> {
         let vision = lcm.subscribe_message::<VisionFrame>(channels::VISION)?;
         // Bounded: a flood keeps the newest frames, which are the only ones answered.
         vision.keep_newest(VISION_QUEUE);
@@ -210,15 +210,17 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
             return;
         }
         self.watch = Some((period, std::time::Instant::now()));
-        if let Some(book) = self.team.playbook_mut() {
-            for e in book.reload_changed() {
-                warn!("{e}; the old version goes on");
-            }
+        for e in self.team.reload_changed_plays() {
+            warn!("{e}; the old version goes on");
         }
     }
 
-    pub fn team(&self) -> &Team<C, R> {
+    pub fn team(&self) -> &T {
         &self.team
+    }
+
+    pub fn team_mut(&mut self) -> &mut T {
+        &mut self.team
     }
 
     pub fn frames(&self) -> u64 {
@@ -252,7 +254,7 @@ impl<C: Command, R: RoleSpec> TeamNode<C, R> {
         for request in self.requests.drain() {
             if let Err(e) = self.team.on_skill_request(&request.message) {
                 self.counts.requests_refused += 1;
-                warn_limited!(self.gates.requests, "{}", shorten(&e.to_string()));
+                warn_limited!(self.gates.requests, "{}", shorten(&e));
             }
         }
         let frames: Vec<VisionFrame> = (self.referee_wait.take_held().into_iter())

@@ -41,7 +41,7 @@ pub fn team_node(
     setup: &TeamSetup,
     config: TeamConfig,
     lcm: &lcm_rs::Lcm,
-) -> Result<TeamNode<SkillCommand, RoleSpec>, BuildError> {
+) -> Result<TeamNode<engine::team::Team<SkillCommand, RoleSpec>>, BuildError> {
     let store = policy_store(config.move_skill, setup.policy.clone());
     for dir in &setup.policy_dirs {
         store.allow_folder(dir).map_err(BuildError::PolicyFolder)?;
@@ -56,7 +56,7 @@ pub fn team_node_with_store(
     config: TeamConfig,
     store: &PolicyStore,
     lcm: &lcm_rs::Lcm,
-) -> Result<TeamNode<SkillCommand, RoleSpec>, BuildError> {
+) -> Result<TeamNode<engine::team::Team<SkillCommand, RoleSpec>>, BuildError> {
     let playbook = setup.plays.as_ref().map(|p| p.load()).transpose()?;
     let samples = crate::policy_trainer::publish_samples(lcm.clone());
     let team = team(config, playbook, store, samples)?;
@@ -86,7 +86,7 @@ pub fn node(
     team: Team,
     store: &PolicyStore,
     lcm: lcm_rs::Lcm,
-) -> Result<TeamNode<SkillCommand, RoleSpec>, NodeError> {
+) -> Result<TeamNode<engine::team::Team<SkillCommand, RoleSpec>>, NodeError> {
     let mut node = TeamNode::new(team, lcm)?;
     let store = store.clone();
     node.set_policy_listener(Box::new(move |m| store.announce_in_background(m)));

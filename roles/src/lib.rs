@@ -30,7 +30,7 @@ pub type Team = engine::team::Team<SkillCommand, RoleSpec>;
 /// Its configuration.
 pub type TeamConfig = engine::team::TeamConfig<SkillCommand>;
 /// It as an LCM node.
-pub type TeamNode = engine::node::TeamNode<SkillCommand, RoleSpec>;
+pub type TeamNode = engine::node::TeamNode<engine::team::Team<SkillCommand, RoleSpec>>;
 /// Its playbook.
 pub type Playbook = engine::playbook::Playbook<RoleSpec>;
 /// The context a role of this crate decides in.

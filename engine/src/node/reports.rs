@@ -5,11 +5,9 @@ use msgs::stp::FieldGeometry;
 use tracing::info;
 use vocab::warn_limited;
 
-use super::TeamNode;
-use crate::role::RoleSpec;
-use crate::skill::Command;
+use super::{NodeTeam, TeamNode};
 
-impl<C: Command, R: RoleSpec> TeamNode<C, R> {
+impl<T: NodeTeam> TeamNode<T> {
     /// Takes the waiting `FIELD` and `FEEDBACK_<TEAM>` messages.
     pub(super) fn take_reports(&mut self) {
         for field in self.fields.drain() {

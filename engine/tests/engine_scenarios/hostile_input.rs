@@ -73,7 +73,7 @@ fn bad_time_and_crowded_frames_are_refused_and_the_next_good_ones_answered() {
 }
 
 /// A node on its own memq:// instance; the test's messages go through the same instance.
-fn node() -> (TeamNode<FakeCommand, FakeSpec>, Lcm) {
+fn node() -> (TeamNode<engine::team::Team<FakeCommand, FakeSpec>>, Lcm) {
     let lcm = Lcm::new("memq://").expect("memq");
     (TeamNode::new(team(), lcm.clone()).expect("node"), lcm)
 }

@@ -28,7 +28,7 @@ fn referee(n: i64) -> RefereeState {
 }
 
 struct Field {
-    node: TeamNode<FakeCommand, FakeSpec>,
+    node: TeamNode<engine::team::Team<FakeCommand, FakeSpec>>,
     lcm: Lcm,
     answers: lcm_rs::Subscription<lcm_rs::Received<TeamCommands>>,
 }

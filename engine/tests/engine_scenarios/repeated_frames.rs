@@ -11,7 +11,7 @@ use lcm_rs::{Lcm, Subscription};
 use msgs::channels;
 use msgs::stp::{TeamCommands, Telemetry, VisionFrame};
 
-type Node = TeamNode<FakeCommand, FakeSpec>;
+type Node = TeamNode<engine::team::Team<FakeCommand, FakeSpec>>;
 
 fn new_node() -> (Node, Lcm) {
     let lcm = Lcm::new("memq://").expect("memq");

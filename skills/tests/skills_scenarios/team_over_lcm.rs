@@ -24,7 +24,7 @@ impl engine::role::RoleSpec for NoRoles {
     }
 }
 
-type TeamNode = engine::node::TeamNode<skills::SkillCommand, NoRoles>;
+type TeamNode = engine::node::TeamNode<engine::team::Team<skills::SkillCommand, NoRoles>>;
 
 /// The team node as a simulator peer.
 struct Embedded(Arc<Mutex<TeamNode>>);
