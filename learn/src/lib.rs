@@ -3,6 +3,7 @@
 //! LCM, no engine.
 
 pub mod advantage;
+mod bandit;
 pub mod base;
 pub mod fastmath;
 pub mod kernel;
@@ -17,6 +18,7 @@ pub use error::LearnError;
 pub use gp::{GpData, LinearPrior, WeightedGp};
 pub mod model;
 pub mod reps;
+mod reward_weights;
 
 pub use model::TransitionModel;
 pub use reps::{RepsConfig, RepsProblem, RepsSolution};
