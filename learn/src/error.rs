@@ -11,4 +11,6 @@ pub enum LearnError {
     Shape { what: &'static str, detail: String },
     #[error("{what}: {detail}")]
     Invalid { what: &'static str, detail: String },
+    #[error("{what} did not converge: {detail}")]
+    NotConverged { what: &'static str, detail: String },
 }

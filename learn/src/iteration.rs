@@ -251,6 +251,24 @@ pub fn reps_iteration(
         },
         &config.reps,
     )?;
+    // A policy fitted with the weights of a failed solve (eta running off to 1e100 on an
+    // unbounded dual) would look like any other.
+    if !solution.converged {
+        return Err(LearnError::NotConverged {
+            what: "REPS dual",
+            detail: format!(
+                "after {} Newton steps eta is {:e} and KL {} for epsilon {}, the largest \
+                 gradient entry {:e} (tolerance {:e}); a larger value_regulariser or fewer \
+                 value_centres keep the dual bounded",
+                solution.iterations,
+                solution.eta,
+                solution.kl,
+                config.reps.epsilon,
+                solution.constraint_violation,
+                config.reps.gradient_tolerance
+            ),
+        });
+    }
     let fit_weights = match config.weighting {
         Weighting::Joint => FitWeights {
             relative: solution.relative_weights.clone(),

@@ -10,8 +10,10 @@
 //! regulariser of docs/reps.md: without it (and with as many centres as samples) `g` is
 //! unbounded below. `g` is jointly convex in `(eta, alpha)`, so a damped Newton method with the
 //! analytic Hessian and a backtracking line search that keeps `eta` positive converges from
-//! `(1, 0)`. Rewards are standardised first (mean 0, deviation 1): the weights do not change, `eta`
-//! and `alpha` are reported in reward units, and `rho` is in standardised units.
+//! `(1, 0)`; it is converged when the whole gradient is small, the KL bound (the eta
+//! derivative) as well as the feature matching. Rewards are standardised first (mean 0,
+//! deviation 1): the weights do not change, `eta` and `alpha` are reported in reward units, and
+//! `rho` is in standardised units.
 
 use faer::{Mat, MatRef, Side};
 use serde::{Deserialize, Serialize};
@@ -27,11 +29,22 @@ pub use crate::reward_weights::{kl_to_uniform, standardise};
 pub struct RepsConfig {
     /// The KL bound of eq. 7.
     pub epsilon: f64,
-    /// `rho` of the regulariser (standardised units).
+    /// `rho` of the regulariser (standardised units), at least 0.
     pub value_regulariser: f64,
     pub max_iterations: usize,
-    /// Stop when the Newton decrement is below this (relative to 1 + |g|).
+    /// The Newton decrement (relative to 1 + |g|) below which the dual's value shows no more
+    /// progress.
     pub tolerance: f64,
+    /// Converged needs every entry of the dual's gradient at most this (standardised units):
+    /// `epsilon - KL` (the eta derivative) and the weighted feature mismatch (the alpha part).
+    /// A small decrement alone does not do: with a steep eta direction it hides a KL that is
+    /// off by 1e-6.
+    #[serde(default = "default_gradient_tolerance")]
+    pub gradient_tolerance: f64,
+}
+
+fn default_gradient_tolerance() -> f64 {
+    1e-9
 }
 
 impl Default for RepsConfig {
@@ -41,7 +54,42 @@ impl Default for RepsConfig {
             value_regulariser: 1e-6,
             max_iterations: 100,
             tolerance: 1e-12,
+            gradient_tolerance: default_gradient_tolerance(),
         }
+    }
+}
+
+impl RepsConfig {
+    /// Every setting in its range; the error names the setting and its value.
+    pub fn check(&self) -> Result<(), LearnError> {
+        let invalid = |detail: String| {
+            Err(LearnError::Invalid {
+                what: "REPS config",
+                detail,
+            })
+        };
+        if !(self.epsilon.is_finite() && self.epsilon > 0.0) {
+            return invalid(format!("epsilon must be positive, is {}", self.epsilon));
+        }
+        if !(self.value_regulariser.is_finite() && self.value_regulariser >= 0.0) {
+            return invalid(format!(
+                "value_regulariser must be finite and at least 0, is {}",
+                self.value_regulariser
+            ));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance >= 0.0) {
+            return invalid(format!(
+                "tolerance must be finite and at least 0, is {}",
+                self.tolerance
+            ));
+        }
+        if !(self.gradient_tolerance.is_finite() && self.gradient_tolerance > 0.0) {
+            return invalid(format!(
+                "gradient_tolerance must be positive and finite, is {}",
+                self.gradient_tolerance
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -64,9 +112,12 @@ pub struct RepsSolution {
     /// `sum p_i log(n p_i)`, which should equal epsilon.
     pub kl: f64,
     pub iterations: usize,
+    /// The gradient within `gradient_tolerance`, the decrement within `tolerance`, and `eta`
+    /// and `alpha` finite in reward units.
     pub converged: bool,
-    /// The largest entry of `H^T p + 2 rho K alpha`: the weighted Bellman (feature-matching)
-    /// constraint, zero at the optimum (standardised units).
+    /// The largest entry of the dual's gradient: `|epsilon - KL|` (the eta derivative) and
+    /// `H^T p + 2 rho K alpha` (the weighted Bellman, feature-matching, constraint), all zero
+    /// at the optimum (standardised units).
     pub constraint_violation: f64,
 }
 
@@ -158,94 +209,108 @@ impl RepsProblem<'_> {
     }
 }
 
+/// A point of the dual's domain and the dual there.
+struct Point {
+    eta: f64,
+    alpha: Vec<f64>,
+    dual: DualValue,
+}
+
+/// The largest entry of the dual's gradient, NaN when one is.
+fn largest_gradient(dual: &DualValue) -> f64 {
+    std::iter::once(&dual.d_eta)
+        .chain(&dual.d_alpha)
+        .map(|g| g.abs())
+        .fold(0.0, |a, g| if g.is_nan() { g } else { a.max(g) })
+}
+
 /// Solves the dual; returns the weights and a report.
 pub fn solve(problem: &RepsProblem<'_>, config: &RepsConfig) -> Result<RepsSolution, LearnError> {
     problem.check()?;
-    if !(config.epsilon.is_finite() && config.epsilon > 0.0) {
-        return Err(LearnError::Invalid {
-            what: "REPS",
-            detail: format!("epsilon must be positive, is {}", config.epsilon),
-        });
-    }
+    config.check()?;
     let (rewards, sd) = standardise(problem.rewards);
-    let (n, m) = (problem.h.nrows(), problem.h.ncols());
-    let (eps, rho) = (config.epsilon, config.value_regulariser.max(0.0));
-    let mut eta = 1.0;
-    let mut alpha = vec![0.0; m];
-    let mut current = problem.dual(&rewards, eps, rho, eta, &alpha);
+    let (eps, rho) = (config.epsilon, config.value_regulariser);
+    let at = |eta: f64, alpha: Vec<f64>| Point {
+        dual: problem.dual(&rewards, eps, rho, eta, &alpha),
+        eta,
+        alpha,
+    };
+    let mut current = at(1.0, vec![0.0; problem.h.ncols()]);
     let mut iterations = 0;
-    let mut converged = false;
+    let mut settled = false;
     while iterations < config.max_iterations {
         iterations += 1;
-        let step = newton_step(problem, &current, eta, rho)?;
-        let slope = current.d_eta * step[0]
+        let step = newton_step(problem, &current.dual, current.eta, rho)?;
+        let slope = current.dual.d_eta * step[0]
             + current
+                .dual
                 .d_alpha
                 .iter()
                 .zip(&step[1..])
                 .map(|(g, s)| g * s)
                 .sum::<f64>();
-        if -slope / 2.0 <= config.tolerance * (1.0 + current.value.abs()) {
-            converged = true;
+        let flat = -slope / 2.0 <= config.tolerance * (1.0 + current.dual.value.abs());
+        let gradient = largest_gradient(&current.dual);
+        if flat && gradient <= config.gradient_tolerance {
+            settled = true;
             break;
         }
-        // Backtracking: eta stays above a fifth of its value, then Armijo.
+        // Eta stays above a fifth of its value.
         let mut t = 1.0;
-        while eta + t * step[0] < 0.2 * eta {
+        while current.eta + t * step[0] < 0.2 * current.eta {
             t *= 0.5;
         }
-        let mut accepted = None;
-        for _ in 0..60 {
-            let eta_new = eta + t * step[0];
-            let alpha_new: Vec<f64> = alpha
-                .iter()
-                .zip(&step[1..])
-                .map(|(a, s)| a + t * s)
-                .collect();
-            let trial = problem.dual(&rewards, eps, rho, eta_new, &alpha_new);
-            if trial.value <= current.value + 1e-4 * t * slope {
-                accepted = Some((eta_new, alpha_new, trial));
-                break;
+        let trial = |t: f64| {
+            let alpha = current.alpha.iter().zip(&step[1..]);
+            at(
+                current.eta + t * step[0],
+                alpha.map(|(a, s)| a + t * s).collect(),
+            )
+        };
+        let accepted = if flat {
+            // What decrease is left lies below the value's rounding, where Armijo's test sees
+            // none; the quadratic model is exact there, so the step is taken whole when it
+            // lowers the gradient.
+            Some(trial(t)).filter(|p| largest_gradient(&p.dual) < gradient)
+        } else {
+            let mut found = None;
+            for _ in 0..60 {
+                let p = trial(t);
+                if p.dual.value <= current.dual.value + 1e-4 * t * slope {
+                    found = Some(p);
+                    break;
+                }
+                t *= 0.5;
             }
-            t *= 0.5;
-        }
+            found
+        };
         match accepted {
-            Some((e, a, trial)) => {
-                eta = e;
-                alpha = a;
-                current = trial;
-            }
+            Some(p) => current = p,
             None => {
-                // No decrease left at machine precision: as converged as it gets.
-                converged =
-                    current.d_alpha.iter().all(|g| g.abs() < 1e-6) && current.d_eta.abs() < 1e-6;
+                // No progress left at machine precision: as converged as it gets.
+                settled = gradient <= config.gradient_tolerance;
                 break;
             }
         }
     }
-    let max = current
-        .delta
-        .iter()
-        .cloned()
-        .fold(f64::NEG_INFINITY, f64::max);
-    let relative_weights = current
-        .delta
-        .iter()
-        .map(|d| ((d - max) / eta).exp())
-        .collect();
-    let constraint_violation = current.d_alpha.iter().fold(0.0f64, |a, g| a.max(g.abs()));
-    let _ = n;
+    let Point { eta, alpha, dual } = current;
+    let max = dual.delta.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let relative_weights = dual.delta.iter().map(|d| ((d - max) / eta).exp()).collect();
+    let alpha: Vec<f64> = alpha.iter().map(|a| a * sd).collect();
+    let eta_reward = eta * sd;
+    // A point where eta or alpha overflow in reward units is no solution to report.
+    let finite = eta_reward.is_finite() && alpha.iter().all(|a| a.is_finite());
     Ok(RepsSolution {
-        eta: eta * sd,
-        alpha: alpha.iter().map(|a| a * sd).collect(),
-        kl: kl_to_uniform(&current.p),
-        delta: current.delta.iter().map(|d| d * sd).collect(),
-        weights: current.p,
+        eta: eta_reward,
+        alpha,
+        kl: kl_to_uniform(&dual.p),
+        delta: dual.delta.iter().map(|d| d * sd).collect(),
         relative_weights,
-        dual: current.value,
+        constraint_violation: largest_gradient(&dual),
+        weights: dual.p,
+        dual: dual.value,
         iterations,
-        converged,
-        constraint_violation,
+        converged: settled && finite,
     })
 }
 

@@ -7,3 +7,4 @@ mod advantage;
 mod gp;
 mod policy_file;
 mod reps;
+mod reps_limits;

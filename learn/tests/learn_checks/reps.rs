@@ -149,6 +149,7 @@ fn a_solve_on_a_synthetic_mdp_meets_the_kl_bound_and_the_bellman_constraint() {
         value_regulariser: 1e-6,
         max_iterations: 200,
         tolerance: 1e-14,
+        gradient_tolerance: 1e-10,
     };
     let solution = reps::solve(&problem, &config).expect("solves");
     assert!(solution.converged, "{solution:?}");
