@@ -6,6 +6,9 @@ use crate::reward_weights::{kl_to_uniform, softmax, standardise};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct BanditSolution {
+    /// The temperature, in reward units; infinite when all rewards are equal (the weights are
+    /// then uniform whatever it is, and only an infinite one gives uniform weights for any
+    /// rewards).
     pub eta: f64,
     pub weights: Vec<f64>,
     pub kl: f64,
@@ -15,19 +18,41 @@ pub struct BanditSolution {
 /// Solves the bandit dual by safeguarded Newton on `eta` (the dual is convex in it) inside a
 /// bracket kept by bisection.
 pub fn solve_bandit(rewards: &[f64], epsilon: f64) -> Result<BanditSolution, LearnError> {
-    if rewards.is_empty() || rewards.iter().any(|r| !r.is_finite()) {
+    if rewards.is_empty() {
         return Err(LearnError::Invalid {
             what: "bandit REPS",
-            detail: "rewards must be finite and not empty".into(),
+            detail: "no rewards".into(),
+        });
+    }
+    if let Some(i) = rewards.iter().position(|r| !r.is_finite()) {
+        return Err(LearnError::Invalid {
+            what: "bandit REPS",
+            detail: format!("reward {i} is {}", rewards[i]),
+        });
+    }
+    if !(epsilon.is_finite() && epsilon > 0.0) {
+        return Err(LearnError::Invalid {
+            what: "bandit REPS",
+            detail: format!("epsilon must be positive and finite, is {epsilon}"),
+        });
+    }
+    let n = rewards.len() as f64;
+    // Equal rewards (the law search may see equal returns): every weighting of them is as good,
+    // and the uniform one has KL 0, inside any bound.
+    if rewards.iter().all(|&r| r == rewards[0]) {
+        return Ok(BanditSolution {
+            eta: f64::INFINITY,
+            weights: vec![1.0 / n; rewards.len()],
+            kl: 0.0,
+            iterations: 0,
         });
     }
     let (r, sd) = standardise(rewards);
-    let n = r.len() as f64;
     let max = r.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     let best = r.iter().filter(|&&v| v == max).count() as f64;
     // The KL can reach at most log(n / number of best samples) (all weight on the best).
     let reachable = (n / best).ln();
-    if !(epsilon > 0.0 && epsilon < reachable) {
+    if epsilon >= reachable {
         return Err(LearnError::Invalid {
             what: "bandit REPS",
             detail: format!("epsilon {epsilon} must lie in (0, {reachable}) for these rewards"),
@@ -75,6 +100,14 @@ pub fn solve_bandit(rewards: &[f64], epsilon: f64) -> Result<BanditSolution, Lea
         };
     }
     let (kl, weights) = kl_at(eta);
+    if !(eta * sd).is_finite() {
+        return Err(LearnError::Invalid {
+            what: "bandit REPS",
+            detail: format!(
+                "eta {eta} (standardised) times the rewards' deviation {sd:e} overflows"
+            ),
+        });
+    }
     Ok(BanditSolution {
         eta: eta * sd,
         weights,

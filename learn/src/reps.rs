@@ -13,7 +13,7 @@
 //! `(1, 0)`; it is converged when the whole gradient is small, the KL bound (the eta
 //! derivative) as well as the feature matching. Rewards are standardised first (mean 0,
 //! deviation 1): the weights do not change, `eta` and `alpha` are reported in reward units, and
-//! `rho` is in standardised units.
+//! `rho` is in standardised units; the standardisation works at any reward scale.
 
 use faer::{Mat, MatRef, Side};
 use serde::{Deserialize, Serialize};
