@@ -21,7 +21,7 @@
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
 
-use crate::error::LearnError;
+use crate::error::{finite_rows, LearnError};
 use crate::kernel::{squash, DimKind, Kernel};
 use crate::reps::solve_bandit;
 
@@ -120,13 +120,7 @@ pub fn advantage_weights(
             ),
         });
     }
-    let noise = problem.noise;
-    if !(0..n).all(|i| (0..noise.ncols()).all(|j| noise[(i, j)].is_finite())) {
-        return Err(LearnError::Invalid {
-            what: "advantage weights",
-            detail: "the exploration noise has a non-finite entry".into(),
-        });
-    }
+    finite_rows("advantage weights", "exploration noise", problem.noise)?;
     // 1. The state part of delta.
     let m = problem.value_features.ncols();
     let phi = Mat::from_fn(n, m + 1, |i, j| {

@@ -10,7 +10,7 @@ use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
 use serde::{Deserialize, Serialize};
 
-use crate::error::LearnError;
+use crate::error::{finite_rows, finite_values, LearnError};
 use crate::fastmath::exp_neg;
 use crate::kernel::Kernel;
 use crate::linear::LinearPart;
@@ -87,16 +87,16 @@ impl GpData<'_> {
                 ),
             });
         }
-        if let Some(bad) = self.weights.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
+        finite_rows("weighted GP", "input", self.inputs)?;
+        finite_values("weighted GP", "target", self.targets)?;
+        finite_values("weighted GP", "weight", self.weights)?;
+        if let Some(i) = self.weights.iter().position(|w| *w < 0.0) {
             return Err(LearnError::Invalid {
                 what: "weighted GP",
-                detail: format!("weight {bad} (weights must be finite and not negative)"),
-            });
-        }
-        if self.targets.iter().any(|t| !t.is_finite()) {
-            return Err(LearnError::Invalid {
-                what: "weighted GP",
-                detail: "a target is not finite".into(),
+                detail: format!(
+                    "weight {i} is {} (weights may not be negative)",
+                    self.weights[i]
+                ),
             });
         }
         Ok(())

@@ -7,7 +7,7 @@ use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
 use serde::{Deserialize, Serialize};
 
-use crate::error::LearnError;
+use crate::error::{finite_rows, finite_values, LearnError};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -38,6 +38,9 @@ impl LinearPart {
                 detail: format!("{n} rows, {} targets, {} weights", y.len(), w.len()),
             });
         }
+        finite_rows("linear part", "input", x)?;
+        finite_values("linear part", "target", y)?;
+        finite_values("linear part", "weight", w)?;
         let mut normal = Mat::<f64>::zeros(d + 1, d + 1);
         let mut rhs = Mat::<f64>::zeros(d + 1, 1);
         let column = |i: usize, j: usize| if j < d { x[(i, j)] } else { 1.0 };

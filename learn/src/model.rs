@@ -6,7 +6,7 @@
 use faer::linalg::solvers::{Llt, Solve};
 use faer::{Mat, MatRef, Side};
 
-use crate::error::LearnError;
+use crate::error::{finite_rows, LearnError};
 use crate::kernel::Kernel;
 
 /// A fitted conditional embedding of the next state.
@@ -46,6 +46,7 @@ impl TransitionModel {
                 ),
             });
         }
+        finite_rows("model learner", "input", inputs)?;
         let features = kernel.features(inputs);
         let gram = kernel.cross_features(features.as_ref(), features.as_ref());
         let mut regularised = gram.clone();

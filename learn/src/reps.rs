@@ -18,7 +18,7 @@
 use faer::{Mat, MatRef, Side};
 use serde::{Deserialize, Serialize};
 
-use crate::error::LearnError;
+use crate::error::{finite_rows, finite_values, LearnError};
 use crate::reward_weights::softmax;
 
 pub use crate::bandit::{solve_bandit, BanditSolution};
@@ -161,13 +161,9 @@ impl RepsProblem<'_> {
                 detail: "no samples".into(),
             });
         }
-        if self.rewards.iter().any(|r| !r.is_finite()) {
-            return Err(LearnError::Invalid {
-                what: "REPS",
-                detail: "a reward is not finite".into(),
-            });
-        }
-        Ok(())
+        finite_values("REPS", "reward", self.rewards)?;
+        finite_rows("REPS", "H", self.h)?;
+        finite_rows("REPS", "centre Gram", self.centre_gram)
     }
 
     /// The dual for (already standardised) `rewards` at `(eta, alpha)`.

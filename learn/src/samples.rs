@@ -3,7 +3,7 @@
 
 use faer::Mat;
 
-use crate::error::LearnError;
+use crate::error::{finite_rows, finite_values, LearnError};
 
 /// The samples of one iteration: row `i` of each matrix belongs to sample `i`.
 #[derive(Debug, Clone)]
@@ -93,6 +93,13 @@ impl Samples {
                 what: "samples",
                 detail: "states and next states differ in width".into(),
             });
+        }
+        finite_rows("samples", "states", self.states.as_ref())?;
+        finite_rows("samples", "actions", self.actions.as_ref())?;
+        finite_values("samples", "reward", &self.rewards)?;
+        finite_rows("samples", "next_states", self.next_states.as_ref())?;
+        if let Some(means) = &self.behaviour_means {
+            finite_rows("samples", "behaviour_means", means.as_ref())?;
         }
         Ok(())
     }

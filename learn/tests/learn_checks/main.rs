@@ -5,6 +5,7 @@ mod support;
 
 mod advantage;
 mod gp;
+mod inputs;
 mod policy_file;
 mod reps;
 mod reps_limits;
