@@ -60,13 +60,22 @@ pub fn choose(
     data: GpData<'_>,
     prior: Option<LinearPrior>,
 ) -> Result<f64, LearnError> {
+    if let Some((lo, hi)) = scale_bounds {
+        // A bound of 0 or below has no logarithm, and the search would set the scale to NaN.
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi) {
+            return Err(LearnError::Invalid {
+                what: "scale_bounds",
+                detail: format!("({lo}, {hi}) must be finite with 0 < lower <= upper"),
+            });
+        }
+    }
     let lambda = match rule {
         LambdaRule::Fixed(l) => *l,
         LambdaRule::Schedule { start, factor, min } => {
             (start * factor.powi(iteration as i32)).max(*min)
         }
         LambdaRule::MarginalLikelihood { min, max } => {
-            if !(*min > 0.0 && min < max) {
+            if !(*min > 0.0 && min < max && max.is_finite()) {
                 return Err(LearnError::Invalid {
                     what: "lambda bounds",
                     detail: format!("[{min}, {max}] is not a positive interval"),
@@ -161,5 +170,44 @@ mod tests {
         let tight = LambdaRule::MarginalLikelihood { min: 0.5, max: 1.0 };
         let lambda = choose(&tight, 0, &mut k, None, data, None).expect("lambda");
         assert!((0.5..=1.0).contains(&lambda));
+    }
+
+    #[test]
+    fn scale_bounds_must_be_finite_and_ordered_above_zero() {
+        let x = faer::Mat::from_fn(20, 1, |i, _| i as f64 * 0.1);
+        let y: Vec<f64> = (0..20).map(|i| (i as f64 * 0.1).sin()).collect();
+        let w = vec![1.0; 20];
+        let data = GpData {
+            inputs: x.as_ref(),
+            targets: &y,
+            weights: &w,
+        };
+        let rule = LambdaRule::MarginalLikelihood {
+            min: 1e-4,
+            max: 1.0,
+        };
+        for bounds in [
+            (0.0, 1.0),
+            (-1.0, 1.0),
+            (1.0, 0.1),
+            (f64::NAN, 1.0),
+            (1e-3, f64::INFINITY),
+        ] {
+            let mut k = Kernel::squared_exponential(&["x"]);
+            let result = choose(&rule, 0, &mut k, Some(bounds), data, None);
+            let text = match result {
+                Err(e) => e.to_string(),
+                Ok(l) => panic!("{bounds:?} taken: lambda {l}, scale {}", k.scale),
+            };
+            let shown = format!("({}, {})", bounds.0, bounds.1);
+            assert!(
+                text.contains("scale_bounds") && text.contains(&shown),
+                "{text}"
+            );
+        }
+        // Equal bounds fix the scale.
+        let mut k = Kernel::squared_exponential(&["x"]);
+        choose(&rule, 0, &mut k, Some((0.5, 0.5)), data, None).expect("lambda");
+        assert_eq!(k.scale, 0.5);
     }
 }
