@@ -25,6 +25,7 @@ mod spy;
 mod ssl_bridge_cmd;
 mod ssl_log_show;
 mod train_cmd;
+mod train_external;
 mod view_cmd;
 
 use clap::{Parser, Subcommand};

@@ -1,11 +1,12 @@
 //! `stp train`: the training loop of `train::run` from a RON config, with a progress bar, the
-//! per-iteration log (CSV and JSON) and the best policy written as a policy file.
+//! per-iteration log (CSV and JSON) and the best policy written as a policy file; in process,
+//! or with `--url` on an external field (`train_external`).
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use train::run::{train, IterationLog};
+use train::run::{train, train_on, IterationLog, RunOptions, TrainOutcome};
 use train::TrainConfig;
 
 /// The shipped training config (built in too).
@@ -28,6 +29,8 @@ pub struct TrainArgs {
     /// Override the config's seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    #[command(flatten)]
+    pub external: crate::train_external::ExternalArgs,
 }
 
 pub fn csv_header() -> &'static str {
@@ -97,22 +100,46 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             l.angular_acceleration
         )
     };
-    let outcome = train(
-        &config,
-        &created_by,
-        |l| bar.println(search_line(l)),
-        |line| {
-            bar.inc(1);
-            bar.set_message(format!(
-                "return {:.1}, offset {:.3} m, time {}",
-                line.eval_return,
-                line.eval_mean_offset_m,
-                line.eval_median_time_s
-                    .map_or("-".to_string(), |t| format!("{t:.2} s"))
-            ));
-            bar.println(csv_line(line));
-        },
-    )?;
+    let on_iteration = |line: &IterationLog| {
+        bar.inc(1);
+        bar.set_message(format!(
+            "return {:.1}, offset {:.3} m, time {}, {:.0} robot-s",
+            line.eval_return,
+            line.eval_mean_offset_m,
+            line.eval_median_time_s
+                .map_or("-".to_string(), |t| format!("{t:.2} s")),
+            line.robot_seconds
+        ));
+        say(&bar, csv_line(line));
+    };
+    let outcome = match &args.external.url {
+        None => train(
+            &config,
+            &created_by,
+            |l| say(&bar, search_line(l)),
+            on_iteration,
+        )?,
+        Some(url) => {
+            let outcome = train_external(
+                args,
+                url,
+                &config,
+                &created_by,
+                &bar,
+                &search_line,
+                on_iteration,
+            )?;
+            if outcome.log.len() < config.iterations as usize {
+                bar.finish_and_clear();
+                println!(
+                    "stopped after {} of {} iterations (--stop-after); go on with --resume",
+                    outcome.log.len(),
+                    config.iterations
+                );
+            }
+            outcome
+        }
+    };
     bar.finish_and_clear();
     println!("{}", reference_line("pd_move", &outcome.pd_reference));
     if let Some((_, start)) = &outcome.law_search {
@@ -172,6 +199,69 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         json_path.display()
     );
     Ok(())
+}
+
+/// The training on the field at `url`, from a checkpoint with --resume, one after every
+/// iteration; the law search's lines and every iteration with the time left.
+fn train_external(
+    args: &TrainArgs,
+    url: &str,
+    config: &TrainConfig,
+    created_by: &str,
+    bar: &indicatif::ProgressBar,
+    search_line: &dyn Fn(&train::law_search::LawSearchLog) -> String,
+    mut on_iteration: impl FnMut(&IterationLog),
+) -> Result<TrainOutcome> {
+    let (mut arena, mut state, checkpoints) =
+        crate::train_external::prepare(&args.external, url, config, &args.out)?;
+    let searches = config.law_search.as_ref().map_or(0, |s| s.iterations);
+    let done = state.search.as_ref().map_or(0, |s| s.done()) + state.log.len() as u32;
+    let mut eta = crate::train_external::Eta::new(searches + config.iterations, done);
+    let eta = std::cell::RefCell::new(&mut eta);
+    let options = RunOptions {
+        checkpoints: Some(checkpoints.clone()),
+        stop_after: args.external.stop_after,
+    };
+    let outcome = train_on(
+        &mut arena,
+        &mut state,
+        config,
+        created_by,
+        &mut |l| {
+            let left = eta.borrow_mut().tick(done);
+            say(bar, format!("{} ({left})", search_line(l)));
+        },
+        &mut |l| {
+            let left = eta.borrow_mut().tick(done);
+            on_iteration(l);
+            say(
+                &bar,
+                format!("  {left}; checkpoint {}", checkpoints.path.display()),
+            );
+        },
+        &options,
+    )?;
+    let c = arena.counts();
+    use std::sync::atomic::Ordering::Relaxed;
+    println!(
+        "the field: {} frames, {} restarts, {} safety stops, {} gaps, {} teleports sent; {:.0} robot-s of driving",
+        c.frames.load(Relaxed),
+        c.restarts.load(Relaxed),
+        c.safety_stops.load(Relaxed),
+        c.gaps.load(Relaxed),
+        c.teleports_sent.load(Relaxed),
+        state.robot_seconds
+    );
+    Ok(outcome)
+}
+
+/// A line above the progress bar, or on stderr when there is no terminal to draw it on.
+fn say(bar: &indicatif::ProgressBar, line: String) {
+    if bar.is_hidden() {
+        eprintln!("{line}");
+    } else {
+        bar.println(line);
+    }
 }
 
 /// One reference controller's evaluation, for the terminal.

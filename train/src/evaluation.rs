@@ -86,6 +86,18 @@ pub fn evaluate_on(
     count: usize,
     seed: u64,
 ) -> Result<TrialSummary, TrainError> {
+    let (settings, registry) = trial_setup(config, policy, count, seed);
+    run_trials(&settings, &registry)
+}
+
+/// The trials that evaluate `policy`'s mean (None: `pd_move`), and a skill registry whose
+/// `gp_move` has the policy.
+pub fn trial_setup(
+    config: &TrainConfig,
+    policy: Option<Arc<MultiGpPolicy>>,
+    count: usize,
+    seed: u64,
+) -> (TrialSettings, skills::SkillRegistry) {
     let store = PolicyStore::default();
     let registry = skills::registry_with(store.clone());
     let command = match &policy {
@@ -103,7 +115,7 @@ pub fn evaluate_on(
     if let Some(policy) = policy {
         store.insert(Path::new(TRAINING_POLICY), policy);
     }
-    run_trials(&settings, &registry)
+    (settings, registry)
 }
 
 /// The name the policy being evaluated goes by in its store.

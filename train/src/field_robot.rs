@@ -190,3 +190,43 @@ impl FieldRobot {
         self.sim.world.robots[0].velocity.norm()
     }
 }
+
+impl crate::harness::RobotHarness for FieldRobot {
+    fn control_period(&self) -> f64 {
+        FieldRobot::control_period(self)
+    }
+    fn spec(&self) -> &vocab::RobotConfig {
+        FieldRobot::spec(self)
+    }
+    /// The whole field, centred on the origin.
+    fn area(&self) -> crate::harness::Area {
+        let f = &self.sim.config().field;
+        crate::harness::Area {
+            centre: Vec2::zeros(),
+            half: (f.length / 2.0, f.width / 2.0),
+        }
+    }
+    fn time(&self) -> f64 {
+        self.sim.time()
+    }
+    fn observe(&mut self) -> Option<Estimate> {
+        FieldRobot::observe(self)
+    }
+    fn world(&self) -> Option<&World> {
+        FieldRobot::world(self)
+    }
+    fn drive(&mut self, wanted: [f64; 3]) {
+        FieldRobot::drive(self, wanted)
+    }
+    fn step(&mut self, command: [f64; 3]) {
+        FieldRobot::step(self, command)
+    }
+    fn place(&mut self, pose: Pose) -> Result<(), TrainError> {
+        self.teleport(pose)
+    }
+    /// The simulator's truth.
+    fn measured(&self) -> Option<(Pose, [f64; 3])> {
+        let r = &self.sim.world.robots[0];
+        Some((self.truth(), [r.velocity.x, r.velocity.y, r.angular]))
+    }
+}

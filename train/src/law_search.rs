@@ -13,14 +13,15 @@ use learn::{BaseController, BrakingBase, BrakingLaw};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use rand_pcg::Pcg64Mcg;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use crate::arena::Arena;
 pub use crate::config::LawSearchSettings;
-use crate::evaluation::{base_only_policy, evaluate_on};
+use crate::evaluation::base_only_policy;
 use crate::{TrainConfig, TrainError};
 
 /// One line of the search's log.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct LawSearchLog {
     pub iteration: u32,
     /// Mean return over the candidates' moves.
@@ -57,6 +58,7 @@ fn to_law(start: &BrakingLaw, p: &[f64; PARAMETERS]) -> BrakingLaw {
 
 /// The mean return of `law` alone (zero correction) on `count` moves drawn with `seed`.
 fn law_return(
+    arena: &mut dyn Arena,
     config: &TrainConfig,
     iteration_config: &IterationConfig,
     law: BrakingLaw,
@@ -68,22 +70,51 @@ fn law_return(
         fade_radius: config.learner.fade_radius,
     };
     let policy = base_only_policy(iteration_config, BaseController::Braking(base))?;
-    Ok(evaluate_on(config, Some(Arc::new(policy)), count, seed)?.mean_return)
+    Ok(arena
+        .evaluate_on(config, Some(Arc::new(policy)), count, seed)?
+        .mean_return)
 }
 
-/// Runs the search from `start`; returns the final mean law and the log.
-pub fn search(
-    config: &TrainConfig,
-    iteration_config: &IterationConfig,
-    start: BrakingLaw,
-    search: &LawSearchSettings,
-    mut on_iteration: impl FnMut(&LawSearchLog),
-) -> Result<(BrakingLaw, Vec<LawSearchLog>), TrainError> {
-    let mut rng = Pcg64Mcg::seed_from_u64(config.seed ^ 0x1a57_5eed);
-    let mut mean = to_parameters(&start);
-    let mut deviation = [search.start_deviation; PARAMETERS];
-    let mut log = Vec::new();
-    for iteration in 0..search.iterations {
+/// Where a search stands: what a checkpoint keeps of it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SearchState {
+    pub start: BrakingLaw,
+    rng: Pcg64Mcg,
+    mean: [f64; PARAMETERS],
+    deviation: [f64; PARAMETERS],
+    pub log: Vec<LawSearchLog>,
+}
+
+impl SearchState {
+    pub fn new(config: &TrainConfig, start: BrakingLaw, search: &LawSearchSettings) -> Self {
+        SearchState {
+            start,
+            rng: Pcg64Mcg::seed_from_u64(config.seed ^ 0x1a57_5eed),
+            mean: to_parameters(&start),
+            deviation: [search.start_deviation; PARAMETERS],
+            log: Vec::new(),
+        }
+    }
+
+    /// The iterations done.
+    pub fn done(&self) -> u32 {
+        self.log.len() as u32
+    }
+
+    /// The law the search's Gaussian has as its mean now.
+    pub fn law(&self) -> BrakingLaw {
+        to_law(&self.start, &self.mean)
+    }
+
+    /// One iteration: candidates drawn, driven, weighted; the Gaussian refitted.
+    pub fn iterate(
+        &mut self,
+        arena: &mut dyn Arena,
+        config: &TrainConfig,
+        iteration_config: &IterationConfig,
+        search: &LawSearchSettings,
+    ) -> Result<&LawSearchLog, TrainError> {
+        let iteration = self.done();
         // Apart from the evaluation's and the comparison's move seeds.
         let seed = config
             .seed
@@ -92,13 +123,14 @@ pub fn search(
         let mut candidates = Vec::with_capacity(search.candidates);
         let mut returns = Vec::with_capacity(search.candidates);
         for _ in 0..search.candidates {
-            let mut p = mean;
-            for (value, sd) in p.iter_mut().zip(&deviation) {
-                let z: f64 = StandardNormal.sample(&mut rng);
+            let mut p = self.mean;
+            for (value, sd) in p.iter_mut().zip(&self.deviation) {
+                let z: f64 = StandardNormal.sample(&mut self.rng);
                 *value += sd * z;
             }
-            let law = to_law(&start, &p);
+            let law = to_law(&self.start, &p);
             returns.push(law_return(
+                arena,
                 config,
                 iteration_config,
                 law,
@@ -116,23 +148,37 @@ pub fn search(
                 .zip(&candidates)
                 .map(|(w, c)| w * (c[j] - m).powi(2))
                 .sum();
-            mean[j] = m;
-            deviation[j] = var.sqrt().max(search.min_deviation);
+            self.mean[j] = m;
+            self.deviation[j] = var.sqrt().max(search.min_deviation);
         }
-        let law = to_law(&start, &mean);
-        let line = LawSearchLog {
+        let law = self.law();
+        self.log.push(LawSearchLog {
             iteration,
             mean_candidate_return: returns.iter().sum::<f64>() / returns.len() as f64,
             best_candidate_return: returns.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
             acceleration: law.acceleration,
             gain: law.gain,
             angular_acceleration: law.angular_acceleration,
-            deviation,
+            deviation: self.deviation,
             eta: bandit.eta,
             kl: bandit.kl,
-        };
-        on_iteration(&line);
-        log.push(line);
+        });
+        Ok(&self.log[self.log.len() - 1])
     }
-    Ok((to_law(&start, &mean), log))
+}
+
+/// Runs the whole search from `start` in process; returns the final mean law and the log.
+pub fn search(
+    config: &TrainConfig,
+    iteration_config: &IterationConfig,
+    start: BrakingLaw,
+    search: &LawSearchSettings,
+    mut on_iteration: impl FnMut(&LawSearchLog),
+) -> Result<(BrakingLaw, Vec<LawSearchLog>), TrainError> {
+    let mut arena = crate::arena::InProcess::new(config)?;
+    let mut state = SearchState::new(config, start, search);
+    while state.done() < search.iterations {
+        on_iteration(state.iterate(&mut arena, config, iteration_config, search)?);
+    }
+    Ok((state.law(), state.log))
 }

@@ -4,9 +4,13 @@
 //! the fast path for the many trials; the LCM path (the `policy_trainer` role in a team)
 //! produces the same samples.
 
+pub mod arena;
+pub mod checkpoint;
 pub mod config;
 pub mod evaluation;
+pub mod external;
 pub mod field_robot;
+pub mod harness;
 pub mod law_search;
 pub mod path_quality;
 pub mod run;

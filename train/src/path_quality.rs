@@ -4,13 +4,13 @@
 //! a fixed-size state (no allocation per frame), by the move trials (`trials`).
 
 use engine::geometry::{to_robot_frame, wrap_angle, Pose, Vec2};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::trials::median;
 
 /// The skill's first command of a move and what it changes from the velocity the skill was
 /// shown at that frame (the tracker's estimate, robot frame): what the first frame asks.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FirstCommand {
     /// |(vx, vy)| of the command, m/s.
     pub speed_mps: f64,
@@ -38,7 +38,7 @@ impl FirstCommand {
 }
 
 /// One move's path measures.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PathMeasures {
     /// The largest distance of the robot across the line start -> target (perpendicular to it;
     /// the distance along it past the target is the overshoot), m.
@@ -119,7 +119,7 @@ impl PathTracker {
 }
 
 /// The path measures of a skill's moves.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PathSummary {
     pub median_lateral_deviation_m: f64,
     pub max_lateral_deviation_m: f64,

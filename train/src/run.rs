@@ -8,21 +8,19 @@ use std::time::Instant;
 use learn::hyper::LambdaRule;
 use learn::iteration::IterationConfig;
 use learn::presets::{robot_move, state_kernel};
-use learn::{reps_iteration, MultiGpPolicy, Samples, SharedEvaluator};
-use rand::SeedableRng;
-use rand_pcg::Pcg64Mcg;
-use serde::Serialize;
+use learn::{reps_iteration, MultiGpPolicy, Samples};
+use serde::{Deserialize, Serialize};
 
+use crate::arena::{Arena, Explore, InProcess, Stage};
+use crate::checkpoint::{Best, Checkpoints, SamplesRecord, TrainState};
 use crate::config::{base_controller, pd_base, FirstBatch, TrainConfig};
 pub use crate::evaluation::{base_only_policy, evaluate, evaluate_on, zero_correction_policy};
-use crate::field_robot::FieldRobot;
-use crate::law_search::LawSearchLog;
-use crate::sampler::{collect, Behaviour};
+use crate::law_search::{LawSearchLog, SearchState};
 use crate::trials::TrialSummary;
 use crate::TrainError;
 
 /// One line of the per-iteration log.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct IterationLog {
     pub iteration: u32,
     /// Samples REPS learned from (all kept batches).
@@ -47,6 +45,9 @@ pub struct IterationLog {
     pub kl: f64,
     pub reps_converged: bool,
     pub seconds: f64,
+    /// Robot time spent on the training so far (every robot's, summed), s.
+    #[serde(default)]
+    pub robot_seconds: f64,
 }
 
 pub struct TrainOutcome {
@@ -91,93 +92,169 @@ pub fn iteration_config(config: &TrainConfig) -> IterationConfig {
     c
 }
 
-/// Runs the whole training; `on_iteration` sees every log line as it is made.
+/// Runs the whole training in process; `on_iteration` sees every log line as it is made.
 pub fn train(
     config: &TrainConfig,
     created_by: &str,
     mut on_search: impl FnMut(&LawSearchLog),
     mut on_iteration: impl FnMut(&IterationLog),
 ) -> Result<TrainOutcome, TrainError> {
+    check(config)?;
+    let mut arena = InProcess::new(config)?;
+    let mut state = TrainState::new(config);
+    train_on(
+        &mut arena,
+        &mut state,
+        config,
+        created_by,
+        &mut on_search,
+        &mut on_iteration,
+        &RunOptions::default(),
+    )
+}
+
+/// A part of a checkpoint that its later parts need (a checkpoint edited by hand).
+fn missing(what: &str) -> TrainError {
+    TrainError::Config {
+        path: "checkpoint".into(),
+        detail: format!("{what} is missing"),
+    }
+}
+
+fn check(config: &TrainConfig) -> Result<(), TrainError> {
     config.check().map_err(|detail| TrainError::Config {
         path: "training config".into(),
         detail,
-    })?;
+    })
+}
+
+/// How a run on an arena is kept and cut short.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// A checkpoint after every evaluation of a reference and every iteration.
+    pub checkpoints: Option<Checkpoints>,
+    /// Stop after this many iterations of the correction stage in this run (the checkpoint
+    /// keeps the rest).
+    pub stop_after: Option<u32>,
+}
+
+/// Runs the training on `arena` from `state` (a new one, or a checkpoint's).
+pub fn train_on(
+    arena: &mut dyn Arena,
+    state: &mut TrainState,
+    config: &TrainConfig,
+    created_by: &str,
+    on_search: &mut dyn FnMut(&LawSearchLog),
+    on_iteration: &mut dyn FnMut(&IterationLog),
+    options: &RunOptions,
+) -> Result<TrainOutcome, TrainError> {
+    check(config)?;
+    let checkpoints = options.checkpoints.as_ref();
+    let save = |state: &mut TrainState, arena: &dyn Arena| -> Result<(), TrainError> {
+        state.robot_seconds = arena.robot_seconds();
+        match checkpoints {
+            Some(c) => c.write(state),
+            None => Ok(()),
+        }
+    };
     let mut iteration_config = iteration_config(config);
-    let pd_reference = evaluate(config, None)?;
+    let e = &config.evaluation;
+    if state.pd_reference.is_none() {
+        arena.begin(Stage::References, 0)?;
+        state.pd_reference = Some(arena.evaluate_on(config, None, e.rollouts, e.seed)?);
+        save(state, arena)?;
+    }
     let searched = match (&config.law_search, &iteration_config.base) {
         (Some(settings), Some(learn::BaseController::Braking(base))) => {
             Some((settings.clone(), base.clone()))
         }
         _ => None,
     };
-    let law_search = match searched {
-        Some((settings, start)) => {
-            let start_law = start.law;
-            let start_policy =
-                base_only_policy(&iteration_config, learn::BaseController::Braking(start))?;
-            let start_reference = evaluate(config, Some(Arc::new(start_policy)))?;
-            let (law, log) = crate::law_search::search(
-                config,
+    if let Some((settings, start)) = &searched {
+        if state.start_reference.is_none() {
+            arena.begin(Stage::References, 1)?;
+            let policy = base_only_policy(
                 &iteration_config,
-                start_law,
-                &settings,
-                &mut on_search,
+                learn::BaseController::Braking(start.clone()),
             )?;
-            if let Some(learn::BaseController::Braking(base)) = &mut iteration_config.base {
-                base.law = law;
+            state.start_reference =
+                Some(arena.evaluate_on(config, Some(Arc::new(policy)), e.rollouts, e.seed)?);
+            state.search = Some(SearchState::new(config, start.law, settings));
+            save(state, arena)?;
+        }
+        while let Some(search) = state
+            .search
+            .as_mut()
+            .filter(|s| s.done() < settings.iterations)
+        {
+            arena.begin(Stage::LawSearch, search.done())?;
+            on_search(search.iterate(arena, config, &iteration_config, settings)?);
+            save(state, arena)?;
+        }
+        state.law = state.search.as_ref().map(SearchState::law);
+    }
+    if let (Some(law), Some(learn::BaseController::Braking(base))) =
+        (state.law, &mut iteration_config.base)
+    {
+        base.law = law;
+    }
+    if state.prior_reference.is_none() {
+        arena.begin(Stage::BaseReferences, 0)?;
+        state.base_reference = match &iteration_config.base {
+            Some(base) => {
+                let policy = base_only_policy(&iteration_config, base.clone())?;
+                Some(arena.evaluate_on(config, Some(Arc::new(policy)), e.rollouts, e.seed)?)
             }
-            Some((log, start_reference))
-        }
-        None => None,
+            None => None,
+        };
+        state.prior_reference = Some(match (config.first_batch, &state.base_reference) {
+            (FirstBatch::Pd, _) => state
+                .pd_reference
+                .clone()
+                .ok_or_else(|| missing("pd_reference"))?,
+            (FirstBatch::Prior, Some(base)) => base.clone(),
+            (FirstBatch::Prior, None) => {
+                let still = zero_correction_policy(&iteration_config, None)?;
+                arena.evaluate_on(config, Some(Arc::new(still)), e.rollouts, e.seed)?
+            }
+        });
+        save(state, arena)?;
+    }
+    let mut batches = state
+        .batches
+        .iter()
+        .map(|b| b.samples())
+        .collect::<Result<Vec<Samples>, String>>()
+        .map_err(|detail| TrainError::Config {
+            path: "checkpoint".into(),
+            detail,
+        })?;
+    let mut current: Option<Arc<MultiGpPolicy>> = state.current.clone().map(Arc::new);
+    let first = state.log.len() as u32;
+    let last = match options.stop_after {
+        Some(n) => config.iterations.min(first + n),
+        None => config.iterations,
     };
-    let base_reference = match &iteration_config.base {
-        Some(base) => {
-            let policy = base_only_policy(&iteration_config, base.clone())?;
-            Some(evaluate(config, Some(Arc::new(policy)))?)
-        }
-        None => None,
-    };
-    let prior_reference = match (config.first_batch, &base_reference) {
-        (FirstBatch::Pd, _) => pd_reference.clone(),
-        (FirstBatch::Prior, Some(base)) => base.clone(),
-        (FirstBatch::Prior, None) => {
-            let still = zero_correction_policy(&iteration_config, None)?;
-            evaluate(config, Some(Arc::new(still)))?
-        }
-    };
-    let mut rng = Pcg64Mcg::seed_from_u64(config.seed);
-    let mut field = FieldRobot::new(config.model, &config.realism, config.seed)?;
-    let mut batches: Vec<Samples> = Vec::new();
-    let mut current: Option<Arc<MultiGpPolicy>> = None;
-    let mut best: Option<(f64, u32, MultiGpPolicy)> = None;
-    let mut log = Vec::new();
-    for iteration in 0..config.iterations {
+    for iteration in first..last {
         let started = Instant::now();
-        let mut evaluator = current.clone().map(SharedEvaluator::new);
-        let mut behaviour = match evaluator.as_mut() {
-            Some(e) => Behaviour::Policy {
-                evaluator: e,
+        arena.begin(Stage::Correction, iteration)?;
+        let explore = match &current {
+            Some(policy) => Explore::Policy {
+                policy: policy.clone(),
                 noise_scale: config.exploration.at(iteration),
             },
             None => match config.first_batch {
-                FirstBatch::Prior => Behaviour::Noisy {
+                FirstBatch::Prior => Explore::Noisy {
                     base: iteration_config.base.clone(),
                     noise: config.initial_noise,
                 },
-                FirstBatch::Pd => Behaviour::Noisy {
+                FirstBatch::Pd => Explore::Noisy {
                     base: Some(pd_base(0.0)),
                     noise: config.initial_noise,
                 },
             },
         };
-        let (batch, stats) = collect(
-            &mut field,
-            &mut behaviour,
-            &config.sampling,
-            &config.reward,
-            config.samples_per_iteration,
-            &mut rng,
-        )?;
+        let (batch, stats) = arena.collect(config, &explore, iteration)?;
         batches.push(batch);
         if batches.len() > config.keep_batches {
             batches.remove(0);
@@ -192,7 +269,7 @@ pub fn train(
         )?;
         out.policy.metadata.mean_reward = stats.mean_reward;
         let policy = Arc::new(out.policy);
-        let evaluation = evaluate(config, Some(policy.clone()))?;
+        let evaluation = arena.evaluate_on(config, Some(policy.clone()), e.rollouts, e.seed)?;
         let line = IterationLog {
             iteration,
             samples: samples.len(),
@@ -211,28 +288,47 @@ pub fn train(
             kl: out.fit_weights.kl,
             reps_converged: out.reps.converged,
             seconds: started.elapsed().as_secs_f64(),
+            robot_seconds: arena.robot_seconds(),
         };
         on_iteration(&line);
-        if best
+        if state
+            .best
             .as_ref()
-            .is_none_or(|(r, _, _)| evaluation.mean_return > *r)
+            .is_none_or(|b| evaluation.mean_return > b.eval_return)
         {
-            best = Some((evaluation.mean_return, iteration, (*policy).clone()));
+            state.best = Some(Best {
+                eval_return: evaluation.mean_return,
+                iteration,
+                policy: (*policy).clone(),
+            });
         }
-        log.push(line);
+        state.log.push(line);
+        state.batches = batches.iter().map(SamplesRecord::of).collect();
+        state.current = Some((*policy).clone());
         current = Some(policy);
+        save(state, arena)?;
     }
-    let (_, best_iteration, best) = best.ok_or_else(|| TrainError::Config {
+    let best = state.best.clone().ok_or_else(|| TrainError::Config {
         path: "training config".into(),
         detail: "iterations must be at least 1".into(),
     })?;
+    let law_search = match (&state.search, &state.start_reference) {
+        (Some(search), Some(start)) => Some((search.log.clone(), start.clone())),
+        _ => None,
+    };
     Ok(TrainOutcome {
-        pd_reference,
-        base_reference,
+        pd_reference: state
+            .pd_reference
+            .clone()
+            .ok_or_else(|| missing("pd_reference"))?,
+        base_reference: state.base_reference.clone(),
         law_search,
-        prior_reference,
-        best,
-        best_iteration,
-        log,
+        prior_reference: state
+            .prior_reference
+            .clone()
+            .ok_or_else(|| missing("prior_reference"))?,
+        best: best.policy,
+        best_iteration: best.iteration,
+        log: state.log.clone(),
     })
 }

@@ -15,7 +15,7 @@ use rand::Rng;
 use rand_distr::{Distribution, Normal};
 use skills::pd_move::PdGains;
 
-use crate::field_robot::FieldRobot;
+use crate::harness::RobotHarness;
 use crate::TrainError;
 
 pub use learn::rollout::{SampleStats, SamplingSettings};
@@ -87,9 +87,15 @@ pub fn random_target<R: Rng>(
 
 use skills::gp_move::move_state as state_of;
 
-/// Drives back to the centre with the PD law (not recorded), as `policy_trainer` does.
-fn return_to_centre(field: &mut FieldRobot, gains: &PdGains) {
-    let centre = Pose::default();
+/// Drives back to the centre of the robot's area with the PD law (not recorded), as
+/// `policy_trainer` does.
+fn return_to_centre<H: RobotHarness + ?Sized>(field: &mut H, gains: &PdGains) {
+    let c = field.area().centre;
+    let centre = Pose {
+        x: c.x,
+        y: c.y,
+        theta: 0.0,
+    };
     for _ in 0..2000 {
         let Some(robot) = field.observe() else {
             field.drive([0.0; 3]);
@@ -105,8 +111,8 @@ fn return_to_centre(field: &mut FieldRobot, gains: &PdGains) {
 }
 
 /// Collects `count` samples with the sampler both paths share (`learn::rollout`).
-pub fn collect<R: Rng>(
-    field: &mut FieldRobot,
+pub fn collect<R: Rng, H: RobotHarness + ?Sized>(
+    field: &mut H,
     behaviour: &mut Behaviour<'_>,
     settings: &SamplingSettings,
     reward: &MoveReward,
@@ -116,10 +122,10 @@ pub fn collect<R: Rng>(
     let hold = (settings.sample_period_s / field.control_period())
         .round()
         .max(1.0) as usize;
-    let half = {
-        let f = &field.sim.config().field;
-        (f.length / 2.0, f.width / 2.0)
-    };
+    // The sampler keeps to a field centred on the origin: it sees the robot relative to its
+    // area's centre (states are relative to targets, so nothing else changes).
+    let area = field.area();
+    let half = area.half;
     let gains = PdGains::builtin();
     let mut sampler = RolloutSampler::new(settings.clone(), *reward, half);
     let mut rows: Vec<RolloutSample> = Vec::with_capacity(count);
@@ -136,7 +142,11 @@ pub fn collect<R: Rng>(
             field.drive([0.0; 3]);
             continue;
         };
-        let pose = [robot.pose.x, robot.pose.y, robot.pose.theta];
+        let pose = [
+            robot.pose.x - area.centre.x,
+            robot.pose.y - area.centre.y,
+            robot.pose.theta,
+        ];
         let velocity = [robot.velocity.x, robot.velocity.y, robot.angular];
         let (done, next) =
             sampler.step(pose, velocity, rng, |state, rng| behaviour.act(state, rng));

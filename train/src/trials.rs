@@ -11,11 +11,12 @@ use engine::trajectory::time_to_reach;
 use learn::presets::{robot_frame_state, MoveReward};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use sim::ModelKind;
 use skills::{SkillCommand, SkillRegistry};
 
 use crate::field_robot::FieldRobot;
+use crate::harness::{Area, RobotHarness};
 use crate::path_quality::{PathMeasures, PathSummary, PathTracker};
 use crate::TrainError;
 
@@ -59,7 +60,7 @@ impl TrialSettings {
     }
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MoveResult {
     pub start: (f64, f64, f64),
     pub target: (f64, f64, f64),
@@ -74,9 +75,13 @@ pub struct MoveResult {
     pub overshoot_m: f64,
     pub return_: f64,
     pub path: PathMeasures,
+    /// How long the robot drove this move, s (the limit, or until it was reached when the
+    /// trial ends there).
+    #[serde(default)]
+    pub driven_s: f64,
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TrialSummary {
     pub skill: String,
     pub moves: Vec<MoveResult>,
@@ -125,22 +130,32 @@ pub fn mean_ci95(v: &[f64]) -> (f64, f64) {
     (mean, 1.96 * (var / n).sqrt())
 }
 
+/// The area the in-process moves are drawn in: the division B field inside 1 m of its lines.
+pub const MOVE_AREA: Area = Area {
+    centre: Vec2::new(0.0, 0.0),
+    half: (3.5, 2.3),
+};
+
 /// `count` start/target pairs anywhere on the field (inside 1 m of the touch lines), seeded.
 pub fn move_set(count: usize, seed: u64) -> Vec<(Pose, Pose)> {
+    move_set_in(&MOVE_AREA, count, seed)
+}
+
+/// `count` start/target pairs inside `area`, seeded.
+pub fn move_set_in(area: &Area, count: usize, seed: u64) -> Vec<(Pose, Pose)> {
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let (cx, cy) = (area.centre.x, area.centre.y);
+    let (hx, hy) = area.half;
     let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.random::<f64>();
+    let pose = |u: &mut dyn FnMut(f64, f64) -> f64| Pose {
+        x: u(cx - hx, cx + hx),
+        y: u(cy - hy, cy + hy),
+        theta: u(-3.1, 3.1),
+    };
     (0..count)
         .map(|_| {
-            let start = Pose {
-                x: u(-3.5, 3.5),
-                y: u(-2.3, 2.3),
-                theta: u(-3.1, 3.1),
-            };
-            let target = Pose {
-                x: u(-3.5, 3.5),
-                y: u(-2.3, 2.3),
-                theta: u(-3.1, 3.1),
-            };
+            let start = pose(&mut u);
+            let target = pose(&mut u);
             (start, target)
         })
         .collect()
@@ -161,18 +176,22 @@ pub fn run_trials(
             settings.seed.wrapping_add(k as u64),
         )?;
         field.teleport(start)?;
-        moves.push(one_move(&mut field, settings, registry, start, target)?);
+        let result = one_move(&mut field, settings, registry, start, target)?;
+        // The in-process field is never interrupted.
+        moves.extend(result);
     }
     Ok(summarise(settings.command.skill_name(), moves))
 }
 
-fn one_move(
-    field: &mut FieldRobot,
+/// One move from rest at `start` (where the robot was placed) to `target`; None when the
+/// learning was interrupted during it (see `RobotHarness::interruptions`): not a measurement.
+pub fn one_move<H: RobotHarness + ?Sized>(
+    field: &mut H,
     settings: &TrialSettings,
     registry: &SkillRegistry,
     start: Pose,
     target: Pose,
-) -> Result<MoveResult, TrainError> {
+) -> Result<Option<MoveResult>, TrainError> {
     let command = settings.command.with_target(target).ok_or_else(|| {
         TrainError::Skill(format!(
             "{} is not a move: trials need a move skill",
@@ -189,13 +208,18 @@ fn one_move(
     let (mut inside_since, mut reached, mut overshoot) = (None::<f64>, None, 0.0f64);
     let mut total = 0.0;
     let mut path = PathTracker::new(start, target);
-    let t0 = field.sim.time();
+    let interruptions = field.interruptions();
+    let t0 = field.time();
     let mut frame = 0u64;
     // A frame without the robot in it (a missed detection) repeats the last command, as a
     // robot's firmware holds it: a zero would be a stop no skill asked for.
     let mut command = [0.0; 3];
-    while field.sim.time() - t0 < settings.limit_s {
+    let mut last = None;
+    while field.time() - t0 < settings.limit_s {
         let robot = field.observe();
+        if field.interruptions() != interruptions {
+            return Ok(None);
+        }
         if let (Some(robot), Some(world)) = (robot, field.world()) {
             let out = skill.tick(&SkillContext {
                 world,
@@ -207,21 +231,23 @@ fn one_move(
         }
         field.step(command);
         frame += 1;
-        let truth = field.truth();
+        let Some((truth, velocity)) = field.measured() else {
+            continue;
+        };
+        last = Some(truth);
         path.observe(truth);
         let offset = Vec2::new(truth.x, truth.y) - goal;
         overshoot = overshoot.max(offset.dot(&direction));
         if frame % every == 0 {
-            let r = &field.sim.world.robots[0];
             let state = robot_frame_state(
                 [truth.x, truth.y, truth.theta],
-                [r.velocity.x, r.velocity.y, r.angular],
+                velocity,
                 [target.x, target.y, target.theta],
             );
             total += settings.reward.reward(&state, &command);
         }
         let angle = wrap_angle(truth.theta - target.theta).abs();
-        let t = field.sim.time() - t0;
+        let t = field.time() - t0;
         if offset.norm() < 0.02 && angle < 2f64.to_radians() {
             let since = *inside_since.get_or_insert(t);
             if reached.is_none() && t - since >= 0.5 {
@@ -234,22 +260,32 @@ fn one_move(
             inside_since = None;
         }
     }
-    let truth = field.truth();
-    Ok(MoveResult {
+    let Some(truth) = field.measured().map(|(p, _)| p).or(last) else {
+        return Err(TrainError::Sampling(
+            "the robot was not seen during a whole move".into(),
+        ));
+    };
+    let l = &field.spec().limits;
+    Ok(Some(MoveResult {
         start: (start.x, start.y, start.theta),
         target: (target.x, target.y, target.theta),
         distance_m: (goal - from).norm(),
         time_s: reached,
-        bound_s: {
-            let l = &field.sim.config().robot.limits;
-            time_to_reach(from, Vec2::zeros(), goal, l.max_speed, l.max_acceleration)
-        },
+        bound_s: time_to_reach(from, Vec2::zeros(), goal, l.max_speed, l.max_acceleration),
         final_offset_m: (Vec2::new(truth.x, truth.y) - goal).norm(),
         final_angle_rad: wrap_angle(truth.theta - target.theta).abs(),
         overshoot_m: overshoot.max(0.0),
         return_: total,
         path: path.measures(),
-    })
+        driven_s: field.time() - t0,
+    }))
+}
+
+impl TrialSummary {
+    /// The robot time the moves took, s (each move's time to its target, or its whole length).
+    pub fn robot_seconds(&self) -> f64 {
+        self.moves.iter().map(|m| m.driven_s).sum()
+    }
 }
 
 pub fn summarise(skill: &str, moves: Vec<MoveResult>) -> TrialSummary {
