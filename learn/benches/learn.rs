@@ -35,7 +35,8 @@ fn policy_evaluation(c: &mut Criterion) {
         let mut action = [0.0; 3];
         b.iter(|| {
             k = (k + 1) % states.len();
-            eval.mean(black_box(&states[k]), &mut action);
+            eval.mean(black_box(&states[k]), &mut action)
+                .expect("evaluates");
             action
         })
     });
@@ -43,7 +44,8 @@ fn policy_evaluation(c: &mut Criterion) {
         let (mut mean, mut std) = ([0.0; 3], [0.0; 3]);
         b.iter(|| {
             k = (k + 1) % states.len();
-            eval.mean_and_std(black_box(&states[k]), &mut mean, &mut std);
+            eval.mean_and_std(black_box(&states[k]), &mut mean, &mut std)
+                .expect("evaluates");
             (mean, std)
         })
     });

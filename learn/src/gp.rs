@@ -5,13 +5,13 @@
 //! with `A = K + lambda W^-1`. The weights are scaled so the largest is 1: `lambda` is then the
 //! noise of the best sample. Samples whose weight is below `MIN_RELATIVE_WEIGHT` of the largest
 //! are left out (their noise would be infinite in the limit, and they only cost time).
+//! Evaluation is in `gp_eval`.
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{finite_rows, finite_values, LearnError};
-use crate::fastmath::exp_neg;
 use crate::kernel::Kernel;
 use crate::linear::LinearPart;
 
@@ -247,56 +247,6 @@ impl WeightedGp {
         Ok(-0.5 * fit - 0.5 * log_det - 0.5 * n as f64 * (2.0 * std::f64::consts::PI).ln())
     }
 
-    /// Buffers for evaluation without allocating.
-    pub fn scratch(&self) -> GpScratch {
-        GpScratch {
-            features: vec![0.0; self.kernel.feature_len()],
-            k: vec![0.0; self.support_len],
-            v: vec![0.0; self.support_len],
-        }
-    }
-
-    pub(crate) fn kernel_vector(&self, x: &[f64], scratch: &mut GpScratch) {
-        let n = self.support_len;
-        self.kernel.features_into(x, &mut scratch.features);
-        let k = &mut scratch.k[..n];
-        k.fill(0.0);
-        for (f, &value) in scratch.features.iter().enumerate() {
-            let column = &self.support_features[f * n..(f + 1) * n];
-            for (ki, si) in k.iter_mut().zip(column) {
-                let d = value - si;
-                *ki += d * d;
-            }
-        }
-        let scale = self.kernel.scale;
-        for ki in k.iter_mut() {
-            *ki = scale * exp_neg(-0.5 * *ki);
-        }
-    }
-
-    /// The predictive mean at `x`.
-    pub fn mean(&self, x: &[f64], scratch: &mut GpScratch) -> f64 {
-        self.kernel_vector(x, scratch);
-        let plane = self.linear.as_ref().map(|l| l.value(x)).unwrap_or(0.0);
-        plane + dot(&scratch.k, &self.coefficients)
-    }
-
-    /// The predictive mean and variance (including the noise `lambda`) at `x`.
-    pub fn mean_and_variance(&self, x: &[f64], scratch: &mut GpScratch) -> (f64, f64) {
-        let mean = self.mean(x, scratch);
-        // v = L^-1 k by forward substitution over the packed rows.
-        let mut offset = 0;
-        for i in 0..self.support_len {
-            let row = &self.cholesky[offset..offset + i + 1];
-            let partial = dot(&row[..i], &scratch.v[..i]);
-            scratch.v[i] = (scratch.k[i] - partial) / row[i];
-            offset += i + 1;
-        }
-        let explained = dot(&scratch.v, &scratch.v);
-        let variance = (self.kernel.scale + self.lambda - explained).max(self.lambda);
-        (mean, variance)
-    }
-
     /// The kernel, the support's size (at most `MAX_SUPPORT`), its features and noise: what
     /// the factor is built from.
     fn check_support(&self) -> Result<(), String> {
@@ -375,33 +325,5 @@ fn column_major(m: MatRef<'_, f64>) -> Vec<f64> {
     out
 }
 
-/// Buffers of one evaluation.
-#[derive(Debug, Clone)]
-pub struct GpScratch {
-    features: Vec<f64>,
-    pub(crate) k: Vec<f64>,
-    v: Vec<f64>,
-}
-
-/// A dot product with four accumulators, so the compiler can keep several lanes busy.
-#[inline]
-pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0; 4];
-    let chunks = n / 4;
-    for c in 0..chunks {
-        let i = c * 4;
-        acc[0] += a[i] * b[i];
-        acc[1] += a[i + 1] * b[i + 1];
-        acc[2] += a[i + 2] * b[i + 2];
-        acc[3] += a[i + 3] * b[i + 3];
-    }
-    let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for i in chunks * 4..n {
-        sum += a[i] * b[i];
-    }
-    sum
-}
-
 pub use crate::gp_compact::CompactFactor;
+pub use crate::gp_eval::{dot, GpScratch};

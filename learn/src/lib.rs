@@ -12,6 +12,7 @@ pub use kernel::{DimKind, Kernel, KernelDim};
 pub mod error;
 pub mod gp;
 mod gp_compact;
+mod gp_eval;
 pub mod linear;
 
 pub use error::LearnError;

@@ -88,13 +88,25 @@ impl TransitionModel {
         Ok(&self.gram * &solved)
     }
 
-    /// `E[k(c_j, s') | x]` for every row `x` of `queries`.
+    /// `E[k(c_j, s') | x]` for every row `x` of `queries` (at least as many columns as the
+    /// kernel reads, all finite).
     pub fn expected(
         &self,
         queries: MatRef<'_, f64>,
         next: MatRef<'_, f64>,
     ) -> Result<Mat<f64>, LearnError> {
         self.check_next(next)?;
+        if self.kernel.input_len() > queries.ncols() {
+            return Err(LearnError::Shape {
+                what: "model learner",
+                detail: format!(
+                    "kernel reads column {} of {}-column queries",
+                    self.kernel.input_len() - 1,
+                    queries.ncols()
+                ),
+            });
+        }
+        finite_rows("model learner", "query", queries)?;
         let q = self.kernel.features(queries);
         let cross = self
             .kernel

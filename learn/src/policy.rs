@@ -9,6 +9,7 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::base::BaseController;
+use crate::error::LearnError;
 use crate::gp::{CompactFactor, GpScratch, WeightedGp};
 
 /// How the support points were chosen from the weighted samples.
@@ -119,6 +120,32 @@ impl<P: Borrow<MultiGpPolicy>> PolicyEvaluator<P> {
         self.policy.borrow()
     }
 
+    /// A state of the policy's dimensions, finite, and every output buffer (name, length)
+    /// long enough for the actions: what evaluation reads and writes.
+    fn check(&self, state: &[f64], buffers: &[(&str, usize)]) -> Result<(), LearnError> {
+        let policy = self.policy.borrow();
+        let (dims, actions) = (policy.state_names.len(), policy.gps.len());
+        if state.len() != dims {
+            return Err(LearnError::Shape {
+                what: "policy evaluation",
+                detail: format!("{} state values for {dims} state dimensions", state.len()),
+            });
+        }
+        if let Some(i) = state.iter().position(|v| !v.is_finite()) {
+            return Err(LearnError::Invalid {
+                what: "policy evaluation",
+                detail: format!("state {} ({i}) is {}", policy.state_names[i], state[i]),
+            });
+        }
+        if let Some((name, len)) = buffers.iter().find(|(_, len)| *len < actions) {
+            return Err(LearnError::Shape {
+                what: "policy evaluation",
+                detail: format!("{name} buffer of {len} for {actions} actions"),
+            });
+        }
+        Ok(())
+    }
+
     /// The base controller's action (zero without one) and the factor of the correction.
     fn base(&self, state: &[f64]) -> ([f64; MAX_ACTIONS], f64) {
         let mut out = [0.0; MAX_ACTIONS];
@@ -132,44 +159,62 @@ impl<P: Borrow<MultiGpPolicy>> PolicyEvaluator<P> {
         (out, gain)
     }
 
-    /// The mean action (eq. 2, plus the base controller), clamped to the limits.
-    pub fn mean(&mut self, state: &[f64], action: &mut [f64]) {
+    /// The mean action (eq. 2, plus the base controller), clamped to the limits. A state that
+    /// is not finite or not of the policy's dimensions, or a short buffer, is an error (and
+    /// `action` is left as it was).
+    pub fn mean(&mut self, state: &[f64], action: &mut [f64]) -> Result<(), LearnError> {
+        self.check(state, &[("action", action.len())])?;
         let (base, gain) = self.base(state);
         let policy = self.policy.borrow();
         for (a, gp) in policy.gps.iter().enumerate() {
             let (low, high) = policy.action_limits[a];
             let b = base.get(a).copied().unwrap_or(0.0);
-            action[a] = (b + gain * gp.mean(state, &mut self.scratch[a])).clamp(low, high);
+            action[a] = (b + gain * gp.mean(state, &mut self.scratch[a])?).clamp(low, high);
         }
+        Ok(())
     }
 
     /// The mean and predictive variance of action `a` (the variance through the compact
     /// factor).
-    fn moments(&mut self, a: usize, state: &[f64]) -> (f64, f64) {
+    fn moments(&mut self, a: usize, state: &[f64]) -> Result<(f64, f64), LearnError> {
         let policy = self.policy.borrow();
         if self.factors.is_empty() {
             self.factors = policy.gps.iter().map(CompactFactor::new).collect();
         }
         let gp = &policy.gps[a];
-        let m = gp.mean(state, &mut self.scratch[a]);
+        let m = gp.mean(state, &mut self.scratch[a])?;
         let explained = self.factors[a].explained(&self.scratch[a].k);
-        (m, (gp.kernel.scale + gp.lambda - explained).max(gp.lambda))
+        Ok((m, (gp.kernel.scale + gp.lambda - explained).max(gp.lambda)))
     }
 
-    /// The mean (clamped) and the predictive standard deviation of every action.
-    pub fn mean_and_std(&mut self, state: &[f64], mean: &mut [f64], std: &mut [f64]) {
+    /// The mean (clamped) and the predictive standard deviation of every action; errors as
+    /// `mean`.
+    pub fn mean_and_std(
+        &mut self,
+        state: &[f64],
+        mean: &mut [f64],
+        std: &mut [f64],
+    ) -> Result<(), LearnError> {
+        self.check(state, &[("mean", mean.len()), ("std", std.len())])?;
         let (base, gain) = self.base(state);
         for a in 0..self.policy.borrow().gps.len() {
             let (low, high) = self.policy.borrow().action_limits[a];
-            let (m, v) = self.moments(a, state);
+            let (m, v) = self.moments(a, state)?;
             mean[a] = (base.get(a).copied().unwrap_or(0.0) + gain * m).clamp(low, high);
             std[a] = gain * v.sqrt();
         }
+        Ok(())
     }
 
-    /// An exploring action: the mean plus Gaussian noise of the predictive deviation, clamped.
-    pub fn sample<R: Rng>(&mut self, state: &[f64], rng: &mut R, action: &mut [f64]) {
-        self.sample_scaled(state, rng, 1.0, action);
+    /// An exploring action: the mean plus Gaussian noise of the predictive deviation, clamped;
+    /// errors as `mean`.
+    pub fn sample<R: Rng>(
+        &mut self,
+        state: &[f64],
+        rng: &mut R,
+        action: &mut [f64],
+    ) -> Result<(), LearnError> {
+        self.sample_scaled(state, rng, 1.0, action)
     }
 
     /// As `sample` with the deviation times `scale` (a decaying exploration): the clamped mean
@@ -180,10 +225,9 @@ impl<P: Borrow<MultiGpPolicy>> PolicyEvaluator<P> {
         rng: &mut R,
         scale: f64,
         action: &mut [f64],
-    ) {
-        let mut mean = [0.0; MAX_ACTIONS];
-        let n = action.len().min(MAX_ACTIONS);
-        self.sample_scaled_with_mean(state, rng, scale, action, &mut mean[..n]);
+    ) -> Result<(), LearnError> {
+        self.check(state, &[("action", action.len())])?;
+        self.explore(state, rng, scale, action, None)
     }
 
     /// As `sample_scaled`, also writing the clamped mean the noise was added to.
@@ -194,21 +238,31 @@ impl<P: Borrow<MultiGpPolicy>> PolicyEvaluator<P> {
         scale: f64,
         action: &mut [f64],
         mean: &mut [f64],
-    ) {
+    ) -> Result<(), LearnError> {
+        self.check(state, &[("action", action.len()), ("mean", mean.len())])?;
+        self.explore(state, rng, scale, action, Some(mean))
+    }
+
+    /// The exploring action at a checked state, and the mean when asked for.
+    fn explore<R: Rng>(
+        &mut self,
+        state: &[f64],
+        rng: &mut R,
+        scale: f64,
+        action: &mut [f64],
+        mut mean_out: Option<&mut [f64]>,
+    ) -> Result<(), LearnError> {
         let (base, gain) = self.base(state);
-        let count = self
-            .policy
-            .borrow()
-            .gps
-            .len()
-            .min(action.len())
-            .min(mean.len());
-        for a in 0..count {
+        for a in 0..self.policy.borrow().gps.len() {
             let (low, high) = self.policy.borrow().action_limits[a];
-            let (m, v) = self.moments(a, state);
+            let (m, v) = self.moments(a, state)?;
             let z: f64 = StandardNormal.sample(rng);
-            mean[a] = (base.get(a).copied().unwrap_or(0.0) + gain * m).clamp(low, high);
-            action[a] = (mean[a] + scale * (gain * v.sqrt()) * z).clamp(low, high);
+            let mean = (base.get(a).copied().unwrap_or(0.0) + gain * m).clamp(low, high);
+            action[a] = (mean + scale * (gain * v.sqrt()) * z).clamp(low, high);
+            if let Some(out) = mean_out.as_deref_mut() {
+                out[a] = mean;
+            }
         }
+        Ok(())
     }
 }

@@ -189,7 +189,15 @@ fn act(
     let (mut a, mut mean) = ([0.0; 3], [0.0; 3]);
     match policy.get() {
         Ok(evaluator) => {
-            evaluator.sample_scaled_with_mean(state, rng, params.exploration, &mut a, &mut mean)
+            // A state that is not finite is refused: the command stays zero, and the rollout
+            // drops its sample as non-finite.
+            let _ = evaluator.sample_scaled_with_mean(
+                state,
+                rng,
+                params.exploration,
+                &mut a,
+                &mut mean,
+            );
         }
         Err(_) => {
             mean = pd_law(gains, state);

@@ -163,10 +163,11 @@ impl Skill<SkillCommand> for GpMove {
         let Some(evaluator) = self.policy() else {
             return self.fallback.tick(ctx);
         };
+        // A state that is not finite is refused, and the action stays zero.
         if explore {
-            evaluator.sample(&state, &mut rng, &mut action);
+            let _ = evaluator.sample(&state, &mut rng, &mut action);
         } else {
-            evaluator.mean(&state, &mut action);
+            let _ = evaluator.mean(&state, &mut action);
         }
         self.rng = rng;
         if let Some(limit) = max_speed {

@@ -79,10 +79,10 @@ fn mean_and_variance_equal_a_dense_computation_with_an_explicit_inverse() {
                 }
             }
             let variance = k.scale + lambda - quad;
-            let (m, v) = gp.mean_and_variance(&s, &mut scratch);
+            let (m, v) = gp.mean_and_variance(&s, &mut scratch).expect("finite");
             assert!((m - mean).abs() < 1e-9, "mean {m} vs {mean}");
             assert!((v - variance).abs() < 1e-9, "variance {v} vs {variance}");
-            assert!((gp.mean(&s, &mut scratch) - m).abs() < 1e-15);
+            assert!((gp.mean(&s, &mut scratch).expect("finite") - m).abs() < 1e-15);
         }
     }
 }
@@ -129,7 +129,7 @@ fn a_weighted_gp_follows_high_weight_samples_and_ignores_zero_weight_ones() {
     let mut scratch = gp.scratch();
     for q in 0..25 {
         let s = q as f64 * 0.2 - 2.5;
-        let m = gp.mean(&[s], &mut scratch);
+        let m = gp.mean(&[s], &mut scratch).expect("finite");
         assert!((m - s.sin()).abs() < 0.05, "at {s}: {m} vs {}", s.sin());
     }
     // Giving the +2 samples the same weight pulls the mean half-way.
@@ -146,11 +146,15 @@ fn a_weighted_gp_follows_high_weight_samples_and_ignores_zero_weight_ones() {
     )
     .expect("fits");
     let mut scratch = equal.scratch();
-    let m = equal.mean(&[0.0], &mut scratch);
+    let m = equal.mean(&[0.0], &mut scratch).expect("finite");
     assert!((m - 1.0).abs() < 0.1, "equal weights: {m}");
     // And the variance is lowest where the data are.
-    let (_, near) = gp.mean_and_variance(&[0.0], &mut gp.scratch());
-    let (_, far) = gp.mean_and_variance(&[8.0], &mut gp.scratch());
+    let (_, near) = gp
+        .mean_and_variance(&[0.0], &mut gp.scratch())
+        .expect("finite");
+    let (_, far) = gp
+        .mean_and_variance(&[8.0], &mut gp.scratch())
+        .expect("finite");
     assert!(near < 0.05 && far > 0.9, "near {near}, far {far}");
 }
 

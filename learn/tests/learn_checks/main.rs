@@ -4,6 +4,7 @@
 mod support;
 
 mod advantage;
+mod evaluation;
 mod gp;
 mod inputs;
 mod policy_file;

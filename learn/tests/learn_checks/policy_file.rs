@@ -22,16 +22,20 @@ fn an_iteration_yields_a_policy_that_drives_towards_the_target() {
     let mut eval = policy.evaluator();
     let mut action = [0.0; 3];
     // Target 1 m ahead and 1 m to the left, robot at rest: drive forward and left.
-    eval.mean(&[1.0, 1.0, 0.0, 0.0, 0.0, 0.0], &mut action);
+    eval.mean(&[1.0, 1.0, 0.0, 0.0, 0.0, 0.0], &mut action)
+        .expect("evaluates");
     assert!(action[0] > 0.3 && action[1] > 0.3, "{action:?}");
-    eval.mean(&[-1.0, -0.5, 0.0, 0.0, 0.0, 0.0], &mut action);
+    eval.mean(&[-1.0, -0.5, 0.0, 0.0, 0.0, 0.0], &mut action)
+        .expect("evaluates");
     assert!(action[0] < -0.3 && action[1] < -0.1, "{action:?}");
     // Limits hold far outside the data.
-    eval.mean(&[50.0, -50.0, 0.0, 0.0, 0.0, 0.0], &mut action);
+    eval.mean(&[50.0, -50.0, 0.0, 0.0, 0.0, 0.0], &mut action)
+        .expect("evaluates");
     assert!(action[0] <= 3.0 && action[1] >= -3.0);
     let mut mean = [0.0; 3];
     let mut std = [0.0; 3];
-    eval.mean_and_std(&[0.5, 0.0, 0.0, 0.0, 0.0, 0.0], &mut mean, &mut std);
+    eval.mean_and_std(&[0.5, 0.0, 0.0, 0.0, 0.0, 0.0], &mut mean, &mut std)
+        .expect("evaluates");
     assert!(std.iter().all(|s| *s > 0.0 && s.is_finite()));
     // The evaluator's single-precision deviation against the GP's exact one.
     for q in 0..30 {
@@ -43,9 +47,10 @@ fn an_iteration_yields_a_policy_that_drives_towards_the_target() {
             -0.2,
             0.1 * q as f64,
         ];
-        eval.mean_and_std(&s, &mut mean, &mut std);
+        eval.mean_and_std(&s, &mut mean, &mut std)
+            .expect("evaluates");
         for (a, gp) in policy.gps.iter().enumerate() {
-            let (m, v) = gp.mean_and_variance(&s, &mut gp.scratch());
+            let (m, v) = gp.mean_and_variance(&s, &mut gp.scratch()).expect("finite");
             let (low, high) = policy.action_limits[a];
             assert!((mean[a] - m.clamp(low, high)).abs() < 1e-12);
             assert!(
@@ -74,8 +79,8 @@ fn a_saved_policy_loads_back_and_evaluates_the_same() {
     let (mut ea, mut eb) = (policy.evaluator(), loaded.evaluator());
     for k in 0..20 {
         let s = [k as f64 * 0.1 - 1.0, 0.5, 0.3, 0.1, -0.2, 0.0];
-        ea.mean(&s, &mut a);
-        eb.mean(&s, &mut b);
+        ea.mean(&s, &mut a).expect("evaluates");
+        eb.mean(&s, &mut b).expect("evaluates");
         assert_eq!(a, b);
     }
 }
