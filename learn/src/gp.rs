@@ -158,6 +158,7 @@ fn factorise(
             lambda,
             p.sigma_v,
             p.sigma_b,
+            &kernel.periodic_indices(),
         )?),
         None => None,
     };

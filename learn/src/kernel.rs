@@ -91,6 +91,15 @@ impl Kernel {
             .sum()
     }
 
+    /// The input indices of the periodic dimensions.
+    pub fn periodic_indices(&self) -> Vec<usize> {
+        self.dims
+            .iter()
+            .filter(|d| matches!(d.kind, DimKind::Periodic { .. }))
+            .map(|d| d.index)
+            .collect()
+    }
+
     /// The largest input index the kernel reads, plus one.
     pub fn input_len(&self) -> usize {
         self.dims.iter().map(|d| d.index + 1).max().unwrap_or(0)

@@ -7,6 +7,7 @@ mod advantage;
 mod evaluation;
 mod gp;
 mod inputs;
+mod periodic;
 mod policy_file;
 mod reps;
 mod reps_limits;
