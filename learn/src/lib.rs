@@ -37,3 +37,4 @@ pub use iteration::{
 pub mod presets;
 pub mod rollout;
 pub mod samples;
+mod support_set;
