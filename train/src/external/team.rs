@@ -85,6 +85,8 @@ pub struct FieldCounts {
 pub struct TrainerTeam {
     color: TeamColor,
     model: WorldModel,
+    /// The robots' spec (for a fresh tracker after a reset).
+    robot: vocab::RobotConfig,
     lcm: Lcm,
     safety: Area,
     slots: Vec<Slot>,
@@ -117,7 +119,8 @@ impl TrainerTeam {
     ) -> TrainerTeam {
         TrainerTeam {
             color,
-            model: WorldModel::new(color, TrackerConfig::default(), field, robot),
+            model: WorldModel::new(color, TrackerConfig::default(), field, robot.clone()),
+            robot,
             lcm,
             safety,
             slots: robots
@@ -154,6 +157,8 @@ impl TrainerTeam {
             );
             self.cut_off_all();
             self.counts.gaps.fetch_add(1, Ordering::Relaxed);
+            // A field that comes back starts afresh: a reset asked for before means nothing.
+            self.awaiting_reset = None;
             // Said once: the next frame starts the clock again.
             self.last_frame = None;
         }
@@ -230,25 +235,36 @@ impl NodeTeam for TrainerTeam {
     }
 
     fn on_vision(&mut self, frame: &VisionFrame) -> Result<FrameOutput, FrameRefused> {
+        // The field's clock went back: it was reset or started again. The tracker starts
+        // afresh too (nothing from before the reset may shape what follows it, or a resumed run
+        // would not repeat an uninterrupted one).
+        let restarted = matches!(self.last_frame,
+            Some((_, time)) if frame.send_time < time - engine::frame_check::RESET_BACK_S);
+        let started_again =
+            self.last_frame.is_none() && self.counts.frames.load(Ordering::Relaxed) > 0;
+        if restarted || started_again {
+            self.model = WorldModel::new(
+                self.color,
+                TrackerConfig::default(),
+                self.model.field().clone(),
+                self.robot.clone(),
+            );
+        }
         let world = self.model.on_vision(frame)?;
         self.counts.frames.fetch_add(1, Ordering::Relaxed);
-        match self.last_frame {
-            // The field's clock went back: it was reset or started again.
-            Some((_, time)) if world.time < time - engine::frame_check::RESET_BACK_S => {
-                self.counts.restarts.fetch_add(1, Ordering::Relaxed);
-                if self.awaiting_reset.take().is_some() {
-                    self.resets
-                        .store(super::robot::TELEPORT_TAKEN, Ordering::Relaxed);
-                } else {
-                    self.cut_off_all();
-                }
+        if restarted {
+            self.counts.restarts.fetch_add(1, Ordering::Relaxed);
+            if self.awaiting_reset.take().is_some() {
+                self.resets
+                    .store(super::robot::TELEPORT_TAKEN, Ordering::Relaxed);
+            } else {
+                self.cut_off_all();
             }
-            None if self.counts.frames.load(Ordering::Relaxed) > 1 => {
-                info!("VISION again: the learning goes on");
-            }
-            _ => {}
         }
-        self.last_frame = Some((Instant::now(), world.time));
+        if started_again {
+            info!("VISION again: the learning goes on");
+        }
+        self.last_frame = Some((Instant::now(), frame.send_time));
         let halted = world.game.referee_halts();
         if halted && !self.halted {
             warn!("HALT from the referee: every robot stands");
@@ -259,10 +275,17 @@ impl NodeTeam for TrainerTeam {
         if let Some(frames) = self.awaiting_reset.as_mut() {
             *frames += 1;
             if *frames > RESET_WAIT_FRAMES {
-                warn!("the field did not reset in {RESET_WAIT_FRAMES} frames: runs are not repeatable on it");
-                self.resets
-                    .store(super::robot::TELEPORT_REFUSED, Ordering::Relaxed);
                 self.awaiting_reset = None;
+                // A field that never reset does not take resets; one that did lost this one.
+                if self.resets.load(Ordering::Relaxed) == super::robot::TELEPORT_UNKNOWN {
+                    warn!(
+                        "the field did not reset in {RESET_WAIT_FRAMES} frames: runs are not repeatable on it"
+                    );
+                    self.resets
+                        .store(super::robot::TELEPORT_REFUSED, Ordering::Relaxed);
+                } else {
+                    warn!("a reset did not show in {RESET_WAIT_FRAMES} frames: this job starts without it");
+                }
             }
         }
         let withhold = self.awaiting_reset.is_some();

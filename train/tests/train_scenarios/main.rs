@@ -5,4 +5,5 @@ mod base_law;
 mod config_values;
 mod law_search;
 mod learning_from_scratch;
+mod safety_rectangle;
 mod sampler_limit;
