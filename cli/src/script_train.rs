@@ -87,7 +87,10 @@ impl UserData for LuaPolicy {
             }
             let n = this.0.action_names.len();
             let (mut mean, mut std) = (vec![0.0; n], vec![0.0; n]);
-            this.0.evaluator().mean_and_std(&state, &mut mean, &mut std);
+            this.0
+                .evaluator()
+                .mean_and_std(&state, &mut mean, &mut std)
+                .map_err(runtime)?;
             Ok((mean, std))
         });
     }
@@ -366,7 +369,9 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
             let mut a = [0.0; 3];
             for (i, &x) in xs.iter().enumerate() {
                 for (j, &v) in vs.iter().enumerate() {
-                    evaluator.mean(&[x, 0.0, 0.0, v, 0.0, 0.0], &mut a);
+                    evaluator
+                        .mean(&[x, 0.0, 0.0, v, 0.0, 0.0], &mut a)
+                        .map_err(runtime)?;
                     z[i][j] = a[action];
                 }
             }

@@ -235,7 +235,7 @@ fn train_external(
             let left = eta.borrow_mut().tick(done);
             on_iteration(l);
             say(
-                &bar,
+                bar,
                 format!("  {left}; checkpoint {}", checkpoints.path.display()),
             );
         },

@@ -41,7 +41,8 @@ fn main() {
         [0.0, 0.0, 0.5, 0.0, 0.0, 0.0],
     ] {
         let (mut m, mut sd) = ([0.0; 3], [0.0; 3]);
-        ev.mean_and_std(&s, &mut m, &mut sd);
+        ev.mean_and_std(&s, &mut m, &mut sd)
+            .expect("a finite state");
         let pd = pd_action(&gains, &s);
         println!("{s:?}: mean {:.3?} std {:.3?} pd {:.3?}", m, sd, pd);
     }

@@ -113,6 +113,51 @@ pub fn train(
     )
 }
 
+/// The log line of an iteration that made no update: the last evaluation stands (the prior's
+/// before the first update).
+fn unchanged_line(
+    state: &TrainState,
+    iteration: u32,
+    stats: &crate::sampler::SampleStats,
+    samples: usize,
+    started: Instant,
+) -> IterationLog {
+    let last = state.log.last();
+    let prior = state.prior_reference.as_ref();
+    let pick = |from_log: fn(&IterationLog) -> f64, from_prior: fn(&TrialSummary) -> f64| {
+        last.map(from_log)
+            .or(prior.map(from_prior))
+            .unwrap_or(f64::NAN)
+    };
+    IterationLog {
+        iteration,
+        samples,
+        rollouts: stats.rollouts,
+        border_returns: stats.border_returns,
+        dropped_non_finite: stats.dropped_non_finite,
+        batch_mean_reward: stats.mean_reward,
+        eval_return: pick(|l| l.eval_return, |p| p.mean_return),
+        eval_mean_offset_m: pick(|l| l.eval_mean_offset_m, |p| p.mean_offset_m),
+        eval_offset_ci95_m: pick(|l| l.eval_offset_ci95_m, |p| p.offset_ci95_m),
+        eval_median_offset_m: pick(|l| l.eval_median_offset_m, |p| p.median_offset_m),
+        eval_median_time_s: last
+            .map(|l| l.eval_median_time_s)
+            .or(prior.map(|p| p.median_time_s))
+            .flatten(),
+        eval_failures: last
+            .map(|l| l.eval_failures)
+            .or(prior.map(|p| p.failures))
+            .unwrap_or(0),
+        lambda: last.map(|l| l.lambda.clone()).unwrap_or_default(),
+        // No weights were made (JSON, and so a checkpoint, has no NaN).
+        eta: 0.0,
+        kl: 0.0,
+        reps_converged: false,
+        seconds: started.elapsed().as_secs_f64(),
+        robot_seconds: state.robot_seconds,
+    }
+}
+
 /// A part of a checkpoint that its later parts need (a checkpoint edited by hand).
 fn missing(what: &str) -> TrainError {
     TrainError::Config {
@@ -260,13 +305,27 @@ pub fn train_on(
             batches.remove(0);
         }
         let samples = Samples::concat(&batches);
-        let mut out = reps_iteration(
+        let mut out = match reps_iteration(
             &samples,
             &iteration_config,
             iteration,
             config.seed,
             created_by,
-        )?;
+        ) {
+            Ok(out) => out,
+            // A dual that did not converge gives no update: the policy stays as it was and the
+            // next iteration samples again (a run of hours on a real field must not end here).
+            Err(e @ learn::LearnError::NotConverged { .. }) => {
+                tracing::warn!("iteration {iteration}: {e}; no update, the policy stays");
+                let line = unchanged_line(state, iteration, &stats, samples.len(), started);
+                on_iteration(&line);
+                state.log.push(line);
+                state.batches = batches.iter().map(SamplesRecord::of).collect();
+                save(state, arena)?;
+                continue;
+            }
+            Err(e) => return Err(e.into()),
+        };
         out.policy.metadata.mean_reward = stats.mean_reward;
         let policy = Arc::new(out.policy);
         let evaluation = arena.evaluate_on(config, Some(policy.clone()), e.rollouts, e.seed)?;

@@ -55,7 +55,15 @@ impl Behaviour<'_> {
                 noise_scale,
             } => {
                 let (mut a, mut mean) = ([0.0; 3], [0.0; 3]);
-                evaluator.sample_scaled_with_mean(state, rng, *noise_scale, &mut a, &mut mean);
+                // The state comes from the tracker, six finite numbers: a refusal cannot
+                // happen, and would leave the robot standing (a zero action) rather than
+                // send what the policy could not compute.
+                if evaluator
+                    .sample_scaled_with_mean(state, rng, *noise_scale, &mut a, &mut mean)
+                    .is_err()
+                {
+                    (a, mean) = ([0.0; 3], [0.0; 3]);
+                }
                 (a, mean)
             }
         }

@@ -24,7 +24,7 @@ fn the_base_alone_policy_is_the_braking_law() {
         [0.01, 0.0, -0.02, 0.0, 0.0, 0.0],
     ] {
         let (mut mean, mut law) = ([0.0; 3], [0.0; 3]);
-        evaluator.mean(&state, &mut mean);
+        evaluator.mean(&state, &mut mean).expect("a mean");
         base.action(&state, &mut law);
         for a in 0..3 {
             assert!(
@@ -35,9 +35,13 @@ fn the_base_alone_policy_is_the_braking_law() {
     }
     // Far away it drives at the law's full speed; 0.5 m out at sqrt(2 a d) = 1.41 m/s.
     let mut mean = [0.0; 3];
-    evaluator.mean(&[3.0, 0.0, 0.0, 0.0, 0.0, 0.0], &mut mean);
+    evaluator
+        .mean(&[3.0, 0.0, 0.0, 0.0, 0.0, 0.0], &mut mean)
+        .expect("a mean");
     assert!((mean[0] - c.learner.braking.max_speed).abs() < 1e-9);
-    evaluator.mean(&[0.5, 0.0, 0.0, 0.0, 0.0, 0.0], &mut mean);
+    evaluator
+        .mean(&[0.5, 0.0, 0.0, 0.0, 0.0, 0.0], &mut mean)
+        .expect("a mean");
     assert!((mean[0] - 2.0f64.sqrt()).abs() < 1e-9, "{mean:?}");
 }
 

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use engine::geometry::{Pose, Vec2};
+use engine::geometry::Vec2;
 use engine::node::NodeTeam;
 use engine::world::TeamColor;
 use lcm_rs::Lcm;
