@@ -8,6 +8,36 @@
 -- WEIGHTING: "joint" (the dual's weights, eq. 9; configs/train.ron's) or "advantage" (the
 -- trainers send the mean action each sample explored around, which it needs).
 -- `stp train` is the same learning on the in-process fast path (no LCM), for long runs.
+--
+-- On an external field (`stp sim` in another process, a bridge, a real field) the whole
+-- two-stage training of `stp train --url` (law search, then the GP correction), with a
+-- checkpoint after every iteration:
+--
+--   stp run scripts/train_move.lua url=URL [robots=0,1,2] [team=yellow] [out=OUT.ron]
+--       [config=TRAIN.ron] [iterations=N] [resume=true]
+
+-- Named arguments (`key=value`) choose the external field.
+local named = {}
+for _, a in ipairs(stp.args) do
+  local k, v = a:match("^(%w+)=(.*)$")
+  if k then named[k] = v end
+end
+if named.url then
+  local robots = {}
+  for id in (named.robots or "0"):gmatch("%d+") do robots[#robots + 1] = math.tointeger(tonumber(id)) end
+  local config = stp.config(named.config)
+  if named.iterations then config.iterations = math.tointeger(tonumber(named.iterations)) end
+  local out = named.out or "target/train-move.ron"
+  local log = stp.train{ config = config, out = out, url = named.url, team = named.team or "yellow",
+    robots = robots, resume = named.resume == "true" }
+  for _, line in ipairs(log) do
+    print(string.format("iteration %d: eval return %.2f, offset %.4f m, %.0f robot-s",
+      line.iteration, line.eval_return, line.eval_mean_offset_m, line.robot_seconds))
+  end
+  print("policy: " .. out)
+  return
+end
+
 local iterations = tonumber(stp.args[1] or "4")
 local per_iteration = tonumber(stp.args[2] or "2000")
 local out = stp.args[3] or "target/train-move.ron"

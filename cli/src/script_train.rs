@@ -13,7 +13,9 @@
 //!   `pd_move`), a table;
 //! - `stp.train{ config=, out= }`: the whole fast-path training
 //!   (`stp train`): the per-iteration log as a list of tables, and the evaluation of the mean
-//!   the first batch explored around (where learning started);
+//!   the first batch explored around (where learning started); with `url=` (and `team=`,
+//!   `robots={...}`, `safety={x0, y0, x1, y1}`, `checkpoint=`, `resume=`, `sim_control=`,
+//!   `stop_after=`) the same on an external field (`stp train --url`);
 //! - `stp.compare{ moves=, seed=, policy=, skills={...}, matches=, minutes= }`: what
 //!   `stp compare` does, the report as a table;
 //! - `stp.sample{ policy=, count=, config=, exploration= }`: samples
@@ -33,6 +35,41 @@ use train::TrainConfig;
 
 use crate::collect::{FieldSettings, TrainingField};
 use crate::script_config::{config_table, default_train_config, only, train_config};
+
+/// `stp.train`'s external-field keys as `stp train`'s flags.
+fn external_args(t: &Table) -> mlua::Result<crate::train_external::ExternalArgs> {
+    let team = match t.get::<Option<String>>("team")?.as_deref() {
+        None | Some("yellow") => crate::ai::ColorArg::Yellow,
+        Some("blue") => crate::ai::ColorArg::Blue,
+        Some(other) => {
+            return Err(runtime(format!(
+                "stp.train: team {other:?} is not yellow or blue"
+            )))
+        }
+    };
+    let safety = match t.get::<Option<Vec<f64>>>("safety")? {
+        None => None,
+        Some(v) => Some(
+            crate::train_external::parse_rectangle(
+                &v.iter().map(f64::to_string).collect::<Vec<_>>().join(","),
+            )
+            .map_err(|e| runtime(format!("stp.train: safety: {e}")))?,
+        ),
+    };
+    Ok(crate::train_external::ExternalArgs {
+        url: t.get("url")?,
+        team,
+        robots: t
+            .get::<Option<Vec<u32>>>("robots")?
+            .unwrap_or_else(|| vec![0]),
+        safety,
+        robot: None,
+        checkpoint: t.get::<Option<String>>("checkpoint")?.map(PathBuf::from),
+        resume: t.get::<Option<bool>>("resume")?.unwrap_or(false),
+        no_sim_control: !t.get::<Option<bool>>("sim_control")?.unwrap_or(true),
+        stop_after: t.get("stop_after")?,
+    })
+}
 
 fn runtime(e: impl std::fmt::Display) -> mlua::Error {
     mlua::Error::runtime(e.to_string())
@@ -215,10 +252,49 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
         "train",
         lua.create_function(|lua, t: Option<Table>| {
             let t = t.unwrap_or(lua.create_table()?);
-            only(&t, "stp.train", &["config", "out"])?;
+            only(
+                &t,
+                "stp.train",
+                &[
+                    "config",
+                    "out",
+                    "url",
+                    "team",
+                    "robots",
+                    "safety",
+                    "checkpoint",
+                    "resume",
+                    "sim_control",
+                    "stop_after",
+                ],
+            )?;
             let config = train_config(lua, &t)?;
-            let outcome = train::run::train(&config, "stp.train (a script)", |_| {}, |_| {})
-                .map_err(runtime)?;
+            let outcome = match t.get::<Option<String>>("url")? {
+                None => train::run::train(&config, "stp.train (a script)", |_| {}, |_| {})
+                    .map_err(runtime)?,
+                Some(url) => {
+                    let external = external_args(&t)?;
+                    let out = t
+                        .get::<Option<String>>("out")?
+                        .unwrap_or_else(|| "target/train-move.ron".into());
+                    crate::train_external::train_on_field(
+                        &external,
+                        &url,
+                        &config,
+                        "stp.train (a script, on an external field)",
+                        std::path::Path::new(&out),
+                        &|line| eprintln!("{line}"),
+                        &|l| {
+                            format!(
+                                "law search {}: mean return {:.3}",
+                                l.iteration, l.mean_candidate_return
+                            )
+                        },
+                        |l| eprintln!("iteration {}: return {:.3}", l.iteration, l.eval_return),
+                    )
+                    .map_err(|e| runtime(format!("{e:#}")))?
+                }
+            };
             if let Some(out) = t.get::<Option<String>>("out")? {
                 learn::policy_file::save(&outcome.best, std::path::Path::new(&out))
                     .map_err(runtime)?;

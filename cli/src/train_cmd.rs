@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use train::run::{train, train_on, IterationLog, RunOptions, TrainOutcome};
+use train::run::{train, IterationLog};
 use train::TrainConfig;
 
 /// The shipped training config (built in too).
@@ -120,12 +120,13 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             on_iteration,
         )?,
         Some(url) => {
-            let outcome = train_external(
-                args,
+            let outcome = crate::train_external::train_on_field(
+                &args.external,
                 url,
                 &config,
                 &created_by,
-                &bar,
+                &args.out,
+                &|line| say(&bar, line),
                 &search_line,
                 on_iteration,
             )?;
@@ -199,60 +200,6 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         json_path.display()
     );
     Ok(())
-}
-
-/// The training on the field at `url`, from a checkpoint with --resume, one after every
-/// iteration; the law search's lines and every iteration with the time left.
-fn train_external(
-    args: &TrainArgs,
-    url: &str,
-    config: &TrainConfig,
-    created_by: &str,
-    bar: &indicatif::ProgressBar,
-    search_line: &dyn Fn(&train::law_search::LawSearchLog) -> String,
-    mut on_iteration: impl FnMut(&IterationLog),
-) -> Result<TrainOutcome> {
-    let (mut arena, mut state, checkpoints) =
-        crate::train_external::prepare(&args.external, url, config, &args.out)?;
-    let searches = config.law_search.as_ref().map_or(0, |s| s.iterations);
-    let done = state.search.as_ref().map_or(0, |s| s.done()) + state.log.len() as u32;
-    let mut eta = crate::train_external::Eta::new(searches + config.iterations, done);
-    let eta = std::cell::RefCell::new(&mut eta);
-    let options = RunOptions {
-        checkpoints: Some(checkpoints.clone()),
-        stop_after: args.external.stop_after,
-    };
-    let outcome = train_on(
-        &mut arena,
-        &mut state,
-        config,
-        created_by,
-        &mut |l| {
-            let left = eta.borrow_mut().tick(done);
-            say(bar, format!("{} ({left})", search_line(l)));
-        },
-        &mut |l| {
-            let left = eta.borrow_mut().tick(done);
-            on_iteration(l);
-            say(
-                bar,
-                format!("  {left}; checkpoint {}", checkpoints.path.display()),
-            );
-        },
-        &options,
-    )?;
-    let c = arena.counts();
-    use std::sync::atomic::Ordering::Relaxed;
-    println!(
-        "the field: {} frames, {} restarts, {} safety stops, {} gaps, {} teleports sent; {:.0} robot-s of driving",
-        c.frames.load(Relaxed),
-        c.restarts.load(Relaxed),
-        c.safety_stops.load(Relaxed),
-        c.gaps.load(Relaxed),
-        c.teleports_sent.load(Relaxed),
-        state.robot_seconds
-    );
-    Ok(outcome)
 }
 
 /// A line above the progress bar, or on stderr when there is no terminal to draw it on.

@@ -187,3 +187,58 @@ pub fn prepare(
     }
     Ok((arena, state, checkpoints))
 }
+
+/// The training on the field at `url`, from a checkpoint with --resume, one written after
+/// every iteration; `say` gets the law search's lines and the time left after each
+/// iteration, `on_iteration` every iteration's log line.
+#[allow(clippy::too_many_arguments)]
+pub fn train_on_field(
+    args: &ExternalArgs,
+    url: &str,
+    config: &TrainConfig,
+    created_by: &str,
+    out: &std::path::Path,
+    say: &dyn Fn(String),
+    search_line: &dyn Fn(&train::law_search::LawSearchLog) -> String,
+    mut on_iteration: impl FnMut(&train::run::IterationLog),
+) -> Result<train::run::TrainOutcome> {
+    let (mut arena, mut state, checkpoints) = prepare(args, url, config, out)?;
+    let searches = config.law_search.as_ref().map_or(0, |s| s.iterations);
+    let done = state.search.as_ref().map_or(0, |s| s.done()) + state.log.len() as u32;
+    let eta = std::cell::RefCell::new(Eta::new(searches + config.iterations, done));
+    let options = train::run::RunOptions {
+        checkpoints: Some(checkpoints.clone()),
+        stop_after: args.stop_after,
+    };
+    let outcome = train::run::train_on(
+        &mut arena,
+        &mut state,
+        config,
+        created_by,
+        &mut |l| {
+            let left = eta.borrow_mut().tick(done);
+            say(format!("{} ({left})", search_line(l)));
+        },
+        &mut |l| {
+            let left = eta.borrow_mut().tick(done);
+            on_iteration(l);
+            say(format!(
+                "  {left}; checkpoint {}",
+                checkpoints.path.display()
+            ));
+        },
+        &options,
+    )?;
+    let c = arena.counts();
+    use std::sync::atomic::Ordering::Relaxed;
+    println!(
+        "the field: {} frames, {} restarts, {} safety stops, {} gaps, {} teleports sent; {:.0} robot-s of driving",
+        c.frames.load(Relaxed),
+        c.restarts.load(Relaxed),
+        c.safety_stops.load(Relaxed),
+        c.gaps.load(Relaxed),
+        c.teleports_sent.load(Relaxed),
+        state.robot_seconds
+    );
+    Ok(outcome)
+}
