@@ -57,6 +57,7 @@ fn stp_train_writes_a_policy_and_its_log() {
         "train.ron",
         &[
             ("samples_per_iteration: 2000", "samples_per_iteration: 300"),
+            ("value_centres: 300", "value_centres: 100"),
             ("rollouts: 100", "rollouts: 5"),
             ("iterations: 15,", "iterations: 2,"),
             ("candidates: 16,", "candidates: 4,"),
@@ -222,6 +223,7 @@ c.model, c.realism, c.iterations, c.samples_per_iteration = "ideal", "none", 1, 
 c.learner.base, c.law_search, c.learner.scale_bounds = "none", nil, nil
 c.evaluation.rollouts, c.first_batch, c.initial_noise = 2, "prior", { 1.0, 1.0, 2.0 }
 c.exploration.start, c.exploration.decay = 1.0, 1.0
+c.learner.value_centres = 50
 local log = stp.train{ config = c }
 assert(#log == 1 and log[1].eval_return < 0)"#,
     )

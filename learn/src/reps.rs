@@ -289,6 +289,14 @@ pub fn solve(problem: &RepsProblem<'_>, config: &RepsConfig) -> Result<RepsSolut
             }
         }
     }
+    // Out of steps with the gradient within its tolerance: the KL bound and the feature match
+    // hold; what kept the decrement from vanishing is a nearly flat direction of an
+    // ill-conditioned Hessian, along which the dual hardly changes. A dual running off
+    // (eta without bound, in standardised units) is not a solution however small its gradient.
+    if !settled && iterations >= config.max_iterations {
+        settled = largest_gradient(&current.dual) <= config.gradient_tolerance
+            && current.eta < MAX_STANDARDISED_ETA;
+    }
     let Point { eta, alpha, dual } = current;
     let max = dual.delta.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     let relative_weights = dual.delta.iter().map(|d| ((d - max) / eta).exp()).collect();
@@ -309,6 +317,10 @@ pub fn solve(problem: &RepsProblem<'_>, config: &RepsConfig) -> Result<RepsSolut
         converged: settled && finite,
     })
 }
+
+/// The largest temperature a solve may end at, in standardised reward units (rewards of
+/// deviation one): far beyond it the weights are uniform to machine precision.
+const MAX_STANDARDISED_ETA: f64 = 1e8;
 
 /// The Newton direction at the current point (damped until the Hessian factorises).
 fn newton_step(

@@ -304,6 +304,18 @@ impl TrainConfig {
         within("learner.fade_radius", l.fade_radius, 0.0, 10.0)?;
         positive("learner.epsilon", l.epsilon, 100.0)?;
         count("learner.value_centres", l.value_centres as u64, 1, 10_000)?;
+        // As many value centres as samples make the dual unbounded (its features can match
+        // any rewards): the first iteration learns from one batch.
+        if l.value_centres * 2 > self.samples_per_iteration {
+            return Err(FieldError::new(
+                "learner.value_centres",
+                format!(
+                    "{} is more than half of samples_per_iteration ({}); the REPS dual is \
+                     unbounded with about as many value centres as samples",
+                    l.value_centres, self.samples_per_iteration
+                ),
+            ));
+        }
         interval("learner.lambda_bounds", l.lambda_bounds, 0.0, 1e6, false)?;
         positive("learner.bandwidth_factor", l.bandwidth_factor, 1000.0)?;
         if let Some(bounds) = l.scale_bounds {

@@ -369,7 +369,12 @@ pub fn train_on(
     }
     let best = state.best.clone().ok_or_else(|| TrainError::Config {
         path: "training config".into(),
-        detail: "iterations must be at least 1".into(),
+        detail: if state.log.is_empty() {
+            "iterations must be at least 1".into()
+        } else {
+            "no iteration made an update: every REPS dual failed to converge (see the warnings)"
+                .into()
+        },
     })?;
     let law_search = match (&state.search, &state.start_reference) {
         (Some(search), Some(start)) => Some((search.log.clone(), start.clone())),

@@ -80,3 +80,16 @@ fn a_border_margin_wider_than_half_the_field_is_refused() {
     let e = config.check().expect_err("5 m");
     assert!(e.starts_with("sampling.border_margin:"), "{e}");
 }
+
+#[test]
+fn about_as_many_value_centres_as_samples_are_refused_naming_both() {
+    let text = TRAIN_RON.replace("samples_per_iteration: 2000", "samples_per_iteration: 500");
+    let e = TrainConfig::from_ron("train.ron", &text).expect_err("300 centres for 500 samples");
+    let e = e.to_string();
+    assert!(
+        e.contains("learner.value_centres") && e.contains("samples_per_iteration (500)"),
+        "{e}"
+    );
+    let text = TRAIN_RON.replace("samples_per_iteration: 2000", "samples_per_iteration: 600");
+    assert!(TrainConfig::from_ron("train.ron", &text).is_ok());
+}
