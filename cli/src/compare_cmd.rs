@@ -6,6 +6,7 @@
 //! (`compare_matches`).
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -61,6 +62,16 @@ pub struct CompareArgs {
     /// Write everything here as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// The robot driven in the moves, a robot file (default: the built-in robot): a variant
+    /// such as `configs/robots/heavy.ron` (`trajectory_move` and `gp_move` plan with its spec).
+    #[arg(long)]
+    pub robot: Option<PathBuf>,
+    /// The realism profile of the `wheels` moves.
+    #[arg(long, default_value = "realistic")]
+    pub realism: String,
+    /// The robot models the moves run on, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "ideal,wheels")]
+    pub models: Vec<crate::sim_cmd::ModelArg>,
 }
 
 pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
@@ -77,7 +88,41 @@ pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
     }
     let registry = skills::registry_with(store.clone());
     let clock = Instant::now();
-    let results = run_moves(&args.skills, args.moves, args.seed, &registry)?;
+    // The policy's base law alone, as a row of its own beside gp_move: the ablation of what
+    // the GP correction adds.
+    let base_law = match (
+        &store.get(None).0,
+        args.skills.contains(&skills::MoveSkill::GpMove),
+    ) {
+        (Ok(policy), true) => train::evaluation::base_law_of(policy)?.map(|base| {
+            store.insert(
+                Path::new(crate::compare_moves::BASE_LAW_POLICY),
+                Arc::new(base),
+            );
+        }),
+        _ => None,
+    };
+    let robot = match &args.robot {
+        Some(path) => {
+            let text = vocab::read_config_file(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            Some(Arc::new(
+                vocab::RobotConfig::from_ron(&path.display().to_string(), &text)
+                    .map_err(anyhow::Error::msg)?,
+            ))
+        }
+        None => None,
+    };
+    let plan = crate::compare_moves::MovePlan {
+        skills: &args.skills,
+        base_law: base_law.is_some(),
+        moves: args.moves,
+        seed: args.seed,
+        robot,
+        realism: &args.realism,
+        models: args.models.iter().map(|m| (*m).into()).collect(),
+    };
+    let results = run_moves(&plan, &registry)?;
     let moves_wall_s = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let matches = play_matches(&MatchPlan {
@@ -90,6 +135,8 @@ pub fn compare(args: &CompareArgs) -> Result<serde_json::Value> {
     Ok(json!({
         "moves_seed": args.seed,
         "policy": args.policy.display().to_string(),
+        "robot": args.robot.as_ref().map(|p| p.display().to_string()),
+        "realism": args.realism,
         "results": results,
         "match_summary": summary(&matches),
         "matches": matches,

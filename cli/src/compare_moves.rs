@@ -6,14 +6,63 @@
 use anyhow::{Context, Result};
 use serde_json::{json, Value};
 use sim::ModelKind;
-use skills::{MoveSkill, SkillRegistry};
+use skills::{MoveSkill, SkillCommand, SkillRegistry};
 use train::trials::{run_trials, MoveResult, TrialSettings};
 
-/// The profiles of the comparison: name, model, realism profile.
-pub const PROFILES: [(&str, ModelKind, &str); 2] = [
-    ("ideal", ModelKind::Ideal, "none"),
-    ("wheels_realistic", ModelKind::Wheels, "realistic"),
-];
+/// The policy name `gp_move` finds the compared policy's base law alone under.
+pub const BASE_LAW_POLICY: &str = "<base law>";
+
+/// What the moves of a comparison are.
+pub struct MovePlan<'a> {
+    pub skills: &'a [MoveSkill],
+    /// A `base_law` row after `gp_move`: `gp_move` with [`BASE_LAW_POLICY`].
+    pub base_law: bool,
+    pub moves: usize,
+    pub seed: u64,
+    /// The robot driven (None: the built-in one).
+    pub robot: Option<std::sync::Arc<vocab::RobotConfig>>,
+    /// The realism profile of the `wheels` moves (`ideal` runs without).
+    pub realism: &'a str,
+    pub models: Vec<ModelKind>,
+}
+
+impl MovePlan<'_> {
+    /// The profiles: name, model, realism profile.
+    fn profiles(&self) -> Vec<(String, ModelKind, String)> {
+        self.models
+            .iter()
+            .map(|&model| match model {
+                ModelKind::Ideal => ("ideal".to_string(), model, "none".to_string()),
+                ModelKind::Wheels => (
+                    format!("wheels_{}", self.realism),
+                    model,
+                    self.realism.to_string(),
+                ),
+            })
+            .collect()
+    }
+
+    /// The rows' skills: each skill's name and its command.
+    fn commands(&self) -> Vec<(String, SkillCommand)> {
+        let mut out = Vec::new();
+        for skill in self.skills {
+            out.push((
+                skill.to_string(),
+                skill.to(engine::geometry::Pose::default()),
+            ));
+            if *skill == MoveSkill::GpMove && self.base_law {
+                out.push((
+                    "base_law".to_string(),
+                    SkillCommand::GpMove(skills::gp_move::GpMoveParams {
+                        policy: Some(BASE_LAW_POLICY.into()),
+                        ..Default::default()
+                    }),
+                ));
+            }
+        }
+        out
+    }
+}
 
 /// The seconds a move may take before it counts as failed.
 const LIMIT_S: f64 = 8.0;
@@ -39,25 +88,20 @@ fn largest(moves: &[MoveResult], key: impl Fn(&MoveResult) -> f64) -> Value {
         .map_or(Value::Null, move_json)
 }
 
-/// One row per profile and skill, in the order of `PROFILES` and `skills`.
-pub fn run_moves(
-    skills: &[MoveSkill],
-    moves: usize,
-    seed: u64,
-    registry: &SkillRegistry,
-) -> Result<Vec<Value>> {
+/// One row per profile and skill, in the order of the plan's models and skills.
+pub fn run_moves(plan: &MovePlan<'_>, registry: &SkillRegistry) -> Result<Vec<Value>> {
     let mut rows = Vec::new();
-    for (profile, model, realism) in PROFILES {
-        for skill in skills {
-            let command = skill.to(engine::geometry::Pose::default());
-            let mut settings = TrialSettings::new(command, model, realism, moves, seed);
+    for (profile, model, realism) in plan.profiles() {
+        for (skill, command) in plan.commands() {
+            let mut settings = TrialSettings::new(command, model, &realism, plan.moves, plan.seed);
+            settings.robot = plan.robot.clone();
             settings.limit_s = LIMIT_S;
-            let s = run_trials(&settings, registry).with_context(|| skill.to_string())?;
+            let s = run_trials(&settings, registry).with_context(|| skill.clone())?;
             let bound = train::trials::median(s.moves.iter().map(|m| m.bound_s).collect());
             let mut row = json!({
                 "profile": profile,
                 "skill": skill,
-                "moves": moves,
+                "moves": plan.moves,
                 "median_time_s": s.median_time_s,
                 "p95_time_s": s.p95_time_s,
                 "median_bound_s": bound,

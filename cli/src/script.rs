@@ -202,6 +202,7 @@ pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
         lua.create_function(|lua, (path, value): (String, Value)| {
             let json: serde_json::Value = lua.from_value(value)?;
             let text = serde_json::to_string_pretty(&json).map_err(mlua::Error::external)?;
+            crate::script::parent_dir(&path)?;
             std::fs::write(&path, text).map_err(|e| mlua::Error::runtime(format!("{path}: {e}")))
         })?,
     )?;
@@ -236,4 +237,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
 
 fn display(path: &Path) -> String {
     path.display().to_string()
+}
+
+/// Makes the folder a script writes `path` into (a script cannot make folders itself).
+pub fn parent_dir(path: &str) -> mlua::Result<()> {
+    match std::path::Path::new(path).parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => std::fs::create_dir_all(dir)
+            .map_err(|e| mlua::Error::runtime(format!("{}: {e}", dir.display()))),
+        _ => Ok(()),
+    }
 }

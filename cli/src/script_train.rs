@@ -16,8 +16,8 @@
 //!   the first batch explored around (where learning started); with `url=` (and `team=`,
 //!   `robots={...}`, `safety={x0, y0, x1, y1}`, `checkpoint=`, `resume=`, `sim_control=`,
 //!   `stop_after=`) the same on an external field (`stp train --url`);
-//! - `stp.compare{ moves=, seed=, policy=, skills={...}, matches=, minutes= }`: what
-//!   `stp compare` does, the report as a table;
+//! - `stp.compare{ moves=, seed=, policy=, skills={...}, matches=, minutes=, robot=,
+//!   realism=, models={...} }`: what `stp compare` does, the report as a table;
 //! - `stp.sample{ policy=, count=, config=, exploration= }`: samples
 //!   from the in-process field (no policy: the noisy PD law), with stats;
 //! - `stp.plot{ kind = "lines" | "bars", path=, title=, x_label=, y_label=, series= }`:
@@ -110,6 +110,7 @@ struct LuaPolicy(learn::MultiGpPolicy);
 impl UserData for LuaPolicy {
     fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
         methods.add_method("save", |_, this, path: String| {
+            crate::script::parent_dir(&path)?;
             learn::policy_file::save(&this.0, std::path::Path::new(&path)).map_err(runtime)
         });
         // The action the policy takes (its mean, limits applied) and the GP deviations at a
@@ -296,6 +297,7 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                 }
             };
             if let Some(out) = t.get::<Option<String>>("out")? {
+                crate::script::parent_dir(&out)?;
                 learn::policy_file::save(&outcome.best, std::path::Path::new(&out))
                     .map_err(runtime)?;
             }
@@ -318,8 +320,24 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                     .map_or(defaults.policy, PathBuf::from),
                 matches: t.get::<Option<u64>>("matches")?.unwrap_or(defaults.matches),
                 minutes: t.get::<Option<f64>>("minutes")?.unwrap_or(defaults.minutes),
+                robot: t.get::<Option<String>>("robot")?.map(PathBuf::from),
+                realism: t
+                    .get::<Option<String>>("realism")?
+                    .unwrap_or(defaults.realism.clone()),
                 ..defaults
             };
+            if let Some(list) = t.get::<Option<Vec<String>>>("models")? {
+                args.models = list
+                    .iter()
+                    .map(|m| match m.as_str() {
+                        "ideal" => Ok(crate::sim_cmd::ModelArg::Ideal),
+                        "wheels" => Ok(crate::sim_cmd::ModelArg::Wheels),
+                        other => Err(runtime(format!(
+                            "stp.compare: models: {other:?} is not ideal or wheels"
+                        ))),
+                    })
+                    .collect::<mlua::Result<_>>()?;
+            }
             if let Some(list) = t.get::<Option<Vec<String>>>("skills")? {
                 args.skills = list
                     .iter()

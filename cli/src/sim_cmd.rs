@@ -18,6 +18,15 @@ pub enum ModelArg {
     Wheels,
 }
 
+impl From<ModelArg> for ModelKind {
+    fn from(m: ModelArg) -> ModelKind {
+        match m {
+            ModelArg::Ideal => ModelKind::Ideal,
+            ModelArg::Wheels => ModelKind::Wheels,
+        }
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct SimArgs {
     /// Simulator config (RON); the files it names are read relative to it. Without it the
@@ -138,10 +147,7 @@ pub fn load_config(args: &SimArgs) -> Result<SimConfig> {
         };
     }
     if let Some(model) = args.model {
-        config.model = match model {
-            ModelArg::Ideal => ModelKind::Ideal,
-            ModelArg::Wheels => ModelKind::Wheels,
-        };
+        config.model = model.into();
     }
     if let Some(name) = &args.realism {
         config.realism = config.realism_source.load(name)?;

@@ -141,6 +141,11 @@ pub fn prepare(
             .clone()
             .unwrap_or_else(|| out.with_extension("checkpoint.json")),
     };
+    if let Some(dir) = checkpoints.path.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
+        }
+    }
     let state = if args.resume {
         let state = Checkpoints::read(&checkpoints.path, config)?;
         eprintln!(

@@ -32,7 +32,18 @@ fn compare_reports_the_path_measures_and_a_match_summary_that_adds_up() {
     let report = read_json(&json);
 
     let results = report["results"].as_array().expect("results");
-    assert_eq!(results.len(), 6, "two profiles, three skills");
+    assert_eq!(
+        results.len(),
+        8,
+        "two profiles, three skills and the shipped policy's base law alone"
+    );
+    let skills: Vec<&str> = results.iter().filter_map(|r| r["skill"].as_str()).collect();
+    assert_eq!(
+        &skills[..4],
+        ["pd_move", "trajectory_move", "gp_move", "base_law"]
+    );
+    // The base law is the policy without its correction: it drives its own way.
+    assert_ne!(results[2]["median_offset_m"], results[3]["median_offset_m"]);
     for r in results {
         for key in [
             "median_lateral_deviation_m",

@@ -1,7 +1,10 @@
-//! What a robot config can do on the `wheels` model: the acceleration from rest in its weakest
-//! direction, the deceleration to a stop from 2 m/s in its weakest direction, and the angular
-//! acceleration from rest, each with the firmware limits of the file in between (the numbers a
-//! robot file's `achievable` block states; the spec's move skills plan with them).
+//! What a robot config can do on the `wheels` model, measured as `configs/robot.ron` states
+//! its `achievable` block: the mean acceleration from rest to 2 m/s and the deceleration from
+//! there to a stop (`v^2 / 2d`), each in the weakest of 24 field directions (the heading held),
+//! and the angular
+//! acceleration from rest to 5 rad/s, with the file's firmware limits in between. The file's
+//! `angular_acceleration` is a planning choice below what the robot spins up at (see its
+//! comment); compare a variant's spin-up with the built-in robot's.
 //!
 //!   cargo run --release -p sim --example achievable -- [ROBOT.ron]
 
@@ -10,7 +13,8 @@ use sim::config::TeamColor;
 use sim::{ModelKind, SimConfig, Simulator};
 use vocab::geometry::{Pose, Vec2};
 
-fn simulator(robot: &vocab::RobotConfig) -> Simulator {
+/// A field with the robot at rest at `at`, heading along x.
+fn simulator(robot: &vocab::RobotConfig, at: Vec2) -> Simulator {
     let mut config = SimConfig::builtin().expect("the built-in simulator config");
     config.model = ModelKind::Wheels;
     config.robot = robot.clone();
@@ -22,13 +26,28 @@ fn simulator(robot: &vocab::RobotConfig) -> Simulator {
         .load("none")
         .expect("the none profile");
     let mut sim = Simulator::new(config);
-    sim.teleport(TeamColor::Yellow, 0, Pose::default())
+    let pose = Pose {
+        x: at.x,
+        y: at.y,
+        theta: 0.0,
+    };
+    sim.teleport(TeamColor::Yellow, 0, pose)
         .expect("a robot to place");
     sim
 }
 
-/// Sends one robot-frame command and advances one control period.
+/// Sends `command` for one control period: a field-frame velocity (turned into the robot
+/// frame at the heading now, the heading held at zero) or, for a spin, a turn rate alone.
 fn step(sim: &mut Simulator, command: [f64; 3]) {
+    let heading = sim.world.robots[0].heading;
+    let (v, omega) = if command[2] != 0.0 {
+        (Vec2::zeros(), command[2])
+    } else {
+        (
+            vocab::geometry::to_robot_frame(Vec2::new(command[0], command[1]), heading),
+            -5.0 * heading,
+        )
+    };
     let message = TeamCommands {
         frame_number: 0,
         team: 0,
@@ -36,9 +55,9 @@ fn step(sim: &mut Simulator, command: [f64; 3]) {
         commands: vec![RobotCommand {
             id: 0,
             velocity: Twist2d {
-                vx: command[0],
-                vy: command[1],
-                omega: command[2],
+                vx: v.x,
+                vy: v.y,
+                omega,
             },
             ..RobotCommand::default()
         }],
@@ -47,7 +66,7 @@ fn step(sim: &mut Simulator, command: [f64; 3]) {
     sim.advance();
 }
 
-/// Time for the robot's speed to pass `to` while `command` is held, s (None: not in 5 s).
+/// Time until `done` while `command` is held, s (None: not in 5 s).
 fn time_until(
     sim: &mut Simulator,
     command: [f64; 3],
@@ -72,6 +91,7 @@ fn main() {
         None => vocab::RobotConfig::builtin().expect("the built-in robot"),
     };
     let speed = |sim: &Simulator| sim.world.robots[0].velocity.norm();
+    let position = |sim: &Simulator| sim.world.robots[0].position;
     let (mut acceleration, mut deceleration) = (f64::INFINITY, f64::INFINITY);
     for k in 0..24 {
         let angle = (k as f64 * 15.0).to_radians();
@@ -81,19 +101,24 @@ fn main() {
             d.y * robot.limits.max_speed,
             0.0,
         ];
-        // From rest to 1 m/s.
-        let mut sim = simulator(&robot);
-        if let Some(t) = time_until(&mut sim, full, |s| speed(s) >= 1.0) {
-            acceleration = acceleration.min(1.0 / t);
+        // From rest to 2 m/s, from where there is room to stop again inside the field.
+        let mut sim = simulator(&robot, d * -2.8);
+        if let Some(t) = time_until(&mut sim, full, |s| speed(s) >= 2.0) {
+            acceleration = acceleration.min(2.0 / t);
         }
-        // Up to 2 m/s, then a stop.
-        let to_two = [d.x * 2.0, d.y * 2.0, 0.0];
-        let _ = time_until(&mut sim, to_two, |s| speed(s) >= 1.98);
+        let (v0, from) = (speed(&sim), position(&sim));
         if let Some(t) = time_until(&mut sim, [0.0; 3], |s| speed(s) <= 0.05) {
-            deceleration = deceleration.min(1.95 / t);
+            let distance = (position(&sim) - from).norm();
+            if std::env::var_os("ACHIEVABLE_DEBUG").is_some() {
+                eprintln!(
+                    "{:5.0} deg: from {v0:.2} m/s, stopped in {t:.2} s over {distance:.2} m",
+                    angle.to_degrees()
+                );
+            }
+            deceleration = deceleration.min(v0 * v0 / (2.0 * distance.max(1e-6)));
         }
     }
-    let mut sim = simulator(&robot);
+    let mut sim = simulator(&robot, Vec2::zeros());
     let spin = [0.0, 0.0, robot.limits.max_angular_speed];
     let angular = time_until(&mut sim, spin, |s| s.world.robots[0].angular.abs() >= 5.0)
         .map_or(0.0, |t| 5.0 / t);

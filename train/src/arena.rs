@@ -82,7 +82,12 @@ pub struct InProcess {
 impl InProcess {
     pub fn new(config: &TrainConfig) -> Result<InProcess, TrainError> {
         Ok(InProcess {
-            field: FieldRobot::new(config.model, &config.realism, config.seed)?,
+            field: FieldRobot::with_robot(
+                config.model,
+                &config.realism,
+                config.seed,
+                config.robot_spec()?.as_ref(),
+            )?,
             rng: Pcg64Mcg::seed_from_u64(config.seed),
             robot_seconds: 0.0,
         })

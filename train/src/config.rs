@@ -161,6 +161,10 @@ pub struct TrainConfig {
     pub seed: u64,
     pub model: ModelKind,
     pub realism: String,
+    /// The robot trained on, a robot file (`configs/robot.ron`'s form; relative to the config
+    /// file); None: the built-in robot. Its spec is the simulated robot's too.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<std::path::PathBuf>,
     pub iterations: u32,
     pub samples_per_iteration: usize,
     /// REPS learns from the last this many batches (1: only the newest).
@@ -190,6 +194,7 @@ impl Default for TrainConfig {
             seed: 1,
             model: ModelKind::Wheels,
             realism: "realistic".into(),
+            robot: None,
             iterations: 10,
             samples_per_iteration: 3000,
             keep_batches: 1,
@@ -224,7 +229,29 @@ impl TrainConfig {
             path: path.display().to_string(),
             detail: e.to_string(),
         })?;
-        Self::from_ron(&path.display().to_string(), &text)
+        let mut config = Self::from_ron(&path.display().to_string(), &text)?;
+        if let (Some(robot), Some(dir)) = (&config.robot, path.parent()) {
+            if robot.is_relative() {
+                config.robot = Some(dir.join(robot));
+            }
+        }
+        config.robot_spec()?;
+        Ok(config)
+    }
+
+    /// The robot the config names, read and checked (None: the built-in one).
+    pub fn robot_spec(&self) -> Result<Option<vocab::RobotConfig>, TrainError> {
+        let Some(path) = &self.robot else {
+            return Ok(None);
+        };
+        let bad = |detail: String| TrainError::Config {
+            path: path.display().to_string(),
+            detail,
+        };
+        let text = vocab::read_config_file(path).map_err(|e| bad(e.to_string()))?;
+        vocab::RobotConfig::from_ron(&path.display().to_string(), &text)
+            .map(Some)
+            .map_err(bad)
     }
 
     /// A training config's text, checked; `origin` (the file) names it in errors.

@@ -69,6 +69,42 @@ pub fn zero_correction_policy(
     })
 }
 
+/// `policy`'s base law alone (its GPs replaced by ones that know nothing, with the same
+/// kernels): the ablation of what the GP correction adds. None for a policy without a base.
+pub fn base_law_of(policy: &MultiGpPolicy) -> Result<Option<MultiGpPolicy>, TrainError> {
+    let Some(base) = policy.base.clone() else {
+        return Ok(None);
+    };
+    let inputs = Mat::<f64>::zeros(1, policy.state_names.len());
+    let gps = policy
+        .gps
+        .iter()
+        .map(|gp| {
+            let data = learn::GpData {
+                inputs: inputs.as_ref(),
+                targets: &[0.0],
+                weights: &[1.0],
+            };
+            learn::WeightedGp::fit(&gp.kernel, data, 1.0, None)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Some(MultiGpPolicy {
+        gps,
+        support: learn::SupportRecord {
+            method: "none (base law alone)".into(),
+            max_points: 0,
+            from_samples: 0,
+            chosen: 1,
+        },
+        metadata: learn::PolicyMetadata {
+            created_by: format!("the base law of {}", policy.metadata.created_by),
+            ..policy.metadata.clone()
+        },
+        base: Some(base),
+        ..policy.clone()
+    }))
+}
+
 /// Evaluates `policy`'s mean (or, with None, `pd_move`) on the configuration's evaluation set.
 pub fn evaluate(
     config: &TrainConfig,
@@ -86,7 +122,8 @@ pub fn evaluate_on(
     count: usize,
     seed: u64,
 ) -> Result<TrialSummary, TrainError> {
-    let (settings, registry) = trial_setup(config, policy, count, seed);
+    let (mut settings, registry) = trial_setup(config, policy, count, seed);
+    settings.robot = config.robot_spec()?.map(std::sync::Arc::new);
     run_trials(&settings, &registry)
 }
 

@@ -40,7 +40,20 @@ fn world_model(config: &sim::SimConfig) -> WorldModel {
 impl FieldRobot {
     /// A field with one yellow robot (id 0), no referee, the model and realism profile named.
     pub fn new(model: ModelKind, realism: &str, seed: u64) -> Result<FieldRobot, TrainError> {
+        Self::with_robot(model, realism, seed, None)
+    }
+
+    /// As `new`, with `robot` (None: the built-in one) as the simulated robot and its spec.
+    pub fn with_robot(
+        model: ModelKind,
+        realism: &str,
+        seed: u64,
+        robot: Option<&vocab::RobotConfig>,
+    ) -> Result<FieldRobot, TrainError> {
         let mut config = sim::SimConfig::builtin().map_err(|e| TrainError::Sim(e.to_string()))?;
+        if let Some(robot) = robot {
+            config.robot = robot.clone();
+        }
         config.model = model;
         config.robots.yellow = 1;
         config.robots.blue = 0;

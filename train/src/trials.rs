@@ -36,6 +36,8 @@ pub struct TrialSettings {
     pub full_length: bool,
     pub reward: MoveReward,
     pub sample_period_s: f64,
+    /// The robot driven (None: the built-in one).
+    pub robot: Option<std::sync::Arc<vocab::RobotConfig>>,
 }
 
 impl TrialSettings {
@@ -56,6 +58,7 @@ impl TrialSettings {
             full_length: false,
             reward: MoveReward::default(),
             sample_period_s: 0.04,
+            robot: None,
         }
     }
 }
@@ -170,10 +173,11 @@ pub fn run_trials(
         .into_iter()
         .enumerate()
     {
-        let mut field = FieldRobot::new(
+        let mut field = FieldRobot::with_robot(
             settings.model,
             &settings.realism,
             settings.seed.wrapping_add(k as u64),
+            settings.robot.as_deref(),
         )?;
         field.teleport(start)?;
         let result = one_move(&mut field, settings, registry, start, target)?;
