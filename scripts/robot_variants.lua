@@ -2,8 +2,8 @@
 -- wheels model, the variant's realism profile: pd_move, trajectory_move with the variant's
 -- spec, the shipped gp_move, its base law alone, and gp_move retrained on the variant (the
 -- shipped training config with the variant's robot and profile); the same held-out moves for
--- all. The table goes to stdout, everything to OUT_DIR/variants.json, the retrained policies to
--- OUT_DIR/NAME.ron.
+-- all. The table goes to stdout, each variant's figures to OUT_DIR/NAME.json and its retrained
+-- policy to OUT_DIR/NAME.ron (VARIANT names which to run; all without).
 --
 --   stp run scripts/robot_variants.lua [MOVES] [OUT_DIR] [VARIANT ...]
 local moves = tonumber(stp.args[1] or "200")
@@ -51,10 +51,10 @@ for _, v in ipairs(variants) do
         failures = r.failures, p95_time_s = r.p95_time_s } or nil
     end
     rows[#rows + 1] = entry
+    stp.write_json(dir .. "/" .. v.name .. ".json", entry)
   end
 end
 
-stp.write_json(dir .. "/variants.json", rows)
 local columns = { "pd_move", "trajectory_move", "gp_move shipped", "base_law shipped",
   "gp_move retrained", "base_law retrained" }
 print("\nmedian time s / median offset mm / failures, " .. moves .. " moves each")

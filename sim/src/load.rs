@@ -35,11 +35,15 @@ const BUILTIN_FIELD_B: &str = include_str!("../../configs/field_div_b.ron");
 const BUILTIN_FIELD_A: &str = include_str!("../../configs/field_div_a.ron");
 const BUILTIN_ROBOT: &str = include_str!("../../configs/robot.ron");
 const BUILTIN_BALL: &str = include_str!("../../configs/ball.ron");
-const BUILTIN_REALISM: [(&str, &str); 2] = [
+const BUILTIN_REALISM: [(&str, &str); 3] = [
     ("none", include_str!("../../configs/realism/none.ron")),
     (
         "realistic",
         include_str!("../../configs/realism/realistic.ron"),
+    ),
+    (
+        "slow_radio",
+        include_str!("../../configs/realism/slow_radio.ron"),
     ),
 ];
 

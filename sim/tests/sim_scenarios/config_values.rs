@@ -263,3 +263,40 @@ fn a_robot_teleported_faster_than_its_motors_drive_is_no_panic() {
     }
     assert!(sim.world.robots[0].velocity.norm() < 25.0);
 }
+
+/// The shipped robot variants and every realism profile load and run: each profile file is
+/// built in under its name (a run anywhere finds it), and each robot file is a robot.
+#[test]
+fn the_shipped_robot_variants_and_realism_profiles_load_and_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs");
+    let builtin = SimConfig::builtin().expect("the built-in config");
+    let mut profiles = 0;
+    for entry in std::fs::read_dir(root.join("realism")).expect("configs/realism") {
+        let path = entry.expect("an entry").path();
+        let name = path.file_stem().and_then(|s| s.to_str()).expect("a name");
+        let built_in = builtin
+            .realism_source
+            .load(name)
+            .unwrap_or_else(|e| panic!("{name} is not built in: {e}"));
+        let from_file: sim::config::RealismProfile = vocab::config_file::parse_ron(
+            &std::fs::read_to_string(&path).expect("read"),
+            &path.display().to_string(),
+        )
+        .expect("parses");
+        assert_eq!(built_in, from_file, "{name}: the built-in copy is the file");
+        profiles += 1;
+    }
+    assert!(profiles >= 3);
+    for entry in std::fs::read_dir(root.join("robots")).expect("configs/robots") {
+        let path = entry.expect("an entry").path();
+        let text = std::fs::read_to_string(&path).expect("read");
+        let robot = vocab::RobotConfig::from_ron(&path.display().to_string(), &text)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let mut config = builtin.clone();
+        config.robot = robot;
+        let mut sim = Simulator::new(config);
+        for _ in 0..10 {
+            sim.advance();
+        }
+    }
+}
