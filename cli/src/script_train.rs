@@ -13,7 +13,8 @@
 //!   `pd_move`), a table;
 //! - `stp.train{ config=, out= }`: the whole fast-path training
 //!   (`stp train`): the per-iteration log as a list of tables, and the evaluation of the mean
-//!   the first batch explored around (where learning started); with `url=` (and `team=`,
+//!   the first batch explored around (where learning started), and the law search's log (nil
+//!   without one); with `url=` (and `team=`,
 //!   `robots={...}`, `safety={x0, y0, x1, y1}`, `checkpoint=`, `resume=`, `sim_control=`,
 //!   `stop_after=`) the same on an external field (`stp train --url`);
 //! - `stp.compare{ moves=, seed=, policy=, skills={...}, matches=, minutes=, robot=,
@@ -303,7 +304,12 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
             }
             let mut prior = outcome.prior_reference;
             prior.moves.clear();
-            Ok((lua.to_value(&outcome.log)?, lua.to_value(&prior)?))
+            let search = outcome.law_search.as_ref().map(|(log, _)| log);
+            Ok((
+                lua.to_value(&outcome.log)?,
+                lua.to_value(&prior)?,
+                lua.to_value(&search)?,
+            ))
         })?,
     )?;
     stp.set(

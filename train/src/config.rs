@@ -410,6 +410,10 @@ pub struct LawSearchSettings {
     pub start_deviation: f64,
     /// The deviations never fall below this (so the search keeps looking).
     pub min_deviation: f64,
+    /// Evaluate the search's mean law on the evaluation moves after every iteration (robot
+    /// time spent only to watch the learning: for learning curves).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub evaluate_each: bool,
 }
 
 impl LawSearchSettings {

@@ -35,6 +35,23 @@ pub struct LawSearchLog {
     pub deviation: [f64; 3],
     pub eta: f64,
     pub kl: f64,
+    /// Robot time spent on the training so far (every robot's, summed), s.
+    #[serde(default)]
+    pub robot_seconds: f64,
+    /// The mean law on the evaluation moves, with `evaluate_each` (its robot time is counted
+    /// in the next line's `robot_seconds`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evaluation: Option<LawEvaluation>,
+}
+
+/// A law's evaluation, the figures of an iteration log line.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct LawEvaluation {
+    pub eval_return: f64,
+    pub eval_mean_offset_m: f64,
+    pub eval_median_offset_m: f64,
+    pub eval_median_time_s: Option<f64>,
+    pub eval_failures: usize,
 }
 
 const PARAMETERS: usize = 3;
@@ -162,7 +179,27 @@ impl SearchState {
             deviation: self.deviation,
             eta: bandit.eta,
             kl: bandit.kl,
+            robot_seconds: arena.robot_seconds(),
+            evaluation: None,
         });
+        if search.evaluate_each {
+            let base = BrakingBase {
+                law,
+                fade_radius: config.learner.fade_radius,
+            };
+            let policy = base_only_policy(iteration_config, BaseController::Braking(base))?;
+            let e = &config.evaluation;
+            let s = arena.evaluate_on(config, Some(Arc::new(policy)), e.rollouts, e.seed)?;
+            if let Some(line) = self.log.last_mut() {
+                line.evaluation = Some(LawEvaluation {
+                    eval_return: s.mean_return,
+                    eval_mean_offset_m: s.mean_offset_m,
+                    eval_median_offset_m: s.median_offset_m,
+                    eval_median_time_s: s.median_time_s,
+                    eval_failures: s.failures,
+                });
+            }
+        }
         Ok(&self.log[self.log.len() - 1])
     }
 }

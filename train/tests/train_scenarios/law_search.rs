@@ -25,6 +25,7 @@ fn the_search_learns_a_faster_law_from_a_cautious_one() {
         epsilon: 0.5,
         start_deviation: 0.3,
         min_deviation: 0.1,
+        evaluate_each: true,
     };
     config.law_search = Some(settings.clone());
     config.check().expect("valid");
@@ -56,12 +57,25 @@ fn the_search_learns_a_faster_law_from_a_cautious_one() {
     };
     let (before, after) = (alone(start), alone(law));
     assert!(after > before, "return {before} -> {after}");
+    // Each iteration's mean law was evaluated on the same moves (the last one is the law
+    // found), and the robot time grows with every iteration.
+    let last = log[3].evaluation.as_ref().expect("evaluated");
+    assert!(
+        (last.eval_return - after).abs() < 1e-12,
+        "{} vs {after}",
+        last.eval_return
+    );
+    assert!(log.iter().all(|l| l.evaluation.is_some()));
+    assert!(log
+        .windows(2)
+        .all(|w| w[1].robot_seconds > w[0].robot_seconds));
 }
 
 #[test]
 fn a_law_search_without_the_braking_base_is_refused() {
     let mut config = TrainConfig {
         law_search: Some(LawSearchSettings {
+            evaluate_each: false,
             iterations: 1,
             candidates: 3,
             moves: 1,
