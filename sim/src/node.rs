@@ -253,7 +253,9 @@ impl SimNode {
         while !self.finished(frames_at_start) {
             self.take_controls()?;
             // A reset took simulation time back: the wall clock starts again from it.
-            if matches!(realtime_clock, Some(c) if self.sim.time() + 1e-9 < c.sim_origin) {
+            if matches!(realtime_clock,
+                Some(c) if self.sim.time() + 1e-9 < c.sim_origin || c.resets != self.sim.resets())
+            {
                 realtime_clock = None;
             }
             // A new speed: the wall clock starts again from here, at the new pace.

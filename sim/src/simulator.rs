@@ -67,6 +67,7 @@ pub struct Simulator {
     frame_number: i64,
     seed: u64,
     paused: bool,
+    resets: u64,
     /// Periods left to run before pausing again (`run_then_pause`).
     run_periods_left: Option<u64>,
     mode: StepMode,
@@ -114,6 +115,7 @@ impl Simulator {
             frame_number: 0,
             seed,
             paused: false,
+            resets: 0,
             run_periods_left: None,
             mode,
             speed: 1.0,
@@ -141,6 +143,11 @@ impl Simulator {
     }
     pub fn paused(&self) -> bool {
         self.paused
+    }
+
+    /// How many times the simulator was reset since it was made.
+    pub fn resets(&self) -> u64 {
+        self.resets
     }
     pub fn set_paused(&mut self, paused: bool) {
         self.paused = paused;
@@ -189,6 +196,7 @@ impl Simulator {
         if let Some(seed) = seed {
             self.seed = seed;
         }
+        self.resets += 1;
         let realism = self.realism.profile.clone();
         let name = self.realism.name.clone();
         self.world = World::new(&self.config, self.config.referee.blue_on_positive_half);

@@ -13,6 +13,10 @@ pub(super) struct RealtimeClock {
     pub(super) speed: f64,
     /// Away from real time, the capture clock's epoch, kept for the clock's life.
     epoch_us: i64,
+    /// The simulator's resets when the clock started: after another, the clock starts again
+    /// (a reset inside a period ends at the period's time, which a comparison of times may
+    /// not see, and the field would then race to catch up with the old clock).
+    pub(super) resets: u64,
 }
 
 fn now_us() -> i64 {
@@ -32,6 +36,7 @@ impl RealtimeClock {
             sim_origin: sim.time(),
             speed: sim.speed(),
             epoch_us: sim.wall_epoch_us.max(now_us() - sim_us),
+            resets: sim.resets(),
         }
     }
 }

@@ -375,3 +375,44 @@ fn sim_control_over_lcm_teleports_pauses_refuses_bad_requests_and_answers_each()
         ]
     );
 }
+
+/// A `SIM_CONTROL` reset in real time starts the wall clock again from the reset: the field
+/// goes on at real time from zero, instead of racing to catch up with the clock it had (which
+/// is what the external trainer, resetting before every job, found).
+#[test]
+fn in_realtime_a_reset_starts_the_clock_again_instead_of_racing() {
+    let mut config = support::config(ModelKind::Ideal, 1, 0);
+    config.mode = StepMode::Realtime;
+    let lcm = Lcm::new("memq://").expect("memq");
+    let vision = vision_queue(&lcm);
+    let options = NodeOptions {
+        wait_for: WaitFor::Auto,
+        max_sim_time: None,
+        max_frames: None,
+    };
+    let mut node = SimNode::new(Simulator::new(config), lcm.clone(), options).expect("node");
+    let stop = node.stop_flag();
+    let sim = thread::spawn(move || node.run().expect("run"));
+    thread::sleep(Duration::from_millis(800));
+    let reset = SimControl {
+        request_id: 1,
+        reset: true,
+        ..SimControl::default()
+    };
+    lcm.publish_message(channels::SIM_CONTROL, &reset)
+        .expect("publish");
+    let sent = Instant::now();
+    thread::sleep(Duration::from_millis(300));
+    let wall = sent.elapsed().as_secs_f64();
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    sim.join().expect("sim thread");
+    let last = std::iter::from_fn(|| vision.try_recv())
+        .map(|r| r.message.sim_time)
+        .last()
+        .expect("frames");
+    // Since the reset: at most the wall time that passed (not the 0.8 s before it as well).
+    assert!(
+        last <= wall + 0.05,
+        "{last} s simulated in the {wall} s since the reset"
+    );
+}

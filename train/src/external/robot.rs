@@ -268,7 +268,9 @@ impl RobotHarness for ExternalRobot {
                 info!("the field does not take teleports: robots drive to their starts");
             }
         }
+        let since = self.time;
         if !self.drive_to(pose) && !self.closed {
+            tracing::debug!("drive_to from field time {since} to {}", self.time);
             warn!(
                 "robot {} did not settle at ({:.2}, {:.2}) in {DRIVE_TO_START_S} s: the move starts where it is",
                 self.id, pose.x, pose.y
