@@ -245,21 +245,20 @@ impl ExternalField {
         job: impl Fn(&mut ExternalRobot, usize) -> Result<T, TrainError> + Sync,
     ) -> Result<Vec<T>, TrainError> {
         self.check_thread()?;
-        if self.resets.load(Ordering::Relaxed) != TELEPORT_REFUSED {
+        let reset = (self.resets.load(Ordering::Relaxed) != TELEPORT_REFUSED).then(|| {
             let (stage, iteration) = self.stage;
             let seed = self.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15).wrapping_add(
                 ((stage as u64) << 40) ^ ((iteration as u64) << 20) ^ self.job as u64,
             );
             // SIM_CONTROL's reset seed is an int64; 0 keeps the field's seed.
-            self.send(Join::Reset {
-                seed: (seed >> 1).max(1) as i64,
-            })?;
-        }
+            (seed >> 1).max(1) as i64
+        });
         self.job += 1;
         let mut workers = Vec::new();
+        let mut attached = Vec::new();
         for (k, &id) in self.settings.robots.iter().enumerate() {
-            let (join, frames, answers) = worker_link(id, label);
-            self.send(join)?;
+            let (attach, frames, answers) = worker_link(id, label);
+            attached.push(attach);
             workers.push(ExternalRobot::new(
                 id,
                 frames,
@@ -270,6 +269,10 @@ impl ExternalField {
                 self.teleports.clone(),
             ));
         }
+        self.send(Join::Job {
+            reset,
+            workers: attached,
+        })?;
         let job = &job;
         let outcomes: Vec<(Result<T, TrainError>, f64)> = std::thread::scope(|scope| {
             let handles: Vec<_> = workers

@@ -46,13 +46,16 @@ pub enum Answer {
 
 /// What the field thread is told between frames.
 pub enum Join {
-    /// Reset the field (`SIM_CONTROL`) with this seed, and hand the workers that join next no
-    /// frame before the reset is seen (so a job starts at the same point of a repeatable
-    /// field every time).
-    Reset {
-        seed: i64,
+    /// A job's workers, all at once, after resetting the field (`SIM_CONTROL`) with `reset`'s
+    /// seed when there is one; no worker gets a frame before the reset is seen. One message,
+    /// so that every worker gets its first frame at the same point of a repeatable field
+    /// however the threads are scheduled (joined one by one, a worker the field thread had not
+    /// yet taken when the reset came back missed frames the others drove on: a loaded machine
+    /// made a resumed run differ from an uninterrupted one).
+    Job {
+        reset: Option<i64>,
+        workers: Vec<Attach>,
     },
-    Worker(Attach),
 }
 
 /// A worker joining: its robot and its two ends.
@@ -173,12 +176,16 @@ impl TrainerTeam {
     fn take_joining(&mut self) {
         loop {
             match self.joining.try_recv() {
-                Ok(Join::Worker(a)) => {
-                    if let Some(slot) = self.slots.iter_mut().find(|s| s.id == a.id) {
-                        slot.worker = Some((a.frames, a.answers, a.label));
+                Ok(Join::Job { reset, workers }) => {
+                    if let Some(seed) = reset {
+                        self.reset(seed);
+                    }
+                    for a in workers {
+                        if let Some(slot) = self.slots.iter_mut().find(|s| s.id == a.id) {
+                            slot.worker = Some((a.frames, a.answers, a.label));
+                        }
                     }
                 }
-                Ok(Join::Reset { seed }) => self.reset(seed),
                 Err(TryRecvError::Empty | TryRecvError::Disconnected) => return,
             }
         }
@@ -414,16 +421,16 @@ impl NodeTeam for TrainerTeam {
 }
 
 /// A worker's ends, made for `id`: the team's half goes to the field thread.
-pub fn worker_link(id: u32, label: &'static str) -> (Join, Receiver<FrameFor>, Sender<Answer>) {
+pub fn worker_link(id: u32, label: &'static str) -> (Attach, Receiver<FrameFor>, Sender<Answer>) {
     let (frames_tx, frames_rx) = std::sync::mpsc::sync_channel(1);
     let (answers_tx, answers_rx) = std::sync::mpsc::channel();
     (
-        Join::Worker(Attach {
+        Attach {
             id,
             label,
             frames: frames_tx,
             answers: answers_rx,
-        }),
+        },
         frames_rx,
         answers_tx,
     )

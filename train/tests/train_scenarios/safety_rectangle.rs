@@ -11,7 +11,7 @@ use engine::node::NodeTeam;
 use engine::world::TeamColor;
 use lcm_rs::Lcm;
 use msgs::stp::{Pose2d, Twist2d, VisionFrame, VisionRobot};
-use train::external::team::{worker_link, FieldCounts, TrainerTeam};
+use train::external::team::{worker_link, FieldCounts, Join, TrainerTeam};
 use train::harness::{Area, RobotHarness};
 
 fn frame(n: i64, x: f64) -> VisionFrame {
@@ -60,8 +60,13 @@ fn a_robot_leaving_the_safety_rectangle_is_stopped_within_one_period_and_its_epi
         Duration::from_secs(5),
         Arc::new(AtomicU8::new(train::external::robot::TELEPORT_REFUSED)),
     );
-    let (join, frames, answers) = worker_link(3, "sample");
-    joining.send(join).expect("join");
+    let (attach, frames, answers) = worker_link(3, "sample");
+    joining
+        .send(Join::Job {
+            reset: None,
+            workers: vec![attach],
+        })
+        .expect("join");
     // The worker drives on at 1 m/s, whatever it sees, and says what it saw.
     let worker = std::thread::spawn(move || {
         let mut robot = train::external::robot::ExternalRobot::new(
