@@ -150,7 +150,7 @@ fn bad_arguments_fail_with_one_clear_line() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("unknown realism profile \"nonsense\" (known: none, realistic)"),
+        err.contains("unknown realism profile \"nonsense\" (known: none, realistic, "),
         "{err}"
     );
 

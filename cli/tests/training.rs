@@ -120,7 +120,12 @@ fn stp_compare_reports_every_profile_and_skill_on_the_shipped_policy() {
     );
     let report = read_json(&json);
     let results = report["results"].as_array().expect("results");
-    assert_eq!(results.len(), 6);
+    // Two profiles, each with the three skills and gp_move's base law alone.
+    assert_eq!(results.len(), 8);
+    assert_eq!(
+        results.iter().filter(|r| r["skill"] == "base_law").count(),
+        2
+    );
     for r in results {
         for key in [
             "median_time_s",
