@@ -34,13 +34,13 @@ pub struct TrainArgs {
 }
 
 pub fn csv_header() -> &'static str {
-    "iteration,samples,rollouts,batch_mean_reward,eval_return,eval_mean_offset_m,eval_offset_ci95_m,eval_median_offset_m,eval_median_time_s,eval_failures,lambda_vx,lambda_vy,lambda_omega,eta,kl,reps_converged,seconds"
+    "iteration,samples,rollouts,batch_mean_reward,eval_return,eval_mean_offset_m,eval_offset_ci95_m,eval_median_offset_m,eval_median_time_s,eval_failures,lambda_vx,lambda_vy,lambda_omega,eta,kl,reps_converged,seconds,robot_seconds,rollout_seconds"
 }
 
 pub fn csv_line(l: &IterationLog) -> String {
     let lambda = |i: usize| l.lambda.get(i).copied().unwrap_or(f64::NAN);
     format!(
-        "{},{},{},{:.6},{:.4},{:.5},{:.5},{:.5},{},{},{:.3e},{:.3e},{:.3e},{:.4},{:.4},{},{:.2}",
+        "{},{},{},{:.6},{:.4},{:.5},{:.5},{:.5},{},{},{:.3e},{:.3e},{:.3e},{:.4},{:.4},{},{:.2},{:.1},{:.2}",
         l.iteration,
         l.samples,
         l.rollouts,
@@ -58,7 +58,9 @@ pub fn csv_line(l: &IterationLog) -> String {
         l.eta,
         l.kl,
         l.reps_converged,
-        l.seconds
+        l.seconds,
+        l.robot_seconds,
+        l.rollout_seconds
     )
 }
 
@@ -98,7 +100,14 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             l.acceleration,
             l.gain,
             l.angular_acceleration
-        )
+        ) + &if l.direction == [0.0; 2] {
+            String::new()
+        } else {
+            format!(
+                ", direction {:.3} (cos 2 phi), {:.3} (cos 4 phi)",
+                l.direction[0], l.direction[1]
+            )
+        }
     };
     let on_iteration = |line: &IterationLog| {
         bar.inc(1);

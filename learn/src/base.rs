@@ -109,6 +109,18 @@ pub struct BrakingLaw {
     /// (rad/s) per rad near the target heading.
     pub angular_gain: f64,
     pub max_angular: f64,
+    /// How the deceleration the law plans with depends on `phi`, the direction to the target
+    /// in the robot frame: it is `acceleration * exp(c2 cos 2 phi + c4 cos 4 phi)` for
+    /// `direction = [c2, c4]`. A wheeled robot brakes harder along some directions than along
+    /// others (the built-in one from 1.6 to 3.5 m/s^2, `sim/examples/achievable.rs`); for a
+    /// robot that is symmetric front to back and left to right these two even harmonics are
+    /// the first terms of that dependence. Zero (the default): one deceleration everywhere.
+    #[serde(default, skip_serializing_if = "is_isotropic")]
+    pub direction: [f64; 2],
+}
+
+fn is_isotropic(direction: &[f64; 2]) -> bool {
+    *direction == [0.0; 2]
 }
 
 /// The braking law as a base controller.
@@ -127,10 +139,22 @@ fn stopping_speed(x: f64, acceleration: f64, gain: f64, limit: f64) -> f64 {
 }
 
 impl BrakingLaw {
+    /// The deceleration planned for a target at (dx, dy) in the robot frame.
+    pub fn deceleration_towards(&self, dx: f64, dy: f64) -> f64 {
+        let d2 = dx * dx + dy * dy;
+        if is_isotropic(&self.direction) || d2 == 0.0 {
+            return self.acceleration;
+        }
+        let cos2 = (dx * dx - dy * dy) / d2;
+        let cos4 = 2.0 * cos2 * cos2 - 1.0;
+        self.acceleration * (self.direction[0] * cos2 + self.direction[1] * cos4).exp()
+    }
+
     pub fn action(&self, state: &[f64], out: &mut [f64]) {
         if out.len() >= 2 && state.len() >= 2 {
             let d = state[0].hypot(state[1]);
-            let speed = stopping_speed(d, self.acceleration, self.gain, self.max_speed);
+            let deceleration = self.deceleration_towards(state[0], state[1]);
+            let speed = stopping_speed(d, deceleration, self.gain, self.max_speed);
             let (ux, uy) = if d > 0.0 {
                 (state[0] / d, state[1] / d)
             } else {
@@ -163,6 +187,14 @@ impl BrakingLaw {
         ];
         if !values.iter().all(|v| v.is_finite() && *v > 0.0) {
             return Err("braking law: accelerations, gains and limits must be positive".into());
+        }
+        // exp(3) is a factor of 20 between directions: more is no robot.
+        if !self
+            .direction
+            .iter()
+            .all(|c| c.is_finite() && c.abs() <= 3.0)
+        {
+            return Err("braking law: the direction coefficients must lie in [-3, 3]".into());
         }
         Ok(())
     }
@@ -201,6 +233,7 @@ mod tests {
                 angular_acceleration: 20.0,
                 angular_gain: 6.0,
                 max_angular: 6.0,
+                direction: [0.0; 2],
             },
             fade_radius: 0.1,
         }
@@ -222,6 +255,38 @@ mod tests {
         assert!((out[0] - 0.08).abs() < 1e-12 && (out[2] + 0.06).abs() < 1e-12);
         b.action(&[0.0; 6], &mut out);
         assert_eq!(out, [0.0; 3]);
+    }
+
+    #[test]
+    fn a_directional_law_brakes_later_where_the_robot_brakes_harder() {
+        let mut b = braking();
+        b.law.direction = [0.2, 0.3];
+        // Along x (phi = 0): cos 2 phi = cos 4 phi = 1; at 45 degrees cos 4 phi = -1.
+        let along = b.law.deceleration_towards(0.5, 0.0);
+        assert!((along - 2.0 * 0.5f64.exp()).abs() < 1e-12);
+        let diagonal = b.law.deceleration_towards(0.5, 0.5);
+        assert!((diagonal - 2.0 * (-0.3f64).exp()).abs() < 1e-12);
+        // Backwards and sideways mirror forwards and the other side.
+        assert!((b.law.deceleration_towards(-0.5, 0.0) - along).abs() < 1e-12);
+        let side = b.law.deceleration_towards(0.0, 0.7);
+        assert!((b.law.deceleration_towards(0.0, -0.7) - side).abs() < 1e-12);
+        assert!((side - 2.0 * 0.1f64.exp()).abs() < 1e-12);
+        // So at the same distance it is faster along x than on the diagonal.
+        let mut out = [0.0; 3];
+        b.action(&[0.4, 0.0, 0.0, 0.0, 0.0, 0.0], &mut out);
+        let fast = out[0].hypot(out[1]);
+        b.action(
+            &[0.4 / 2f64.sqrt(), 0.4 / 2f64.sqrt(), 0.0, 0.0, 0.0, 0.0],
+            &mut out,
+        );
+        assert!(fast > out[0].hypot(out[1]) + 0.1);
+        // An isotropic law is the old one; coefficients out of range are refused.
+        b.law.direction = [0.0; 2];
+        assert_eq!(b.law.deceleration_towards(0.5, 0.5), 2.0);
+        b.law.direction = [f64::NAN, 0.0];
+        assert!(b.law.check().is_err());
+        b.law.direction = [0.0, 3.5];
+        assert!(b.law.check().is_err());
     }
 
     #[test]

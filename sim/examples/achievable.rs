@@ -93,6 +93,9 @@ fn main() {
     let speed = |sim: &Simulator| sim.world.robots[0].velocity.norm();
     let position = |sim: &Simulator| sim.world.robots[0].position;
     let (mut acceleration, mut deceleration) = (f64::INFINITY, f64::INFINITY);
+    // The strongest direction too: how much a law with one deceleration for every direction
+    // leaves unused (docs/research-log.md, the GP's headroom).
+    let (mut best_acceleration, mut best_deceleration) = (0.0f64, 0.0f64);
     for k in 0..24 {
         let angle = (k as f64 * 15.0).to_radians();
         let d = Vec2::new(angle.cos(), angle.sin());
@@ -105,6 +108,7 @@ fn main() {
         let mut sim = simulator(&robot, d * -2.8);
         if let Some(t) = time_until(&mut sim, full, |s| speed(s) >= 2.0) {
             acceleration = acceleration.min(2.0 / t);
+            best_acceleration = best_acceleration.max(2.0 / t);
         }
         let (v0, from) = (speed(&sim), position(&sim));
         if let Some(t) = time_until(&mut sim, [0.0; 3], |s| speed(s) <= 0.05) {
@@ -115,7 +119,9 @@ fn main() {
                     angle.to_degrees()
                 );
             }
-            deceleration = deceleration.min(v0 * v0 / (2.0 * distance.max(1e-6)));
+            let d = v0 * v0 / (2.0 * distance.max(1e-6));
+            deceleration = deceleration.min(d);
+            best_deceleration = best_deceleration.max(d);
         }
     }
     let mut sim = simulator(&robot, Vec2::zeros());
@@ -126,7 +132,7 @@ fn main() {
         "achievable: (\n    acceleration: {acceleration:.2},\n    deceleration: {deceleration:.2},\n    angular_acceleration: {angular:.1},\n),"
     );
     println!(
-        "(weakest direction of 24; firmware limits {} m/s^2 up, {} m/s^2 down, {} rad/s^2)",
+        "(weakest direction of 24; the strongest: acceleration {best_acceleration:.2}, deceleration {best_deceleration:.2}; firmware limits {} m/s^2 up, {} m/s^2 down, {} rad/s^2)",
         robot.limits.max_acceleration,
         robot.limits.max_deceleration,
         robot.limits.max_angular_acceleration

@@ -102,6 +102,7 @@ pub fn wheels_braking() -> learn::BrakingLaw {
         angular_acceleration: 20.0,
         angular_gain: 8.0,
         max_angular: 8.0,
+        direction: [0.0; 2],
     }
 }
 
@@ -414,6 +415,11 @@ pub struct LawSearchSettings {
     /// time spent only to watch the learning: for learning curves).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub evaluate_each: bool,
+    /// Search the law's direction coefficients too (`BrakingLaw::direction`: how its
+    /// deceleration depends on the direction to the target in the robot frame), from the
+    /// starting law's, with `start_deviation` as their deviation.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub per_direction: bool,
 }
 
 impl LawSearchSettings {

@@ -1,5 +1,6 @@
 //! Episodic REPS over the braking law's parameters (the paper's eqs. 3-4, the case without a
-//! state): a Gaussian over `ln` of the law's acceleration, gain and angular acceleration;
+//! state): a Gaussian over `ln` of the law's acceleration, gain and angular acceleration (and,
+//! with `per_direction`, the coefficients of how its deceleration depends on the direction);
 //! each iteration draws candidate laws, drives each on the same seeded moves (common random
 //! numbers, so candidates differ by their law and not by their moves), weights the candidates
 //! by `exp(R / eta)` with `eta` for KL = epsilon, and refits the Gaussian to the weighted
@@ -31,8 +32,11 @@ pub struct LawSearchLog {
     pub acceleration: f64,
     pub gain: f64,
     pub angular_acceleration: f64,
-    /// Its deviations (of the `ln` parameters).
-    pub deviation: [f64; 3],
+    /// The law's direction coefficients (zero unless the search has them).
+    #[serde(default)]
+    pub direction: [f64; 2],
+    /// Its deviations (of the `ln` parameters, then of the direction coefficients).
+    pub deviation: Vec<f64>,
     pub eta: f64,
     pub kl: f64,
     /// Robot time spent on the training so far (every robot's, summed), s.
@@ -54,23 +58,32 @@ pub struct LawEvaluation {
     pub eval_failures: usize,
 }
 
-const PARAMETERS: usize = 3;
-
-fn to_parameters(law: &BrakingLaw) -> [f64; PARAMETERS] {
-    [
+/// `ln` of the acceleration, the gain and the angular acceleration; with `per_direction` the
+/// two direction coefficients after them (as they are: they are exponents already).
+fn to_parameters(law: &BrakingLaw, per_direction: bool) -> Vec<f64> {
+    let mut p = vec![
         law.acceleration.ln(),
         law.gain.ln(),
         law.angular_acceleration.ln(),
-    ]
+    ];
+    if per_direction {
+        p.extend_from_slice(&law.direction);
+    }
+    p
 }
 
-fn to_law(start: &BrakingLaw, p: &[f64; PARAMETERS]) -> BrakingLaw {
-    BrakingLaw {
+fn to_law(start: &BrakingLaw, p: &[f64]) -> BrakingLaw {
+    let mut law = BrakingLaw {
         acceleration: p[0].exp(),
         gain: p[1].exp(),
         angular_acceleration: p[2].exp(),
         ..*start
+    };
+    if let [c2, c4] = p[3..] {
+        // Within what the law accepts (its check), whatever a wide Gaussian draws.
+        law.direction = [c2.clamp(-3.0, 3.0), c4.clamp(-3.0, 3.0)];
     }
+    law
 }
 
 /// The mean return of `law` alone (zero correction) on `count` moves drawn with `seed`.
@@ -97,8 +110,8 @@ fn law_return(
 pub struct SearchState {
     pub start: BrakingLaw,
     rng: Pcg64Mcg,
-    mean: [f64; PARAMETERS],
-    deviation: [f64; PARAMETERS],
+    mean: Vec<f64>,
+    deviation: Vec<f64>,
     pub log: Vec<LawSearchLog>,
 }
 
@@ -107,8 +120,11 @@ impl SearchState {
         SearchState {
             start,
             rng: Pcg64Mcg::seed_from_u64(config.seed ^ 0x1a57_5eed),
-            mean: to_parameters(&start),
-            deviation: [search.start_deviation; PARAMETERS],
+            mean: to_parameters(&start, search.per_direction),
+            deviation: vec![
+                search.start_deviation;
+                to_parameters(&start, search.per_direction).len()
+            ],
             log: Vec::new(),
         }
     }
@@ -140,7 +156,7 @@ impl SearchState {
         let mut candidates = Vec::with_capacity(search.candidates);
         let mut returns = Vec::with_capacity(search.candidates);
         for _ in 0..search.candidates {
-            let mut p = self.mean;
+            let mut p = self.mean.clone();
             for (value, sd) in p.iter_mut().zip(&self.deviation) {
                 let z: f64 = StandardNormal.sample(&mut self.rng);
                 *value += sd * z;
@@ -158,7 +174,7 @@ impl SearchState {
         }
         let bandit = learn::reps::solve_bandit(&returns, search.epsilon)?;
         let w = &bandit.weights;
-        for j in 0..PARAMETERS {
+        for j in 0..self.mean.len() {
             let m: f64 = w.iter().zip(&candidates).map(|(w, c)| w * c[j]).sum();
             let var: f64 = w
                 .iter()
@@ -176,7 +192,8 @@ impl SearchState {
             acceleration: law.acceleration,
             gain: law.gain,
             angular_acceleration: law.angular_acceleration,
-            deviation: self.deviation,
+            direction: law.direction,
+            deviation: self.deviation.clone(),
             eta: bandit.eta,
             kl: bandit.kl,
             robot_seconds: arena.robot_seconds(),

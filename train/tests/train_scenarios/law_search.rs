@@ -26,6 +26,7 @@ fn the_search_learns_a_faster_law_from_a_cautious_one() {
         start_deviation: 0.3,
         min_deviation: 0.1,
         evaluate_each: true,
+        per_direction: false,
     };
     config.law_search = Some(settings.clone());
     config.check().expect("valid");
@@ -76,6 +77,7 @@ fn a_law_search_without_the_braking_base_is_refused() {
     let mut config = TrainConfig {
         law_search: Some(LawSearchSettings {
             evaluate_each: false,
+            per_direction: false,
             iterations: 1,
             candidates: 3,
             moves: 1,
@@ -93,4 +95,45 @@ fn a_law_search_without_the_braking_base_is_refused() {
         e.contains("law_search.candidates") && e.contains("is 3"),
         "{e}"
     );
+}
+
+#[test]
+fn a_search_per_direction_moves_the_direction_coefficients_and_keeps_them_in_range() {
+    let mut config = TrainConfig::default();
+    config.learner.base = BaseChoice::Braking;
+    config.evaluation.rollouts = 4;
+    config.evaluation.seconds = 4.0;
+    let settings = LawSearchSettings {
+        iterations: 2,
+        candidates: 6,
+        moves: 3,
+        epsilon: 0.5,
+        start_deviation: 0.3,
+        min_deviation: 0.1,
+        evaluate_each: false,
+        per_direction: true,
+    };
+    config.law_search = Some(settings.clone());
+    config.check().expect("valid");
+    let iteration = iteration_config(&config);
+    let start = config.learner.braking;
+    assert_eq!(start.direction, [0.0; 2]);
+    let (law, log) = search(&config, &iteration, start, &settings, |_| {}).expect("search");
+    // Five parameters searched: the two coefficients left zero, with deviations of their own.
+    assert!(log.iter().all(|l| l.deviation.len() == 5));
+    assert!(
+        law.direction.iter().all(|c| *c != 0.0),
+        "{:?}",
+        law.direction
+    );
+    assert_eq!(law.direction, log[1].direction);
+    law.check().expect("a law the policy accepts");
+    // The law found drives: its policy is made and evaluated like any other.
+    let Some(BaseController::Braking(mut base)) = base_controller(&config.learner) else {
+        panic!("a braking base");
+    };
+    base.law = law;
+    let policy = base_only_policy(&iteration, BaseController::Braking(base)).expect("policy");
+    let s = evaluate(&config, Some(Arc::new(policy))).expect("evaluate");
+    assert!(s.mean_return.is_finite());
 }
