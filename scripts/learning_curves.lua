@@ -3,7 +3,7 @@
 -- iteration, then the GP correction's iterations; return, median time and median offset on the
 -- evaluation moves against the robot-seconds of experience spent so far (every robot's time on
 -- the field: sampling, the candidates' moves, the evaluations). Figures (PNG and SVG) and the
--- data as JSON go to OUT_DIR.
+-- data as JSON go to OUT_DIR (docs/figures/learning_curves for the docs).
 --
 --   stp run scripts/learning_curves.lua [OUT_DIR] [CONFIG] [ROBOT.ron] [REALISM]
 local dir = stp.args[1] or "target/learning_curves"
@@ -13,7 +13,8 @@ if stp.args[4] then config.realism = stp.args[4] end
 assert(config.law_search, "the config has no law search")
 config.law_search.evaluate_each = true
 
-local log, prior, search = stp.train{ config = config, out = dir .. "/policy.ron" }
+-- The policy is a by-product here; it goes to target/, not beside the figures.
+local log, prior, search = stp.train{ config = config, out = "target/learning_curves/policy.ron" }
 
 -- Each stage as points (robot minutes, figure); the correction starts where the search ended.
 local stages = {

@@ -227,8 +227,11 @@ pub fn train_on_field(
         &mut |l| {
             let left = eta.borrow_mut().tick(done);
             on_iteration(l);
+            let learning = (l.seconds - l.rollout_seconds).max(0.0);
             say(format!(
-                "  {left}; checkpoint {}",
+                "  learning {learning:.1} s beside {:.1} s of rollouts ({:.1} %); {left}; checkpoint {}",
+                l.rollout_seconds,
+                100.0 * learning / l.rollout_seconds.max(1e-9),
                 checkpoints.path.display()
             ));
         },

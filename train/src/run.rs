@@ -48,6 +48,10 @@ pub struct IterationLog {
     /// Robot time spent on the training so far (every robot's, summed), s.
     #[serde(default)]
     pub robot_seconds: f64,
+    /// Of `seconds`, the wall time the arena spent on this iteration's rollouts (its batch and
+    /// its evaluation); the rest is the learning's own cost.
+    #[serde(default)]
+    pub rollout_seconds: f64,
 }
 
 pub struct TrainOutcome {
@@ -121,6 +125,7 @@ fn unchanged_line(
     stats: &crate::sampler::SampleStats,
     samples: usize,
     started: Instant,
+    rollout_seconds: f64,
 ) -> IterationLog {
     let last = state.log.last();
     let prior = state.prior_reference.as_ref();
@@ -155,6 +160,7 @@ fn unchanged_line(
         reps_converged: false,
         seconds: started.elapsed().as_secs_f64(),
         robot_seconds: state.robot_seconds,
+        rollout_seconds,
     }
 }
 
@@ -299,7 +305,9 @@ pub fn train_on(
                 },
             },
         };
+        let collecting = Instant::now();
         let (batch, stats) = arena.collect(config, &explore, iteration)?;
+        let mut rollout_seconds = collecting.elapsed().as_secs_f64();
         batches.push(batch);
         if batches.len() > config.keep_batches {
             batches.remove(0);
@@ -317,7 +325,14 @@ pub fn train_on(
             // next iteration samples again (a run of hours on a real field must not end here).
             Err(e @ learn::LearnError::NotConverged { .. }) => {
                 tracing::warn!("iteration {iteration}: {e}; no update, the policy stays");
-                let line = unchanged_line(state, iteration, &stats, samples.len(), started);
+                let line = unchanged_line(
+                    state,
+                    iteration,
+                    &stats,
+                    samples.len(),
+                    started,
+                    rollout_seconds,
+                );
                 on_iteration(&line);
                 state.log.push(line);
                 state.batches = batches.iter().map(SamplesRecord::of).collect();
@@ -328,7 +343,9 @@ pub fn train_on(
         };
         out.policy.metadata.mean_reward = stats.mean_reward;
         let policy = Arc::new(out.policy);
+        let evaluating = Instant::now();
         let evaluation = arena.evaluate_on(config, Some(policy.clone()), e.rollouts, e.seed)?;
+        rollout_seconds += evaluating.elapsed().as_secs_f64();
         let line = IterationLog {
             iteration,
             samples: samples.len(),
@@ -348,6 +365,7 @@ pub fn train_on(
             reps_converged: out.reps.converged,
             seconds: started.elapsed().as_secs_f64(),
             robot_seconds: arena.robot_seconds(),
+            rollout_seconds,
         };
         on_iteration(&line);
         if state
