@@ -14,6 +14,7 @@ use crate::error::LearnError;
 use crate::gp::{GpData, LinearPrior, WeightedGp};
 use crate::hyper::{choose, LambdaRule};
 use crate::kernel::Kernel;
+use crate::lstd::{self, ValueFit};
 use crate::model::TransitionModel;
 use crate::policy::{MultiGpPolicy, PolicyMetadata, SupportRecord};
 use crate::reps::{self, RepsConfig, RepsProblem, RepsSolution};
@@ -64,6 +65,10 @@ pub struct IterationConfig {
     pub reps: RepsConfig,
     #[serde(default)]
     pub weighting: Weighting,
+    /// Whose Bellman errors the advantage weights take: the dual's, or those of a value
+    /// function fitted by LSTD (`crate::lstd`). Only with `weighting: advantage`.
+    #[serde(default)]
+    pub value_fit: ValueFit,
     pub actions: Vec<ActionConfig>,
     pub linear: Option<LinearPrior>,
     pub support_points: usize,
@@ -224,9 +229,15 @@ pub fn reps_iteration(
                         .into(),
                 })?;
             let noise = &samples.actions - means;
+            let delta = match config.value_fit {
+                ValueFit::Dual => solution.delta.clone(),
+                ValueFit::Lstd { discount } => {
+                    lstd::td_errors(phi.as_ref(), phi_next.as_ref(), &samples.rewards, discount)?
+                }
+            };
             let out = advantage_weights(
                 &AdvantageProblem {
-                    delta: &solution.delta,
+                    delta: &delta,
                     value_features: phi.as_ref(),
                     states: samples.states.as_ref(),
                     noise: noise.as_ref(),

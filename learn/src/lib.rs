@@ -14,6 +14,7 @@ pub mod gp;
 mod gp_compact;
 mod gp_eval;
 pub mod linear;
+pub mod lstd;
 
 pub use error::LearnError;
 pub use gp::{GpData, LinearPrior, WeightedGp};

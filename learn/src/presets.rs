@@ -63,6 +63,7 @@ pub fn robot_move(support_points: usize) -> IterationConfig {
         value_median_bandwidths: Some(1.0),
         reps: RepsConfig::default(),
         weighting: Weighting::Joint,
+        value_fit: crate::lstd::ValueFit::Dual,
         actions: vec![action.clone(), action.clone(), action],
         linear: Some(LinearPrior {
             sigma_v: 2.0,

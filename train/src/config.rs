@@ -38,6 +38,10 @@ pub struct LearnerSettings {
     /// the Bellman error that follows the exploration noise (`advantage`, `learn::advantage`).
     #[serde(default)]
     pub weighting: learn::Weighting,
+    /// With `weighting: advantage`: the Bellman errors of the dual (`dual`) or of a value
+    /// function fitted by LSTD (`lstd(discount: 0.95)`, `learn::lstd`).
+    #[serde(default)]
+    pub value_fit: learn::lstd::ValueFit,
     pub value_centres: usize,
     /// Bounds of lambda (chosen by the marginal likelihood).
     pub lambda_bounds: (f64, f64),
@@ -63,6 +67,7 @@ impl Default for LearnerSettings {
             fade_radius: 0.1,
             epsilon: 0.5,
             weighting: learn::Weighting::Joint,
+            value_fit: learn::lstd::ValueFit::Dual,
             value_centres: 150,
             lambda_bounds: (1e-4, 1.0),
             bandwidth_factor: 1.0,
@@ -348,6 +353,15 @@ impl TrainConfig {
         positive("learner.bandwidth_factor", l.bandwidth_factor, 1000.0)?;
         if let Some(bounds) = l.scale_bounds {
             interval("learner.scale_bounds", bounds, 0.0, 1e6, false)?;
+        }
+        l.value_fit
+            .check()
+            .map_err(|e| FieldError::new("learner.value_fit", e))?;
+        if l.value_fit != learn::lstd::ValueFit::Dual && l.weighting == learn::Weighting::Joint {
+            return Err(FieldError::new(
+                "learner.value_fit",
+                "an LSTD value function feeds the advantage weights: it needs weighting: advantage",
+            ));
         }
         if let Some(base) = base_controller(l) {
             base.check(6, 3)

@@ -87,6 +87,7 @@ pub fn iteration_config(config: &TrainConfig) -> IterationConfig {
     c.value_centres = l.value_centres;
     c.reps.epsilon = l.epsilon;
     c.weighting = l.weighting;
+    c.value_fit = l.value_fit;
     c.support_method = l.support_method;
     c.base = base_controller(l);
     c.anchor_at_zero = l.anchor_at_zero;

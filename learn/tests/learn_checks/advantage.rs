@@ -53,3 +53,24 @@ fn batches_concatenate_in_order_keeping_means_only_when_all_have_them() {
     c.behaviour_means = None;
     assert!(learn::Samples::concat(&[a, c]).behaviour_means.is_none());
 }
+
+#[test]
+fn an_lstd_value_function_feeds_the_advantage_weights() {
+    let samples = support::samples(300, 2);
+    let mut config = robot_move(100);
+    config.weighting = Weighting::Advantage;
+    let dual = reps_iteration(&samples, &config, 0, 2, "test").expect("the dual's errors");
+    config.value_fit = learn::lstd::ValueFit::Lstd { discount: 0.9 };
+    let lstd = reps_iteration(&samples, &config, 0, 2, "test").expect("LSTD's errors");
+    // The same KL bound, other weights: the value function is not the dual's.
+    assert!((lstd.fit_weights.kl - config.reps.epsilon).abs() < 1e-6);
+    let differ = dual
+        .fit_weights
+        .relative
+        .iter()
+        .zip(&lstd.fit_weights.relative)
+        .any(|(a, b)| (a - b).abs() > 1e-6);
+    assert!(differ, "LSTD's weights equal the dual's");
+    config.value_fit = learn::lstd::ValueFit::Lstd { discount: 1.0 };
+    assert!(reps_iteration(&samples, &config, 0, 2, "test").is_err());
+}
