@@ -21,21 +21,15 @@ local stages = {
   { name = "law search (its mean law)", x = {}, ret = {}, time = {}, offset = {} },
   { name = "GP correction (the policy's mean)", x = {}, ret = {}, time = {}, offset = {} },
 }
-for _, line in ipairs(search or {}) do
-  local e = line.evaluation
-  local s = stages[1]
-  s.x[#s.x + 1] = line.robot_seconds / 60
+-- A search line's evaluation and a correction line carry the same figures by the same names.
+local function add(s, robot_seconds, e)
+  s.x[#s.x + 1] = robot_seconds / 60
   s.ret[#s.ret + 1] = e.eval_return
   s.time[#s.time + 1] = e.eval_median_time_s or 0 / 0
   s.offset[#s.offset + 1] = 1000 * e.eval_median_offset_m
 end
-for _, line in ipairs(log) do
-  local s = stages[2]
-  s.x[#s.x + 1] = line.robot_seconds / 60
-  s.ret[#s.ret + 1] = line.eval_return
-  s.time[#s.time + 1] = line.eval_median_time_s or 0 / 0
-  s.offset[#s.offset + 1] = 1000 * line.eval_median_offset_m
-end
+for _, line in ipairs(search or {}) do add(stages[1], line.robot_seconds, line.evaluation) end
+for _, line in ipairs(log) do add(stages[2], line.robot_seconds, line) end
 
 local function series(key)
   local out = {}

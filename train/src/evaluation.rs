@@ -27,38 +27,48 @@ pub fn base_only_policy(
     zero_correction_policy(config, Some(base))
 }
 
+/// What a policy of GPs that know nothing records as its support.
+fn no_support() -> learn::SupportRecord {
+    learn::SupportRecord {
+        method: "none (base law alone)".into(),
+        max_points: 0,
+        from_samples: 0,
+        chosen: 1,
+    }
+}
+
+/// One GP per kernel fitted to a single zero at the origin with full weight: a zero mean
+/// everywhere (the correction that knows nothing).
+fn knowing_nothing<'a>(
+    kernels: impl Iterator<Item = &'a learn::Kernel>,
+    states: usize,
+) -> Result<Vec<learn::WeightedGp>, TrainError> {
+    let inputs = Mat::<f64>::zeros(1, states);
+    let data = || learn::GpData {
+        inputs: inputs.as_ref(),
+        targets: &[0.0],
+        weights: &[1.0],
+    };
+    Ok(kernels
+        .map(|kernel| learn::WeightedGp::fit(kernel, data(), 1.0, None))
+        .collect::<Result<Vec<_>, _>>()?)
+}
+
 /// The policy whose GPs know nothing (a zero mean) on `base`, or with None one that stands
 /// still: the mean the first batch explores around with `first_batch: prior`.
 pub fn zero_correction_policy(
     config: &IterationConfig,
     base: Option<learn::BaseController>,
 ) -> Result<MultiGpPolicy, TrainError> {
-    let ds = config.state_names.len();
-    let inputs = Mat::<f64>::zeros(1, ds);
-    let gps = config
-        .actions
-        .iter()
-        .map(|action| {
-            let data = learn::GpData {
-                inputs: inputs.as_ref(),
-                targets: &[0.0],
-                weights: &[1.0],
-            };
-            learn::WeightedGp::fit(&action.kernel, data, 1.0, None)
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let kernels = config.actions.iter().map(|a| &a.kernel);
+    let gps = knowing_nothing(kernels, config.state_names.len())?;
     Ok(MultiGpPolicy {
         state_names: config.state_names.clone(),
         action_names: config.action_names.clone(),
         action_limits: config.action_limits.clone(),
         gps,
         base,
-        support: learn::SupportRecord {
-            method: "none (base law alone)".into(),
-            max_points: 0,
-            from_samples: 0,
-            chosen: 1,
-        },
+        support: no_support(),
         metadata: learn::PolicyMetadata {
             iteration: 0,
             seed: 0,
@@ -75,27 +85,13 @@ pub fn base_law_of(policy: &MultiGpPolicy) -> Result<Option<MultiGpPolicy>, Trai
     let Some(base) = policy.base.clone() else {
         return Ok(None);
     };
-    let inputs = Mat::<f64>::zeros(1, policy.state_names.len());
-    let gps = policy
-        .gps
-        .iter()
-        .map(|gp| {
-            let data = learn::GpData {
-                inputs: inputs.as_ref(),
-                targets: &[0.0],
-                weights: &[1.0],
-            };
-            learn::WeightedGp::fit(&gp.kernel, data, 1.0, None)
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let gps = knowing_nothing(
+        policy.gps.iter().map(|gp| &gp.kernel),
+        policy.state_names.len(),
+    )?;
     Ok(Some(MultiGpPolicy {
         gps,
-        support: learn::SupportRecord {
-            method: "none (base law alone)".into(),
-            max_points: 0,
-            from_samples: 0,
-            chosen: 1,
-        },
+        support: no_support(),
         metadata: learn::PolicyMetadata {
             created_by: format!("the base law of {}", policy.metadata.created_by),
             ..policy.metadata.clone()
