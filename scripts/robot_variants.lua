@@ -1,11 +1,11 @@
 -- Robots that differ as real robots do (docs/training.md, "Robot variants"): on each variant,
 -- wheels model, the variant's realism profile: pd_move, trajectory_move with the variant's
 -- spec, the shipped gp_move, its base law alone, and gp_move retrained on the variant (the
--- shipped training config with the variant's robot and profile) and retrained with the law's
--- deceleration searched per direction (law_search.per_direction); the same held-out moves for
--- all. The table goes to stdout, each variant's figures to OUT_DIR/NAME.json and its retrained
--- policies to OUT_DIR/NAME.ron and OUT_DIR/NAME-per-direction.ron (VARIANT names which to run;
--- all without).
+-- shipped training config with the variant's robot and profile) and retrained with one
+-- deceleration for all directions (law_search.per_direction = false); the same held-out moves
+-- for all. The table goes to stdout, each variant's figures to OUT_DIR/NAME.json and its retrained
+-- policies to OUT_DIR/NAME.ron and OUT_DIR/NAME-one-deceleration.ron (VARIANT names which
+-- to run; all without).
 --
 --   stp run scripts/robot_variants.lua [MOVES] [OUT_DIR] [VARIANT ...]
 local moves = tonumber(stp.args[1] or "200")
@@ -42,19 +42,20 @@ for _, v in ipairs(variants) do
     local out = dir .. "/" .. v.name .. ".ron"
     local log = stp.train{ config = config, out = out }
     local retrained = compare{ skills = { "gp_move" }, policy = out }
-    -- Again with the law's deceleration searched per direction (law_search.per_direction).
-    config.law_search.per_direction = true
-    local out_direction = dir .. "/" .. v.name .. "-per-direction.ron"
-    stp.train{ config = config, out = out_direction }
-    local per_direction = compare{ skills = { "gp_move" }, policy = out_direction }
+    -- Again with one deceleration for every direction (the shipped config searches it per
+    -- direction, law_search.per_direction).
+    config.law_search.per_direction = false
+    local out_one = dir .. "/" .. v.name .. "-one-deceleration.ron"
+    stp.train{ config = config, out = out_one }
+    local one_deceleration = compare{ skills = { "gp_move" }, policy = out_one }
     local entry = { variant = v.name, robot = v.robot, realism = v.realism, moves = moves,
       training_iterations = #log }
     for _, pair in ipairs{ { "pd_move", shipped, "pd_move" },
         { "trajectory_move", shipped, "trajectory_move" }, { "gp_move shipped", shipped, "gp_move" },
         { "base_law shipped", shipped, "base_law" }, { "gp_move retrained", retrained, "gp_move" },
         { "base_law retrained", retrained, "base_law" },
-        { "gp_move per direction", per_direction, "gp_move" },
-        { "base_law per direction", per_direction, "base_law" } } do
+        { "gp_move one deceleration", one_deceleration, "gp_move" },
+        { "base_law one deceleration", one_deceleration, "base_law" } } do
       local r = row_of(pair[2], pair[3])
       entry[pair[1]] = r and { median_time_s = r.median_time_s, median_offset_m = r.median_offset_m,
         failures = r.failures, p95_time_s = r.p95_time_s } or nil
@@ -65,7 +66,8 @@ for _, v in ipairs(variants) do
 end
 
 local columns = { "pd_move", "trajectory_move", "gp_move shipped", "base_law shipped",
-  "gp_move retrained", "base_law retrained", "gp_move per direction", "base_law per direction" }
+  "gp_move retrained", "base_law retrained", "gp_move one deceleration",
+  "base_law one deceleration" }
 print("\nmedian time s / median offset mm / failures, " .. moves .. " moves each")
 print("| variant | " .. table.concat(columns, " | ") .. " |")
 print("|---" .. string.rep("|---", #columns) .. "|")

@@ -11,8 +11,8 @@ use std::time::{Duration, Instant};
 
 use support::{free_udp_port, read_json, stp_in_repo, succeeds, Killed};
 
-/// The shipped training config made small: a law search of one iteration, two correction
-/// iterations of 200 samples, evaluations of four short moves.
+/// The shipped training config made small: a law search of one iteration over the law's three
+/// parameters, two correction iterations of 200 samples, evaluations of four short moves.
 fn tiny_config(dir: &Path, law_search: bool) -> std::path::PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let text = std::fs::read_to_string(root.join("configs/train.ron")).expect("configs/train.ron");
@@ -24,7 +24,10 @@ fn tiny_config(dir: &Path, law_search: bool) -> std::path::PathBuf {
         .replace("moves: 10,", "moves: 2,")
         .replace("support_points: 500", "support_points: 100")
         .replace("value_centres: 300", "value_centres: 50")
-        .replace("rollouts: 100, seconds: 5.0", "rollouts: 4, seconds: 2.5");
+        .replace("rollouts: 100, seconds: 5.0", "rollouts: 4, seconds: 2.5")
+        // Three parameters: what one iteration of four candidates on two moves can move (the
+        // five of the law per direction need a longer search to improve on its start).
+        .replace("per_direction: true", "per_direction: false");
     if !law_search {
         let start = text.find("law_search: Some(").expect("a law search");
         let end = start + text[start..].find("    )),").expect("its end") + "    )),".len();
