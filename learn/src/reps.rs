@@ -289,6 +289,25 @@ pub fn solve(problem: &RepsProblem<'_>, config: &RepsConfig) -> Result<RepsSolut
             }
         }
     }
+    // Out of steps, or stopped without progress, with the KL bound still off: with alpha
+    // fixed the dual is a convex function of eta alone, solved here to rounding. (The joint
+    // Newton step of an ill-conditioned Hessian can crawl in eta: its alpha part is cut back by
+    // the line search and the eta part with it, leaving KL 4e-6 off after 100 steps.)
+    if !settled {
+        current = polish_eta(current, &at);
+        settled = largest_gradient(&current.dual) <= config.gradient_tolerance;
+        // What is then left is the feature match along the Hessian's nearly flat directions,
+        // where the dual hardly changes: within STALLED_FEATURE_MISMATCH it is a solution (the
+        // weights' feature expectations agree to 1e-6 of features of order one), reported with
+        // its `constraint_violation`.
+        let d = &current.dual;
+        settled |= iterations >= config.max_iterations
+            && current.eta < MAX_STANDARDISED_ETA
+            && d.d_eta.abs() <= config.gradient_tolerance
+            && d.d_alpha
+                .iter()
+                .all(|g| g.abs() <= STALLED_FEATURE_MISMATCH);
+    }
     // Out of steps with the gradient within its tolerance: the KL bound and the feature match
     // hold; what kept the decrement from vanishing is a nearly flat direction of an
     // ill-conditioned Hessian, along which the dual hardly changes. A dual running off
@@ -317,6 +336,55 @@ pub fn solve(problem: &RepsProblem<'_>, config: &RepsConfig) -> Result<RepsSolut
         converged: settled && finite,
     })
 }
+
+/// `point` with eta solved for the KL bound at its alpha: safeguarded Newton steps on the
+/// eta derivative `epsilon - KL`, whose derivative is `var_p(delta) / eta^3`; a step that does
+/// not shrink the derivative is halved, and eta stays within a factor 5 of where it was.
+fn polish_eta(point: Point, at: &dyn Fn(f64, Vec<f64>) -> Point) -> Point {
+    let mut current = point;
+    for _ in 0..60 {
+        let d = current.dual.d_eta;
+        if d == 0.0 || !d.is_finite() {
+            break;
+        }
+        let p = &current.dual.p;
+        let mean: f64 = p
+            .iter()
+            .zip(&current.dual.delta)
+            .map(|(pi, x)| pi * x)
+            .sum();
+        let variance: f64 = p
+            .iter()
+            .zip(&current.dual.delta)
+            .map(|(pi, x)| pi * (x - mean).powi(2))
+            .sum();
+        let curvature = variance / current.eta.powi(3);
+        if !(curvature.is_finite() && curvature > 0.0) {
+            break;
+        }
+        let eta = current.eta;
+        let mut step = -d / curvature;
+        let mut better = None;
+        for _ in 0..30 {
+            let next = (eta + step).clamp(0.2 * eta, 5.0 * eta);
+            let trial = at(next, current.alpha.clone());
+            if trial.dual.d_eta.abs() < d.abs() {
+                better = Some(trial);
+                break;
+            }
+            step *= 0.5;
+        }
+        match better {
+            Some(p) => current = p,
+            None => break,
+        }
+    }
+    current
+}
+
+/// The largest feature mismatch (an alpha entry of the gradient, standardised units) a solve
+/// that ran out of Newton steps may end with and count as converged, its KL bound met.
+const STALLED_FEATURE_MISMATCH: f64 = 1e-6;
 
 /// The largest temperature a solve may end at, in standardised reward units (rewards of
 /// deviation one): far beyond it the weights are uniform to machine precision.

@@ -51,25 +51,43 @@ fn a_converged_solve_meets_the_kl_bound_and_reports_the_eta_gradient() {
 }
 
 #[test]
-fn the_reported_violation_is_the_largest_gradient_entry_eta_included() {
-    // Stopped after two Newton steps: not converged, and the KL is still off.
+fn a_solve_cut_short_meets_the_kl_bound_and_reports_the_feature_mismatch_left() {
+    // Stopped after k Newton steps, eta is solved for the KL bound at the alpha reached: the
+    // KL is exact, and what is left (the reported violation) is the feature mismatch. That
+    // counts as converged within 1e-6 (a mismatch along the Hessian's flat directions, where
+    // a long solve stalls), and not beyond.
     let (rewards, h, gram) = problem_data(2, 200, 6);
     let problem = RepsProblem {
         rewards: &rewards,
         h: h.as_ref(),
         centre_gram: gram.as_ref(),
     };
-    let config = RepsConfig {
-        max_iterations: 2,
-        ..RepsConfig::default()
-    };
-    let solution = reps::solve(&problem, &config).expect("solves");
-    let kl_error = (solution.kl - config.epsilon).abs();
-    assert!(!solution.converged && kl_error > 1e-3, "{solution:?}");
+    let mut stalled_but_converged = 0;
+    let mut not_converged = 0;
+    for k in 1..=12 {
+        let config = RepsConfig {
+            max_iterations: k,
+            ..RepsConfig::default()
+        };
+        let solution = reps::solve(&problem, &config).expect("solves");
+        let kl_error = (solution.kl - config.epsilon).abs();
+        assert!(kl_error <= 1e-12, "{k} steps: KL - epsilon {kl_error:e}");
+        let violation = solution.constraint_violation;
+        assert_eq!(
+            solution.converged,
+            violation <= 1e-6,
+            "{k} steps: violation {violation:e}"
+        );
+        if solution.converged && violation > config.gradient_tolerance {
+            stalled_but_converged += 1;
+        }
+        if !solution.converged {
+            not_converged += 1;
+        }
+    }
     assert!(
-        solution.constraint_violation >= kl_error - 1e-12,
-        "violation {:e}, KL error {kl_error:e}",
-        solution.constraint_violation
+        not_converged > 0 && stalled_but_converged > 0,
+        "{not_converged} {stalled_but_converged}"
     );
 }
 
