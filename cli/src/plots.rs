@@ -194,12 +194,22 @@ pub fn bars(stem: &Path, title: &str, y_label: &str, bars: &[(String, f64, f64)]
     })
 }
 
+/// The colour of a surface cell whose value lies `t` of the way up the colour scale (0 blue,
+/// 1 red): the map the cells and their colour bar share.
+fn scale_colour(t: f64) -> HSLColor {
+    HSLColor(0.66 * (1.0 - t.clamp(0.0, 1.0)), 0.8, 0.55)
+}
+
+/// Width of the colour bar's area at the right of a surface figure, pixels.
+const COLOUR_BAR_WIDTH: u32 = 130;
+
 /// A surface `z(x, y)` on a grid as coloured cells, with points drawn as circles whose radius
-/// grows with their weight (the paper's figs. 7-8).
+/// grows with their weight (the paper's figs. 7-8), and at its right a colour bar that gives the
+/// value of each colour in `labels.2` (what z is, with its unit).
 pub fn surface(
     stem: &Path,
     title: &str,
-    labels: (&str, &str),
+    labels: (&str, &str, &str),
     grid: (&[f64], &[f64], &[Vec<f64>]),
     points: &[(f64, f64, f64)],
 ) -> Result<()> {
@@ -211,8 +221,12 @@ pub fn surface(
     let max_w = points.iter().map(|p| p.2).fold(0.0, f64::max).max(1e-12);
     on_both_backends!(stem, |area| {
         area.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
-        let mut chart = ChartBuilder::on(&area)
-            .caption(title, ("sans-serif", 20))
+        let area = area
+            .titled(title, ("sans-serif", 20))
+            .map_err(|e| anyhow!("{e}"))?;
+        let width = area.dim_in_pixel().0;
+        let (plot, bar) = area.split_horizontally(width.saturating_sub(COLOUR_BAR_WIDTH));
+        let mut chart = ChartBuilder::on(&plot)
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(60)
@@ -228,11 +242,10 @@ pub fn surface(
         let mut cells = Vec::new();
         for i in 0..xs.len() - 1 {
             for j in 0..ys.len() - 1 {
-                let t = ((z[i][j] - zr.0) / (zr.1 - zr.0)).clamp(0.0, 1.0);
-                let colour = HSLColor(0.66 * (1.0 - t), 0.8, 0.55);
+                let t = (z[i][j] - zr.0) / (zr.1 - zr.0);
                 cells.push(Rectangle::new(
                     [(xs[i], ys[j]), (xs[i + 1], ys[j + 1])],
-                    colour.filled(),
+                    scale_colour(t).filled(),
                 ));
             }
         }
@@ -243,5 +256,75 @@ pub fn surface(
                 Circle::new((x, y), r as i32, BLACK.stroke_width(1))
             }))
             .map_err(|e| anyhow!("{e}"))?;
+        // The colour bar: the same map over the same range, its values on the right axis. The
+        // top and bottom margins line it up with the plot's area (12 + the x labels' 40 below).
+        let mut scale = ChartBuilder::on(&bar)
+            .margin_top(12)
+            .margin_bottom(52)
+            .margin_left(8)
+            .margin_right(4)
+            .right_y_label_area_size(62)
+            .build_cartesian_2d(0.0..1.0, zr.0..zr.1)
+            .map_err(|e| anyhow!("{e}"))?;
+        scale
+            .configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc(labels.2)
+            .y_labels(8)
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| anyhow!("{e}"))?;
+        let steps = 100;
+        let step = (zr.1 - zr.0) / steps as f64;
+        scale
+            .draw_series((0..steps).map(|k| {
+                let low = zr.0 + step * k as f64;
+                Rectangle::new(
+                    [(0.0, low), (1.0, low + step)],
+                    scale_colour((k as f64 + 0.5) / steps as f64).filled(),
+                )
+            }))
+            .map_err(|e| anyhow!("{e}"))?;
+        scale
+            .draw_series(std::iter::once(Rectangle::new(
+                [(0.0, zr.0), (1.0, zr.1)],
+                BLACK.stroke_width(1),
+            )))
+            .map_err(|e| anyhow!("{e}"))?;
     })
+}
+
+#[cfg(test)]
+mod tests {
+    /// The colour bar is drawn: its label (with the unit) is in the SVG, and its 100 steps
+    /// beside the grid's cells.
+    #[test]
+    fn a_surface_has_a_colour_bar_with_its_label() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let stem = dir.path().join("surface");
+        let xs: Vec<f64> = (0..5).map(|i| i as f64 * 0.5).collect();
+        let ys = xs.clone();
+        let z: Vec<Vec<f64>> = xs
+            .iter()
+            .map(|x| ys.iter().map(|y| x + y).collect())
+            .collect();
+        super::surface(
+            &stem,
+            "t",
+            ("x (m)", "y (m)", "z (m/s)"),
+            (&xs, &ys, &z),
+            &[(1.0, 1.0, 1.0)],
+        )
+        .expect("drawn");
+        let svg = std::fs::read_to_string(stem.with_extension("svg")).expect("svg");
+        assert!(svg.contains("z (m/s)"), "no colour bar label");
+        let cells = (xs.len() - 1) * (ys.len() - 1);
+        assert!(
+            svg.matches("<rect").count() >= cells + 100,
+            "{} rectangles",
+            svg.matches("<rect").count()
+        );
+        assert!(stem.with_extension("png").exists());
+    }
 }

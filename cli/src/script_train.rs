@@ -488,10 +488,16 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
                     }
                 }
             }
+            // The colour bar names the action drawn and its unit.
+            let z_label = [
+                "policy's vx (m/s)",
+                "policy's vy (m/s)",
+                "policy's omega (rad/s)",
+            ][action];
             crate::plots::surface(
                 &PathBuf::from(&path),
                 &title,
-                ("dx (m)", "vx (m/s)"),
+                ("dx (m)", "vx (m/s)", z_label),
                 (&xs, &vs, &z),
                 &points,
             )
