@@ -76,6 +76,15 @@ pub struct IterationConfig {
     /// the target from leaving a bias there that the robot would settle off by).
     #[serde(default)]
     pub anchor_at_zero: bool,
+    /// How many samples of full weight the anchor counts as. It enters the support this many
+    /// times: `N` coincident points of noise `lambda` are one of noise `lambda / N`, while the
+    /// samples' weights stay scaled to a largest of one (so `lambda` keeps its meaning).
+    #[serde(default = "one")]
+    pub anchor_weight: usize,
+}
+
+fn one() -> usize {
+    1
 }
 
 /// Seconds spent in each part.
@@ -257,14 +266,16 @@ pub fn reps_iteration(
             detail: "no sample has a positive weight".into(),
         });
     }
-    let anchored = config.anchor_at_zero;
-    let x = Mat::from_fn(support.len() + anchored as usize, ds, |i, j| {
+    let anchors = if config.anchor_at_zero {
+        config.anchor_weight.max(1)
+    } else {
+        0
+    };
+    let x = Mat::from_fn(support.len() + anchors, ds, |i, j| {
         support.get(i).map_or(0.0, |&k| samples.states[(k, j)])
     });
     let mut weights: Vec<f64> = support.iter().map(|&i| fit_weights.relative[i]).collect();
-    if anchored {
-        weights.push(1.0);
-    }
+    weights.extend(std::iter::repeat_n(1.0, anchors));
     // The base controller's action at each support point (subtracted from the targets).
     let base_actions: Vec<Vec<f64>> = support
         .iter()
@@ -285,9 +296,7 @@ pub fn reps_iteration(
             .zip(&base_actions)
             .map(|(&i, b)| samples.actions[(i, a)] - b[a])
             .collect();
-        if anchored {
-            targets.push(0.0);
-        }
+        targets.extend(std::iter::repeat_n(0.0, anchors));
         let data = GpData {
             inputs: x.as_ref(),
             targets: &targets,

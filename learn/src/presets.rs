@@ -72,6 +72,7 @@ pub fn robot_move(support_points: usize) -> IterationConfig {
         support_method: SupportMethod::HighestWeight,
         base: None,
         anchor_at_zero: false,
+        anchor_weight: 1,
     }
 }
 

@@ -29,6 +29,10 @@ pub struct LearnerSettings {
     pub braking: learn::BrakingLaw,
     /// A support point at the zero state with a zero correction (see `IterationConfig`).
     pub anchor_at_zero: bool,
+    /// How many samples of full weight the anchor counts as (`IterationConfig::anchor_weight`);
+    /// none: one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub anchor_weight: Option<usize>,
     /// With a base: the correction fades out within about this distance of the target,
     /// m (`LinearBase::fade_radius`; 0: no fading).
     pub fade_radius: f64,
@@ -60,6 +64,7 @@ impl Default for LearnerSettings {
             base: BaseChoice::Pd,
             braking: wheels_braking(),
             anchor_at_zero: true,
+            anchor_weight: None,
             fade_radius: 0.1,
             epsilon: 0.5,
             weighting: learn::Weighting::Joint,
@@ -141,8 +146,14 @@ impl ExplorationSchedule {
 #[serde(deny_unknown_fields)]
 pub struct EvaluationSettings {
     pub rollouts: usize,
+    /// Each rollout's length, s: its return sums the rewards of this long.
     pub seconds: f64,
     pub seed: u64,
+    /// Then let the mean policy drive on until the robot comes to rest, at most this long in
+    /// all, s, and measure the final offset there (the paper's fig. 11: where the robot
+    /// converged); None: the offset after `seconds`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle_seconds: Option<f64>,
 }
 
 impl Default for EvaluationSettings {
@@ -151,6 +162,7 @@ impl Default for EvaluationSettings {
             rollouts: 100,
             seconds: 5.0,
             seed: 1_000_003,
+            settle_seconds: None,
         }
     }
 }
@@ -310,12 +322,14 @@ impl TrainConfig {
         if let Some(squash) = l.squash {
             positive("learner.squash", squash, 100.0)?;
         }
-        // One more point may be the anchor at zero; a policy file holds at most MAX_SUPPORT.
+        // The anchor at zero adds its points; a policy file holds at most MAX_SUPPORT.
+        let anchors = l.anchor_weight.unwrap_or(1);
+        count("learner.anchor_weight", anchors as u64, 1, 1000)?;
         count(
             "learner.support_points",
             l.support_points as u64,
             1,
-            learn::gp::MAX_SUPPORT as u64 - 1,
+            (learn::gp::MAX_SUPPORT - anchors) as u64,
         )?;
         let b = &l.braking;
         positive("learner.braking.acceleration", b.acceleration, 100.0)?;
@@ -364,6 +378,18 @@ impl TrainConfig {
         let e = &self.evaluation;
         count("evaluation.rollouts", e.rollouts as u64, 1, 100_000)?;
         positive("evaluation.seconds", e.seconds, 600.0)?;
+        if let Some(settle) = e.settle_seconds {
+            positive("evaluation.settle_seconds", settle, 600.0)?;
+            if settle < e.seconds {
+                return Err(FieldError::new(
+                    "evaluation.settle_seconds",
+                    format!(
+                        "{settle} is shorter than evaluation.seconds ({})",
+                        e.seconds
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 }

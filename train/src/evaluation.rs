@@ -145,7 +145,9 @@ pub fn trial_setup(
         None => MoveSkill::PdMove.to(Pose::default()),
     };
     let mut settings = TrialSettings::new(command, config.model, &config.realism, count, seed);
-    settings.limit_s = config.evaluation.seconds;
+    let e = &config.evaluation;
+    settings.limit_s = e.settle_seconds.unwrap_or(e.seconds);
+    settings.return_s = e.settle_seconds.map(|_| e.seconds);
     settings.full_length = true;
     settings.reward = config.reward;
     settings.sample_period_s = config.sampling.sample_period_s;

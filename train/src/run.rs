@@ -86,6 +86,7 @@ pub fn iteration_config(config: &TrainConfig) -> IterationConfig {
     c.support_method = l.support_method;
     c.base = base_controller(l);
     c.anchor_at_zero = l.anchor_at_zero;
+    c.anchor_weight = l.anchor_weight.unwrap_or(1);
     if !l.linear {
         c.linear = None;
     }

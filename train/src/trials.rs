@@ -38,6 +38,10 @@ pub struct TrialSettings {
     pub sample_period_s: f64,
     /// The robot driven (None: the built-in one).
     pub robot: Option<std::sync::Arc<vocab::RobotConfig>>,
+    /// With `full_length`: the return sums the rewards of this first part of each move only,
+    /// s (None: all of `limit_s`); after it the move goes on until the robot has come to rest
+    /// (for the final offset) or `limit_s` is up.
+    pub return_s: Option<f64>,
 }
 
 impl TrialSettings {
@@ -59,6 +63,7 @@ impl TrialSettings {
             reward: MoveReward::default(),
             sample_period_s: 0.04,
             robot: None,
+            return_s: None,
         }
     }
 }
@@ -219,6 +224,8 @@ pub fn one_move<H: RobotHarness + ?Sized>(
     // robot's firmware holds it: a zero would be a stop no skill asked for.
     let mut command = [0.0; 3];
     let mut last = None;
+    let return_s = settings.return_s.unwrap_or(f64::INFINITY);
+    let mut resting_since = None::<f64>;
     while field.time() - t0 < settings.limit_s {
         let robot = field.observe();
         if field.interruptions() != interruptions {
@@ -242,7 +249,8 @@ pub fn one_move<H: RobotHarness + ?Sized>(
         path.observe(truth);
         let offset = Vec2::new(truth.x, truth.y) - goal;
         overshoot = overshoot.max(offset.dot(&direction));
-        if frame % every == 0 {
+        let t = field.time() - t0;
+        if frame % every == 0 && t <= return_s + 1e-9 {
             let state = robot_frame_state(
                 [truth.x, truth.y, truth.theta],
                 velocity,
@@ -251,7 +259,6 @@ pub fn one_move<H: RobotHarness + ?Sized>(
             total += settings.reward.reward(&state, &command);
         }
         let angle = wrap_angle(truth.theta - target.theta).abs();
-        let t = field.time() - t0;
         if offset.norm() < 0.02 && angle < 2f64.to_radians() {
             let since = *inside_since.get_or_insert(t);
             if reached.is_none() && t - since >= 0.5 {
@@ -262,6 +269,16 @@ pub fn one_move<H: RobotHarness + ?Sized>(
             }
         } else {
             inside_since = None;
+        }
+        // Past the return's part (and after the reach is counted), a robot at rest for 0.5 s
+        // has settled where it will stay.
+        if velocity[0].hypot(velocity[1]) < REST_SPEED && velocity[2].abs() < REST_TURN {
+            let since = *resting_since.get_or_insert(t);
+            if t > return_s && t - since >= 0.5 {
+                break;
+            }
+        } else {
+            resting_since = None;
         }
     }
     let Some(truth) = field.measured().map(|(p, _)| p).or(last) else {
@@ -284,6 +301,10 @@ pub fn one_move<H: RobotHarness + ?Sized>(
         driven_s: field.time() - t0,
     }))
 }
+
+/// Below these speeds (m/s, rad/s) the robot counts as at rest.
+const REST_SPEED: f64 = 0.001;
+const REST_TURN: f64 = 0.005;
 
 impl TrialSummary {
     /// The robot time the moves took, s (each move's time to its target, or its whole length).

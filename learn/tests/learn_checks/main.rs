@@ -4,6 +4,7 @@
 mod support;
 
 mod advantage;
+mod anchor;
 mod evaluation;
 mod gp;
 mod inputs;

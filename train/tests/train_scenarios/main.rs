@@ -7,3 +7,4 @@ mod law_search;
 mod learning_from_scratch;
 mod safety_rectangle;
 mod sampler_limit;
+mod settling;
