@@ -1,33 +1,55 @@
 -- The paper's experiments (section 5) on the `ideal` model, as PNG and SVG figures plus the
 -- data behind them (JSON):
---   fig10: mean evaluation reward over iterations for the squared-exponential and the squashed
---          kernel, each with and without the linear part (mean over the seeds);
---   fig11: final offset per configuration with 95 % intervals (over seeds and rollouts);
---   fig12: lambda over iterations;
+--   fig10: mean evaluation reward over the REPS updates for the squared-exponential and the
+--          squashed kernel, each with and without the linear part (mean over the seeds);
+--   fig11: the median final offset per configuration after the last update, with its 95 %
+--          interval over the seeds (each seed's median over its evaluation moves);
+--   fig11_offset_over_updates: the same median over the updates (its logarithm);
+--   fig12: lambda over the updates;
 --   fig7 / fig8: the policy's vx over (dx, vx) with the samples as circles sized by weight,
---          squashed kernel without and with the linear part.
+--          squashed kernel without and with the linear part, with a colour scale.
 -- As in the paper the GPs model the actions themselves (base = "none") and only lambda is chosen
--- by the marginal likelihood (scale_bounds = false: the kernel scale stays fixed). The first
--- batch comes from the policy's prior, which knows
--- nothing: zero mean, deviations 1 m/s and 2 rad/s (a start from the noisy PD law leaves REPS
--- only the GP's fitting error to lose: the return then stays flat or falls). Iteration 0 of the
--- figures is that prior (standing still); iteration k the policy after k REPS updates.
--- The GPs are fitted with the advantage weights (learn/src/advantage.rs): with the dual's own
--- weights (eq. 9) the policies without the linear part stay at standing still; the fifth series
--- shows that. Exploration: twice the GP's deviation, every iteration.
+-- by the marginal likelihood (scale_bounds = nil: the kernel scale stays fixed). The first
+-- batch comes from the policy's prior, which knows nothing: zero mean, deviations 1 m/s and
+-- 2 rad/s. Iteration 0 of the figures is that prior (standing still); iteration k the policy
+-- after k REPS updates. Exploration: twice the GP's deviation, every iteration.
+--
+-- On top of the paper's setting, for every configuration alike: `precision_setting` below
+-- (docs/research-log.md, "The paper's experiments, from scratch").
 --
 --   stp run scripts/paper_figures.lua [SEEDS] [ITERATIONS] [OUT_DIR]
 local seeds = tonumber(stp.args[1] or "6")
-local iterations = tonumber(stp.args[2] or "8")
+local iterations = tonumber(stp.args[2] or "20")
 local out = stp.args[3] or "target/figures"
 
+-- Two changes for precision, the same for every configuration (docs/research-log.md; the
+-- best configuration's median is below 2 cm after 11-12 updates, not after 20):
+-- the anchor (the zero action at the target at rest, a support point of every GP) counts as
+-- 50 samples of full weight instead of one, so the mean action there is zero and the robot's
+-- resting point is the target (with one, the policies came to rest a steady 5-10 cm off);
+-- and the final offset is measured, as the paper's fig. 11 defines it, where the robot comes
+-- to rest: each evaluation move drives on after its 5 s (whose rewards make the return) until
+-- the robot is at rest, at most 20 s in all.
+local function precision_setting(cfg)
+  cfg.learner.anchor_weight = 50
+  cfg.evaluation.settle_seconds = 20
+end
+
+-- `short`: the name under fig. 11's bar, with its value.
 local configs = {
-  { name = "exp-quad", squash = false, linear = false },
-  { name = "exp-quad + linear", squash = false, linear = true },
-  { name = "squashed", squash = 1.0, linear = false },
-  { name = "squashed + linear", squash = 1.0, linear = true },
-  { name = "squashed, weights of eq. 9", squash = 1.0, linear = false, weighting = "joint" },
+  { name = "exp-quad", short = "exp-quad", squash = false, linear = false },
+  { name = "exp-quad + linear", short = "exp-quad + lin.", squash = false, linear = true },
+  { name = "squashed", short = "squashed", squash = 1.0, linear = false },
+  { name = "squashed + linear", short = "squashed + lin.", squash = 1.0, linear = true },
+  { name = "squashed, weights of eq. 9", short = "sq., eq. 9 weights", squash = 1.0, linear = false,
+    weighting = "joint" },
 }
+
+-- An offset for a label: mm below 10 cm, else m.
+local function length(m)
+  if m < 0.1 then return string.format("%.1f mm", 1000 * m) end
+  return string.format("%.2f m", m)
+end
 
 local function mean(t)
   local s = 0
@@ -35,19 +57,36 @@ local function mean(t)
   return s / math.max(#t, 1)
 end
 
+local function median(t)
+  local c = {}
+  for i, v in ipairs(t) do c[i] = v end
+  table.sort(c)
+  local n = #c
+  if n == 0 then return 0 end
+  if n % 2 == 1 then return c[(n + 1) / 2] end
+  return (c[n / 2] + c[n / 2 + 1]) / 2
+end
+
+-- Student's t quantile (two-sided 95 %) for n - 1 degrees of freedom: with six seeds 1.96
+-- would make the interval a quarter too narrow.
+local T95 = { 12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+  2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086 }
+
+-- Half width of the 95 % interval of the mean of t over its entries (the seeds).
 local function ci95(t)
   local m, n = mean(t), #t
   if n < 2 then return 0 end
   local s = 0
   for _, v in ipairs(t) do s = s + (v - m) ^ 2 end
-  return 1.96 * math.sqrt(s / (n - 1) / n)
+  return (T95[n - 1] or 1.96) * math.sqrt(s / (n - 1) / n)
 end
 
 local data = { seeds = seeds, iterations = iterations, configs = {} }
-local reward_series, lambda_series, offset_bars = {}, {}, {}
+local reward_series, lambda_series, median_series, offset_bars = {}, {}, {}, {}
+local summary = {}
 for _, c in ipairs(configs) do
-  local rewards, lambdas, offsets = {}, {}, {}
-  for k = 0, iterations do rewards[k], lambdas[k] = {}, {} end
+  local rewards, lambdas, medians, means = {}, {}, {}, {}
+  for k = 0, iterations do rewards[k], lambdas[k], medians[k], means[k] = {}, {}, {}, {} end
   for seed = 1, seeds do
     -- configs/train.ron with the paper's setting, in its own field names.
     local cfg = stp.config()
@@ -60,41 +99,72 @@ for _, c in ipairs(configs) do
     cfg.samples_per_iteration, cfg.keep_batches, cfg.evaluation.rollouts = 1500, 2, 50
     cfg.first_batch, cfg.initial_noise = "prior", { 1.0, 1.0, 2.0 }
     cfg.exploration = { start = 2.0, decay = 1.0, min = 2.0 }
+    precision_setting(cfg)
     local log, prior = stp.train{ config = cfg }
     rewards[0][#rewards[0] + 1] = prior.mean_return
+    medians[0][#medians[0] + 1] = prior.median_offset_m
+    means[0][#means[0] + 1] = prior.mean_offset_m
     for k, line in ipairs(log) do
       rewards[k][#rewards[k] + 1] = line.eval_return
       lambdas[k][#lambdas[k] + 1] = line.lambda[1]
+      medians[k][#medians[k] + 1] = line.eval_median_offset_m
+      means[k][#means[k] + 1] = line.eval_mean_offset_m
     end
-    offsets[#offsets + 1] = log[#log].eval_mean_offset_m
-    print(string.format("%s, seed %d: return %.2f (standing still) -> %.2f -> %.2f, final offset %.4f m",
-      c.name, seed, prior.mean_return, log[1].eval_return, log[#log].eval_return,
-      log[#log].eval_mean_offset_m))
+    local last = log[#log]
+    print(string.format(
+      "%s, seed %d: return %.2f (standing still) -> %.2f -> %.2f, final offset median %.4f m, mean %.4f m",
+      c.name, seed, prior.mean_return, log[1].eval_return, last.eval_return,
+      last.eval_median_offset_m, last.eval_mean_offset_m))
   end
-  local xs, ys, es, ls = {}, {}, {}, {}
+  local xs, ys, es, mys, mes = {}, {}, {}, {}, {}
   for k = 0, iterations do
     xs[k + 1], ys[k + 1], es[k + 1] = k, mean(rewards[k]), ci95(rewards[k])
+    mys[k + 1], mes[k + 1] = mean(medians[k]), ci95(medians[k])
   end
-  for k = 1, iterations do
-    ls[k] = mean(lambdas[k])
-  end
+  local lx, ls = {}, {}
+  for k = 1, iterations do lx[k], ls[k] = k, mean(lambdas[k]) end
   reward_series[#reward_series + 1] = { name = c.name, x = xs, y = ys, err = es }
-  local lx = {}
-  for k = 1, iterations do lx[k] = k end
   lambda_series[#lambda_series + 1] = { name = c.name, x = lx, y = ls }
-  offset_bars[#offset_bars + 1] = { name = c.name, y = mean(offsets), err = ci95(offsets) }
-  data.configs[#data.configs + 1] = {
+  -- The offsets span three decades (2.6 m standing still, millimetres at best): their
+  -- logarithm, of the mean over the seeds.
+  local logs = {}
+  for k = 1, #mys do logs[k] = math.log(math.max(mys[k], 1e-5), 10) end
+  median_series[#median_series + 1] = { name = c.name, x = xs, y = logs }
+  local final_medians, final_means = medians[iterations], means[iterations]
+  offset_bars[#offset_bars + 1] = { name = c.short .. ": " .. length(mean(final_medians)),
+    y = mean(final_medians), err = ci95(final_medians) }
+  local row = {
     name = c.name, weighting = c.weighting or "advantage", iterations_x = xs,
     mean_return = ys, return_ci95 = es, mean_lambda_vx = ls,
-    final_offsets_m = offsets,
+    median_offset_m = mys, median_offset_ci95_m = mes,
+    final_median_offsets_m = final_medians, final_mean_offsets_m = final_means,
+    final_median_offset_m = mean(final_medians), final_median_offset_ci95_m = ci95(final_medians),
+    final_median_offset_median_over_seeds_m = median(final_medians),
+    final_mean_offset_m = mean(final_means), final_mean_offset_ci95_m = ci95(final_means),
   }
+  data.configs[#data.configs + 1] = row
+  summary[#summary + 1] = row
+end
+
+print(string.format("after %d updates, over %d seeds (each seed: its %d evaluation moves; 95 %% t intervals):",
+  iterations, seeds, 50))
+for _, r in ipairs(summary) do
+  print(string.format("  %-28s median offset %.4f +- %.4f m (median over seeds %.4f), mean offset %.4f +- %.4f m, return %.2f",
+    r.name, r.final_median_offset_m, r.final_median_offset_ci95_m,
+    r.final_median_offset_median_over_seeds_m, r.final_mean_offset_m, r.final_mean_offset_ci95_m,
+    r.mean_return[#r.mean_return]))
 end
 
 stp.plot{ path = out .. "/fig10_reward", title = "Evaluation reward over iterations (ideal model)",
   x_label = "REPS updates (0: the prior, standing still)", y_label = "mean return of 50 rollouts",
   series = reward_series }
-stp.plot{ kind = "bars", path = out .. "/fig11_final_offset", title = "Final offset (95 % interval over seeds)",
-  y_label = "final offset (m)", series = offset_bars }
+stp.plot{ kind = "bars", path = out .. "/fig11_final_offset",
+  title = string.format("Median final offset after %d updates (95 %% interval over %d seeds)", iterations, seeds),
+  y_label = "median final offset (m)", series = offset_bars }
+stp.plot{ path = out .. "/fig11_offset_over_updates",
+  title = "Median final offset over the updates (mean over the seeds)",
+  x_label = "REPS updates (0: the prior, standing still)",
+  y_label = "log10 of the median final offset (m): -2 is 1 cm", series = median_series }
 stp.plot{ path = out .. "/fig12_lambda", title = "lambda of the vx policy over iterations",
   x_label = "iteration", y_label = "lambda", series = lambda_series }
 
