@@ -93,3 +93,26 @@ fn about_as_many_value_centres_as_samples_are_refused_naming_both() {
     let text = TRAIN_RON.replace("samples_per_iteration: 2000", "samples_per_iteration: 600");
     assert!(TrainConfig::from_ron("train.ron", &text).is_ok());
 }
+
+#[test]
+fn an_lstd_value_function_is_refused_with_the_dual_weights_or_a_discount_of_one() {
+    let lstd = |discount: &str, weighting: &str| {
+        TRAIN_RON.replace(
+            "weighting: joint,",
+            &format!("weighting: {weighting},\n        value_fit: lstd(discount: {discount}),"),
+        )
+    };
+    let e = TrainConfig::from_ron("train.ron", &lstd("0.95", "joint")).expect_err("joint");
+    let e = e.to_string();
+    assert!(
+        e.contains("learner.value_fit") && e.contains("weighting: advantage"),
+        "{e}"
+    );
+    let e = TrainConfig::from_ron("train.ron", &lstd("1.0", "advantage")).expect_err("1.0");
+    let e = e.to_string();
+    assert!(
+        e.contains("learner.value_fit") && e.contains("discount"),
+        "{e}"
+    );
+    assert!(TrainConfig::from_ron("train.ron", &lstd("0.95", "advantage")).is_ok());
+}
