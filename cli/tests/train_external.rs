@@ -1,8 +1,7 @@
 //! `stp train --url` against `stp sim` in another process over `udpm://`, in lockstep: a short
 //! run improves on its starting law and a run stopped after one iteration resumes from its
-//! checkpoint to the end (byte for byte the uninterrupted run's policy: an ignored test, see
-//! below); a field killed and started again mid-run is waited for, reported, and the training
-//! carries on.
+//! checkpoint to the uninterrupted run's policy, byte for byte; a field killed and started
+//! again mid-run is waited for, reported, and the training carries on.
 
 mod support;
 
@@ -76,7 +75,7 @@ fn train(config: &Path, out: &Path, url: &str) -> Command {
 static ONE_FIELD_AT_A_TIME: Mutex<()> = Mutex::new(());
 
 #[test]
-fn training_on_a_field_in_another_process_improves_and_resumes_from_its_checkpoint() {
+fn training_on_a_field_in_another_process_improves_and_a_resumed_run_writes_the_same_policy() {
     let _alone = ONE_FIELD_AT_A_TIME
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
@@ -121,32 +120,9 @@ fn training_on_a_field_in_another_process_improves_and_resumes_from_its_checkpoi
         log["iterations"].as_array().map(|a| a.len()),
         "the resumed run ends with every iteration"
     );
-    assert!(!whole.is_empty() && out.exists());
-}
-
-/// The resumed policy equals the uninterrupted run's byte for byte. Not in the default run:
-/// it has failed about half the time since 2026-12-22 on this machine, quiet or loaded (some
-/// timing reaches the learning on an external field, not yet found; docs/training.md).
-/// `cargo test -p stp-cli --test train_external -- --ignored` runs it.
-#[test]
-#[ignore = "flaky: a resumed run on an external field can differ (docs/training.md)"]
-fn a_resumed_run_writes_the_uninterrupted_runs_policy_byte_for_byte() {
-    let _alone = ONE_FIELD_AT_A_TIME
-        .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner());
-    let dir = tempfile::tempdir().expect("a temporary folder");
-    let url = format!("udpm://239.255.76.67:{}?ttl=0", free_udp_port());
-    let _field = Killed(vec![field(&url, 7)]);
-    let config = tiny_config(dir.path(), true);
-    let out = dir.path().join("move.ron");
-    succeeds(&mut train(&config, &out, &url));
-    let whole = std::fs::read(&out).expect("the policy");
-    std::fs::remove_file(&out).expect("remove");
-    succeeds(train(&config, &out, &url).args(["--stop-after", "1"]));
-    succeeds(train(&config, &out, &url).arg("--resume"));
     assert!(
         std::fs::read(&out).expect("the resumed policy") == whole,
-        "a resumed run writes the uninterrupted run's policy"
+        "a resumed run writes the uninterrupted run's policy byte for byte"
     );
 }
 

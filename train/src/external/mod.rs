@@ -316,6 +316,13 @@ impl Drop for ExternalField {
     }
 }
 
+/// A digest of numbers, for the job trace (a run repeated with the same seed repeats it).
+fn digest<'a>(values: impl Iterator<Item = &'a f64>) -> u64 {
+    values.fold(0xcbf2_9ce4_8422_2325, |h, v| {
+        (h ^ v.to_bits()).wrapping_mul(0x100_0000_01b3)
+    })
+}
+
 /// A seed of its own for robot `k`'s share of a job.
 fn robot_seed(seed: u64, iteration: u32, k: usize) -> u64 {
     seed.wrapping_mul(6_364_136_223_846_793_005)
@@ -358,6 +365,15 @@ impl Arena for ExternalField {
             }
             Ok((settings.command.skill_name().to_string(), results))
         })?;
+        for (k, (_, m)) in per_robot.iter().enumerate() {
+            tracing::debug!(
+                target: "stp_train::jobs",
+                "evaluate {:?} job {} robot {k}: digest {:016x}",
+                self.stage,
+                self.job,
+                digest(m.iter().flatten().map(|r| &r.final_offset_m))
+            );
+        }
         let skill = per_robot
             .first()
             .map(|(s, _)| s.clone())
@@ -406,7 +422,15 @@ impl Arena for ExternalField {
         })?;
         let mut stats = SampleStats::default();
         let mut samples = Vec::with_capacity(batches.len());
-        for (s, st) in batches {
+        for (k, (s, st)) in batches.into_iter().enumerate() {
+            tracing::debug!(
+                target: "stp_train::jobs",
+                "collect {:?} job {} robot {k}: {} samples digest {:016x}",
+                self.stage,
+                self.job,
+                s.len(),
+                digest(s.rewards.iter())
+            );
             stats.rollouts += st.rollouts;
             stats.border_returns += st.border_returns;
             stats.dropped_non_finite += st.dropped_non_finite;

@@ -113,6 +113,16 @@ impl ExternalRobot {
         }
         match self.frames.recv() {
             Ok(frame) => {
+                if self.answered == 0 {
+                    tracing::debug!(
+                        target: "stp_train::jobs",
+                        "robot {} first frame {} at {:.3} s: {:?}",
+                        self.id,
+                        frame.world.frame_number,
+                        frame.world.time,
+                        frame.robot.map(|r| r.pose)
+                    );
+                }
                 if frame.interruptions != self.interruptions {
                     self.interruptions = frame.interruptions;
                     self.last = None;

@@ -26,6 +26,11 @@ use crate::harness::Area;
 
 /// Frames a reset may take to show before the field is taken to refuse them.
 const RESET_WAIT_FRAMES: u32 = 100;
+/// A reset is asked for only once the field's clock is past this, s: a reset shows as the clock
+/// going back by more than `RESET_BACK_S`, which a reset of a field that has just started (at
+/// 0.03 s, say) would not do, and the job would start without it. Twice the step, so that the
+/// first frames after a reset (at 0 and one period) are far enough back.
+const RESET_AFTER_S: f64 = 2.0 * engine::frame_check::RESET_BACK_S;
 
 /// What a robot's worker is handed every frame.
 pub struct FrameFor {
@@ -94,6 +99,8 @@ pub struct TrainerTeam {
     safety: Area,
     slots: Vec<Slot>,
     joining: Receiver<Join>,
+    /// A job that came before the field's clock passed `RESET_AFTER_S`, held until it does.
+    held: Option<Join>,
     /// A reset sent: frames seen since (workers get none until the clock restarts).
     awaiting_reset: Option<u32>,
     /// Whether the field takes `SIM_CONTROL` resets (see `robot::TELEPORT_*` for the values).
@@ -137,6 +144,7 @@ impl TrainerTeam {
                 })
                 .collect(),
             joining,
+            held: None,
             awaiting_reset: None,
             resets,
             counts,
@@ -173,20 +181,28 @@ impl TrainerTeam {
         }
     }
 
-    fn take_joining(&mut self) {
+    /// Takes the jobs sent since the last frame (`now`: this frame's time on the field's clock).
+    fn take_joining(&mut self, now: f64) {
         loop {
-            match self.joining.try_recv() {
-                Ok(Join::Job { reset, workers }) => {
-                    if let Some(seed) = reset {
-                        self.reset(seed);
-                    }
-                    for a in workers {
-                        if let Some(slot) = self.slots.iter_mut().find(|s| s.id == a.id) {
-                            slot.worker = Some((a.frames, a.answers, a.label));
-                        }
-                    }
+            let job = match self.held.take() {
+                Some(job) => job,
+                None => match self.joining.try_recv() {
+                    Ok(job) => job,
+                    Err(TryRecvError::Empty | TryRecvError::Disconnected) => return,
+                },
+            };
+            let Join::Job { reset, workers } = job;
+            if let Some(seed) = reset {
+                if now < RESET_AFTER_S {
+                    self.held = Some(Join::Job { reset, workers });
+                    return;
                 }
-                Err(TryRecvError::Empty | TryRecvError::Disconnected) => return,
+                self.reset(seed);
+            }
+            for a in workers {
+                if let Some(slot) = self.slots.iter_mut().find(|s| s.id == a.id) {
+                    slot.worker = Some((a.frames, a.answers, a.label));
+                }
             }
         }
     }
@@ -278,7 +294,7 @@ impl NodeTeam for TrainerTeam {
             self.cut_off_all();
         }
         self.halted = halted;
-        self.take_joining();
+        self.take_joining(frame.send_time);
         if let Some(frames) = self.awaiting_reset.as_mut() {
             *frames += 1;
             if *frames > RESET_WAIT_FRAMES {
