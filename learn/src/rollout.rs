@@ -149,6 +149,30 @@ impl RolloutSampler {
         s
     }
 
+    /// A new target for a robot at `pose`: `target_distance` away, any heading, inside the
+    /// field by 0.5 m (the move distribution of both samplers and of `MoveEnv`).
+    pub fn draw_target<R: Rng>(&self, rng: &mut R, pose: [f64; 3]) -> [f64; 3] {
+        random_target(
+            rng,
+            (pose[0], pose[1]),
+            self.settings.target_distance,
+            self.half,
+            0.5,
+        )
+    }
+
+    /// Whether a robot at `pose` is inside the field by the border margin (outside, it is
+    /// sent back to the centre).
+    pub fn inside(&self, pose: [f64; 3]) -> bool {
+        let margin = self.settings.border_margin;
+        pose[0].abs() < self.half.0 - margin && pose[1].abs() < self.half.1 - margin
+    }
+
+    /// The reset coin, thrown once per completed sample: whether a new rollout starts.
+    pub fn new_target_due<R: Rng>(&self, rng: &mut R) -> bool {
+        rng.random::<f64>() < self.settings.reset_probability
+    }
+
     /// The robot was not seen: the sample in progress is lost (its s' is unknown).
     pub fn interrupt(&mut self) {
         self.pending = None;
@@ -191,13 +215,11 @@ impl RolloutSampler {
             } else {
                 self.stats.dropped_non_finite += 1;
             }
-            if rng.random::<f64>() < self.settings.reset_probability {
+            if self.new_target_due(rng) {
                 self.target = None;
             }
         }
-        let margin = self.settings.border_margin;
-        let inside = pose[0].abs() < self.half.0 - margin && pose[1].abs() < self.half.1 - margin;
-        if !inside {
+        if !self.inside(pose) {
             self.stats.border_returns += 1;
             self.target = None;
             return (done, Next::ReturnToCentre);
@@ -208,13 +230,7 @@ impl RolloutSampler {
                 self.stats.rollouts += 1;
                 self.rollout += 1;
                 self.fresh = true;
-                let t = random_target(
-                    rng,
-                    (pose[0], pose[1]),
-                    self.settings.target_distance,
-                    self.half,
-                    0.5,
-                );
+                let t = self.draw_target(rng, pose);
                 self.target = Some(t);
                 t
             }

@@ -10,6 +10,7 @@ pub mod config;
 pub mod evaluation;
 pub mod external;
 pub mod field_robot;
+pub mod gym;
 pub mod harness;
 pub mod law_search;
 pub mod path_quality;
