@@ -3,17 +3,24 @@
 # make test  - what CI runs: setup, the whole test suite, fmt and clippy
 # make bench - criterion benchmarks
 # make soak  - not CI: simulator and two AIs for 30 minutes of real time, memory sampled (SOAK_MINUTES)
-# make setup - system packages, the Python LCM client used by the interop tests, and the
-#              browser test's driver (playwright-core, driving Debian's chromium)
+# make setup - system packages, the Python LCM client used by the interop tests, the Python
+#              package's build and test tools (maturin, pytest), and the browser test's driver
+#              (playwright-core, driving Debian's chromium)
+# make python - the Python package `stp` as a wheel in target/wheels (pip install it)
+# make python-test - the wheel built, installed into a fresh venv, and its tests run (in make test)
 
 SHELL := /bin/bash
 APT_PACKAGES := liblcm-dev liblcm-bin libglib2.0-dev pkg-config gcc chromium
 BROWSER_TEST := view/tests/browser
 VENV := .venv
 PY_LCM := lcm==1.5.3
+PY_TOOLS := maturin==1.16.0
+# What the Python package's tests run on: a fresh venv, the wheel and these.
+PY_TEST_PACKAGES := numpy==2.4.6 gymnasium==1.4.0 pytest==9.2.0
+PY_TEST_VENV := target/python-test-venv
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: setup test demo bench soak fmt clippy
+.PHONY: setup test demo bench soak fmt clippy python python-test
 
 setup:
 	@missing=""; for p in $(APT_PACKAGES); do \
@@ -27,6 +34,10 @@ setup:
 	  echo "setup: creating $(VENV) with $(PY_LCM)"; \
 	  python3 -m venv $(VENV) && $(VENV)/bin/pip install -q $(PY_LCM); \
 	fi
+	@if ! $(VENV)/bin/maturin --version >/dev/null 2>&1; then \
+	  echo "setup: installing $(PY_TOOLS) into $(VENV)"; \
+	  $(VENV)/bin/pip install -q $(PY_TOOLS); \
+	fi
 	@if [ ! -d $(BROWSER_TEST)/node_modules/playwright-core ]; then \
 	  echo "setup: installing playwright-core for the browser test"; \
 	  npm ci --prefix $(BROWSER_TEST) --no-audit --no-fund --loglevel=error --omit-lockfile-registry-resolved; \
@@ -37,6 +48,19 @@ test: setup
 	cargo clippy --workspace --all-targets -- -D warnings
 	cargo test --workspace
 	node --test $(BROWSER_TEST)/view.test.mjs
+	$(MAKE) --no-print-directory python-test
+
+python: setup
+	$(VENV)/bin/maturin build --release -m python/Cargo.toml --out target/wheels
+	@echo "python: pip install target/wheels/stp-*.whl (Python >= 3.10)"
+
+# The dev profile shares the build of `cargo test`, so the wheel takes seconds after it.
+python-test: setup
+	rm -rf target/wheels-test $(PY_TEST_VENV)
+	$(VENV)/bin/maturin build --profile dev -m python/Cargo.toml --out target/wheels-test
+	python3 -m venv $(PY_TEST_VENV)
+	$(PY_TEST_VENV)/bin/pip install -q $(PY_TEST_PACKAGES) target/wheels-test/stp-*.whl
+	STP_BIN=target/debug/stp $(PY_TEST_VENV)/bin/python -m pytest -q -p no:cacheprovider python/tests
 
 demo: setup
 	cargo run --quiet --release -p stp-cli -- selfcheck

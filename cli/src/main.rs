@@ -16,6 +16,7 @@ mod match_report;
 mod plots;
 mod script;
 mod script_config;
+mod script_env;
 mod script_train;
 mod script_vis;
 mod selfcheck;

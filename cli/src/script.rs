@@ -217,6 +217,7 @@ pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
         })?,
     )?;
     crate::script_train::install(&lua, &stp)?;
+    crate::script_env::install(&lua, &stp)?;
     crate::script_vis::install(&lua)?;
     lua.globals().set("stp", stp)?;
     Ok(lua)

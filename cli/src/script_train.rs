@@ -107,7 +107,7 @@ impl UserData for LuaSamples {
     }
 }
 
-struct LuaPolicy(learn::MultiGpPolicy);
+pub struct LuaPolicy(pub learn::MultiGpPolicy);
 impl UserData for LuaPolicy {
     fn add_methods<M: UserDataMethods<Self>>(methods: &mut M) {
         methods.add_method("save", |_, this, path: String| {

@@ -37,6 +37,28 @@ pub enum ModelKind {
     Wheels,
 }
 
+impl ModelKind {
+    pub const ALL: [ModelKind; 2] = [ModelKind::Ideal, ModelKind::Wheels];
+
+    /// The name configs and command lines use.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Ideal => "ideal",
+            ModelKind::Wheels => "wheels",
+        }
+    }
+}
+
+impl std::str::FromStr for ModelKind {
+    type Err = String;
+    fn from_str(name: &str) -> Result<ModelKind, String> {
+        ModelKind::ALL
+            .into_iter()
+            .find(|m| m.name() == name)
+            .ok_or_else(|| format!("unknown robot model {name:?} (ideal or wheels)"))
+    }
+}
+
 /// How the node advances time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

@@ -83,6 +83,54 @@ impl MoveEnvConfig {
     }
 }
 
+/// What a caller changes of a training config's task (Python's and Lua's options).
+#[derive(Debug, Clone, Default)]
+pub struct TaskChanges {
+    pub model: Option<ModelKind>,
+    pub realism: Option<String>,
+    /// A robot config file.
+    pub robot: Option<std::path::PathBuf>,
+    pub reset_probability: Option<f64>,
+    pub sample_period_s: Option<f64>,
+    pub max_episode_s: Option<f64>,
+}
+
+impl MoveEnvConfig {
+    /// This task with `changes` made, checked.
+    pub fn changed(mut self, changes: &TaskChanges) -> Result<MoveEnvConfig, TrainError> {
+        if let Some(model) = changes.model {
+            self.model = model;
+        }
+        if let Some(realism) = &changes.realism {
+            self.realism.clone_from(realism);
+        }
+        if let Some(path) = &changes.robot {
+            let bad = |detail: String| TrainError::Config {
+                path: path.display().to_string(),
+                detail,
+            };
+            let text = vocab::read_config_file(path).map_err(|e| bad(e.to_string()))?;
+            let spec =
+                vocab::RobotConfig::from_ron(&path.display().to_string(), &text).map_err(bad)?;
+            self.robot = Some(spec);
+        }
+        if let Some(p) = changes.reset_probability {
+            self.sampling.reset_probability = p;
+        }
+        if let Some(s) = changes.sample_period_s {
+            self.sampling.sample_period_s = s;
+        }
+        if let Some(s) = changes.max_episode_s {
+            self.max_episode_s = s;
+        }
+        self.check().map_err(|detail| TrainError::Config {
+            path: "MoveEnv".into(),
+            detail,
+        })?;
+        Ok(self)
+    }
+}
+
 /// Why an episode ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EpisodeEnd {
