@@ -4,7 +4,9 @@
 //! these.
 
 mod env;
+mod learning;
 mod policy;
+mod simulator;
 
 use pyo3::prelude::*;
 
@@ -13,6 +15,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<env::MoveCore>()?;
     m.add_class::<env::VecMoveCore>()?;
     m.add_class::<policy::Policy>()?;
+    m.add_class::<simulator::Simulator>()?;
+    m.add_function(wrap_pyfunction!(learning::reps_iteration, m)?)?;
+    m.add("ROBOT_COLUMNS", simulator::ROBOT_COLUMNS.to_vec())?;
     m.add("OBSERVATION_SIZE", train::gym::OBSERVATION_SIZE)?;
     m.add("ACTION_SIZE", train::gym::ACTION_SIZE)?;
     m.add("STATE_NAMES", learn::presets::STATE_NAMES.to_vec())?;

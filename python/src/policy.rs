@@ -18,6 +18,14 @@ pub struct Policy {
 }
 
 impl Policy {
+    pub fn new(policy: MultiGpPolicy) -> Policy {
+        let checksum = policy_file::checksum(&policy).unwrap_or_default();
+        Policy {
+            evaluator: PolicyEvaluator::new(policy),
+            checksum,
+        }
+    }
+
     fn rows<'py>(&self, states: &PyReadonlyArray2<'py, f64>) -> PyResult<(usize, usize, usize)> {
         let shape = states.as_array().shape().to_vec();
         let dims = self.evaluator.policy().state_names.len();
@@ -43,6 +51,13 @@ impl Policy {
             evaluator: PolicyEvaluator::new(policy),
             checksum,
         })
+    }
+
+    /// Writes the policy file (the format `stp train` writes and `gp_move` reads).
+    fn save(&self, path: &str) -> PyResult<()> {
+        policy_file::save(self.evaluator.policy(), Path::new(path))
+            .map(|_| ())
+            .map_err(value_error)
     }
 
     #[getter]

@@ -7,16 +7,21 @@ stp's policy files, and its learning library.
     vec = stp.VecMoveEnv(64, model="wheels")    # 64 robots stepped in one call
     policy = stp.Policy.load("policies/move.ron")
     actions = policy.mean(states)               # states: n x 6
+    policy, report = stp.reps_iteration(states, actions, rewards, next_states, means)
+    sim = stp.Simulator(model="wheels")         # a whole field, for scripted experiments
 """
 
 from ._native import (
     ACTION_SIZE,
     EPISODE_ENDS,
     OBSERVATION_SIZE,
+    ROBOT_COLUMNS,
     STATE_NAMES,
     MoveCore,
     Policy,
+    Simulator,
     VecMoveCore,
+    reps_iteration,
 )
 from .envs import MoveEnv, VecMoveEnv
 
@@ -33,10 +38,13 @@ __all__ = [
     "ACTION_SIZE",
     "EPISODE_ENDS",
     "OBSERVATION_SIZE",
+    "ROBOT_COLUMNS",
     "STATE_NAMES",
     "MoveCore",
     "MoveEnv",
     "Policy",
+    "Simulator",
     "VecMoveCore",
     "VecMoveEnv",
+    "reps_iteration",
 ]
