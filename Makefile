@@ -16,7 +16,7 @@ VENV := .venv
 PY_LCM := lcm==1.5.3
 PY_TOOLS := maturin==1.16.0
 # What the Python package's tests run on: a fresh venv, the wheel and these.
-PY_TEST_PACKAGES := numpy==2.4.6 gymnasium==1.4.0 pytest==9.2.0
+PY_TEST_PACKAGES := numpy==2.4.6 gymnasium==1.4.0 pytest==9.2.0 ray==2.60.0
 PY_TEST_VENV := target/python-test-venv
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
