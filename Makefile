@@ -8,6 +8,9 @@
 #              (playwright-core, driving Debian's chromium)
 # make python - the Python package `stp` as a wheel in target/wheels (pip install it)
 # make python-test - the wheel built, installed into a fresh venv, and its tests run (in make test)
+# make sweep-cluster - not CI: a Ray cluster of two nodes on this machine (loopback), a sweep of
+#              four matches sent to it by its address, the cluster stopped (`ray stop` stops
+#              every Ray of this user on the machine)
 
 SHELL := /bin/bash
 APT_PACKAGES := liblcm-dev liblcm-bin libglib2.0-dev pkg-config gcc chromium
@@ -20,7 +23,7 @@ PY_TEST_PACKAGES := numpy==2.4.6 gymnasium==1.4.0 pytest==9.2.0 ray==2.60.0
 PY_TEST_VENV := target/python-test-venv
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: setup test demo bench soak fmt clippy python python-test
+.PHONY: setup test demo bench soak fmt clippy python python-test sweep-cluster
 
 setup:
 	@missing=""; for p in $(APT_PACKAGES); do \
@@ -76,3 +79,12 @@ SOAK_MINUTES ?= 30
 soak: setup
 	cargo build --release -p stp-cli
 	python3 tests/soak.py --minutes $(SOAK_MINUTES) --json target/soak.json
+
+sweep-cluster: python-test
+	@export RAY_AUTH_MODE=token PATH="$(CURDIR)/$(PY_TEST_VENV)/bin:$$PATH"; \
+	ray start --head --port 6380 --node-ip-address 127.0.0.1 --num-cpus 1 --include-dashboard false >/dev/null && \
+	ray start --address 127.0.0.1:6380 --node-ip-address 127.0.0.1 --num-cpus 1 >/dev/null && \
+	python -c "import ray; ray.init(address='127.0.0.1:6380', log_to_driver=False); print('sweep-cluster:', len(ray.nodes()), 'nodes,', ray.cluster_resources().get('CPU'), 'CPUs')" && \
+	python -m stp.sweep match --seeds 1-4 --args "--minutes 0.5" --address 127.0.0.1:6380 \
+	  --stp target/debug/stp --out target/sweep-cluster; \
+	status=$$?; ray stop >/dev/null; exit $$status

@@ -274,7 +274,7 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     tasks = tasks_of(args.command, seeds, configs, shlex.split(args.args))
     todo = [t for t in tasks if not finished(out, t, args.command)]
-    print(f"sweep: {len(tasks)} runs of stp {args.command} ({len(configs)} configs x {len(seeds)} seeds); "
+    print(f"sweep: {len(tasks)} runs of stp {args.command} ({len(configs)} config{'s' if len(configs) != 1 else ''} x {len(seeds)} seeds); "
           f"{len(tasks) - len(todo)} kept from before, {len(todo)} to run", flush=True)
     failures = 0
     if todo:
