@@ -21,6 +21,10 @@ PY_TOOLS := maturin==1.16.0
 # What the Python package's tests run on: a fresh venv, the wheel and these.
 PY_TEST_PACKAGES := numpy==2.4.6 gymnasium==1.4.0 pytest==9.2.0 ray==2.60.0
 PY_TEST_VENV := target/python-test-venv
+# The deep-RL baseline's venv (CPU use of PyPI's torch, which brings CUDA's libraries: about
+# 5 GB), kept outside the checkout so that one install serves every clone.
+BASELINE_VENV ?= $(HOME)/.cache/stp-baseline-venv
+BASELINE_PACKAGES := torch==2.15.0 stable-baselines3==2.9.2 $(PY_TEST_PACKAGES)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: setup test demo bench soak fmt clippy python python-test sweep-cluster
@@ -40,6 +44,10 @@ setup:
 	@if ! $(VENV)/bin/maturin --version >/dev/null 2>&1; then \
 	  echo "setup: installing $(PY_TOOLS) into $(VENV)"; \
 	  $(VENV)/bin/pip install -q $(PY_TOOLS); \
+	fi
+	@if ! $(BASELINE_VENV)/bin/python -c "import torch, stable_baselines3, gymnasium, pytest" 2>/dev/null; then \
+	  echo "setup: creating $(BASELINE_VENV) with torch and stable-baselines3 (about 5 GB, once)"; \
+	  rm -rf $(BASELINE_VENV) && python3 -m venv $(BASELINE_VENV) && $(BASELINE_VENV)/bin/pip install -q $(BASELINE_PACKAGES); \
 	fi
 	@if [ ! -d $(BROWSER_TEST)/node_modules/playwright-core ]; then \
 	  echo "setup: installing playwright-core for the browser test"; \
@@ -63,7 +71,9 @@ python-test: setup
 	$(VENV)/bin/maturin build --profile dev -m python/Cargo.toml --out target/wheels-test
 	python3 -m venv $(PY_TEST_VENV)
 	$(PY_TEST_VENV)/bin/pip install -q $(PY_TEST_PACKAGES) target/wheels-test/stp-*.whl
-	STP_BIN=target/debug/stp $(PY_TEST_VENV)/bin/python -m pytest -q -p no:cacheprovider python/tests
+	$(BASELINE_VENV)/bin/pip install -q --force-reinstall --no-deps target/wheels-test/stp-*.whl
+	STP_BIN=target/debug/stp STP_BASELINE_PYTHON=$(BASELINE_VENV)/bin/python \
+	  $(PY_TEST_VENV)/bin/python -m pytest -q -p no:cacheprovider python/tests
 
 demo: setup
 	cargo run --quiet --release -p stp-cli -- selfcheck

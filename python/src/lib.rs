@@ -4,6 +4,7 @@
 //! these.
 
 mod env;
+mod evaluation;
 mod learning;
 mod policy;
 mod simulator;
@@ -17,6 +18,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<policy::Policy>()?;
     m.add_class::<simulator::Simulator>()?;
     m.add_function(wrap_pyfunction!(learning::reps_iteration, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluation::evaluate_agent, m)?)?;
     m.add("ROBOT_COLUMNS", simulator::ROBOT_COLUMNS.to_vec())?;
     m.add("OBSERVATION_SIZE", train::gym::OBSERVATION_SIZE)?;
     m.add("ACTION_SIZE", train::gym::ACTION_SIZE)?;

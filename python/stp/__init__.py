@@ -21,6 +21,7 @@ from ._native import (
     Policy,
     Simulator,
     VecMoveCore,
+    evaluate_agent,
     reps_iteration,
 )
 from .envs import MoveEnv, VecMoveEnv
@@ -46,5 +47,6 @@ __all__ = [
     "Simulator",
     "VecMoveCore",
     "VecMoveEnv",
+    "evaluate_agent",
     "reps_iteration",
 ]

@@ -173,6 +173,21 @@ pub fn run_trials(
     settings: &TrialSettings,
     registry: &SkillRegistry,
 ) -> Result<TrialSummary, TrainError> {
+    run_trials_with(
+        settings,
+        settings.command.skill_name(),
+        |field, start, target| one_move(field, settings, registry, start, target),
+    )
+}
+
+/// The held-out moves of `settings` (`move_set`), each on a field of its own, with the robot
+/// placed at its start; `drive` runs one move there (`one_move_driven` with a driver of the
+/// caller's). `name` names the mover in the summary.
+pub fn run_trials_with(
+    settings: &TrialSettings,
+    name: &str,
+    mut drive: impl FnMut(&mut FieldRobot, Pose, Pose) -> Result<Option<MoveResult>, TrainError>,
+) -> Result<TrialSummary, TrainError> {
     let mut moves = Vec::with_capacity(settings.count);
     for (k, (start, target)) in move_set(settings.count, settings.seed)
         .into_iter()
@@ -185,11 +200,36 @@ pub fn run_trials(
             settings.robot.as_deref(),
         )?;
         field.teleport(start)?;
-        let result = one_move(&mut field, settings, registry, start, target)?;
         // The in-process field is never interrupted.
-        moves.extend(result);
+        moves.extend(drive(&mut field, start, target)?);
     }
-    Ok(summarise(settings.command.skill_name(), moves))
+    Ok(summarise(name, moves))
+}
+
+/// What drives the robot through a move: every control frame, the robot-frame command to send
+/// (as sent: a move skill's output, which keeps its own limits). A skill, or a learner from
+/// outside (the Python package's agents).
+pub trait MoveDriver {
+    fn command(
+        &mut self,
+        world: &engine::world::World,
+        robot: &engine::tracker::Estimate,
+        dt: f64,
+    ) -> Result<[f64; 3], TrainError>;
+}
+
+/// A move skill as a driver.
+struct SkillDriver(Box<dyn engine::skill::Skill<SkillCommand>>);
+
+impl MoveDriver for SkillDriver {
+    fn command(
+        &mut self,
+        world: &engine::world::World,
+        robot: &engine::tracker::Estimate,
+        dt: f64,
+    ) -> Result<[f64; 3], TrainError> {
+        Ok(self.0.tick(&SkillContext { world, robot, dt }).velocity)
+    }
 }
 
 /// One move from rest at `start` (where the robot was placed) to `target`; None when the
@@ -207,8 +247,19 @@ pub fn one_move<H: RobotHarness + ?Sized>(
             settings.command.skill_name()
         ))
     })?;
-    let mut skill =
+    let skill =
         engine::skill::create(registry, &command).map_err(|e| TrainError::Skill(e.to_string()))?;
+    one_move_driven(field, settings, &mut SkillDriver(skill), start, target)
+}
+
+/// `one_move` with any driver (the target is the driver's to know).
+pub fn one_move_driven<H: RobotHarness + ?Sized, D: MoveDriver + ?Sized>(
+    field: &mut H,
+    settings: &TrialSettings,
+    driver: &mut D,
+    start: Pose,
+    target: Pose,
+) -> Result<Option<MoveResult>, TrainError> {
     let dt = field.control_period();
     let every = (settings.sample_period_s / dt).round().max(1.0) as u64;
     let goal = Vec2::new(target.x, target.y);
@@ -232,12 +283,7 @@ pub fn one_move<H: RobotHarness + ?Sized>(
             return Ok(None);
         }
         if let (Some(robot), Some(world)) = (robot, field.world()) {
-            let out = skill.tick(&SkillContext {
-                world,
-                robot: &robot,
-                dt,
-            });
-            command = out.velocity;
+            command = driver.command(world, &robot, dt)?;
             path.command(command, robot.velocity, robot.angular, robot.pose.theta);
         }
         field.step(command);
