@@ -49,20 +49,9 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
         "move_env",
         lua.create_function(|lua, t: Option<Table>| {
             let t = t.unwrap_or(lua.create_table()?);
-            only(
-                &t,
-                "stp.move_env",
-                &[
-                    "config",
-                    "model",
-                    "realism",
-                    "robot",
-                    "reset_probability",
-                    "sample_period_s",
-                    "max_episode_s",
-                    "seed",
-                ],
-            )?;
+            let mut known = train::gym::TASK_OPTIONS.to_vec();
+            known.push("seed");
+            only(&t, "stp.move_env", &known)?;
             let config = train_config(lua, &t)?;
             let changes = TaskChanges {
                 model: t

@@ -30,6 +30,9 @@ import stp
 # The shipped REPS training's robot time: the law search and the GP stage, 423 robot-minutes
 # (docs/training.md, "What learning costs in robot time").
 SHIPPED_ROBOT_SECONDS = 423 * 60.0
+# Of which the law search (what base_law, the law alone, learned from): 333 robot-minutes.
+LAW_SEARCH_ROBOT_SECONDS = 333 * 60.0
+LEARNED = {"gp_move": SHIPPED_ROBOT_SECONDS, "base_law": LAW_SEARCH_ROBOT_SECONDS, "pd_move": 0.0}
 
 
 def make_vec_env(num_envs: int, seed: int, task: dict):
@@ -156,7 +159,7 @@ def main(argv=None) -> int:
             f"median offset {result['median_offset_m']:.4f} m, {result['failures']} failures")
     if not (args.smoke or args.no_reference):
         for r in reference_rows(args.stp, moves, args.move_seed, args.realism):
-            rows.append({"skill": r["skill"], "robot_seconds_trained": SHIPPED_ROBOT_SECONDS if r["skill"] == "gp_move" else 0.0,
+            rows.append({"skill": r["skill"], "robot_seconds_trained": LEARNED[r["skill"]],
                          **{k: r.get(k) for k in ("median_time_s", "median_offset_m", "failures", "moves")}})
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print("| skill | robot-seconds of training | median time (s) | median offset (m) | failures |")

@@ -24,5 +24,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ACTION_SIZE", train::gym::ACTION_SIZE)?;
     m.add("STATE_NAMES", learn::presets::STATE_NAMES.to_vec())?;
     m.add("EPISODE_ENDS", env::END_NAMES.to_vec())?;
+    m.add("TASK_OPTIONS", train::gym::TASK_OPTIONS.to_vec())?;
     Ok(())
 }

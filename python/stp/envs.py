@@ -21,17 +21,9 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 
-from ._native import EPISODE_ENDS, OBSERVATION_SIZE, MoveCore, VecMoveCore
+from ._native import EPISODE_ENDS, OBSERVATION_SIZE, TASK_OPTIONS, MoveCore, VecMoveCore
 
-_TASK_OPTIONS = (
-    "config",
-    "model",
-    "realism",
-    "robot",
-    "reset_probability",
-    "sample_period_s",
-    "max_episode_s",
-)
+_TASK_OPTIONS = tuple(TASK_OPTIONS)
 
 
 def _spaces(core) -> tuple[gym.spaces.Box, gym.spaces.Box]:

@@ -83,6 +83,18 @@ impl MoveEnvConfig {
     }
 }
 
+/// The options a caller gives a task by (Python's keyword arguments, Lua's table keys): the
+/// training config, then the fields of `TaskChanges`.
+pub const TASK_OPTIONS: [&str; 7] = [
+    "config",
+    "model",
+    "realism",
+    "robot",
+    "reset_probability",
+    "sample_period_s",
+    "max_episode_s",
+];
+
 /// What a caller changes of a training config's task (Python's and Lua's options).
 #[derive(Debug, Clone, Default)]
 pub struct TaskChanges {
