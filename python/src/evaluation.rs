@@ -86,6 +86,9 @@ impl MoveDriver for AgentDriver<'_> {
     }
 }
 
+/// The most moves one evaluation drives (`stp compare` drives 200).
+const MAX_MOVES: usize = 100_000;
+
 /// Drives `agent` (a callable: observation, 6 numbers -> action, 3 numbers) through `moves`
 /// held-out moves of seed `seed` (`stp compare`'s: 200 and 7), each at most `limit_s`, on the
 /// task's model, realism and robot; returns the summary `stp compare` gives a skill.
@@ -107,7 +110,12 @@ pub fn evaluate_agent<'py>(
     if !agent.is_callable() {
         return Err(value_error("agent must be callable: observation -> action"));
     }
-    if !(limit_s.is_finite() && limit_s > 0.0) {
+    if moves == 0 || moves > MAX_MOVES {
+        return Err(value_error(format!(
+            "moves must lie in 1..={MAX_MOVES}, not {moves}"
+        )));
+    }
+    if !(limit_s.is_finite() && limit_s > 0.0 && limit_s <= 600.0) {
         return Err(value_error(format!(
             "limit_s must be positive, not {limit_s}"
         )));

@@ -102,6 +102,8 @@ def test_bad_options_and_arrays_are_refused_with_their_names():
     env.reset(seed=1)
     with pytest.raises(ValueError, match="action has 2 numbers"):
         env.step(np.zeros(2))
+    with pytest.raises(ValueError, match="1 to 65536 environments"):
+        stp.VecMoveCore(10**9)
     core = stp.VecMoveCore(2)
     with pytest.raises(ValueError, match="observations has 6 numbers"):
         core.reset(np.zeros((1, 6)))

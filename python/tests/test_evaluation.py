@@ -28,3 +28,7 @@ def test_an_agent_that_raises_or_answers_badly_is_named_in_the_error():
         stp.evaluate_agent(lambda obs: [1.0, 2.0], moves=1, model="ideal")
     with pytest.raises(ValueError, match="callable"):
         stp.evaluate_agent(3, moves=1)
+    with pytest.raises(ValueError, match="moves must lie"):
+        stp.evaluate_agent(pd_actions, moves=10**12)
+    with pytest.raises(ValueError, match="limit_s"):
+        stp.evaluate_agent(pd_actions, moves=1, limit_s=float("nan"))

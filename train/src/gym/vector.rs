@@ -8,6 +8,9 @@
 use super::{EpisodeEnd, MoveEnv, MoveEnvConfig, ACTION_SIZE, OBSERVATION_SIZE};
 use crate::TrainError;
 
+/// The most environments one vector holds (each is a field of its own, about 40 kB).
+pub const MAX_ENVS: usize = 65_536;
+
 pub struct VecMoveEnv {
     envs: Vec<MoveEnv>,
 }
@@ -27,10 +30,10 @@ pub struct StepBuffers<'a> {
 
 impl VecMoveEnv {
     pub fn new(config: MoveEnvConfig, count: usize, seed: u64) -> Result<VecMoveEnv, TrainError> {
-        if count == 0 {
+        if count == 0 || count > MAX_ENVS {
             return Err(TrainError::Config {
                 path: "VecMoveEnv".into(),
-                detail: "at least one environment is needed".into(),
+                detail: format!("1 to {MAX_ENVS} environments, not {count}"),
             });
         }
         let envs = (0..count)
