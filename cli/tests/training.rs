@@ -249,6 +249,16 @@ fn a_misspelt_training_setting_from_lua_is_refused_naming_it() {
             "local c = stp.config()\nc.sampling.sample_period_s = -1\nstp.evaluate{ config = c }\n",
             "sample_period_s",
         ),
+        // The move task: a misspelt option, a value out of its range, a short action, a
+        // policy file that is not one.
+        ("stp.move_env{ modle = 'ideal' }\n", "modle"),
+        ("stp.move_env{ max_episode_s = -1 }\n", "max_episode_s"),
+        ("stp.move_env{ model = 'tracked' }\n", "tracked"),
+        (
+            "local env = stp.move_env{ model = 'ideal' }\nenv:reset(1)\nenv:step({ 1, 2 })\n",
+            "3 numbers",
+        ),
+        ("stp.load_policy('configs/train.ron')\n", "train.ron"),
     ] {
         let script = dir.path().join("bad.lua");
         std::fs::write(&script, body).expect("script");

@@ -3,8 +3,9 @@
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray1, PyReadwriteArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use train::gym::vector::{StepBuffers, VecMoveEnv};
-use train::gym::{EpisodeEnd, MoveEnv, MoveEnvConfig, TaskChanges, ACTION_SIZE};
+use train::gym::{EpisodeEnd, MoveEnv, MoveEnvConfig, TaskChanges, ACTION_SIZE, TASK_OPTIONS};
 
 /// Episode ends as the vector writes them: 0 the episode goes on, then these, from 1.
 pub const END_NAMES: [&str; 3] = ["new_target", "border", "time_limit"];
@@ -22,31 +23,38 @@ pub fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
-/// The task: a training config's (the shipped one unless `config` names a file), with what is
-/// given put in its place.
-#[allow(clippy::too_many_arguments)]
-fn task(
-    config: Option<&str>,
-    model: Option<&str>,
-    realism: Option<&str>,
-    robot: Option<&str>,
-    reset_probability: Option<f64>,
-    sample_period_s: Option<f64>,
-    max_episode_s: Option<f64>,
-) -> PyResult<MoveEnvConfig> {
-    let train = match config {
+/// The task: a training config's (the shipped one unless `config` names a file), with the
+/// options given (`train::gym::TASK_OPTIONS`) put in its place; an unknown option or a value
+/// of the wrong type is refused, naming it.
+pub fn task(options: Option<&Bound<'_, PyDict>>) -> PyResult<MoveEnvConfig> {
+    let mut config = None;
+    let mut changes = TaskChanges::default();
+    for (key, value) in options.into_iter().flat_map(|d| d.iter()) {
+        let name: String = key.extract()?;
+        let wrong = |want: &str| value_error(format!("{name} must be {want}, not {value}"));
+        let text = || value.extract::<String>().map_err(|_| wrong("a string"));
+        let number = || value.extract::<f64>().map_err(|_| wrong("a number"));
+        match name.as_str() {
+            "config" => config = Some(text()?),
+            "model" => changes.model = Some(text()?.parse().map_err(value_error)?),
+            "realism" => changes.realism = Some(text()?),
+            "robot" => changes.robot = Some(text()?.into()),
+            "reset_probability" => changes.reset_probability = Some(number()?),
+            "sample_period_s" => changes.sample_period_s = Some(number()?),
+            "max_episode_s" => changes.max_episode_s = Some(number()?),
+            _ => {
+                return Err(value_error(format!(
+                    "unknown option {name:?}; the task takes {}",
+                    TASK_OPTIONS.join(", ")
+                )))
+            }
+        }
+    }
+    let train = match &config {
         Some(path) => train::TrainConfig::load(std::path::Path::new(path)),
         None => train::TrainConfig::builtin(),
     }
     .map_err(value_error)?;
-    let changes = TaskChanges {
-        model: model.map(str::parse).transpose().map_err(value_error)?,
-        realism: realism.map(str::to_string),
-        robot: robot.map(std::path::PathBuf::from),
-        reset_probability,
-        sample_period_s,
-        max_episode_s,
-    };
     MoveEnvConfig::from_train(&train)
         .and_then(|task| task.changed(&changes))
         .map_err(value_error)
@@ -74,30 +82,10 @@ pub struct MoveCore {
 #[pymethods]
 impl MoveCore {
     #[new]
-    #[pyo3(signature = (seed=0, config=None, model=None, realism=None, robot=None,
-        reset_probability=None, sample_period_s=None, max_episode_s=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        seed: u64,
-        config: Option<&str>,
-        model: Option<&str>,
-        realism: Option<&str>,
-        robot: Option<&str>,
-        reset_probability: Option<f64>,
-        sample_period_s: Option<f64>,
-        max_episode_s: Option<f64>,
-    ) -> PyResult<MoveCore> {
-        let task = task(
-            config,
-            model,
-            realism,
-            robot,
-            reset_probability,
-            sample_period_s,
-            max_episode_s,
-        )?;
+    #[pyo3(signature = (seed=0, **options))]
+    fn new(seed: u64, options: Option<&Bound<'_, PyDict>>) -> PyResult<MoveCore> {
         Ok(MoveCore {
-            env: MoveEnv::new(task, seed).map_err(value_error)?,
+            env: MoveEnv::new(task(options)?, seed).map_err(value_error)?,
         })
     }
 
@@ -185,31 +173,10 @@ pub struct VecMoveCore {
 #[pymethods]
 impl VecMoveCore {
     #[new]
-    #[pyo3(signature = (count, seed=0, config=None, model=None, realism=None, robot=None,
-        reset_probability=None, sample_period_s=None, max_episode_s=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        count: usize,
-        seed: u64,
-        config: Option<&str>,
-        model: Option<&str>,
-        realism: Option<&str>,
-        robot: Option<&str>,
-        reset_probability: Option<f64>,
-        sample_period_s: Option<f64>,
-        max_episode_s: Option<f64>,
-    ) -> PyResult<VecMoveCore> {
-        let task = task(
-            config,
-            model,
-            realism,
-            robot,
-            reset_probability,
-            sample_period_s,
-            max_episode_s,
-        )?;
+    #[pyo3(signature = (count, seed=0, **options))]
+    fn new(count: usize, seed: u64, options: Option<&Bound<'_, PyDict>>) -> PyResult<VecMoveCore> {
         Ok(VecMoveCore {
-            envs: VecMoveEnv::new(task, count, seed).map_err(value_error)?,
+            envs: VecMoveEnv::new(task(options)?, count, seed).map_err(value_error)?,
             ends: vec![None; count],
         })
     }

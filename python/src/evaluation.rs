@@ -9,7 +9,6 @@ use learn::presets::robot_frame_state;
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use train::gym::{MoveEnvConfig, TaskChanges};
 use train::trials::{one_move_driven, run_trials_with, MoveDriver, TrialSettings};
 use train::TrainError;
 
@@ -120,24 +119,16 @@ pub fn evaluate_agent<'py>(
             "limit_s must be positive, not {limit_s}"
         )));
     }
-    let train = match config {
-        Some(path) => train::TrainConfig::load(std::path::Path::new(path)),
-        None => train::TrainConfig::builtin(),
+    let options = PyDict::new(py);
+    options.set_item("model", model)?;
+    options.set_item("realism", realism)?;
+    if let Some(robot) = robot {
+        options.set_item("robot", robot)?;
     }
-    .map_err(value_error)?;
-    let task = MoveEnvConfig::from_train(&train)
-        .and_then(|t| {
-            t.changed(&TaskChanges {
-                model: Some(model.parse().map_err(|e: String| TrainError::Config {
-                    path: "evaluate_agent".into(),
-                    detail: e,
-                })?),
-                realism: Some(realism.to_string()),
-                robot: robot.map(std::path::PathBuf::from),
-                ..TaskChanges::default()
-            })
-        })
-        .map_err(value_error)?;
+    if let Some(config) = config {
+        options.set_item("config", config)?;
+    }
+    let task = crate::env::task(Some(&options))?;
     // The moves are the agent's to drive: the settings' command is not used.
     let mut settings = TrialSettings::new(
         skills::SkillCommand::Halt(skills::NoParams {}),

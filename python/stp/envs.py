@@ -15,16 +15,14 @@ margin (the next reset puts it at the centre at rest), or at `max_episode_s`.
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 
-from ._native import EPISODE_ENDS, OBSERVATION_SIZE, TASK_OPTIONS, MoveCore, VecMoveCore
-
-_TASK_OPTIONS = tuple(TASK_OPTIONS)
-
+from ._native import EPISODE_ENDS, OBSERVATION_SIZE, MoveCore, VecMoveCore
 
 def _spaces(core) -> tuple[gym.spaces.Box, gym.spaces.Box]:
     low, high = core.action_bounds()
@@ -34,10 +32,8 @@ def _spaces(core) -> tuple[gym.spaces.Box, gym.spaces.Box]:
 
 
 def _task(options: dict[str, Any]) -> dict[str, Any]:
-    unknown = sorted(set(options) - set(_TASK_OPTIONS))
-    if unknown:
-        raise TypeError(f"unknown option(s) {unknown}; the task takes {list(_TASK_OPTIONS)}")
-    return {k: (str(v) if k in ("config", "robot") and v is not None else v) for k, v in options.items()}
+    """The options as the native side takes them (files as strings; it checks the names)."""
+    return {k: (os.fspath(v) if k in ("config", "robot") and v is not None else v) for k, v in options.items()}
 
 
 class MoveEnv(gym.Env):

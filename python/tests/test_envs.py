@@ -88,8 +88,10 @@ def test_the_vector_keeps_to_its_spaces_and_does_not_reuse_what_it_returned():
 
 
 def test_bad_options_and_arrays_are_refused_with_their_names():
-    with pytest.raises(TypeError, match="unknown option"):
+    with pytest.raises(ValueError, match="unknown option \"modle\""):
         stp.MoveEnv(modle="ideal")
+    with pytest.raises(ValueError, match="max_episode_s must be a number"):
+        stp.MoveEnv(max_episode_s="long")
     with pytest.raises(ValueError, match="unknown robot model"):
         stp.MoveEnv(model="tracked")
     with pytest.raises(ValueError, match="reset_probability"):
