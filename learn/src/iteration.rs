@@ -86,10 +86,22 @@ pub struct IterationConfig {
     /// samples' weights stay scaled to a largest of one (so `lambda` keeps its meaning).
     #[serde(default = "one")]
     pub anchor_weight: usize,
+    /// The GPs are fitted to the behaviour's mean action plus this fraction of the exploration
+    /// noise, `mean + step (a - mean)`, in (0, 1]; 1 (the paper's): the actions themselves. A
+    /// step size on the policy: each update moves the mean this fraction of the way to the
+    /// weighted fit of the batch, and the new batch's noise enters the fit scaled by it (its
+    /// variance by its square), which damps the jumps of the fitted policy from one batch to
+    /// the next. Below 1 it needs the samples' behaviour means.
+    #[serde(default = "full_step")]
+    pub noise_step: f64,
 }
 
 fn one() -> usize {
     1
+}
+
+fn full_step() -> f64 {
+    1.0
 }
 
 /// Seconds spent in each part.
@@ -120,6 +132,26 @@ pub struct IterationOutput {
 
 fn rows(m: &Mat<f64>, indices: &[usize]) -> Mat<f64> {
     Mat::from_fn(indices.len(), m.ncols(), |i, j| m[(indices[i], j)])
+}
+
+/// The actions the GPs are fitted to: `mean + step (a - mean)` with the behaviour's means
+/// (`IterationConfig::noise_step`); with a step of 1 the actions themselves.
+fn fitted_actions(samples: &Samples, step: f64) -> Result<Mat<f64>, LearnError> {
+    if step == 1.0 {
+        return Ok(samples.actions.clone());
+    }
+    let means = samples
+        .behaviour_means
+        .as_ref()
+        .ok_or(LearnError::Invalid {
+            what: "samples",
+            detail: "a noise_step below 1 needs the behaviour's mean action of every sample".into(),
+        })?;
+    Ok(Mat::from_fn(
+        samples.actions.nrows(),
+        samples.actions.ncols(),
+        |i, j| means[(i, j)] + step * (samples.actions[(i, j)] - means[(i, j)]),
+    ))
 }
 
 /// Runs one iteration; `seed` draws the centres and (for weighted sampling) the support.
@@ -154,6 +186,12 @@ pub fn reps_iteration(
                 "{ds} state columns, {} state names",
                 config.state_names.len()
             ),
+        });
+    }
+    if !(config.noise_step > 0.0 && config.noise_step <= 1.0) {
+        return Err(LearnError::Invalid {
+            what: "iteration config",
+            detail: format!("noise_step must be in (0, 1], is {}", config.noise_step),
         });
     }
     let mut rng =
@@ -299,13 +337,14 @@ pub fn reps_iteration(
             out
         })
         .collect();
+    let fitted_actions = fitted_actions(samples, config.noise_step)?;
     let mut gps = Vec::with_capacity(da);
     let mut lambdas = Vec::with_capacity(da);
     for (a, action) in config.actions.iter().enumerate() {
         let mut targets: Vec<f64> = support
             .iter()
             .zip(&base_actions)
-            .map(|(&i, b)| samples.actions[(i, a)] - b[a])
+            .map(|(&i, b)| fitted_actions[(i, a)] - b[a])
             .collect();
         targets.extend(std::iter::repeat_n(0.0, anchors));
         let data = GpData {

@@ -74,6 +74,7 @@ pub fn robot_move(support_points: usize) -> IterationConfig {
         base: None,
         anchor_at_zero: false,
         anchor_weight: 1,
+        noise_step: 1.0,
     }
 }
 

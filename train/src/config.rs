@@ -33,11 +33,20 @@ pub struct LearnerSettings {
     /// none: one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub anchor_weight: Option<usize>,
+    /// Fit the GPs to the behaviour's mean plus this fraction of the exploration noise, in
+    /// (0, 1] (`IterationConfig::noise_step`: a step size on the policy); none: 1, the
+    /// actions themselves.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise_step: Option<f64>,
     /// With a base: the correction fades out within about this distance of the target,
     /// m (`LinearBase::fade_radius`; 0: no fading).
     pub fade_radius: f64,
-    /// The KL bound of REPS.
+    /// The KL bound of REPS (of the first update; see `epsilon_decay`).
     pub epsilon: f64,
+    /// Shrink the KL bound over the updates (`EpsilonDecay::at`); none: `epsilon` for every
+    /// update.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub epsilon_decay: Option<EpsilonDecay>,
     /// The weights the GPs are fitted with: the dual's (`joint`, eq. 9) or those of the part of
     /// the Bellman error that follows the exploration noise (`advantage`, `learn::advantage`).
     #[serde(default)]
@@ -58,6 +67,37 @@ pub struct LearnerSettings {
     pub scale_bounds: Option<(f64, f64)>,
 }
 
+/// A KL bound that shrinks over the updates: every update refits the GPs to a new batch, and
+/// a smaller bound late in a run keeps the new policy's weights closer to uniform, so one batch
+/// moves the policy less.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EpsilonDecay {
+    /// Each update's bound is this times the one before, in (0, 1].
+    pub rate: f64,
+    /// Down to this fraction of `learner.epsilon`, in (0, 1].
+    pub floor: f64,
+}
+
+impl EpsilonDecay {
+    /// The KL bound of update `iteration` (0: the first) for a first bound of `epsilon`:
+    /// `epsilon * max(floor, rate^iteration)`.
+    pub fn at(&self, epsilon: f64, iteration: u32) -> f64 {
+        let exponent = i32::try_from(iteration).unwrap_or(i32::MAX);
+        epsilon * self.rate.powi(exponent).max(self.floor)
+    }
+}
+
+impl LearnerSettings {
+    /// The KL bound of update `iteration` (0: the first).
+    pub fn epsilon_at(&self, iteration: u32) -> f64 {
+        match &self.epsilon_decay {
+            Some(decay) => decay.at(self.epsilon, iteration),
+            None => self.epsilon,
+        }
+    }
+}
+
 impl Default for LearnerSettings {
     fn default() -> Self {
         LearnerSettings {
@@ -69,8 +109,10 @@ impl Default for LearnerSettings {
             braking: wheels_braking(),
             anchor_at_zero: true,
             anchor_weight: None,
+            noise_step: None,
             fade_radius: 0.1,
             epsilon: 0.5,
+            epsilon_decay: None,
             weighting: learn::Weighting::Joint,
             value_fit: learn::lstd::ValueFit::Dual,
             value_centres: 150,
@@ -337,6 +379,9 @@ impl TrainConfig {
             1,
             (learn::gp::MAX_SUPPORT - anchors) as u64,
         )?;
+        if let Some(step) = l.noise_step {
+            positive("learner.noise_step", step, 1.0)?;
+        }
         let b = &l.braking;
         positive("learner.braking.acceleration", b.acceleration, 100.0)?;
         positive("learner.braking.gain", b.gain, 1000.0)?;
@@ -350,6 +395,10 @@ impl TrainConfig {
         positive("learner.braking.max_angular", b.max_angular, 1000.0)?;
         within("learner.fade_radius", l.fade_radius, 0.0, 10.0)?;
         positive("learner.epsilon", l.epsilon, 100.0)?;
+        if let Some(decay) = &l.epsilon_decay {
+            positive("learner.epsilon_decay.rate", decay.rate, 1.0)?;
+            positive("learner.epsilon_decay.floor", decay.floor, 1.0)?;
+        }
         count("learner.value_centres", l.value_centres as u64, 1, 10_000)?;
         // As many value centres as samples make the dual unbounded (its features can match
         // any rewards): the first iteration learns from one batch.
@@ -481,6 +530,23 @@ impl LawSearchSettings {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_kl_bound_shrinks_by_its_rate_down_to_its_floor() {
+        let decay = super::EpsilonDecay {
+            rate: 0.9,
+            floor: 0.3,
+        };
+        assert_eq!(decay.at(0.5, 0), 0.5);
+        assert!((decay.at(0.5, 2) - 0.5 * 0.81).abs() < 1e-12);
+        // 0.9^12 = 0.28 is below the floor.
+        assert!((decay.at(0.5, 12) - 0.15).abs() < 1e-12);
+        assert_eq!(decay.at(0.5, u32::MAX), 0.15);
+        let mut settings = super::LearnerSettings::default();
+        assert_eq!(settings.epsilon_at(7), settings.epsilon);
+        settings.epsilon_decay = Some(decay);
+        assert!((settings.epsilon_at(2) - 0.5 * 0.81).abs() < 1e-12);
+    }
+
     #[test]
     fn the_built_in_training_config_is_the_file_and_passes_its_checks() {
         let builtin = super::TrainConfig::builtin().expect("built in");

@@ -92,6 +92,7 @@ pub fn iteration_config(config: &TrainConfig) -> IterationConfig {
     c.base = base_controller(l);
     c.anchor_at_zero = l.anchor_at_zero;
     c.anchor_weight = l.anchor_weight.unwrap_or(1);
+    c.noise_step = l.noise_step.unwrap_or(1.0);
     if !l.linear {
         c.linear = None;
     }
@@ -315,6 +316,7 @@ pub fn train_on(
             batches.remove(0);
         }
         let samples = Samples::concat(&batches);
+        iteration_config.reps.epsilon = config.learner.epsilon_at(iteration);
         let mut out = match reps_iteration(
             &samples,
             &iteration_config,

@@ -8,6 +8,7 @@ mod anchor;
 mod evaluation;
 mod gp;
 mod inputs;
+mod noise_step;
 mod periodic;
 mod policy_file;
 mod reps;

@@ -116,3 +116,23 @@ fn an_lstd_value_function_is_refused_with_the_dual_weights_or_a_discount_of_one(
     );
     assert!(TrainConfig::from_ron("train.ron", &lstd("0.95", "advantage")).is_ok());
 }
+
+#[test]
+fn a_noise_step_outside_zero_to_one_is_refused_by_name() {
+    for step in [0.0, -0.5, 1.5, f64::NAN] {
+        let mut config = TrainConfig::builtin().expect("built in");
+        config.learner.noise_step = Some(step);
+        let e = config.check().expect_err("refused");
+        assert!(e.starts_with("learner.noise_step:"), "step {step}: {e}");
+    }
+    let mut config = TrainConfig::builtin().expect("built in");
+    config.learner.noise_step = Some(0.5);
+    assert!(config.check().is_ok());
+    // Written as RON it is the same field.
+    let text = TRAIN_RON.replace(
+        "fade_radius: 0.1,",
+        "fade_radius: 0.1,\n        noise_step: Some(0.5),",
+    );
+    let from_text = TrainConfig::from_ron("train.ron", &text).expect("parses");
+    assert_eq!(from_text.learner.noise_step, Some(0.5));
+}

@@ -2,8 +2,9 @@
 //! stack: one instead of 5 saves most of their build time).
 
 mod base_law;
-mod field_reset;
 mod config_values;
+mod epsilon_decay;
+mod field_reset;
 mod law_search;
 mod learning_from_scratch;
 mod safety_rectangle;
