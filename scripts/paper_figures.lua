@@ -17,22 +17,32 @@
 -- On top of the paper's setting, for every configuration alike: `precision_setting` below
 -- (docs/research-log.md, "The paper's experiments, from scratch").
 --
---   stp run scripts/paper_figures.lua [SEEDS] [ITERATIONS] [OUT_DIR]
+--   stp run scripts/paper_figures.lua [SEEDS] [ITERATIONS] [OUT_DIR] [CONFIGURATIONS]
+-- CONFIGURATIONS: the numbers of the configurations to run (below, 1-5), comma separated, for
+-- a probe of one (`4`: squashed + linear); by default all five.
 local seeds = tonumber(stp.args[1] or "6")
 local iterations = tonumber(stp.args[2] or "20")
 local out = stp.args[3] or "target/figures"
+local only = nil
+if stp.args[4] then
+  only = {}
+  for n in string.gmatch(stp.args[4], "%d+") do only[tonumber(n)] = true end
+end
 
--- Two changes for precision, the same for every configuration (docs/research-log.md; the
--- best configuration's median is below 2 cm after 11-12 updates, not after 20):
+-- Three changes for precision, the same for every configuration (docs/research-log.md):
 -- the anchor (the zero action at the target at rest, a support point of every GP) counts as
 -- 50 samples of full weight instead of one, so the mean action there is zero and the robot's
 -- resting point is the target (with one, the policies came to rest a steady 5-10 cm off);
 -- and the final offset is measured, as the paper's fig. 11 defines it, where the robot comes
 -- to rest: each evaluation move drives on after its 5 s (whose rewards make the return) until
--- the robot is at rest, at most 20 s in all.
+-- the robot is at rest, at most 20 s in all; and the GPs are fitted to the behaviour's mean
+-- plus half the exploration noise instead of the actions themselves (`noise_step`, a step size
+-- on the policy): with the whole noise each update refitted the policy to a new batch and the
+-- resting points of one seed jumped between millimetres and 30 cm from update to update.
 local function precision_setting(cfg)
   cfg.learner.anchor_weight = 50
   cfg.evaluation.settle_seconds = 20
+  cfg.learner.noise_step = 0.5
 end
 
 -- `short`: the name under fig. 11's bar, with its value.
@@ -84,7 +94,8 @@ end
 local data = { seeds = seeds, iterations = iterations, configs = {} }
 local reward_series, lambda_series, median_series, offset_bars = {}, {}, {}, {}
 local summary = {}
-for _, c in ipairs(configs) do
+for number, c in ipairs(configs) do
+  if only and not only[number] then goto next_config end
   local rewards, lambdas, medians, means = {}, {}, {}, {}
   for k = 0, iterations do rewards[k], lambdas[k], medians[k], means[k] = {}, {}, {}, {} end
   for seed = 1, seeds do
@@ -144,6 +155,7 @@ for _, c in ipairs(configs) do
   }
   data.configs[#data.configs + 1] = row
   summary[#summary + 1] = row
+  ::next_config::
 end
 
 print(string.format("after %d updates, over %d seeds (each seed: its %d evaluation moves; 95 %% t intervals):",
