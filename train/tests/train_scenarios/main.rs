@@ -3,6 +3,7 @@
 
 mod base_law;
 mod config_values;
+mod epsilon_decay;
 mod field_reset;
 mod law_search;
 mod learning_from_scratch;
