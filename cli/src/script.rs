@@ -93,15 +93,10 @@ fn match_args(table: Option<Table>) -> mlua::Result<MatchArgs> {
         args.seed = v;
     }
     if let Some(v) = t.get::<Option<String>>("model")? {
-        args.model = match v.as_str() {
-            "ideal" => ModelArg::Ideal,
-            "wheels" => ModelArg::Wheels,
-            other => {
-                return Err(mlua::Error::runtime(format!(
-                    "model {other:?} (ideal or wheels)"
-                )))
-            }
-        };
+        args.model = v
+            .parse::<sim::ModelKind>()
+            .map_err(mlua::Error::runtime)?
+            .into();
     }
     if let Some(v) = t.get::<Option<String>>("realism")? {
         args.realism = v;
@@ -140,19 +135,12 @@ pub fn host(script_args: &[String]) -> mlua::Result<Lua> {
     stp.set(
         "move_trials",
         lua.create_function(|lua, settings: Table| {
-            let model = match settings
+            let model = settings
                 .get::<Option<String>>("model")?
                 .as_deref()
                 .unwrap_or("wheels")
-            {
-                "ideal" => sim::ModelKind::Ideal,
-                "wheels" => sim::ModelKind::Wheels,
-                other => {
-                    return Err(mlua::Error::runtime(format!(
-                        "model {other:?} (ideal or wheels)"
-                    )))
-                }
-            };
+                .parse::<sim::ModelKind>()
+                .map_err(mlua::Error::runtime)?;
             // The move as a skill command: its name and parameters (a placeholder target,
             // replaced by every trial's), read with serde so a misspelt option is refused.
             let skill = settings

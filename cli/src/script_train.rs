@@ -77,12 +77,7 @@ fn runtime(e: impl std::fmt::Display) -> mlua::Error {
 }
 
 fn model(name: Option<String>, default: sim::ModelKind) -> mlua::Result<sim::ModelKind> {
-    match name.as_deref() {
-        None => Ok(default),
-        Some("ideal") => Ok(sim::ModelKind::Ideal),
-        Some("wheels") => Ok(sim::ModelKind::Wheels),
-        Some(other) => Err(runtime(format!("model {other:?} (ideal or wheels)"))),
-    }
+    name.map_or(Ok(default), |n| n.parse().map_err(runtime))
 }
 
 struct LuaSamples(learn::Samples);
@@ -335,12 +330,10 @@ pub fn install(lua: &Lua, stp: &Table) -> mlua::Result<()> {
             if let Some(list) = t.get::<Option<Vec<String>>>("models")? {
                 args.models = list
                     .iter()
-                    .map(|m| match m.as_str() {
-                        "ideal" => Ok(crate::sim_cmd::ModelArg::Ideal),
-                        "wheels" => Ok(crate::sim_cmd::ModelArg::Wheels),
-                        other => Err(runtime(format!(
-                            "stp.compare: models: {other:?} is not ideal or wheels"
-                        ))),
+                    .map(|m| {
+                        m.parse::<sim::ModelKind>()
+                            .map(Into::into)
+                            .map_err(|e| runtime(format!("stp.compare: models: {e}")))
                     })
                     .collect::<mlua::Result<_>>()?;
             }

@@ -27,6 +27,15 @@ impl From<ModelArg> for ModelKind {
     }
 }
 
+impl From<ModelKind> for ModelArg {
+    fn from(m: ModelKind) -> ModelArg {
+        match m {
+            ModelKind::Ideal => ModelArg::Ideal,
+            ModelKind::Wheels => ModelArg::Wheels,
+        }
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct SimArgs {
     /// Simulator config (RON); the files it names are read relative to it. Without it the
