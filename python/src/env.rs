@@ -23,6 +23,15 @@ pub fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
+/// The training config a caller names (a file), else the shipped one.
+pub fn train_config(path: Option<&str>) -> PyResult<train::TrainConfig> {
+    match path {
+        Some(path) => train::TrainConfig::load(std::path::Path::new(path)),
+        None => train::TrainConfig::builtin(),
+    }
+    .map_err(value_error)
+}
+
 /// The task: a training config's (the shipped one unless `config` names a file), with the
 /// options given (`train::gym::TASK_OPTIONS`) put in its place; an unknown option or a value
 /// of the wrong type is refused, naming it.
@@ -50,11 +59,7 @@ pub fn task(options: Option<&Bound<'_, PyDict>>) -> PyResult<MoveEnvConfig> {
             }
         }
     }
-    let train = match &config {
-        Some(path) => train::TrainConfig::load(std::path::Path::new(path)),
-        None => train::TrainConfig::builtin(),
-    }
-    .map_err(value_error)?;
+    let train = train_config(config.as_deref())?;
     MoveEnvConfig::from_train(&train)
         .and_then(|task| task.changed(&changes))
         .map_err(value_error)

@@ -43,11 +43,7 @@ pub fn reps_iteration<'py>(
     iteration: u32,
     seed: Option<u64>,
 ) -> PyResult<(Policy, Bound<'py, PyDict>)> {
-    let train = match config {
-        Some(path) => train::TrainConfig::load(std::path::Path::new(path)),
-        None => train::TrainConfig::builtin(),
-    }
-    .map_err(value_error)?;
+    let train = crate::env::train_config(config)?;
     let rewards = rewards.as_slice().map_err(value_error)?.to_vec();
     let n = rewards.len();
     let (ds, da) = (
