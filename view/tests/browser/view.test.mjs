@@ -76,7 +76,12 @@ async function withPage(args, body) {
   }
 }
 
-const field = (page, name) => page.$eval("#field", (el, n) => el.dataset[n], name);
+// Undefined while the page has no field yet (a page still being built right after `goto`:
+// one CI run found none 0.7 s in), so that `until` waits for it instead of failing at once.
+const field = async (page, name) => {
+  const el = await page.$("#field");
+  return el ? el.evaluate((e, n) => e.dataset[n], name) : undefined;
+};
 const number = async (page, name) => Number(await field(page, name));
 
 /** Waits until `check(value of data-NAME)` holds. */
