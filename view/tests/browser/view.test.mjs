@@ -42,7 +42,9 @@ function serve(args) {
     let seen = "";
     const look = (data) => {
       seen += data;
-      const m = seen.match(/stp view: (http:\/\/[^\s]+)/);
+      // The whole line: output comes in pieces, and a piece can end inside the address
+      // ("http://127.0.0.1" before ":43253/"), which made the page open a port-less URL.
+      const m = seen.match(/stp view: (http:\/\/\S+)\r?\n/);
       if (m) resolve({ child, url: m[1] });
     };
     child.stdout.on("data", look);
@@ -76,12 +78,7 @@ async function withPage(args, body) {
   }
 }
 
-// Undefined while the page has no field yet (a page still being built right after `goto`:
-// one CI run found none 0.7 s in), so that `until` waits for it instead of failing at once.
-const field = async (page, name) => {
-  const el = await page.$("#field");
-  return el ? el.evaluate((e, n) => e.dataset[n], name) : undefined;
-};
+const field = (page, name) => page.$eval("#field", (el, n) => el.dataset[n], name);
 const number = async (page, name) => Number(await field(page, name));
 
 /** Waits until `check(value of data-NAME)` holds. */
